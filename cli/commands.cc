@@ -1,0 +1,154 @@
+#include "cli/commands.h"
+
+#include <CLI/CLI.hpp>
+
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+
+#include "cli/exit_codes.h"
+#include "cli/progress.h"
+#include "runtime/dataset.h"
+#include "runtime/inspect.h"
+#include "runtime/synth/synth.h"
+
+namespace r3dm::cli {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+// Parses; returns -1 to continue, or the exit status (0 for --help, kUsage for errors).
+int parse(CLI::App& app, int argc, char** argv) {
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    std::cout << app.help();
+    return exit_code::kOk;
+  } catch (const CLI::ParseError& e) {
+    std::cerr << app.get_name() << ": " << e.what() << "\n" << "run '" << app.get_name() << " --help' for usage\n";
+    return exit_code::kUsage;
+  }
+  return -1;
+}
+
+void print_synth_summary(const SynthSummary& s, const fs::path& out) {
+  size_t tiles = 0, files = 0, verts = 0, tris = 0;
+  for (const auto& [L, lv] : s.levels) tiles += lv.tiles, files += lv.files, verts += lv.vertices, tris += lv.triangles;
+  std::printf(
+      "synth: wrote %zu tiles in %zu files over %zu levels (%d..%d) to %s: %zu vertices, %zu triangles, %.1f MiB, "
+      "extent x %.1f..%.1f y %.1f..%.1f z %.1f..%.1f m; TIN vertical error <= %.3f m at the finest level "
+      "(proportional to each level's sample spacing); %.1f s.\n",
+      tiles, files, s.levels.size(), s.levels.begin()->first, s.levels.rbegin()->first, out.string().c_str(), verts,
+      tris, double(s.bytes) / (1024.0 * 1024.0), s.extent[0], s.extent[3], s.extent[1], s.extent[4], s.extent[2],
+      s.extent[5], s.max_tin_error, s.seconds);
+}
+
+void print_problems(const InspectReport& r) {
+  for (const Problem& p : r.problems)
+    std::printf("%s%s%s: error: %s\n", p.file.c_str(), p.node.empty() ? "" : ": ", p.node.c_str(), p.message.c_str());
+}
+
+}  // namespace
+
+int synth(int argc, char** argv) {
+  CLI::App app{"Make an R3DM dataset from an elevation raster, or from the procedural demo terrain without --dem."};
+  app.name("r3dm-edit synth");
+  SynthOptions o;
+  std::string out;
+  std::vector<double> extent;
+  bool quiet = false;
+  app.add_option("--out", out, "dataset folder to create")->required();
+  app.add_option("--dem", o.dem, "elevation raster (any GDAL format, projected CRS, any linear unit)");
+  app.add_option("--ortho", o.ortho, "RGB orthophoto for the textures (default: hillshade + colour ramp)");
+  app.add_option("--levels", o.levels, "number of levels including the leaf level (default: up to 2x2 root tiles)");
+  app.add_option("--format", o.format, "tile file format")->check(CLI::IsMember({"osgb", "ive"}));
+  app.add_option("--extent", extent, "xmin ymin xmax ymax in the dataset CRS (metres)")->expected(4);
+  app.add_option("--seed", o.seed, "noise seed of the procedural terrain");
+  app.add_option("--leaf-level", o.leaf_level, "quadtree level of the finest tiles");
+  app.add_option("--leaf-size", o.leaf_size, "side of a finest-level tile in metres");
+  app.add_option("--grid-cells", o.grid_cells, "height samples per tile side (default: from the DEM resolution)");
+  app.add_option("--texture-size", o.texture_size, "texels per tile side (power of two)");
+  app.add_option("--tin-error", o.tin_error, "TIN vertical error bound as a fraction of the sample spacing");
+  app.add_option("--date", o.date, "meta/date written into descriptors (ISO 8601)");
+  app.add_option("-j,--jobs", o.jobs, "worker threads (output is identical for any value)");
+  app.add_flag("--force", o.force, "replace an existing dataset at --out");
+  app.add_flag("-q,--quiet", quiet, "no progress output");
+  if (int rc = parse(app, argc, argv); rc >= 0) return rc;
+  o.out = out;
+  if (!extent.empty()) o.extent = std::array<double, 4>{extent[0], extent[1], extent[2], extent[3]};
+  ProgressPrinter progress(quiet);
+  o.progress = progress.fn();
+  auto r = r3dm::synth(o);
+  progress.finish();
+  if (!r.ok()) {
+    std::fprintf(stderr, "r3dm-edit synth: error: %s\n", r.status().message().c_str());
+    return exit_code::kRuntime;
+  }
+  print_synth_summary(*r, o.out);
+  return exit_code::kOk;
+}
+
+int inspect(int argc, char** argv) {
+  CLI::App app{"Describe an R3DM dataset: levels, tiles, files, vertices, triangles, extent, CRS, size."};
+  app.name("r3dm-edit inspect");
+  std::string dir;
+  bool json = false, check = false, quiet = false;
+  app.add_option("DATASET", dir, "dataset folder (holding dataset.xml)")->required();
+  app.add_flag("--json", json, "machine-readable output");
+  app.add_flag("--check", check, "verify links, names, structure, descriptors and cracks; exit 1 on any problem");
+  app.add_flag("-q,--quiet", quiet, "no progress output");
+  if (int rc = parse(app, argc, argv); rc >= 0) return rc;
+  ProgressPrinter progress(quiet || json);
+  auto r = r3dm::inspect(dir, check, progress.fn());
+  progress.finish();
+  if (!r.ok()) {
+    std::fprintf(stderr, "r3dm-edit inspect: error: %s\n", r.status().message().c_str());
+    return exit_code::kRuntime;
+  }
+  if (json) {
+    std::fputs(report_json(*r).c_str(), stdout);
+  } else {
+    std::fputs(format_report(*r, dir).c_str(), stdout);
+    print_problems(*r);
+    if (check) std::printf("check: %s\n", r->problems.empty() ? "ok" : (std::to_string(r->problems.size()) + " problem(s)").c_str());
+  }
+  return r->problems.empty() ? exit_code::kOk : exit_code::kFailed;
+}
+
+int demo(int argc, char** argv) {
+  CLI::App app{"The main job on the procedural sample dataset: synth, then inspect --check."};
+  app.name("r3dm-edit demo");
+  std::string work = "build/demo";
+  int jobs = 2;
+  app.add_option("--work", work, "folder for the demo's dataset and outputs");
+  app.add_option("-j,--jobs", jobs, "worker threads");
+  if (int rc = parse(app, argc, argv); rc >= 0) return rc;
+  const fs::path dataset = fs::path(work) / "dataset";
+  SynthOptions o;
+  o.out = dataset;
+  o.force = true;
+  o.jobs = jobs;
+  ProgressPrinter progress(false);
+  o.progress = progress.fn();
+  auto s = r3dm::synth(o);
+  progress.finish();
+  if (!s.ok()) {
+    std::fprintf(stderr, "demo: synth failed: %s\n", s.status().message().c_str());
+    return exit_code::kRuntime;
+  }
+  print_synth_summary(*s, dataset);
+  auto r = r3dm::inspect(dataset, true);
+  if (!r.ok()) {
+    std::fprintf(stderr, "demo: inspect failed: %s\n", r.status().message().c_str());
+    return exit_code::kRuntime;
+  }
+  std::fputs(format_report(*r, dataset).c_str(), stdout);
+  print_problems(*r);
+  std::printf("check: %s\n", r->problems.empty() ? "ok" : "FAILED");
+  std::printf("\nThe demo dataset is in %s (open %s in osgviewer).\n", fs::absolute(dataset).string().c_str(),
+              (fs::absolute(dataset) / r->info.file_path(r->info.roots.front())).string().c_str());
+  return r->problems.empty() ? exit_code::kOk : exit_code::kFailed;
+}
+
+}  // namespace r3dm::cli

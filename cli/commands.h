@@ -1,0 +1,9 @@
+#pragma once
+// The subcommands. Each parses its own options and calls into the core library; no logic here.
+namespace r3dm::cli {
+
+int synth(int argc, char** argv);
+int inspect(int argc, char** argv);
+int demo(int argc, char** argv);
+
+}  // namespace r3dm::cli

@@ -1,0 +1,57 @@
+// r3dm-edit: the subcommand table, "did you mean", and nothing else.
+#include <cstdio>
+#include <cstring>
+#include <string>
+#include <vector>
+
+#include "cli/commands.h"
+#include "cli/exit_codes.h"
+#include "compiler/suggest.h"
+#include "runtime/version.h"
+
+namespace {
+
+struct Command {
+  const char* name;
+  const char* summary;
+  int (*run)(int, char**);
+};
+
+const Command kCommands[] = {
+    {"synth", "make an R3DM dataset from an elevation raster or the procedural demo terrain", r3dm::cli::synth},
+    {"inspect", "describe a dataset; --check verifies its structure", r3dm::cli::inspect},
+    {"demo", "run the main job on the procedural sample dataset", r3dm::cli::demo},
+};
+
+void usage(FILE* f) {
+  std::fprintf(f, "usage: r3dm-edit COMMAND [options]   (r3dm-edit COMMAND --help for its options)\n\ncommands:\n");
+  for (const Command& c : kCommands) std::fprintf(f, "  %-10s %s\n", c.name, c.summary);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  if (argc < 2) {
+    usage(stderr);
+    return r3dm::exit_code::kUsage;
+  }
+  const std::string name = argv[1];
+  if (name == "-h" || name == "--help" || name == "help") {
+    usage(stdout);
+    return r3dm::exit_code::kOk;
+  }
+  if (name == "--version" || name == "version") {
+    std::printf("r3dm-edit %s\n", r3dm::version());
+    return r3dm::exit_code::kOk;
+  }
+  std::vector<std::string> names;
+  for (const Command& c : kCommands) {
+    if (name == c.name) return c.run(argc - 1, argv + 1);
+    names.push_back(c.name);
+  }
+  const std::string guess = r3dm::suggest(name, names);
+  std::fprintf(stderr, "r3dm-edit: unknown command '%s'%s\n", name.c_str(),
+               guess.empty() ? "" : (", did you mean '" + guess + "'?").c_str());
+  usage(stderr);
+  return r3dm::exit_code::kUsage;
+}

@@ -1,0 +1,230 @@
+#include "runtime/tile_io.h"
+
+#include <osg/Geode>
+#include <osg/Geometry>
+#include <osg/Image>
+#include <osg/PagedLOD>
+#include <osg/Texture2D>
+#include <osg/TriangleIndexFunctor>
+#include <osgDB/ReadFile>
+#include <osgDB/Registry>
+#include <osgDB/WriteFile>
+
+#include <algorithm>
+#include <cfloat>
+#include <limits>
+
+namespace r3dm {
+
+namespace fs = std::filesystem;
+
+namespace {
+// osg::make_ref arrived after OSG 3.6.
+template <typename T, typename... A>
+osg::ref_ptr<T> make(A&&... a) {
+  return osg::ref_ptr<T>(new T(std::forward<A>(a)...));
+}
+}  // namespace
+
+Box3 TileMesh::bounds() const {
+  Box3 b;
+  b.min = {DBL_MAX, DBL_MAX, DBL_MAX};
+  b.max = {-DBL_MAX, -DBL_MAX, -DBL_MAX};
+  for (size_t i = 0; i + 2 < xyz.size(); i += 3)
+    for (int k = 0; k < 3; ++k) {
+      b.min[k] = std::min(b.min[k], double(xyz[i + k]));
+      b.max[k] = std::max(b.max[k], double(xyz[i + k]));
+    }
+  if (xyz.empty()) b = Box3{};
+  return b;
+}
+
+osg::ref_ptr<osg::MatrixTransform> make_tile_transform(const TileMesh& m) {
+  auto geom = make<osg::Geometry>();
+  geom->setName(kTerrainGeometryName);
+  auto v = make<osg::Vec3Array>(unsigned(m.vertex_count()));
+  for (size_t i = 0; i < m.vertex_count(); ++i)
+    (*v)[i].set(m.xyz[3 * i], m.xyz[3 * i + 1], m.xyz[3 * i + 2]);
+  geom->setVertexArray(v);
+  if (!m.uv.empty()) {
+    auto t = make<osg::Vec2Array>(unsigned(m.vertex_count()));
+    for (size_t i = 0; i < m.vertex_count(); ++i) (*t)[i].set(m.uv[2 * i], m.uv[2 * i + 1]);
+    geom->setTexCoordArray(0, t, osg::Array::BIND_PER_VERTEX);
+  }
+  auto colors = make<osg::Vec4Array>(1);
+  (*colors)[0].set(1, 1, 1, 1);
+  geom->setColorArray(colors, osg::Array::BIND_OVERALL);
+  auto de = make<osg::DrawElementsUInt>(GL_TRIANGLES, m.indices.begin(), m.indices.end());
+  geom->addPrimitiveSet(de);
+
+  osg::StateSet* ss = geom->getOrCreateStateSet();
+  ss->setMode(GL_LIGHTING, osg::StateAttribute::OFF);
+  if (m.texture_size > 0) {
+    auto img = make<osg::Image>();
+    img->allocateImage(m.texture_size, m.texture_size, 1, GL_RGB, GL_UNSIGNED_BYTE);
+    std::copy(m.rgb.begin(), m.rgb.end(), img->data());
+    img->setInternalTextureFormat(GL_RGB8);
+    img->setFileName(m.key.name() + ".rgb");
+    auto tex = make<osg::Texture2D>(img);
+    tex->setWrap(osg::Texture::WRAP_S, osg::Texture::CLAMP_TO_EDGE);
+    tex->setWrap(osg::Texture::WRAP_T, osg::Texture::CLAMP_TO_EDGE);
+    tex->setFilter(osg::Texture::MIN_FILTER, osg::Texture::LINEAR_MIPMAP_LINEAR);
+    tex->setFilter(osg::Texture::MAG_FILTER, osg::Texture::LINEAR);
+    ss->setTextureAttributeAndModes(0, tex, osg::StateAttribute::ON);
+  }
+  auto geode = make<osg::Geode>();
+  geode->addDrawable(geom);
+  auto mt = make<osg::MatrixTransform>();
+  mt->setName(m.key.name());
+  mt->setMatrix(osg::Matrixd::translate(m.anchor[0], m.anchor[1], m.anchor[2]));
+  mt->addChild(geode);
+  return mt;
+}
+
+osg::ref_ptr<osg::Node> make_tile_file(const TileFileLayout& l) {
+  auto plod = make<osg::PagedLOD>();
+  plod->setCenterMode(osg::LOD::USER_DEFINED_CENTER);
+  plod->setCenter(osg::Vec3d(l.center[0], l.center[1], l.center[2]));
+  plod->setRadius(float(l.radius));
+  const float range = float(kLodRangeFactor * l.radius);
+  plod->addChild(l.own.get(), range, FLT_MAX);
+  if (!l.leaves.empty()) {
+    auto g = make<osg::Group>();
+    for (const auto& t : l.leaves) g->addChild(t.get());
+    plod->addChild(g.get(), 0.0f, range);
+  }
+  unsigned i = 1;
+  for (const std::string& f : l.child_files) {
+    plod->setFileName(i, f);
+    plod->setRange(i, 0.0f, range);
+    ++i;
+  }
+  return plod;
+}
+
+namespace {
+osg::ref_ptr<osgDB::Options> options_for(const fs::path& file) {
+  auto opt = make<osgDB::Options>();
+  if (file.extension() == ".osgb" || file.extension() == ".osgt")
+    opt->setOptionString("WriteImageHint=IncludeData");
+  return opt;
+}
+}  // namespace
+
+Status write_node(const osg::Node& node, const fs::path& file) {
+  osgDB::ReaderWriter::WriteResult r =
+      osgDB::Registry::instance()->writeNode(node, file.string(), options_for(file).get());
+  if (!r.success())
+    return Status::error(file.string() + ": cannot write (" +
+                         (r.message().empty() ? "no osgDB plugin for this format" : r.message()) +
+                         ")");
+  return {};
+}
+
+Result<osg::ref_ptr<osg::Node>> read_node(const fs::path& file) {
+  std::error_code ec;
+  if (!fs::is_regular_file(file, ec)) return Status::error(file.string() + ": no such file");
+  osgDB::ReaderWriter::ReadResult r =
+      osgDB::Registry::instance()->readNode(file.string(), osgDB::Registry::instance()->getOptions());
+  if (!r.validNode())
+    return Status::error(file.string() + ": osgDB cannot read it" +
+                         (r.message().empty() ? std::string() : " (" + r.message() + ")"));
+  return osg::ref_ptr<osg::Node>(r.getNode());
+}
+
+namespace {
+class TransformCollector : public osg::NodeVisitor {
+ public:
+  TransformCollector() : osg::NodeVisitor(TRAVERSE_ALL_CHILDREN) {}
+  void apply(osg::MatrixTransform& t) override {
+    found.push_back(&t);
+    traverse(t);
+  }
+  std::vector<osg::MatrixTransform*> found;
+};
+
+struct TriangleCounter {
+  size_t n = 0;
+  void operator()(unsigned, unsigned, unsigned) { ++n; }
+};
+
+class MeshCounter : public osg::NodeVisitor {
+ public:
+  MeshCounter() : osg::NodeVisitor(TRAVERSE_ALL_CHILDREN) {}
+  void apply(osg::Geometry& g) override {
+    ++counts.geometries;
+    if (g.getVertexArray()) counts.vertices += g.getVertexArray()->getNumElements();
+    osg::TriangleIndexFunctor<TriangleCounter> f;
+    g.accept(f);
+    counts.triangles += f.n;
+  }
+  MeshCounts counts;
+};
+
+struct IndexCollector {
+  std::vector<uint32_t>* out = nullptr;
+  void operator()(unsigned a, unsigned b, unsigned c) {
+    out->push_back(a);
+    out->push_back(b);
+    out->push_back(c);
+  }
+};
+}  // namespace
+
+std::vector<osg::MatrixTransform*> find_transforms_all(osg::Node* root) {
+  TransformCollector c;
+  if (root) root->accept(c);
+  return c.found;
+}
+
+std::map<std::string, osg::MatrixTransform*> find_transforms(osg::Node* root) {
+  std::map<std::string, osg::MatrixTransform*> m;
+  for (osg::MatrixTransform* t : find_transforms_all(root)) m.emplace(t->getName(), t);
+  return m;
+}
+
+MeshCounts count_meshes(osg::Node* root) {
+  MeshCounter c;
+  if (root) root->accept(c);
+  return c.counts;
+}
+
+Result<TileMesh> read_tile_mesh(const osg::MatrixTransform& t) {
+  const std::string where = "transform '" + t.getName() + "'";
+  auto key = TileKey::parse(t.getName());
+  if (!key) return Status::error(where + ": name is not map_L_X_Y");
+  if (t.getNumChildren() != 1 || !t.getChild(0)->asGeode())
+    return Status::error(where + ": must have exactly one child, a Geode (has " +
+                         std::to_string(t.getNumChildren()) + " children)");
+  const osg::Geode* geode = t.getChild(0)->asGeode();
+  const osg::Geometry* geom = nullptr;
+  for (unsigned i = 0; i < geode->getNumDrawables(); ++i) {
+    const osg::Geometry* g = geode->getDrawable(i)->asGeometry();
+    if (!g) continue;
+    if (g->getName() == kTerrainGeometryName) {
+      geom = g;
+      break;
+    }
+    if (!geom) geom = g;
+  }
+  if (!geom) return Status::error(where + ": its Geode holds no Geometry");
+  const auto* v = dynamic_cast<const osg::Vec3Array*>(geom->getVertexArray());
+  if (!v) return Status::error(where + ": terrain vertices are not a float Vec3Array");
+  TileMesh m;
+  m.key = *key;
+  const osg::Vec3d a = t.getMatrix().getTrans();
+  m.anchor = {a.x(), a.y(), a.z()};
+  m.xyz.reserve(v->size() * 3);
+  for (const osg::Vec3& p : *v) m.xyz.insert(m.xyz.end(), {p.x(), p.y(), p.z()});
+  if (const auto* uv = dynamic_cast<const osg::Vec2Array*>(geom->getTexCoordArray(0))) {
+    for (const osg::Vec2& q : *uv) m.uv.insert(m.uv.end(), {q.x(), q.y()});
+  }
+  osg::TriangleIndexFunctor<IndexCollector> f;
+  f.out = &m.indices;
+  const_cast<osg::Geometry*>(geom)->accept(f);
+  for (uint32_t i : m.indices)
+    if (i >= v->size()) return Status::error(where + ": triangle index out of range");
+  return m;
+}
+
+}  // namespace r3dm

@@ -1,0 +1,75 @@
+#pragma once
+// Tile files in and out: the OSG scene graph of one R3DM tile file (docs/dataset-format.md),
+// built from plain arrays and read back into them. Both .osgb and .ive go through osgDB.
+#include <osg/MatrixTransform>
+#include <osg/Node>
+#include <osg/ref_ptr>
+
+#include <array>
+#include <filesystem>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "runtime/dataset.h"
+#include "runtime/result.h"
+
+namespace r3dm {
+
+// The terrain of one tile as arrays: float vertices local to the double-precision anchor.
+struct TileMesh {
+  TileKey key;
+  std::array<double, 3> anchor{0, 0, 0};
+  std::vector<float> xyz;         // 3 per vertex, local to anchor
+  std::vector<float> uv;          // 2 per vertex, 0..1 over the tile square
+  std::vector<uint32_t> indices;  // counter-clockwise triangles
+  int texture_size = 0;           // texels per side (square RGB texture), 0 for none
+  std::vector<uint8_t> rgb;       // texture_size^2 * 3 bytes, row 0 at v = 0 (south)
+
+  size_t vertex_count() const { return xyz.size() / 3; }
+  // Local bounds of the vertices.
+  Box3 bounds() const;
+};
+
+// Name of the terrain Geometry inside a tile's Geode.
+inline constexpr const char* kTerrainGeometryName = "terrain";
+
+// Builds the MatrixTransform map_L_X_Y -> Geode -> Geometry "terrain" (lighting off, texture).
+osg::ref_ptr<osg::MatrixTransform> make_tile_transform(const TileMesh& mesh);
+
+// One child of a tile file's PagedLOD: either a file link or in-file leaf transforms.
+struct TileFileLayout {
+  TileKey key;
+  osg::ref_ptr<osg::MatrixTransform> own;                // shown far
+  std::vector<std::string> child_files;                  // near, relative paths (L < leaf-1)
+  std::vector<osg::ref_ptr<osg::MatrixTransform>> leaves;  // near, stored in this file
+  std::array<double, 3> center{0, 0, 0};                 // world bounding sphere of the tile
+  double radius = 0;
+};
+
+// Builds the root PagedLOD of a tile file. Range switch: near children within
+// kLodRangeFactor * radius of the centre.
+inline constexpr double kLodRangeFactor = 3.0;
+osg::ref_ptr<osg::Node> make_tile_file(const TileFileLayout& layout);
+
+// Writes a node to `file` (.osgb with images embedded, or .ive), deterministically.
+Status write_node(const osg::Node& node, const std::filesystem::path& file);
+// Reads any file osgDB can read; error if it cannot.
+Result<osg::ref_ptr<osg::Node>> read_node(const std::filesystem::path& file);
+
+// Every MatrixTransform below `root` by name (a name seen twice maps to the first; see
+// find_transforms_all for the full list).
+std::map<std::string, osg::MatrixTransform*> find_transforms(osg::Node* root);
+std::vector<osg::MatrixTransform*> find_transforms_all(osg::Node* root);
+
+// Reads the terrain of a transform back into arrays: the Geometry named "terrain" of its
+// Geode (or its first Geometry). Fails with a message if the structure is not the expected one.
+Result<TileMesh> read_tile_mesh(const osg::MatrixTransform& t);
+
+// Triangle and vertex counts of all Geometries below a node (terrain and anything added).
+struct MeshCounts {
+  size_t vertices = 0, triangles = 0, geometries = 0;
+};
+MeshCounts count_meshes(osg::Node* root);
+
+}  // namespace r3dm

@@ -1,0 +1,13 @@
+# Unit tests live beside their code (x_test.cc); integration tests and fixtures live here.
+file(GLOB_RECURSE R3DM_TEST_SOURCES CONFIGURE_DEPENDS
+  ${CMAKE_SOURCE_DIR}/runtime/*_test.cc ${CMAKE_SOURCE_DIR}/compiler/*_test.cc ${CMAKE_SOURCE_DIR}/tests/*_test.cc)
+add_executable(r3dm_tests ${R3DM_TEST_SOURCES})
+target_link_libraries(r3dm_tests PRIVATE r3dm_core GTest::gtest GTest::gmock GTest::gtest_main)
+target_compile_options(r3dm_tests PRIVATE ${R3DM_WARNINGS})
+target_compile_definitions(r3dm_tests PRIVATE
+  R3DM_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
+  R3DM_SHARED_DATA="${CMAKE_SOURCE_DIR}/../shared/data"
+  R3DM_CLI="$<TARGET_FILE:r3dm-edit>")
+add_dependencies(r3dm_tests r3dm-edit)
+include(GoogleTest)
+gtest_discover_tests(r3dm_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
