@@ -1,0 +1,103 @@
+#include "runtime/dataset.h"
+
+#include <gtest/gtest.h>
+
+#include <fstream>
+
+#include "tests/test_util.h"
+
+namespace r3dm {
+namespace {
+
+TEST(Dataset, InfoRoundTrip) {
+  const auto dir = test::temp_dir("dataset_info");
+  DatasetInfo a;
+  a.software = "r3dm-edit test";
+  a.hcs = "EPSG:3006";
+  a.vcs = "EPSG:5613";
+  a.grid = {10.5, -20.25, 16, 32.0};
+  a.root_level = 12;
+  a.format = "ive";
+  a.roots = {{12, 3, 4}, {12, 3, 5}};
+  a.extent.min = {1, 2, 3};
+  a.extent.max = {4, 5, 6};
+  ASSERT_TRUE(write_dataset_info(dir / "dataset.xml", a).ok());
+  auto b = read_dataset_info(dir / "dataset.xml");
+  ASSERT_TRUE(b.ok()) << b.status().message();
+  EXPECT_EQ(b->hcs, a.hcs);
+  EXPECT_EQ(b->vcs, a.vcs);
+  EXPECT_EQ(b->grid.origin_x, 10.5);
+  EXPECT_EQ(b->grid.origin_y, -20.25);
+  EXPECT_EQ(b->grid.leaf_level, 16);
+  EXPECT_EQ(b->grid.leaf_size, 32.0);
+  EXPECT_EQ(b->root_level, 12);
+  EXPECT_EQ(b->format, "ive");
+  EXPECT_EQ(b->roots, a.roots);
+  EXPECT_EQ(b->extent.max[2], 6);
+  EXPECT_EQ(b->file_path({13, 7, 9}), "13/7/map_13_7_9.ive");
+  EXPECT_EQ(b->descriptor_path({13, 7, 9}), "13/7/map_13_7_9.xml");
+  EXPECT_EQ(b->file_key({16, 7, 9}), (TileKey{15, 3, 4}));
+}
+
+TEST(Dataset, DescriptorRoundTrip) {
+  const auto dir = test::temp_dir("descriptor");
+  TileDescriptor d;
+  d.model_link = "map_14_1_2.osgb";
+  d.version = "v";
+  d.date = "2000-01-01T00:00:00";
+  d.hcs = "EPSG:3021";
+  d.vcs = "EPSG:5613";
+  d.name = "map_14_1_2";
+  d.translate = {6476046.0, 1491266.25, -39.801323};
+  d.bbox.min = {-64.5625, -64.8125, -25.769241};
+  d.bbox.max = {65.0625, 64.8125, -4.507478};
+  d.resolution = 0.25;
+  DescriptorLevel c;
+  c.name = "map_15_2_4";
+  c.link = "map_14_1_2.osgb";
+  c.resolution = 0.125;
+  d.children = {c, c};
+  ASSERT_TRUE(write_descriptor(dir / "d.xml", d).ok());
+  auto e = read_descriptor(dir / "d.xml");
+  ASSERT_TRUE(e.ok()) << e.status().message();
+  EXPECT_EQ(e->translate, d.translate);
+  EXPECT_EQ(e->bbox.min, d.bbox.min);
+  EXPECT_EQ(e->bbox.max, d.bbox.max);
+  EXPECT_EQ(e->children.size(), 2u);
+  EXPECT_EQ(e->children[1].name, "map_15_2_4");
+  EXPECT_EQ(e->children[1].resolution, 0.125);
+}
+
+TEST(Dataset, BadFilesGiveMessagesNotCrashes) {
+  const auto dir = test::temp_dir("bad_dataset");
+  auto write = [&](const std::string& text) {
+    std::ofstream(dir / "dataset.xml") << text;
+    return read_dataset_info(dir / "dataset.xml");
+  };
+  EXPECT_FALSE(read_dataset_info(dir / "missing.xml").ok());
+  auto r = write("<r3dm_dataset><cs><hcs>EPSG:3006</hcs></cs>");
+  ASSERT_FALSE(r.ok());
+  r = write("<other/>");
+  ASSERT_FALSE(r.ok());
+  EXPECT_NE(r.status().message().find("<r3dm_dataset>"), std::string::npos);
+  r = write("<r3dm_dataset version='1'><software>x</software><cs><hcs>EPSG:3006</hcs></cs><grid><origin>0 nan</origin>"
+            "<leaf_level>15</leaf_level><leaf_size>64</leaf_size><root_level>11</root_level></grid><format>osgb</format>"
+            "<extent>0 1 0 1 0 1</extent><roots/></r3dm_dataset>");
+  ASSERT_FALSE(r.ok());
+  EXPECT_NE(r.status().message().find("origin"), std::string::npos) << r.status().message();
+  r = write("<r3dm_dataset version='1'><software>x</software><cs><hcs>EPSG:3006</hcs></cs><grid><origin>0 0</origin>"
+            "<leaf_level>15</leaf_level><leaf_size>64</leaf_size><root_level>16</root_level></grid><format>osgb</format>"
+            "<extent>0 1 0 1 0 1</extent><roots/></r3dm_dataset>");
+  ASSERT_FALSE(r.ok());
+  EXPECT_NE(r.status().message().find("root_level"), std::string::npos) << r.status().message();
+}
+
+TEST(Dataset, FormatFixedIsStable) {
+  EXPECT_EQ(format_fixed(-0.0), "0.000000");
+  EXPECT_EQ(format_fixed(-1e-9), "0.000000");
+  EXPECT_EQ(format_fixed(1.5, 2), "1.50");
+  EXPECT_EQ(format_fixed(-2.25, 1), "-2.2");  // round-half-even of the binary value, as printf
+}
+
+}  // namespace
+}  // namespace r3dm

@@ -1,0 +1,65 @@
+#include "tests/test_util.h"
+
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cstdio>
+#include <fstream>
+#include <sstream>
+
+namespace r3dm::test {
+
+namespace fs = std::filesystem;
+
+fs::path temp_dir(const std::string& name) {
+  const fs::path p = fs::temp_directory_path() / ("r3dm-test-" + std::to_string(getpid())) / name;
+  fs::remove_all(p);
+  fs::create_directories(p);
+  static struct Cleanup {
+    ~Cleanup() {
+      std::error_code ec;
+      fs::remove_all(fs::temp_directory_path() / ("r3dm-test-" + std::to_string(getpid())), ec);
+    }
+  } cleanup;
+  return p;
+}
+
+std::map<std::string, std::string> read_tree(const fs::path& dir) {
+  std::map<std::string, std::string> out;
+  for (const auto& e : fs::recursive_directory_iterator(dir)) {
+    if (!e.is_regular_file()) continue;
+    std::ifstream f(e.path(), std::ios::binary);
+    std::ostringstream s;
+    s << f.rdbuf();
+    out[fs::relative(e.path(), dir).string()] = s.str();
+  }
+  return out;
+}
+
+SynthOptions small_options(const fs::path& out) {
+  SynthOptions o;
+  o.out = out;
+  o.extent = std::array<double, 4>{536576.0 + 256, 6474752.0 + 256, 536576.0 + 512, 6474752.0 + 512};
+  o.levels = 3;
+  o.texture_size = 32;
+  return o;
+}
+
+std::string shared_data(const std::string& rel) {
+  const fs::path p = fs::path(R3DM_SHARED_DATA) / rel;
+  return fs::exists(p) ? p.string() : std::string();
+}
+
+int run(const std::string& command, std::string* output) {
+  FILE* p = popen((command + " 2>&1").c_str(), "r");
+  if (!p) return -1;
+  std::string out;
+  char buf[4096];
+  size_t n;
+  while ((n = fread(buf, 1, sizeof buf, p)) > 0) out.append(buf, n);
+  const int st = pclose(p);
+  if (output) *output = out;
+  return WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+}
+
+}  // namespace r3dm::test
