@@ -25,7 +25,7 @@ find_package(CLI11 REQUIRED)
 find_package(GTest REQUIRED)
 find_package(Threads REQUIRED)
 
-set(R3DM_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion -Werror)
+set(R3DM_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion -Wno-missing-field-initializers -Werror)
 # GCC 12 reports false -Wrestrict positives inside libstdc++ string concatenation (GCC bug 105329).
 if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
   list(APPEND R3DM_WARNINGS -Wno-restrict)
@@ -49,7 +49,7 @@ target_link_libraries(r3dm_core PUBLIC
   nanoflann::nanoflann PROJ::proj GDAL::GDAL meshoptimizer::meshoptimizer Threads::Threads)
 target_compile_options(r3dm_core PRIVATE ${R3DM_WARNINGS})
 
-add_executable(r3dm-edit cli/main.cc cli/commands.cc cli/progress.cc)
+add_executable(r3dm-edit cli/main.cc cli/commands.cc cli/manifest_commands.cc cli/progress.cc)
 target_link_libraries(r3dm-edit PRIVATE r3dm_core CLI11::CLI11)
 target_compile_options(r3dm-edit PRIVATE ${R3DM_WARNINGS})
 

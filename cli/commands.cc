@@ -7,6 +7,7 @@
 #include <iostream>
 
 #include "cli/exit_codes.h"
+#include "cli/parse.h"
 #include "cli/progress.h"
 #include "runtime/dataset.h"
 #include "runtime/inspect.h"
@@ -16,21 +17,21 @@ namespace r3dm::cli {
 
 namespace fs = std::filesystem;
 
-namespace {
-
-// Parses; returns -1 to continue, or the exit status (0 for --help, kUsage for errors).
 int parse(CLI::App& app, int argc, char** argv) {
   try {
     app.parse(argc, argv);
-  } catch (const CLI::CallForHelp& e) {
+  } catch (const CLI::CallForHelp&) {
     std::cout << app.help();
     return exit_code::kOk;
   } catch (const CLI::ParseError& e) {
-    std::cerr << app.get_name() << ": " << e.what() << "\n" << "run '" << app.get_name() << " --help' for usage\n";
+    std::cerr << app.get_name() << ": " << e.what() << "\n"
+              << "run '" << app.get_name() << " --help' for usage\n";
     return exit_code::kUsage;
   }
   return -1;
 }
+
+namespace {
 
 void print_synth_summary(const SynthSummary& s, const fs::path& out) {
   size_t tiles = 0, files = 0, verts = 0, tris = 0;

@@ -5,5 +5,8 @@ namespace r3dm::cli {
 int synth(int argc, char** argv);
 int inspect(int argc, char** argv);
 int demo(int argc, char** argv);
+int validate(int argc, char** argv);
+int fmt(int argc, char** argv);
+int schema(int argc, char** argv);
 
 }  // namespace r3dm::cli

@@ -20,6 +20,9 @@ struct Command {
 const Command kCommands[] = {
     {"synth", "make an R3DM dataset from an elevation raster or the procedural demo terrain", r3dm::cli::synth},
     {"inspect", "describe a dataset; --check verifies its structure", r3dm::cli::inspect},
+    {"validate", "check manifests: every problem at its source position", r3dm::cli::validate},
+    {"fmt", "rewrite a manifest in the canonical form, or convert TOML <-> XML", r3dm::cli::fmt},
+    {"schema", "print the manifest schemas (JSON Schema or XSD) generated from the key declarations", r3dm::cli::schema},
     {"demo", "run the main job on the procedural sample dataset", r3dm::cli::demo},
 };
 

@@ -1,0 +1,143 @@
+// validate, fmt, schema: the manifest front end's commands.
+#include <CLI/CLI.hpp>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+
+#include "cli/commands.h"
+#include "cli/exit_codes.h"
+#include "cli/parse.h"
+#include "compiler/canonical.h"
+#include "compiler/coverage.h"
+#include "compiler/schema_gen.h"
+#include "compiler/validate.h"
+#include "compiler/writer.h"
+#include "runtime/dataset.h"
+
+namespace r3dm::cli {
+
+namespace fs = std::filesystem;
+
+int validate(int argc, char** argv) {
+  CLI::App app{"Check manifests. Prints every problem as path:line:col: error: message, or 'ok'."};
+  app.name("r3dm-edit validate");
+  std::vector<std::string> files;
+  std::string dataset;
+  bool outside = false;
+  app.add_option("MANIFEST", files, "manifest files (.toml or .xml)")->required();
+  app.add_option("--dataset", dataset, "also check that each edit touches this dataset");
+  app.add_flag("--allow-outside-paths", outside, "allow model and GeoJSON files outside the manifest's folder");
+  if (int rc = parse(app, argc, argv); rc >= 0) return rc;
+  std::optional<DatasetInfo> info;
+  if (!dataset.empty()) {
+    auto ds = Dataset::open(dataset);
+    if (!ds.ok()) {
+      std::fprintf(stderr, "r3dm-edit validate: error: %s\n", ds.status().message().c_str());
+      return exit_code::kRuntime;
+    }
+    info = ds->info;
+  }
+  bool failed = false;
+  for (const std::string& f : files) {
+    Diagnostics d;
+    Manifest m;
+    const bool ok = load_manifest(f, ValidateOptions{outside}, d, m);
+    if (ok && info) check_coverage(m, *info, d);
+    std::fputs(d.render().c_str(), stderr);
+    if (d.has_errors()) {
+      failed = true;
+      std::fprintf(stderr, "%s: %zu error(s), %zu warning(s)\n", f.c_str(), d.error_count(), d.warning_count());
+    } else {
+      std::printf("%s: ok (%zu edit(s)%s)\n", f.c_str(), m.edits.size(),
+                  d.warning_count() ? (", " + std::to_string(d.warning_count()) + " warning(s)").c_str() : "");
+    }
+  }
+  return failed ? exit_code::kFailed : exit_code::kOk;
+}
+
+int fmt(int argc, char** argv) {
+  CLI::App app{"Print a manifest in the canonical form (stable key order, fixed numbers, one vertex per line)."};
+  app.name("r3dm-edit fmt");
+  std::string file, to;
+  bool check = false, in_place = false, drop_comments = false, outside = false;
+  app.add_option("MANIFEST", file, "manifest file (.toml or .xml)")->required();
+  app.add_option("--to", to, "convert to this syntax")->check(CLI::IsMember({"toml", "xml"}));
+  app.add_flag("--check", check, "exit 1 when the file is not canonical (comments allowed); print nothing else");
+  app.add_flag("-i,--in-place", in_place, "rewrite the file (with --to: write the converted file beside it)");
+  app.add_flag("--drop-comments", drop_comments, "allow -i / --to to drop comments");
+  app.add_flag("--allow-outside-paths", outside, "as for validate");
+  if (int rc = parse(app, argc, argv); rc >= 0) return rc;
+  Diagnostics d;
+  Manifest m;
+  SyntaxTree tree;
+  if (!load_manifest(file, ValidateOptions{outside}, d, m, &tree)) {
+    std::fputs(d.render().c_str(), stderr);
+    std::fprintf(stderr, "r3dm-edit fmt: %s has errors; fix them first\n", file.c_str());
+    return exit_code::kFailed;
+  }
+  const std::string target = to.empty() ? tree.syntax : to;
+  const std::string text = target == "xml" ? write_xml(tree) : write_toml(tree);
+  if (check) {
+    if (target != tree.syntax) {
+      std::fprintf(stderr, "r3dm-edit fmt: --check compares a file with its own syntax; drop --to\n");
+      return exit_code::kUsage;
+    }
+    if (strip_comments(tree) == text) return exit_code::kOk;
+    std::fprintf(stderr, "%s: not in canonical form; run: r3dm-edit fmt -i %s\n", file.c_str(), file.c_str());
+    return exit_code::kFailed;
+  }
+  if (in_place) {
+    if (!tree.comments.empty() && !drop_comments) {
+      std::fprintf(stderr,
+                   "%s:%d:%d: error: fmt would drop %zu comment(s); move them into 'note' or 'description' keys, "
+                   "or pass --drop-comments\n",
+                   file.c_str(), tree.comments[0].line, tree.comments[0].col, tree.comments.size());
+      return exit_code::kFailed;
+    }
+    fs::path out = file;
+    if (target != tree.syntax) out.replace_extension("." + target);
+    if (target != tree.syntax && fs::exists(out)) {
+      std::fprintf(stderr, "r3dm-edit fmt: %s exists; remove it first\n", out.string().c_str());
+      return exit_code::kFailed;
+    }
+    const fs::path tmp = out.string() + ".r3dm-tmp";
+    {
+      std::ofstream o(tmp, std::ios::binary);
+      o << text;
+      if (!o) {
+        std::fprintf(stderr, "r3dm-edit fmt: cannot write %s\n", tmp.string().c_str());
+        return exit_code::kRuntime;
+      }
+    }
+    std::error_code ec;
+    fs::rename(tmp, out, ec);
+    if (ec) {
+      std::fprintf(stderr, "r3dm-edit fmt: cannot replace %s: %s\n", out.string().c_str(), ec.message().c_str());
+      return exit_code::kRuntime;
+    }
+    return exit_code::kOk;
+  }
+  if (!tree.comments.empty())
+    std::fprintf(stderr, "%s: warning: the output has no comments (%zu in the source)\n", file.c_str(), tree.comments.size());
+  std::fputs(text.c_str(), stdout);
+  return exit_code::kOk;
+}
+
+int schema(int argc, char** argv) {
+  CLI::App app{"Print the manifest schemas generated from the key declarations (what schemas/ holds)."};
+  app.name("r3dm-edit schema");
+  bool json = false, xsd = false;
+  app.add_flag("--json", json, "JSON Schema of the TOML form (schemas/manifest.schema.json)");
+  app.add_flag("--xsd", xsd, "XML Schema of the XML form (schemas/manifest.xsd)");
+  if (int rc = parse(app, argc, argv); rc >= 0) return rc;
+  if (json == xsd) {
+    std::fprintf(stderr, "r3dm-edit schema: give exactly one of --json and --xsd\n");
+    return exit_code::kUsage;
+  }
+  std::fputs((json ? manifest_json_schema() : manifest_xsd()).c_str(), stdout);
+  return exit_code::kOk;
+}
+
+}  // namespace r3dm::cli

@@ -1,0 +1,60 @@
+#include "compiler/coverage.h"
+
+#include <algorithm>
+
+#include "compiler/crs.h"
+
+namespace r3dm {
+
+namespace {
+
+struct Bounds {
+  double x0 = 1e300, y0 = 1e300, x1 = -1e300, y1 = -1e300;
+  void add(double x, double y) { x0 = std::min(x0, x), y0 = std::min(y0, y), x1 = std::max(x1, x), y1 = std::max(y1, y); }
+};
+
+std::string dataset_crs(const DatasetInfo& d) { return d.vcs.empty() ? d.hcs : d.hcs + "+" + d.vcs; }
+
+}  // namespace
+
+void check_coverage(const Manifest& m, const DatasetInfo& ds, Diagnostics& diags) {
+  for (const Edit& e : m.edits) {
+    if (!e.enabled) continue;
+    std::vector<std::array<double, 3>> pts;
+    std::string crs = m.crs;
+    const Footprint* fp = e.kind == "flatten" ? &e.flatten.footprint : e.kind == "offset" ? &e.offset.footprint : nullptr;
+    if (fp) {
+      if (!fp->crs.empty()) crs = fp->crs;
+      for (const Polygon& p : fp->polygons)
+        for (const Point2& q : p.outer) pts.push_back({q[0], q[1], 0});
+    } else if (e.kind == "model") {
+      pts.push_back({e.model.position[0], e.model.position[1], 0});
+    }
+    if (pts.empty() || crs.empty()) continue;
+    std::string err;
+    // Horizontal only here: the dataset's hcs alone avoids vertical-grid requirements.
+    auto t = CrsTransform::create(crs, ds.hcs, &err);
+    if (!t || !t->apply(pts, &err)) {
+      diags.error(e.loc, "edit '" + e.id + "': " + err);
+      continue;
+    }
+    Bounds b;
+    size_t inside = 0;
+    for (const auto& p : pts) {
+      b.add(p[0], p[1]);
+      inside += p[0] >= ds.extent.min[0] && p[0] <= ds.extent.max[0] && p[1] >= ds.extent.min[1] && p[1] <= ds.extent.max[1];
+    }
+    const bool overlaps = b.x1 >= ds.extent.min[0] && b.x0 <= ds.extent.max[0] && b.y1 >= ds.extent.min[1] && b.y0 <= ds.extent.max[1];
+    char where[200];
+    std::snprintf(where, sizeof where, "x %.2f..%.2f, y %.2f..%.2f", b.x0, b.x1, b.y0, b.y1);
+    char ext[200];
+    std::snprintf(ext, sizeof ext, "x %.2f..%.2f, y %.2f..%.2f", ds.extent.min[0], ds.extent.max[0], ds.extent.min[1], ds.extent.max[1]);
+    if (!overlaps)
+      diags.error(e.loc, "edit '" + e.id + "' lies wholly outside the dataset (" + where + " in " + dataset_crs(ds) +
+                             "; the dataset covers " + ext + ")");
+    else if (inside < pts.size())
+      diags.warning(e.loc, "edit '" + e.id + "' lies partly outside the dataset (" + where + "; the dataset covers " + ext + ")");
+  }
+}
+
+}  // namespace r3dm

@@ -1,0 +1,91 @@
+#include "compiler/crs.h"
+
+#include <proj.h>
+
+#include <cmath>
+#include <utility>
+
+namespace r3dm {
+
+CrsInfo describe_crs(const std::string& text) {
+  CrsInfo info;
+  PJ_CONTEXT* ctx = proj_context_create();
+  proj_log_level(ctx, PJ_LOG_NONE);
+  PJ* crs = text.empty() ? nullptr : proj_create(ctx, text.c_str());
+  if (!crs || !proj_is_crs(crs)) {
+    const int err = proj_context_errno(ctx);
+    info.error = err ? proj_context_errno_string(ctx, err) : "not a coordinate reference system";
+  } else {
+    info.ok = true;
+    const char* n = proj_get_name(crs);
+    info.name = n ? n : "";
+    PJ* horizontal = crs;
+    PJ* sub = nullptr;
+    if (proj_get_type(crs) == PJ_TYPE_COMPOUND_CRS) {
+      info.has_vertical = true;
+      sub = proj_crs_get_sub_crs(ctx, crs, 0);
+      if (sub) horizontal = sub;
+    } else if (proj_get_type(crs) == PJ_TYPE_VERTICAL_CRS) {
+      info.ok = false;
+      info.error = "a vertical CRS alone has no horizontal axes";
+    }
+    const PJ_TYPE t = proj_get_type(horizontal);
+    info.geographic = t == PJ_TYPE_GEOGRAPHIC_2D_CRS || t == PJ_TYPE_GEOGRAPHIC_3D_CRS || t == PJ_TYPE_GEOGRAPHIC_CRS;
+    if (sub) proj_destroy(sub);
+  }
+  if (crs) proj_destroy(crs);
+  proj_context_destroy(ctx);
+  return info;
+}
+
+}  // namespace r3dm
+
+namespace r3dm {
+
+CrsTransform::~CrsTransform() {
+  if (pj_) proj_destroy(static_cast<PJ*>(pj_));
+  if (ctx_) proj_context_destroy(static_cast<PJ_CONTEXT*>(ctx_));
+}
+CrsTransform::CrsTransform(CrsTransform&& o) noexcept : ctx_(o.ctx_), pj_(o.pj_) { o.ctx_ = o.pj_ = nullptr; }
+CrsTransform& CrsTransform::operator=(CrsTransform&& o) noexcept {
+  std::swap(ctx_, o.ctx_);
+  std::swap(pj_, o.pj_);
+  return *this;
+}
+
+std::unique_ptr<CrsTransform> CrsTransform::create(const std::string& from, const std::string& to, std::string* error) {
+  std::unique_ptr<CrsTransform> t(new CrsTransform);
+  PJ_CONTEXT* ctx = proj_context_create();
+  proj_log_level(ctx, PJ_LOG_NONE);
+  t->ctx_ = ctx;
+  PJ* raw = proj_create_crs_to_crs(ctx, from.c_str(), to.c_str(), nullptr);
+  if (!raw) {
+    const int e = proj_context_errno(ctx);
+    if (error) *error = "no transformation from " + from + " to " + to + (e ? std::string(" (") + proj_context_errno_string(ctx, e) + ")" : "");
+    return nullptr;
+  }
+  PJ* norm = proj_normalize_for_visualization(ctx, raw);
+  proj_destroy(raw);
+  if (!norm) {
+    if (error) *error = "cannot normalise the axis order of " + from + " -> " + to;
+    return nullptr;
+  }
+  t->pj_ = norm;
+  return t;
+}
+
+bool CrsTransform::apply(std::vector<std::array<double, 3>>& xyz, std::string* error) const {
+  PJ* pj = static_cast<PJ*>(pj_);
+  for (auto& p : xyz) {
+    PJ_COORD c = proj_coord(p[0], p[1], p[2], 0);
+    PJ_COORD r = proj_trans(pj, PJ_FWD, c);
+    if (!std::isfinite(r.xyz.x) || !std::isfinite(r.xyz.y) || !std::isfinite(r.xyz.z) || r.xyz.x == HUGE_VAL) {
+      if (error) *error = "PROJ cannot transform the point (" + std::to_string(p[0]) + ", " + std::to_string(p[1]) + ")";
+      return false;
+    }
+    p = {r.xyz.x, r.xyz.y, r.xyz.z};
+  }
+  return true;
+}
+
+}  // namespace r3dm

@@ -1,0 +1,54 @@
+#pragma once
+// Diagnostics of the manifest front end: every problem with its source position, rendered
+// like a compiler's ("path:line:col: error: message", the source line, a caret).
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace r3dm {
+
+// A source file held in memory for positions and for quoting lines in diagnostics.
+struct SourceFile {
+  std::string path;  // as given by the user (printed in diagnostics)
+  std::string text;
+  // The 1-based line `line` without its newline; "" when out of range.
+  std::string line_text(int line) const;
+};
+
+// A position in a source: 1-based line and column (column counts bytes); 0 = unknown.
+struct Loc {
+  std::shared_ptr<const SourceFile> file;
+  int line = 0;
+  int col = 0;
+};
+
+enum class Severity { kError, kWarning, kNote };
+
+struct Diagnostic {
+  Severity severity = Severity::kError;
+  Loc loc;
+  std::string message;
+};
+
+class Diagnostics {
+ public:
+  void error(const Loc& loc, std::string message);
+  void warning(const Loc& loc, std::string message);
+  void note(const Loc& loc, std::string message);
+  bool has_errors() const { return errors_ > 0; }
+  size_t error_count() const { return errors_; }
+  size_t warning_count() const { return warnings_; }
+  const std::vector<Diagnostic>& all() const { return list_; }
+  // Diagnostics in source order (stable for equal positions), each with line and caret.
+  std::string render() const;
+  void append(const Diagnostics& other);
+
+ private:
+  std::vector<Diagnostic> list_;
+  size_t errors_ = 0, warnings_ = 0;
+};
+
+// Reads a file into a SourceFile; nullptr and an error message if it cannot be read.
+std::shared_ptr<const SourceFile> read_source(const std::string& path, std::string* error);
+
+}  // namespace r3dm

@@ -1,0 +1,370 @@
+#include "compiler/footprint.h"
+
+#include <ogrsf_frmts.h>
+
+#include <algorithm>
+#include <cmath>
+#include <mutex>
+
+#include "compiler/crs.h"
+#include "compiler/wkt.h"
+
+namespace r3dm {
+
+const TableDecl& footprint_decl() {
+  static const TableDecl d{
+      "footprint",
+      {
+          {"crs", KeyType::kString, false, "CRS of these coordinates (default: the manifest's crs)"},
+          {"polygon", KeyType::kPoints, false, "outer ring as [[x, y], ...]; closing point optional"},
+          {"holes", KeyType::kRings, false, "holes of the polygon, each [[x, y], ...]"},
+          {"wkt", KeyType::kString, false, "POLYGON or MULTIPOLYGON as WKT"},
+          {"geojson", KeyType::kPath, false, "GeoJSON file (RFC 7946: EPSG:4326 unless it has a crs member)"},
+          {"feature_id", KeyType::kId, false, "use only the GeoJSON feature with this id"},
+          {"property", KeyType::kString, false, "use only GeoJSON features whose property of this name ..."},
+          {"value", KeyType::kString, false, "... equals this value (compared as text)"},
+      }};
+  return d;
+}
+
+double signed_area(const Ring& r) {
+  double a = 0;
+  for (size_t i = 0, n = r.size(); i < n; ++i) {
+    const Point2& p = r[i];
+    const Point2& q = r[(i + 1) % n];
+    a += p[0] * q[1] - q[0] * p[1];
+  }
+  return 0.5 * a;
+}
+
+bool point_in_ring(const Point2& p, const Ring& r) {
+  bool in = false;
+  for (size_t i = 0, j = r.size() - 1; i < r.size(); j = i++) {
+    if ((r[i][1] > p[1]) != (r[j][1] > p[1]) &&
+        p[0] < (r[j][0] - r[i][0]) * (p[1] - r[i][1]) / (r[j][1] - r[i][1]) + r[i][0])
+      in = !in;
+  }
+  return in;
+}
+
+namespace {
+
+// A ring as read, with where each vertex came from.
+struct RawRing {
+  Ring points;
+  std::vector<Loc> locs;  // one per point, or empty: use `where`
+  Loc where;
+  std::string label;      // "polygon", "hole 2", "WKT polygon 1 ring 2", ...
+  bool must_close = false;
+  const Loc& at(size_t i) const { return i < locs.size() ? locs[i] : where; }
+};
+
+double cross(const Point2& o, const Point2& a, const Point2& b) {
+  return (a[0] - o[0]) * (b[1] - o[1]) - (a[1] - o[1]) * (b[0] - o[0]);
+}
+bool segments_intersect(const Point2& a, const Point2& b, const Point2& c, const Point2& d) {
+  const double d1 = cross(c, d, a), d2 = cross(c, d, b), d3 = cross(a, b, c), d4 = cross(a, b, d);
+  if (((d1 > 0 && d2 < 0) || (d1 < 0 && d2 > 0)) && ((d3 > 0 && d4 < 0) || (d3 < 0 && d4 > 0))) return true;
+  auto on = [](const Point2& p, const Point2& q, const Point2& r) {
+    return std::min(p[0], q[0]) <= r[0] && r[0] <= std::max(p[0], q[0]) && std::min(p[1], q[1]) <= r[1] &&
+           r[1] <= std::max(p[1], q[1]);
+  };
+  return (d1 == 0 && on(c, d, a)) || (d2 == 0 && on(c, d, b)) || (d3 == 0 && on(a, b, c)) || (d4 == 0 && on(a, b, d));
+}
+
+std::string pt(const Point2& p) {
+  char b[96];
+  std::snprintf(b, sizeof b, "(%.10g %.10g)", p[0], p[1]);
+  return b;
+}
+
+// Checks one ring and returns it cleaned (no closing point, no repeats); false on error.
+bool clean_ring(const RawRing& raw, ValidateContext& ctx, bool geographic, Ring& out) {
+  bool ok = true;
+  for (size_t i = 0; i < raw.points.size(); ++i) {
+    const Point2& p = raw.points[i];
+    if (!std::isfinite(p[0]) || !std::isfinite(p[1])) {
+      ctx.diags.error(raw.at(i), raw.label + ": vertex " + std::to_string(i + 1) + " is not a finite number");
+      ok = false;
+    } else if (geographic ? (std::fabs(p[0]) > 180 || std::fabs(p[1]) > 90) : (std::fabs(p[0]) > 1e8 || std::fabs(p[1]) > 1e8)) {
+      ctx.diags.error(raw.at(i), raw.label + ": vertex " + std::to_string(i + 1) + " " + pt(p) + " is out of range for " +
+                                     (geographic ? "a geographic CRS (longitude -180..180, latitude -90..90)" : "a projected CRS (|x|, |y| <= 1e8 m)"));
+      ok = false;
+    }
+  }
+  if (!ok) return false;
+  Ring r = raw.points;
+  if (raw.must_close) {
+    if (r.size() < 2 || r.front() != r.back()) {
+      ctx.diags.error(raw.at(r.empty() ? 0 : r.size() - 1),
+                      raw.label + " is not closed: its last point must repeat the first " + (r.empty() ? "" : pt(r.front())));
+      return false;
+    }
+  }
+  if (r.size() > 1 && r.front() == r.back()) r.pop_back();
+  Ring d;
+  for (const Point2& p : r)
+    if (d.empty() || p != d.back()) d.push_back(p);
+  while (d.size() > 1 && d.front() == d.back()) d.pop_back();
+  if (d.size() < 3) {
+    ctx.diags.error(raw.where, raw.label + " needs at least 3 distinct points, has " + std::to_string(d.size()));
+    return false;
+  }
+  double minx = d[0][0], maxx = minx, miny = d[0][1], maxy = miny;
+  for (const Point2& p : d) minx = std::min(minx, p[0]), maxx = std::max(maxx, p[0]), miny = std::min(miny, p[1]), maxy = std::max(maxy, p[1]);
+  const double scale = std::max(maxx - minx, maxy - miny);
+  if (std::fabs(signed_area(d)) <= 1e-12 * scale * scale || scale == 0) {
+    ctx.diags.error(raw.where, raw.label + " has zero area (its points are collinear)");
+    return false;
+  }
+  const size_t n = d.size();
+  for (size_t i = 0; i < n; ++i)
+    for (size_t j = i + 1; j < n; ++j) {
+      if (j == i + 1 || (i == 0 && j == n - 1)) continue;  // adjacent edges share a vertex
+      if (segments_intersect(d[i], d[(i + 1) % n], d[j], d[(j + 1) % n])) {
+        ctx.diags.error(raw.where, raw.label + " crosses itself: edge " + pt(d[i]) + "-" + pt(d[(i + 1) % n]) +
+                                       " intersects edge " + pt(d[j]) + "-" + pt(d[(j + 1) % n]));
+        return false;
+      }
+    }
+  out = std::move(d);
+  return true;
+}
+
+bool rings_cross(const Ring& a, const Ring& b) {
+  for (size_t i = 0; i < a.size(); ++i)
+    for (size_t j = 0; j < b.size(); ++j)
+      if (segments_intersect(a[i], a[(i + 1) % a.size()], b[j], b[(j + 1) % b.size()])) return true;
+  return false;
+}
+
+// Builds one polygon from its raw rings (first = outer); false on error.
+bool make_polygon(const std::vector<RawRing>& rings, ValidateContext& ctx, bool geographic, bool ordered_rings,
+                  Polygon& out) {
+  std::vector<Ring> clean(rings.size());
+  bool ok = true;
+  for (size_t i = 0; i < rings.size(); ++i) ok = clean_ring(rings[i], ctx, geographic, clean[i]) && ok;
+  if (!ok) return false;
+  out.outer = clean[0];
+  if (signed_area(out.outer) < 0) std::reverse(out.outer.begin(), out.outer.end());
+  for (size_t i = 1; i < clean.size(); ++i) {
+    Ring h = clean[i];
+    const bool inside = !rings_cross(out.outer, h) && point_in_ring(h[0], out.outer);
+    if (!inside) {
+      if (ordered_rings && point_in_ring(out.outer[0], h))
+        ctx.diags.error(rings[i].where, rings[0].label + " lies inside " + rings[i].label +
+                                            ": rings are mis-ordered, the outer ring must come first");
+      else
+        ctx.diags.error(rings[i].where, rings[i].label + " is not inside the outer ring");
+      ok = false;
+      continue;
+    }
+    for (size_t j = 1; j < i; ++j)
+      if (rings_cross(h, clean[j]) || point_in_ring(h[0], clean[j]) || point_in_ring(clean[j][0], h)) {
+        ctx.diags.error(rings[i].where, rings[i].label + " overlaps " + rings[j].label);
+        ok = false;
+      }
+    if (signed_area(h) > 0) std::reverse(h.begin(), h.end());
+    out.holes.push_back(std::move(h));
+  }
+  return ok;
+}
+
+RawRing ring_from_points(const SNode& arr, const std::string& label) {
+  RawRing r;
+  r.where = arr.loc;
+  r.label = label;
+  for (const SNode& p : arr.items) {
+    if (p.items.size() < 2) continue;  // type errors were reported by check_table
+    r.points.push_back({p.items[0].number, p.items[1].number});
+    r.locs.push_back(p.loc);
+  }
+  return r;
+}
+
+// The location of byte `offset` inside a string value (best effort: TOML and XML quote it).
+Loc loc_in_string(const SNode& s, size_t offset) {
+  Loc l = s.loc;
+  const std::string line = l.file ? l.file->line_text(l.line) : "";
+  const size_t start = size_t(std::max(l.col, 1) - 1);
+  const bool quoted = start < line.size() && (line[start] == '"' || line[start] == '\'');
+  if (s.str.find('\n') == std::string::npos) l.col += int(offset) + (quoted ? 1 : 0);
+  return l;
+}
+
+void register_ogr() {
+  static std::once_flag once;
+  std::call_once(once, [] {
+    GDALAllRegister();
+    CPLSetErrorHandler(CPLQuietErrorHandler);
+  });
+}
+
+bool read_geojson(const SNode& t, const std::string& file, ValidateContext& ctx, Footprint& out, bool& geographic) {
+  register_ogr();
+  const SNode* key = t.get("geojson");
+  std::unique_ptr<GDALDataset> ds(GDALDataset::Open(file.c_str(), GDAL_OF_VECTOR | GDAL_OF_READONLY));
+  if (!ds || ds->GetLayerCount() < 1) {
+    const char* m = CPLGetLastErrorMsg();
+    ctx.diags.error(key->loc, "cannot read GeoJSON '" + key->str + "'" + (m && *m ? std::string(": ") + m : std::string()));
+    return false;
+  }
+  OGRLayer* layer = ds->GetLayer(0);
+  if (const OGRSpatialReference* srs = layer->GetSpatialRef()) {
+    const char* auth = srs->GetAuthorityName(nullptr);
+    const char* code = srs->GetAuthorityCode(nullptr);
+    if (auth && code) {
+      out.crs = std::string(auth) + ":" + code;
+      if (out.crs == "EPSG:4326" || out.crs == "OGC:CRS84") out.crs = "OGC:CRS84";  // GeoJSON axis order: lon, lat
+    } else {
+      char* wkt = nullptr;
+      srs->exportToWkt(&wkt);
+      out.crs = wkt ? wkt : "";
+      CPLFree(wkt);
+    }
+  } else {
+    out.crs = "OGC:CRS84";  // RFC 7946
+  }
+  geographic = describe_crs(out.crs).geographic;
+  const SNode* fid = t.get("feature_id");
+  const SNode* prop = t.get("property");
+  const SNode* val = t.get("value");
+  if ((prop != nullptr) != (val != nullptr)) {
+    ctx.diags.error((prop ? prop : val)->key_loc, "'property' and 'value' go together: give both to filter GeoJSON features");
+    return false;
+  }
+  size_t matched = 0, feature_no = 0;
+  bool ok = true;
+  layer->ResetReading();
+  for (auto& f : *layer) {
+    ++feature_no;
+    if (fid) {
+      const std::string want = fid->is_string() ? fid->str : std::to_string(fid->integer);
+      const int idx = f->GetFieldIndex("id");
+      const std::string have = idx >= 0 ? f->GetFieldAsString(idx) : std::to_string(f->GetFID());
+      if (have != want && std::to_string(f->GetFID()) != want) continue;
+    }
+    if (prop) {
+      const int idx = f->GetFieldIndex(prop->str.c_str());
+      if (idx < 0 || val->str != f->GetFieldAsString(idx)) continue;
+    }
+    ++matched;
+    const OGRGeometry* g = f->GetGeometryRef();
+    std::vector<const OGRPolygon*> polys;
+    if (g && wkbFlatten(g->getGeometryType()) == wkbPolygon) polys.push_back(g->toPolygon());
+    else if (g && wkbFlatten(g->getGeometryType()) == wkbMultiPolygon)
+      for (const OGRPolygon* p : *g->toMultiPolygon()) polys.push_back(p);
+    else {
+      ctx.diags.error(key->loc, "GeoJSON feature " + std::to_string(feature_no) + " of '" + key->str + "' is " +
+                                    (g ? std::string("a ") + g->getGeometryName() : std::string("without geometry")) +
+                                    ", not a Polygon or MultiPolygon");
+      ok = false;
+      continue;
+    }
+    for (size_t pi = 0; pi < polys.size(); ++pi) {
+      std::vector<RawRing> rings;
+      auto add = [&](const OGRLinearRing* lr, const std::string& what) {
+        RawRing r;
+        r.where = key->loc;
+        r.must_close = true;
+        r.label = "GeoJSON '" + key->str + "' feature " + std::to_string(feature_no) + (polys.size() > 1 ? " polygon " + std::to_string(pi + 1) : "") + " " + what;
+        for (int k = 0; lr && k < lr->getNumPoints(); ++k) r.points.push_back({lr->getX(k), lr->getY(k)});
+        rings.push_back(std::move(r));
+      };
+      add(polys[pi]->getExteriorRing(), "outer ring");
+      for (int h = 0; h < polys[pi]->getNumInteriorRings(); ++h) add(polys[pi]->getInteriorRing(h), "hole " + std::to_string(h + 1));
+      Polygon p;
+      if (make_polygon(rings, ctx, geographic, true, p)) out.polygons.push_back(std::move(p));
+      else ok = false;
+    }
+  }
+  if (matched == 0) {
+    ctx.diags.error(key->loc, "GeoJSON '" + key->str + "' has no " + (fid || prop ? "feature matching the filter" : "feature"));
+    return false;
+  }
+  return ok;
+}
+
+}  // namespace
+
+bool read_footprint(const SNode& t, ValidateContext& ctx, Footprint& out) {
+  out.loc = t.loc;
+  const SNode* poly = t.get("polygon");
+  const SNode* wkt = t.get("wkt");
+  const SNode* gj = t.get("geojson");
+  const int sources = int(poly != nullptr) + int(wkt != nullptr) + int(gj != nullptr);
+  if (sources != 1) {
+    ctx.diags.error(t.key_loc, sources == 0 ? "footprint needs one of 'polygon', 'wkt' or 'geojson'"
+                                            : "footprint has more than one of 'polygon', 'wkt' and 'geojson'; keep one");
+    return false;
+  }
+  if (const SNode* h = t.get("holes"); h && !poly) {
+    ctx.diags.error(h->key_loc, "'holes' go with 'polygon' (WKT and GeoJSON carry their own holes)");
+    return false;
+  }
+  for (const char* k : {"feature_id", "property", "value"})
+    if (const SNode* v = t.get(k); v && !gj) {
+      ctx.diags.error(v->key_loc, std::string("'") + k + "' filters GeoJSON features; it needs 'geojson'");
+      return false;
+    }
+  bool geographic = ctx.crs_geographic;
+  if (const SNode* c = t.get("crs"); c && c->is_string()) {
+    const CrsInfo info = describe_crs(c->str);
+    if (!info.ok) {
+      ctx.diags.error(c->loc, "unknown CRS '" + c->str + "' (PROJ: " + info.error + ")");
+      return false;
+    }
+    out.crs = c->str;
+    geographic = info.geographic;
+  } else if (!ctx.crs_valid && !gj) {
+    ctx.diags.error(t.key_loc, "footprint coordinates have no CRS: set 'crs' at the top of the manifest or in the footprint");
+    return false;
+  }
+  if (poly) {
+    out.origin = "polygon";
+    std::vector<RawRing> rings{ring_from_points(*poly, "polygon")};
+    if (const SNode* h = t.get("holes"))
+      for (size_t i = 0; i < h->items.size(); ++i) rings.push_back(ring_from_points(h->items[i], "hole " + std::to_string(i + 1)));
+    Polygon p;
+    if (!make_polygon(rings, ctx, geographic, false, p)) return false;
+    out.polygons.push_back(std::move(p));
+    return true;
+  }
+  if (wkt) {
+    out.origin = "wkt";
+    std::vector<WktPolygon> polys;
+    std::string err;
+    size_t at = 0;
+    if (!parse_wkt(wkt->str, polys, err, at)) {
+      ctx.diags.error(loc_in_string(*wkt, at), "WKT: " + err);
+      return false;
+    }
+    bool ok = true;
+    for (size_t pi = 0; pi < polys.size(); ++pi) {
+      std::vector<RawRing> rings;
+      for (size_t ri = 0; ri < polys[pi].rings.size(); ++ri) {
+        RawRing r;
+        r.points = polys[pi].rings[ri].points;
+        for (size_t off : polys[pi].rings[ri].offsets) r.locs.push_back(loc_in_string(*wkt, off));
+        r.where = r.locs.empty() ? wkt->loc : r.locs[0];
+        r.must_close = true;
+        r.label = std::string("WKT ") + (polys.size() > 1 ? "polygon " + std::to_string(pi + 1) + " " : "") +
+                  (ri == 0 ? "outer ring" : "ring " + std::to_string(ri + 1));
+        rings.push_back(std::move(r));
+      }
+      Polygon p;
+      if (make_polygon(rings, ctx, geographic, true, p)) out.polygons.push_back(std::move(p));
+      else ok = false;
+    }
+    return ok;
+  }
+  auto file = ctx.path(t, "geojson", "GeoJSON file");
+  if (!file) return false;
+  out.origin = "geojson:" + gj->str;
+  const std::string explicit_crs = out.crs;
+  const bool ok = read_geojson(t, *file, ctx, out, geographic);
+  if (!explicit_crs.empty()) out.crs = explicit_crs;  // the manifest's word wins over the file's
+  return ok;
+}
+
+}  // namespace r3dm

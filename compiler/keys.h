@@ -1,0 +1,51 @@
+#pragma once
+// Key declarations: every table of a manifest declares its keys and their types here (one
+// place per edit kind, as PDAL stages do). Validation, the XML reader, fmt's key order and the
+// generated schemas all come from these declarations, so they cannot drift apart.
+#include <limits>
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace r3dm {
+
+enum class KeyType {
+  kString,       // any string
+  kChoice,       // one of `choices`
+  kInteger,
+  kNumber,       // a plain number (angles, ratios)
+  kLength,       // a number in the manifest's length unit (metres unless `units`)
+  kBool,
+  kHeight,       // a length, or one of `choices` ("min", "max", ...)
+  kPosition,     // [x, y, z]; z a number or "terrain"
+  kScale,        // a number, or [sx, sy, sz]
+  kPoints,       // [[x, y], ...]: one ring
+  kRings,        // [[[x, y], ...], ...]: several rings (holes)
+  kPath,         // a file, relative to the manifest's folder
+  kTable,        // a sub-table declared by `table`
+  kBoolOrTable,  // true/false, or a sub-table declared by `table`
+  kId,           // a string or an integer (GeoJSON feature ids)
+  kEdits,        // the array of edit tables (each declared by its kind)
+};
+
+struct TableDecl;
+
+struct KeyDecl {
+  std::string name;
+  KeyType type = KeyType::kString;
+  bool required = false;
+  std::string doc;                    // one line for the reference and the schemas
+  std::vector<std::string> choices;   // kChoice, kHeight
+  double min = -std::numeric_limits<double>::infinity();
+  double max = std::numeric_limits<double>::infinity();
+  const TableDecl* table = nullptr;   // kTable, kBoolOrTable
+};
+
+struct TableDecl {
+  std::string name;                   // "manifest", "footprint", "edit (flatten)", ...
+  std::vector<KeyDecl> keys;          // in canonical (fmt) order
+  const KeyDecl* find(std::string_view key) const;
+  std::vector<std::string> names() const;
+};
+
+}  // namespace r3dm

@@ -1,0 +1,118 @@
+#include "compiler/toml_reader.h"
+
+#define TOML_EXCEPTIONS 1
+#include <toml++/toml.h>
+
+#include <algorithm>
+#include <cmath>
+
+namespace r3dm {
+
+namespace {
+
+Loc loc_of(const std::shared_ptr<const SourceFile>& f, const toml::source_region& r) {
+  return Loc{f, int(r.begin.line), int(r.begin.column)};
+}
+
+SNode convert(const toml::node& n, const std::shared_ptr<const SourceFile>& f) {
+  SNode s;
+  s.loc = loc_of(f, n.source());
+  s.key_loc = s.loc;
+  if (const toml::table* t = n.as_table()) {
+    s.type = SNode::Type::kTable;
+    for (auto&& [k, v] : *t) {
+      SNode m = convert(v, f);
+      m.key_loc = loc_of(f, k.source());
+      if (m.key_loc.line == 0) m.key_loc = m.loc;
+      s.members.emplace_back(std::string(k.str()), std::move(m));
+    }
+    // toml++ keeps keys sorted; restore source order so diagnostics and fmt follow the file.
+    std::stable_sort(s.members.begin(), s.members.end(), [](const auto& a, const auto& b) {
+      return std::make_pair(a.second.key_loc.line, a.second.key_loc.col) <
+             std::make_pair(b.second.key_loc.line, b.second.key_loc.col);
+    });
+  } else if (const toml::array* a = n.as_array()) {
+    s.type = SNode::Type::kArray;
+    for (const toml::node& v : *a) s.items.push_back(convert(v, f));
+  } else if (auto v = n.value_exact<std::string>()) {
+    s.type = SNode::Type::kString;
+    s.str = *v;
+  } else if (auto i = n.value_exact<int64_t>()) {
+    s.type = SNode::Type::kInteger;
+    s.integer = *i;
+    s.number = double(*i);
+  } else if (auto d = n.value_exact<double>()) {
+    s.type = SNode::Type::kFloat;
+    s.number = *d;
+  } else if (auto b = n.value_exact<bool>()) {
+    s.type = SNode::Type::kBool;
+    s.boolean = *b;
+  } else {
+    // Dates and times: no manifest key takes them; keep the text so validation can say so.
+    s.type = SNode::Type::kString;
+    s.str = "<date-time>";
+  }
+  return s;
+}
+
+// Comment positions: '#' outside strings. TOML strings cannot span lines except the
+// triple-quoted forms, which are tracked here.
+std::vector<Loc> find_comments(const std::shared_ptr<const SourceFile>& f) {
+  std::vector<Loc> out;
+  const std::string& t = f->text;
+  int line = 1, col = 1;
+  enum { kNone, kBasic, kLiteral, kMlBasic, kMlLiteral } st = kNone;
+  for (size_t i = 0; i < t.size(); ++i, ++col) {
+    const char c = t[i];
+    if (c == '\n') {
+      ++line, col = 0;
+      if (st == kBasic || st == kLiteral) st = kNone;  // unterminated: the parser reports it
+      continue;
+    }
+    switch (st) {
+      case kNone:
+        if (c == '#') {
+          out.push_back({f, line, col});
+          while (i + 1 < t.size() && t[i + 1] != '\n') ++i, ++col;
+        } else if (t.compare(i, 3, "\"\"\"") == 0) st = kMlBasic, i += 2, col += 2;
+        else if (t.compare(i, 3, "'''") == 0) st = kMlLiteral, i += 2, col += 2;
+        else if (c == '"') st = kBasic;
+        else if (c == '\'') st = kLiteral;
+        break;
+      case kBasic:
+        if (c == '\\') ++i, ++col;
+        else if (c == '"') st = kNone;
+        break;
+      case kLiteral:
+        if (c == '\'') st = kNone;
+        break;
+      case kMlBasic:
+        if (c == '\\') ++i, ++col;
+        else if (t.compare(i, 3, "\"\"\"") == 0) st = kNone, i += 2, col += 2;
+        break;
+      case kMlLiteral:
+        if (t.compare(i, 3, "'''") == 0) st = kNone, i += 2, col += 2;
+        break;
+    }
+  }
+  return out;
+}
+
+}  // namespace
+
+bool read_toml(std::shared_ptr<const SourceFile> source, SyntaxTree& out, Diagnostics& diags) {
+  out.source = source;
+  out.syntax = "toml";
+  try {
+    toml::table t = toml::parse(std::string_view(source->text), std::string_view(source->path));
+    out.root = convert(t, source);
+    out.root.loc = out.root.key_loc = Loc{source, 1, 1};
+  } catch (const toml::parse_error& e) {
+    diags.error(loc_of(source, e.source()), std::string("TOML syntax: ") + std::string(e.description()));
+    return false;
+  }
+  out.comments = find_comments(source);
+  return true;
+}
+
+}  // namespace r3dm

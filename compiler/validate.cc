@@ -1,0 +1,314 @@
+#include "compiler/validate.h"
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <map>
+
+#include "compiler/crs.h"
+#include "compiler/edits/edit_kind.h"
+#include "compiler/edits/model.h"
+#include "compiler/suggest.h"
+#include "compiler/toml_reader.h"
+#include "compiler/validate_context.h"
+#include "compiler/xml_reader.h"
+
+namespace r3dm {
+
+namespace fs = std::filesystem;
+
+const TableDecl& defaults_decl() {
+  static const TableDecl d{
+      "defaults",
+      {
+          {"blend", KeyType::kLength, false, "default blend of flatten and offset edits", {}, 0.0},
+          {"mode", KeyType::kChoice, false, "default mode of flatten edits", kModes},
+          {"propagate", KeyType::kChoice, false, "default propagation of flatten and offset edits", kPropagations},
+      }};
+  return d;
+}
+
+const TableDecl& manifest_decl() {
+  static const TableDecl d{
+      "manifest",
+      {
+          {"schema_version", KeyType::kInteger, true, "manifest format version; this release reads 1", {}, 1.0, 1.0},
+          {"name", KeyType::kString, false, "short name of the change"},
+          {"description", KeyType::kString, false, "what the change is for"},
+          {"dataset", KeyType::kString, false, "dataset folder, relative to the manifest (the CLI's --dataset wins)"},
+          {"crs", KeyType::kString, false, "CRS of the coordinates, e.g. EPSG:3006+5613 (horizontal + vertical)"},
+          {"units", KeyType::kChoice, false, "length unit of heights, dz, blend, z_offset: m (default), ft, us-ft", {"m", "ft", "us-ft"}},
+          {"defaults", KeyType::kTable, false, "values edits inherit when they do not set them", {}, -INFINITY, INFINITY, &defaults_decl()},
+          {"edit", KeyType::kEdits, false, "the edits, applied in order (see 'order')"},
+      }};
+  return d;
+}
+
+namespace {
+
+std::string choices_text(const std::vector<std::string>& c) {
+  std::string s;
+  for (size_t i = 0; i < c.size(); ++i) s += (i ? (i + 1 == c.size() ? " or " : ", ") : "") + ("'" + c[i] + "'");
+  return s;
+}
+
+struct Checker {
+  Diagnostics& diags;
+
+  bool finite_number(const SNode& v, const std::string& what) {
+    if (!v.is_number()) {
+      diags.error(v.loc, what + " must be a number, not " + v.type_name());
+      return false;
+    }
+    if (!std::isfinite(v.number)) {
+      diags.error(v.loc, what + " must be a finite number");
+      return false;
+    }
+    return true;
+  }
+
+  bool range(const SNode& v, const KeyDecl& k, const std::string& what) {
+    if (v.number < k.min || v.number > k.max) {
+      std::string bound = k.min == k.max ? "be " + fmt(k.min)
+                          : std::isinf(k.max) ? "be >= " + fmt(k.min)
+                          : std::isinf(k.min) ? "be <= " + fmt(k.max)
+                                              : "be between " + fmt(k.min) + " and " + fmt(k.max);
+      diags.error(v.loc, what + " must " + bound + ", not " + fmt(v.number));
+      return false;
+    }
+    return true;
+  }
+  static std::string fmt(double v) {
+    char b[32];
+    std::snprintf(b, sizeof b, "%g", v);
+    return b;
+  }
+
+  void choice(const SNode& v, const KeyDecl& k, const std::string& what) {
+    if (!v.is_string()) {
+      diags.error(v.loc, what + " must be one of " + choices_text(k.choices) + ", not " + v.type_name());
+      return;
+    }
+    if (std::find(k.choices.begin(), k.choices.end(), v.str) != k.choices.end()) return;
+    const std::string guess = suggest(v.str, k.choices);
+    diags.error(v.loc, what + " must be one of " + choices_text(k.choices) + ", not '" + v.str + "'" +
+                           (guess.empty() ? "" : "; did you mean '" + guess + "'?"));
+  }
+
+  void points(const SNode& v, const std::string& what) {
+    if (!v.is_array()) {
+      diags.error(v.loc, what + " must be an array of [x, y] points, not " + v.type_name());
+      return;
+    }
+    for (size_t i = 0; i < v.items.size(); ++i) {
+      const SNode& p = v.items[i];
+      if (!p.is_array() || p.items.size() != 2) {
+        diags.error(p.loc, what + ": point " + std::to_string(i + 1) + " must be [x, y]" +
+                               (p.is_array() ? " (has " + std::to_string(p.items.size()) + " values)" : ", not " + std::string(p.type_name())));
+        continue;
+      }
+      for (const SNode& c : p.items)
+        if (!c.is_number()) diags.error(c.loc, what + ": coordinates must be numbers, not " + std::string(c.type_name()));
+    }
+  }
+
+  void value(const SNode& v, const KeyDecl& k, const std::string& where) {
+    const std::string what = "'" + k.name + "'";
+    switch (k.type) {
+      case KeyType::kString:
+      case KeyType::kPath:
+        if (!v.is_string()) diags.error(v.loc, what + " must be a string, not " + v.type_name());
+        break;
+      case KeyType::kChoice:
+        choice(v, k, what);
+        break;
+      case KeyType::kInteger:
+        if (v.type != SNode::Type::kInteger) diags.error(v.loc, what + " must be an integer, not " + v.type_name());
+        else range(v, k, what);
+        break;
+      case KeyType::kNumber:
+      case KeyType::kLength:
+        if (finite_number(v, what)) range(v, k, what);
+        break;
+      case KeyType::kBool:
+        if (v.type != SNode::Type::kBool) diags.error(v.loc, what + " must be true or false, not " + v.type_name());
+        break;
+      case KeyType::kHeight:
+        if (v.is_string()) choice(v, k, what);
+        else if (!v.is_number()) diags.error(v.loc, what + " must be a number or one of " + choices_text(k.choices) + ", not " + v.type_name());
+        else finite_number(v, what);
+        break;
+      case KeyType::kPosition:
+        if (!v.is_array() || v.items.size() != 3) {
+          diags.error(v.loc, what + " must be [x, y, z] (z a number or \"terrain\")");
+          break;
+        }
+        finite_number(v.items[0], what + " x");
+        finite_number(v.items[1], what + " y");
+        if (v.items[2].is_string()) {
+          if (v.items[2].str != "terrain")
+            diags.error(v.items[2].loc, what + " z must be a number or \"terrain\", not '" + v.items[2].str + "'");
+        } else {
+          finite_number(v.items[2], what + " z");
+        }
+        break;
+      case KeyType::kScale:
+        if (v.is_number()) {
+          if (finite_number(v, what) && v.number <= 0) diags.error(v.loc, what + " must be positive");
+        } else if (v.is_array() && v.items.size() == 3) {
+          for (const SNode& c : v.items)
+            if (finite_number(c, what) && c.number <= 0) diags.error(c.loc, what + " factors must be positive");
+        } else {
+          diags.error(v.loc, what + " must be a number or [sx, sy, sz]");
+        }
+        break;
+      case KeyType::kPoints:
+        points(v, what);
+        break;
+      case KeyType::kRings:
+        if (!v.is_array()) diags.error(v.loc, what + " must be an array of rings, not " + v.type_name());
+        else
+          for (const SNode& r : v.items) points(r, what);
+        break;
+      case KeyType::kTable:
+        if (!v.is_table()) diags.error(v.loc, what + " must be a table, not " + v.type_name());
+        else table(v, *k.table, where + "." + k.name);
+        break;
+      case KeyType::kBoolOrTable:
+        if (v.is_table()) table(v, *k.table, where + "." + k.name);
+        else if (v.type != SNode::Type::kBool) diags.error(v.loc, what + " must be true, false or a table, not " + v.type_name());
+        break;
+      case KeyType::kId:
+        if (!v.is_string() && v.type != SNode::Type::kInteger) diags.error(v.loc, what + " must be a string or an integer");
+        break;
+      case KeyType::kEdits:
+        break;  // checked edit by edit
+    }
+  }
+
+  // Unknown keys, missing required keys, and each value against its declaration.
+  void table(const SNode& t, const TableDecl& decl, const std::string& where, const char* skip_key = nullptr) {
+    for (const auto& [key, v] : t.members) {
+      const KeyDecl* k = decl.find(key);
+      if (!k) {
+        const std::string guess = suggest(key, decl.names());
+        diags.error(v.key_loc, "unknown key '" + key + "' in " + where +
+                                   (guess.empty() ? "; known keys: " + join(decl.names()) : "; did you mean '" + guess + "'?"));
+        continue;
+      }
+      value(v, *k, where);
+    }
+    for (const KeyDecl& k : decl.keys)
+      if (k.required && !t.get(k.name) && (!skip_key || k.name != skip_key))
+        diags.error(t.key_loc, where + " is missing required key '" + k.name + "' (" + k.doc + ")");
+  }
+  static std::string join(const std::vector<std::string>& v) {
+    std::string s;
+    for (const std::string& x : v) s += (s.empty() ? "" : ", ") + x;
+    return s;
+  }
+};
+
+}  // namespace
+
+Manifest validate(const SyntaxTree& tree, const ValidateOptions& options, Diagnostics& diags) {
+  Manifest m;
+  m.path = tree.source ? tree.source->path : "";
+  Checker ck{diags};
+  const SNode& root = tree.root;
+  ck.table(root, manifest_decl(), "the manifest");
+  ValidateContext ctx{diags};
+  ctx.manifest_dir = fs::path(m.path).parent_path().string();
+  ctx.allow_outside_paths = options.allow_outside_paths;
+  if (const SNode* v = root.get("schema_version"); v && v->type == SNode::Type::kInteger) m.schema_version = v->integer;
+  m.name = ctx.string(root, "name", "");
+  m.description = ctx.string(root, "description", "");
+  m.dataset = ctx.string(root, "dataset", "");
+  m.units = ctx.string(root, "units", "m");
+  ctx.length_factor = m.units == "ft" ? 0.3048 : m.units == "us-ft" ? 1200.0 / 3937.0 : 1.0;
+  if (const SNode* c = root.get("crs"); c && c->is_string()) {
+    const CrsInfo info = describe_crs(c->str);
+    if (!info.ok) {
+      diags.error(c->loc, "unknown CRS '" + c->str + "' (PROJ: " + info.error + "); use an EPSG code such as EPSG:3006+5613");
+    } else {
+      m.crs = c->str;
+      ctx.crs = c->str;
+      ctx.crs_valid = true;
+      ctx.crs_geographic = info.geographic;
+    }
+  }
+  if (const SNode* d = root.get("defaults"); d && d->is_table()) ctx.defaults = d;
+
+  const SNode* edits = root.get("edit");
+  if (edits && !(edits->is_array() && std::all_of(edits->items.begin(), edits->items.end(), [](const SNode& e) { return e.is_table(); }))) {
+    diags.error(edits->key_loc, "'edit' must be a list of tables: write each edit as [[edit]] (TOML) or <edit> (XML)");
+    edits = nullptr;
+  }
+  if (!edits || edits->items.empty()) {
+    diags.warning(root.loc, "the manifest has no edits");
+    return m;
+  }
+  std::map<std::string, const SNode*> ids;
+  for (size_t i = 0; i < edits->items.size(); ++i) {
+    const SNode& t = edits->items[i];
+    Edit e;
+    e.index = i;
+    e.loc = t.key_loc;
+    e.id = ctx.string(t, "id", "");
+    e.kind = ctx.string(t, "kind", "");
+    const std::string label = "edit " + (e.id.empty() ? "#" + std::to_string(i + 1) : "'" + e.id + "'");
+    if (const SNode* id = t.get("id"); id && id->is_string()) {
+      if (id->str.empty() || id->str.find_first_of(" \t\n/\\:") != std::string::npos)
+        diags.error(id->loc, "edit id '" + id->str + "' must be non-empty, without spaces, slashes or colons (it names nodes and files)");
+      auto [it, fresh] = ids.emplace(id->str, id);
+      if (!fresh) {
+        diags.error(id->loc, "duplicate edit id '" + id->str + "'");
+        diags.note(it->second->loc, "first used here");
+      }
+    }
+    const EditKind* kind = find_edit_kind(e.kind);
+    if (!kind) {
+      // Without a kind only the common keys can be checked.
+      TableDecl common{label, common_edit_keys()};
+      for (const KeyDecl& k : common.keys)
+        if (const SNode* v = t.get(k.name)) ck.value(*v, k, label);
+      if (!t.get("kind")) diags.error(t.key_loc, label + " is missing required key 'kind' (one of flatten, offset, model)");
+      if (!t.get("id")) diags.error(t.key_loc, label + " is missing required key 'id'");
+      continue;
+    }
+    ck.table(t, kind->table, label + " (" + kind->name + ")");
+    e.enabled = ctx.boolean(t, "enabled", true);
+    e.note = ctx.string(t, "note", "");
+    if (const SNode* o = t.get("order"); o && o->type == SNode::Type::kInteger) e.order = o->integer;
+    kind->lower(t, ctx, e);
+    m.edits.push_back(std::move(e));
+  }
+  std::stable_sort(m.edits.begin(), m.edits.end(), [](const Edit& a, const Edit& b) { return a.order < b.order; });
+  return m;
+}
+
+bool parse_manifest_file(const std::string& path, SyntaxTree& tree, Diagnostics& diags) {
+  std::string err;
+  auto src = read_source(path, &err);
+  if (!src) {
+    diags.error(Loc{}, err);
+    return false;
+  }
+  const std::string ext = fs::path(path).extension().string();
+  if (ext == ".toml") return read_toml(src, tree, diags);
+  if (ext == ".xml") return read_xml(src, tree, diags);
+  auto f = std::make_shared<SourceFile>(*src);
+  diags.error(Loc{f, 0, 0}, "manifests end in .toml or .xml, not '" + ext + "'");
+  return false;
+}
+
+bool load_manifest(const std::string& path, const ValidateOptions& options, Diagnostics& diags, Manifest& out,
+                   SyntaxTree* tree_out) {
+  SyntaxTree tree;
+  if (!parse_manifest_file(path, tree, diags)) return false;
+  out = validate(tree, options, diags);
+  if (tree_out) *tree_out = std::move(tree);
+  return !diags.has_errors();
+}
+
+}  // namespace r3dm

@@ -1,0 +1,34 @@
+#pragma once
+// Validation: from a syntax tree to the manifest model, reporting every problem at once, each
+// where it is (unknown keys with "did you mean", types, ranges, ids, footprints, CRS, files).
+#include <optional>
+#include <string>
+
+#include "compiler/diagnostics.h"
+#include "compiler/keys.h"
+#include "compiler/manifest.h"
+#include "compiler/syntax.h"
+
+namespace r3dm {
+
+struct ValidateOptions {
+  bool allow_outside_paths = false;
+};
+
+// The keys of the manifest's top level and of its defaults table.
+const TableDecl& manifest_decl();
+const TableDecl& defaults_decl();
+
+// Checks a parsed manifest; the model is returned even with errors (for tools that want what
+// could be read), so callers test diags.has_errors().
+Manifest validate(const SyntaxTree& tree, const ValidateOptions& options, Diagnostics& diags);
+
+// Reads a manifest file by extension (.toml or .xml) into a syntax tree. False on I/O or
+// syntax errors (reported in diags).
+bool parse_manifest_file(const std::string& path, SyntaxTree& tree, Diagnostics& diags);
+
+// Parses and validates; true when there are no errors.
+bool load_manifest(const std::string& path, const ValidateOptions& options, Diagnostics& diags, Manifest& out,
+                   SyntaxTree* tree = nullptr);
+
+}  // namespace r3dm

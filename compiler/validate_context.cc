@@ -1,0 +1,82 @@
+#include "compiler/validate_context.h"
+
+#include <cstdio>
+#include <filesystem>
+
+namespace r3dm {
+
+namespace fs = std::filesystem;
+
+const SNode* ValidateContext::lookup(const SNode& t, const char* key, bool inherit) const {
+  if (const SNode* v = t.get(key)) return v;
+  if (inherit && defaults) return defaults->get(key);
+  return nullptr;
+}
+
+double ValidateContext::number(const SNode& t, const char* key, double fallback, bool inherit) const {
+  const SNode* v = lookup(t, key, inherit);
+  return v && v->is_number() ? v->number : fallback;
+}
+
+double ValidateContext::length(const SNode& t, const char* key, double fallback, bool inherit) const {
+  const SNode* v = lookup(t, key, inherit);
+  return v && v->is_number() ? v->number * length_factor : fallback;
+}
+
+std::string ValidateContext::string(const SNode& t, const char* key, const std::string& fallback, bool inherit) const {
+  const SNode* v = lookup(t, key, inherit);
+  return v && v->is_string() ? v->str : fallback;
+}
+
+bool ValidateContext::boolean(const SNode& t, const char* key, bool fallback) const {
+  const SNode* v = t.get(key);
+  return v && v->type == SNode::Type::kBool ? v->boolean : fallback;
+}
+
+std::optional<std::string> ValidateContext::path(const SNode& t, const char* key, const char* what) {
+  const SNode* v = t.get(key);
+  if (!v || !v->is_string()) return std::nullopt;
+  if (v->str.empty()) {
+    diags.error(v->loc, std::string(what) + " path is empty");
+    return std::nullopt;
+  }
+  const fs::path base = fs::absolute(manifest_dir.empty() ? fs::path(".") : fs::path(manifest_dir)).lexically_normal();
+  const fs::path p = (base / v->str).lexically_normal();
+  const fs::path rel = p.lexically_relative(base);
+  if (!allow_outside_paths && (rel.empty() || *rel.begin() == "..")) {
+    diags.error(v->loc, std::string(what) + " '" + v->str +
+                            "' leaves the manifest's folder; keep inputs beside the manifest (so the edit is "
+                            "versioned with it) or pass --allow-outside-paths");
+    return std::nullopt;
+  }
+  std::error_code ec;
+  if (!fs::exists(p, ec)) {
+    diags.error(v->loc, std::string(what) + " '" + v->str + "' does not exist (looked for " + p.string() + ")");
+    return std::nullopt;
+  }
+  if (fs::is_directory(p, ec)) {
+    diags.error(v->loc, std::string(what) + " '" + v->str + "' is a folder, not a file");
+    return std::nullopt;
+  }
+  FILE* f = std::fopen(p.c_str(), "rb");
+  if (!f) {
+    diags.error(v->loc, std::string(what) + " '" + v->str + "' cannot be read");
+    return std::nullopt;
+  }
+  std::fclose(f);
+  return p.string();
+}
+
+HeightRule height_rule(const SNode& v, double length_factor, double& value) {
+  if (v.is_number()) {
+    value = v.number * length_factor;
+    return HeightRule::kValue;
+  }
+  if (v.str == "min") return HeightRule::kMin;
+  if (v.str == "max") return HeightRule::kMax;
+  if (v.str == "mean") return HeightRule::kMean;
+  if (v.str == "median") return HeightRule::kMedian;
+  return HeightRule::kPlane;
+}
+
+}  // namespace r3dm

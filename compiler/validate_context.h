@@ -1,0 +1,38 @@
+#pragma once
+// What edit kinds see while they validate and lower one edit: diagnostics, the manifest's
+// folder, unit and CRS, the defaults table, and typed getters for already type-checked keys.
+#include <optional>
+#include <string>
+
+#include "compiler/diagnostics.h"
+#include "compiler/manifest.h"
+#include "compiler/syntax.h"
+
+namespace r3dm {
+
+struct ValidateContext {
+  Diagnostics& diags;
+  std::string manifest_dir;
+  bool allow_outside_paths = false;
+  double length_factor = 1.0;  // metres per manifest length unit
+  std::string crs;             // manifest crs ("" if absent or invalid)
+  bool crs_geographic = false;
+  bool crs_valid = false;
+  const SNode* defaults = nullptr;
+
+  // The value of `key` in `t`, else in defaults when `inherit`; nullptr if absent.
+  const SNode* lookup(const SNode& t, const char* key, bool inherit = false) const;
+  // Typed getters for keys that check_table has type-checked: the fallback when absent or bad.
+  double number(const SNode& t, const char* key, double fallback, bool inherit = false) const;
+  double length(const SNode& t, const char* key, double fallback, bool inherit = false) const;
+  std::string string(const SNode& t, const char* key, const std::string& fallback, bool inherit = false) const;
+  bool boolean(const SNode& t, const char* key, bool fallback) const;
+  // A file named by a kPath key: resolved against the manifest folder, refused when it leaves
+  // the folder (unless allowed), checked readable. nullopt (with an error) otherwise.
+  std::optional<std::string> path(const SNode& t, const char* key, const char* what);
+};
+
+// Height keys: a number (metres after units) or a rule.
+HeightRule height_rule(const SNode& v, double length_factor, double& value);
+
+}  // namespace r3dm

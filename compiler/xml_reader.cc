@@ -1,0 +1,253 @@
+#include "compiler/xml_reader.h"
+
+#include <tinyxml2.h>
+
+#include <cerrno>
+#include <cstdlib>
+#include <sstream>
+
+#include "compiler/edits/edit_kind.h"
+#include "compiler/edits/model.h"
+#include "compiler/footprint.h"
+#include "compiler/validate.h"
+
+namespace r3dm {
+
+namespace {
+
+using tinyxml2::XMLAttribute;
+using tinyxml2::XMLElement;
+using tinyxml2::XMLNode;
+
+struct Reader {
+  std::shared_ptr<const SourceFile> src;
+  Diagnostics& diags;
+  std::vector<Loc>* comments;
+
+  // Column of `needle` on a line (1-based), or 1.
+  int column(int line, const std::string& needle, int from = 0) const {
+    const std::string t = src->line_text(line);
+    const size_t p = t.find(needle, size_t(from));
+    return p == std::string::npos ? 1 : int(p) + 1;
+  }
+  Loc element_loc(const XMLElement* e) const {
+    return Loc{src, e->GetLineNum(), column(e->GetLineNum(), std::string("<") + e->Name())};
+  }
+  // Where an element's text starts (same line as the tag in the canonical form).
+  Loc text_loc(const XMLElement* e) const {
+    Loc l = element_loc(e);
+    const std::string t = src->line_text(l.line);
+    const size_t gt = t.find('>', size_t(l.col - 1));
+    if (gt != std::string::npos && gt + 1 < t.size()) {
+      size_t p = gt + 1;
+      while (p < t.size() && (t[p] == ' ' || t[p] == '\t')) ++p;
+      l.col = int(p) + 1;
+    }
+    return l;
+  }
+
+  static SNode scalar_number(const std::string& word, const Loc& at, bool integer_only) {
+    SNode s;
+    s.loc = s.key_loc = at;
+    const char* b = word.c_str();
+    char* end = nullptr;
+    if (!word.empty()) {
+      errno = 0;
+      const long long i = std::strtoll(b, &end, 10);
+      if (end == b + word.size() && errno == 0) {
+        s.type = SNode::Type::kInteger;
+        s.integer = i;
+        s.number = double(i);
+        return s;
+      }
+      const double d = std::strtod(b, &end);
+      if (end == b + word.size() && !integer_only) {
+        s.type = SNode::Type::kFloat;
+        s.number = d;
+        return s;
+      }
+      if (end == b + word.size()) {
+        s.type = SNode::Type::kFloat;  // "1.5" where an integer is expected: validation says so
+        s.number = d;
+        return s;
+      }
+    }
+    s.type = SNode::Type::kString;
+    s.str = word;
+    return s;
+  }
+
+  static std::vector<std::string> words(const std::string& text) {
+    std::string t = text;
+    for (char& c : t)
+      if (c == ',') c = ' ';
+    std::istringstream in(t);
+    std::vector<std::string> w;
+    for (std::string x; in >> x;) w.push_back(x);
+    return w;
+  }
+
+  // A value from text, typed by its declaration (nullptr: infer).
+  SNode typed(const std::string& raw, const KeyDecl* k, const Loc& at) {
+    const std::string text = trim(raw);
+    SNode s;
+    s.loc = s.key_loc = at;
+    const KeyType t = k ? k->type : KeyType::kString;
+    switch (t) {
+      case KeyType::kInteger:
+        return scalar_number(text, at, true);
+      case KeyType::kNumber:
+      case KeyType::kLength:
+      case KeyType::kHeight:
+      case KeyType::kId:
+        return scalar_number(text, at, false);
+      case KeyType::kBool:
+      case KeyType::kBoolOrTable:
+        if (text == "true" || text == "false") {
+          s.type = SNode::Type::kBool;
+          s.boolean = text == "true";
+          return s;
+        }
+        s.type = SNode::Type::kString;
+        s.str = text;
+        return s;
+      case KeyType::kPosition:
+      case KeyType::kScale: {
+        const auto w = words(text);
+        if (t == KeyType::kScale && w.size() == 1) return scalar_number(w[0], at, false);
+        s.type = SNode::Type::kArray;
+        for (const std::string& x : w) s.items.push_back(scalar_number(x, at, false));
+        return s;
+      }
+      default:
+        if (!k) {
+          // Undeclared key: keep numbers and booleans as such so fmt round-trips them.
+          if (text == "true" || text == "false") {
+            s.type = SNode::Type::kBool;
+            s.boolean = text == "true";
+            return s;
+          }
+          SNode n = scalar_number(text, at, false);
+          if (n.is_number()) return n;
+        }
+        s.type = SNode::Type::kString;
+        s.str = k && (k->type == KeyType::kString) ? raw_text(raw) : text;
+        return s;
+    }
+  }
+  static std::string trim(const std::string& s) {
+    const size_t b = s.find_first_not_of(" \t\r\n"), e = s.find_last_not_of(" \t\r\n");
+    return b == std::string::npos ? "" : s.substr(b, e - b + 1);
+  }
+  // Free text keeps inner line breaks but not the indentation around it.
+  static std::string raw_text(const std::string& s) { return trim(s); }
+
+  SNode points(const XMLElement* e) {
+    SNode arr;
+    arr.type = SNode::Type::kArray;
+    arr.loc = arr.key_loc = element_loc(e);
+    for (const XMLElement* p = e->FirstChildElement(); p; p = p->NextSiblingElement()) {
+      if (std::string(p->Name()) != "point") {
+        diags.error(element_loc(p), "<" + std::string(e->Name()) + "> holds <point> elements, not <" + p->Name() + ">");
+        continue;
+      }
+      SNode pt;
+      pt.type = SNode::Type::kArray;
+      pt.loc = pt.key_loc = element_loc(p);
+      for (const std::string& w : words(p->GetText() ? p->GetText() : "")) pt.items.push_back(scalar_number(w, text_loc(p), false));
+      arr.items.push_back(std::move(pt));
+    }
+    return arr;
+  }
+
+  void add_member(SNode& table, const std::string& key, SNode v) {
+    for (auto& [k, existing] : table.members)
+      if (k == key) {
+        diags.error(v.key_loc, "duplicate key '" + key + "'");
+        diags.note(existing.key_loc, "first set here");
+        return;
+      }
+    table.members.emplace_back(key, std::move(v));
+  }
+
+  void collect_comments(const XMLElement* e) {
+    for (const XMLNode* n = e->FirstChild(); n; n = n->NextSibling())
+      if (n->ToComment()) comments->push_back(Loc{src, n->GetLineNum(), column(n->GetLineNum(), "<!--")});
+  }
+
+  // Attributes and child elements of `e` as a table declared by `decl` (nullptr: undeclared).
+  SNode table(const XMLElement* e, const TableDecl* decl) {
+    SNode t;
+    t.type = SNode::Type::kTable;
+    t.loc = t.key_loc = element_loc(e);
+    collect_comments(e);
+    for (const XMLAttribute* a = e->FirstAttribute(); a; a = a->Next()) {
+      const KeyDecl* k = decl ? decl->find(a->Name()) : nullptr;
+      Loc at{src, e->GetLineNum(), column(e->GetLineNum(), std::string(a->Name()) + "=")};
+      SNode v = typed(a->Value(), k, at);
+      Loc vat = at;
+      vat.col += int(std::string(a->Name()).size()) + 2;
+      v.loc = vat;
+      v.key_loc = at;
+      add_member(t, a->Name(), std::move(v));
+    }
+    SNode holes, edits;
+    holes.type = edits.type = SNode::Type::kArray;
+    for (const XMLElement* c = e->FirstChildElement(); c; c = c->NextSiblingElement()) {
+      const std::string name = c->Name();
+      const Loc at = element_loc(c);
+      if (decl == &footprint_decl() && name == "hole") {
+        if (holes.items.empty()) holes.loc = holes.key_loc = at;
+        holes.items.push_back(points(c));
+        continue;
+      }
+      if (decl == &manifest_decl() && name == "edit") {
+        if (edits.items.empty()) edits.loc = edits.key_loc = at;
+        const char* kind = c->Attribute("kind");
+        const EditKind* k = kind ? find_edit_kind(kind) : nullptr;
+        edits.items.push_back(table(c, k ? &k->table : nullptr));
+        continue;
+      }
+      const KeyDecl* k = decl ? decl->find(name) : nullptr;
+      SNode v;
+      if (k && k->type == KeyType::kPoints) {
+        v = points(c);
+      } else if ((k && (k->type == KeyType::kTable || (k->type == KeyType::kBoolOrTable && c->FirstChildElement()))) ||
+                 (!k && c->FirstChildElement())) {
+        v = table(c, k ? k->table : nullptr);
+      } else {
+        v = typed(c->GetText() ? c->GetText() : "", k, text_loc(c));
+      }
+      v.key_loc = at;
+      add_member(t, name, std::move(v));
+    }
+    if (!holes.items.empty()) add_member(t, "holes", std::move(holes));
+    if (!edits.items.empty()) add_member(t, "edit", std::move(edits));
+    return t;
+  }
+};
+
+}  // namespace
+
+bool read_xml(std::shared_ptr<const SourceFile> source, SyntaxTree& out, Diagnostics& diags) {
+  out.source = source;
+  out.syntax = "xml";
+  tinyxml2::XMLDocument doc(true, tinyxml2::PRESERVE_WHITESPACE);
+  if (doc.Parse(source->text.c_str(), source->text.size()) != tinyxml2::XML_SUCCESS) {
+    diags.error(Loc{source, std::max(doc.ErrorLineNum(), 1), 1}, std::string("XML syntax: ") + doc.ErrorName());
+    return false;
+  }
+  const XMLElement* root = doc.RootElement();
+  if (!root || std::string(root->Name()) != "r3dm_edit") {
+    diags.error(Loc{source, root ? root->GetLineNum() : 1, 1},
+                std::string("the root element of an XML manifest is <r3dm_edit>, not <") + (root ? root->Name() : "") + ">");
+    return false;
+  }
+  Reader r{source, diags, &out.comments};
+  for (const XMLNode* n = doc.FirstChild(); n; n = n->NextSibling())
+    if (n->ToComment()) out.comments.push_back(Loc{source, n->GetLineNum(), 1});
+  out.root = r.table(root, &manifest_decl());
+  return true;
+}
+
+}  // namespace r3dm
