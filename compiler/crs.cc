@@ -2,19 +2,24 @@
 
 #include <proj.h>
 
+#include <map>
+#include <mutex>
+
 #include <cmath>
 #include <utility>
 
 namespace r3dm {
 
-CrsInfo describe_crs(const std::string& text) {
+namespace {
+CrsInfo describe_uncached(const std::string& text) {
   CrsInfo info;
   PJ_CONTEXT* ctx = proj_context_create();
   proj_log_level(ctx, PJ_LOG_NONE);
   PJ* crs = text.empty() ? nullptr : proj_create(ctx, text.c_str());
   if (!crs || !proj_is_crs(crs)) {
     const int err = proj_context_errno(ctx);
-    info.error = err ? proj_context_errno_string(ctx, err) : "not a coordinate reference system";
+    const std::string m = err ? proj_context_errno_string(ctx, err) : "";
+    info.error = m.empty() || m.rfind("Unknown error", 0) == 0 ? "not in PROJ's database" : m;
   } else {
     info.ok = true;
     const char* n = proj_get_name(crs);
@@ -36,6 +41,17 @@ CrsInfo describe_crs(const std::string& text) {
   if (crs) proj_destroy(crs);
   proj_context_destroy(ctx);
   return info;
+}
+}  // namespace
+
+CrsInfo describe_crs(const std::string& text) {
+  // A PROJ context costs milliseconds; manifests name few CRSs, many times.
+  static std::mutex mu;
+  static std::map<std::string, CrsInfo> cache;
+  std::lock_guard<std::mutex> lock(mu);
+  auto it = cache.find(text);
+  if (it == cache.end()) it = cache.emplace(text, describe_uncached(text)).first;
+  return it->second;
 }
 
 }  // namespace r3dm

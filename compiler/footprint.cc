@@ -110,13 +110,6 @@ bool clean_ring(const RawRing& raw, ValidateContext& ctx, bool geographic, Ring&
     ctx.diags.error(raw.where, raw.label + " needs at least 3 distinct points, has " + std::to_string(d.size()));
     return false;
   }
-  double minx = d[0][0], maxx = minx, miny = d[0][1], maxy = miny;
-  for (const Point2& p : d) minx = std::min(minx, p[0]), maxx = std::max(maxx, p[0]), miny = std::min(miny, p[1]), maxy = std::max(maxy, p[1]);
-  const double scale = std::max(maxx - minx, maxy - miny);
-  if (std::fabs(signed_area(d)) <= 1e-12 * scale * scale || scale == 0) {
-    ctx.diags.error(raw.where, raw.label + " has zero area (its points are collinear)");
-    return false;
-  }
   const size_t n = d.size();
   for (size_t i = 0; i < n; ++i)
     for (size_t j = i + 1; j < n; ++j) {
@@ -127,6 +120,13 @@ bool clean_ring(const RawRing& raw, ValidateContext& ctx, bool geographic, Ring&
         return false;
       }
     }
+  double minx = d[0][0], maxx = minx, miny = d[0][1], maxy = miny;
+  for (const Point2& p : d) minx = std::min(minx, p[0]), maxx = std::max(maxx, p[0]), miny = std::min(miny, p[1]), maxy = std::max(maxy, p[1]);
+  const double scale = std::max(maxx - minx, maxy - miny);
+  if (std::fabs(signed_area(d)) <= 1e-12 * scale * scale || scale == 0) {
+    ctx.diags.error(raw.where, raw.label + " has zero area (its points are collinear)");
+    return false;
+  }
   out = std::move(d);
   return true;
 }
@@ -170,16 +170,16 @@ bool make_polygon(const std::vector<RawRing>& rings, ValidateContext& ctx, bool 
   return ok;
 }
 
-RawRing ring_from_points(const SNode& arr, const std::string& label) {
-  RawRing r;
+// A ring from [[x, y], ...]; false if a point is malformed (check_table reported it).
+bool ring_from_points(const SNode& arr, const std::string& label, RawRing& r) {
   r.where = arr.loc;
   r.label = label;
   for (const SNode& p : arr.items) {
-    if (p.items.size() < 2) continue;  // type errors were reported by check_table
+    if (!p.is_array() || p.items.size() != 2 || !p.items[0].is_number() || !p.items[1].is_number()) return false;
     r.points.push_back({p.items[0].number, p.items[1].number});
     r.locs.push_back(p.loc);
   }
-  return r;
+  return arr.is_array();
 }
 
 // The location of byte `offset` inside a string value (best effort: TOML and XML quote it).
@@ -316,15 +316,19 @@ bool read_footprint(const SNode& t, ValidateContext& ctx, Footprint& out) {
     }
     out.crs = c->str;
     geographic = info.geographic;
-  } else if (!ctx.crs_valid && !gj) {
+  } else if (!ctx.crs_valid && !ctx.crs_given && !gj) {
     ctx.diags.error(t.key_loc, "footprint coordinates have no CRS: set 'crs' at the top of the manifest or in the footprint");
     return false;
   }
   if (poly) {
     out.origin = "polygon";
-    std::vector<RawRing> rings{ring_from_points(*poly, "polygon")};
+    std::vector<RawRing> rings(1);
+    if (!ring_from_points(*poly, "polygon", rings[0])) return false;
     if (const SNode* h = t.get("holes"))
-      for (size_t i = 0; i < h->items.size(); ++i) rings.push_back(ring_from_points(h->items[i], "hole " + std::to_string(i + 1)));
+      for (size_t i = 0; i < h->items.size(); ++i) {
+        rings.emplace_back();
+        if (!ring_from_points(h->items[i], "hole " + std::to_string(i + 1), rings.back())) return false;
+      }
     Polygon p;
     if (!make_polygon(rings, ctx, geographic, false, p)) return false;
     out.polygons.push_back(std::move(p));

@@ -104,7 +104,8 @@ struct Checker {
       const SNode& p = v.items[i];
       if (!p.is_array() || p.items.size() != 2) {
         diags.error(p.loc, what + ": point " + std::to_string(i + 1) + " must be [x, y]" +
-                               (p.is_array() ? " (has " + std::to_string(p.items.size()) + " values)" : ", not " + std::string(p.type_name())));
+                               (p.is_array() ? " (has " + std::to_string(p.items.size()) + (p.items.size() == 1 ? " value)" : " values)")
+                                             : ", not " + std::string(p.type_name())));
         continue;
       }
       for (const SNode& c : p.items)
@@ -187,11 +188,13 @@ struct Checker {
   }
 
   // Unknown keys, missing required keys, and each value against its declaration.
-  void table(const SNode& t, const TableDecl& decl, const std::string& where, const char* skip_key = nullptr) {
+  void table(const SNode& t, const TableDecl& decl, const std::string& where) {
+    std::vector<std::string> suggested;  // a misspelt key is not also reported as missing
     for (const auto& [key, v] : t.members) {
       const KeyDecl* k = decl.find(key);
       if (!k) {
         const std::string guess = suggest(key, decl.names());
+        suggested.push_back(guess);
         diags.error(v.key_loc, "unknown key '" + key + "' in " + where +
                                    (guess.empty() ? "; known keys: " + join(decl.names()) : "; did you mean '" + guess + "'?"));
         continue;
@@ -199,7 +202,7 @@ struct Checker {
       value(v, *k, where);
     }
     for (const KeyDecl& k : decl.keys)
-      if (k.required && !t.get(k.name) && (!skip_key || k.name != skip_key))
+      if (k.required && !t.get(k.name) && std::find(suggested.begin(), suggested.end(), k.name) == suggested.end())
         diags.error(t.key_loc, where + " is missing required key '" + k.name + "' (" + k.doc + ")");
   }
   static std::string join(const std::vector<std::string>& v) {
@@ -227,6 +230,7 @@ Manifest validate(const SyntaxTree& tree, const ValidateOptions& options, Diagno
   m.units = ctx.string(root, "units", "m");
   ctx.length_factor = m.units == "ft" ? 0.3048 : m.units == "us-ft" ? 1200.0 / 3937.0 : 1.0;
   if (const SNode* c = root.get("crs"); c && c->is_string()) {
+    ctx.crs_given = true;
     const CrsInfo info = describe_crs(c->str);
     if (!info.ok) {
       diags.error(c->loc, "unknown CRS '" + c->str + "' (PROJ: " + info.error + "); use an EPSG code such as EPSG:3006+5613");

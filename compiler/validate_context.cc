@@ -51,7 +51,8 @@ std::optional<std::string> ValidateContext::path(const SNode& t, const char* key
   }
   std::error_code ec;
   if (!fs::exists(p, ec)) {
-    diags.error(v->loc, std::string(what) + " '" + v->str + "' does not exist (looked for " + p.string() + ")");
+    diags.error(v->loc, std::string(what) + " '" + v->str + "' does not exist (looked for " +
+                            (fs::path(manifest_dir) / v->str).lexically_normal().string() + ")");
     return std::nullopt;
   }
   if (fs::is_directory(p, ec)) {

@@ -18,6 +18,7 @@ struct ValidateContext {
   std::string crs;             // manifest crs ("" if absent or invalid)
   bool crs_geographic = false;
   bool crs_valid = false;
+  bool crs_given = false;     // a crs key exists (even if invalid: no cascades)
   const SNode* defaults = nullptr;
 
   // The value of `key` in `t`, else in defaults when `inherit`; nullptr if absent.

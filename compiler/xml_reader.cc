@@ -234,7 +234,17 @@ bool read_xml(std::shared_ptr<const SourceFile> source, SyntaxTree& out, Diagnos
   out.syntax = "xml";
   tinyxml2::XMLDocument doc(true, tinyxml2::PRESERVE_WHITESPACE);
   if (doc.Parse(source->text.c_str(), source->text.size()) != tinyxml2::XML_SUCCESS) {
-    diags.error(Loc{source, std::max(doc.ErrorLineNum(), 1), 1}, std::string("XML syntax: ") + doc.ErrorName());
+    std::string what;
+    switch (doc.ErrorID()) {
+      case tinyxml2::XML_ERROR_MISMATCHED_ELEMENT: what = "an element is closed by the wrong end tag, or not closed"; break;
+      case tinyxml2::XML_ERROR_EMPTY_DOCUMENT: what = "the document is empty"; break;
+      case tinyxml2::XML_ERROR_PARSING_ATTRIBUTE: what = "malformed attribute (write name=\"value\")"; break;
+      case tinyxml2::XML_ERROR_PARSING_ELEMENT: what = "malformed element"; break;
+      case tinyxml2::XML_ERROR_PARSING_TEXT: what = "malformed text (escape < and & as &lt; and &amp;)"; break;
+      case tinyxml2::XML_ERROR_PARSING_COMMENT: what = "unterminated comment"; break;
+      default: what = doc.ErrorName(); break;
+    }
+    diags.error(Loc{source, std::max(doc.ErrorLineNum(), 1), 1}, "XML syntax: " + what);
     return false;
   }
   const XMLElement* root = doc.RootElement();

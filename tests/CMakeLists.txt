@@ -12,3 +12,17 @@ target_compile_definitions(r3dm_tests PRIVATE
 add_dependencies(r3dm_tests r3dm-edit)
 include(GoogleTest)
 gtest_discover_tests(r3dm_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+
+# Fuzz targets: a deterministic smoke run in every test build; libFuzzer builds with R3DM_FUZZ.
+foreach(target toml xml wkt)
+  if(R3DM_FUZZ)
+    add_executable(${target}_fuzz ${CMAKE_SOURCE_DIR}/tests/fuzz/${target}_fuzz.cc)
+    target_compile_options(${target}_fuzz PRIVATE -fsanitize=fuzzer,address,undefined)
+    target_link_options(${target}_fuzz PRIVATE -fsanitize=fuzzer,address,undefined)
+    target_link_libraries(${target}_fuzz PRIVATE r3dm_core)
+    set_target_properties(${target}_fuzz PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/fuzz)
+  endif()
+  add_executable(${target}_fuzz_smoke ${CMAKE_SOURCE_DIR}/tests/fuzz/${target}_fuzz.cc ${CMAKE_SOURCE_DIR}/tests/fuzz/smoke_main.cc)
+  target_link_libraries(${target}_fuzz_smoke PRIVATE r3dm_core)
+  add_test(NAME fuzz_smoke_${target} COMMAND ${target}_fuzz_smoke ${CMAKE_SOURCE_DIR}/tests/fuzz/corpus/${target} 200)
+endforeach()
