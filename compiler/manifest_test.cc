@@ -4,6 +4,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "compiler/edits/edit_kind.h"
 #include "compiler/footprint.h"
 #include "compiler/schema_gen.h"
 #include "compiler/validate.h"
@@ -171,6 +172,26 @@ TEST(Validate, GeoJsonFeatureWithCrs) {
   ASSERT_EQ(apron->flatten.footprint.polygons.size(), 1u);
   EXPECT_NEAR(apron->flatten.footprint.polygons[0].outer[0][0], 15.64, 0.01);  // longitude first
   EXPECT_EQ(apron->flatten.rule, HeightRule::kMean);
+}
+
+}  // namespace
+}  // namespace r3dm
+
+namespace r3dm {
+namespace {
+
+// Every declared key has its line in the docs: docs/manifest.md or the kind's page.
+TEST(Docs, EveryKeyIsDocumented) {
+  const fs::path docs = fs::path(R3DM_SOURCE_DIR) / "docs";
+  const std::string manifest = slurp(docs / "manifest.md");
+  for (const KeyDecl& k : manifest_decl().keys) EXPECT_NE(manifest.find("`" + k.name + "`"), std::string::npos) << k.name;
+  for (const KeyDecl& k : footprint_decl().keys) EXPECT_NE(manifest.find("`" + k.name + "`"), std::string::npos) << k.name;
+  for (const EditKind* kind : edit_kinds()) {
+    const fs::path page = docs / "edits" / (kind->name + ".md");
+    ASSERT_TRUE(fs::exists(page)) << page;
+    const std::string text = slurp(page);
+    for (const KeyDecl& k : kind->table.keys) EXPECT_NE(text.find("`" + k.name + "`"), std::string::npos) << kind->name << "." << k.name;
+  }
 }
 
 }  // namespace
