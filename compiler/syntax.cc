@@ -2,9 +2,9 @@
 
 namespace r3dm {
 
-const SNode* SNode::get(std::string_view key) const {
-  for (const auto& [k, v] : members)
-    if (k == key) return &v;
+const SNode* SNode::get(std::string_view name) const {
+  for (const SNode& v : members)
+    if (v.key == name) return &v;
   return nullptr;
 }
 

@@ -20,14 +20,15 @@ struct SNode {
   int64_t integer = 0;
   double number = 0;  // kFloat, and kInteger converted
   bool boolean = false;
-  std::vector<std::pair<std::string, SNode>> members;  // kTable
+  std::string key;             // the member name, for members of a table
+  std::vector<SNode> members;  // kTable, in source order
   std::vector<SNode> items;                            // kArray
 
   bool is_number() const { return type == Type::kFloat || type == Type::kInteger; }
   bool is_table() const { return type == Type::kTable; }
   bool is_array() const { return type == Type::kArray; }
   bool is_string() const { return type == Type::kString; }
-  const SNode* get(std::string_view key) const;
+  const SNode* get(std::string_view name) const;
   // "a string", "an integer", ... for messages.
   const char* type_name() const;
 };

@@ -24,12 +24,12 @@ SNode convert(const toml::node& n, const std::shared_ptr<const SourceFile>& f) {
       SNode m = convert(v, f);
       m.key_loc = loc_of(f, k.source());
       if (m.key_loc.line == 0) m.key_loc = m.loc;
-      s.members.emplace_back(std::string(k.str()), std::move(m));
+      m.key = std::string(k.str());
+      s.members.push_back(std::move(m));
     }
     // toml++ keeps keys sorted; restore source order so diagnostics and fmt follow the file.
     std::stable_sort(s.members.begin(), s.members.end(), [](const auto& a, const auto& b) {
-      return std::make_pair(a.second.key_loc.line, a.second.key_loc.col) <
-             std::make_pair(b.second.key_loc.line, b.second.key_loc.col);
+      return std::make_pair(a.key_loc.line, a.key_loc.col) < std::make_pair(b.key_loc.line, b.key_loc.col);
     });
   } else if (const toml::array* a = n.as_array()) {
     s.type = SNode::Type::kArray;

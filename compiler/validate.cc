@@ -190,7 +190,8 @@ struct Checker {
   // Unknown keys, missing required keys, and each value against its declaration.
   void table(const SNode& t, const TableDecl& decl, const std::string& where) {
     std::vector<std::string> suggested;  // a misspelt key is not also reported as missing
-    for (const auto& [key, v] : t.members) {
+    for (const SNode& v : t.members) {
+      const std::string& key = v.key;
       const KeyDecl* k = decl.find(key);
       if (!k) {
         const std::string guess = suggest(key, decl.names());

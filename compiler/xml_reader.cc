@@ -161,13 +161,14 @@ struct Reader {
   }
 
   void add_member(SNode& table, const std::string& key, SNode v) {
-    for (auto& [k, existing] : table.members)
-      if (k == key) {
+    for (const SNode& existing : table.members)
+      if (existing.key == key) {
         diags.error(v.key_loc, "duplicate key '" + key + "'");
         diags.note(existing.key_loc, "first set here");
         return;
       }
-    table.members.emplace_back(key, std::move(v));
+    v.key = key;
+    table.members.push_back(std::move(v));
   }
 
   void collect_comments(const XMLElement* e) {
