@@ -1,1 +1,4 @@
-# Benchmarks are added with the features they measure.
+# Benchmarks: built with the project, run by hand (CONTRIBUTING.md); they print ratios.
+add_executable(plan_scale_bench plan_scale_bench.cc)
+target_link_libraries(plan_scale_bench PRIVATE r3dm_core)
+target_compile_options(plan_scale_bench PRIVATE ${R3DM_WARNINGS})

@@ -8,5 +8,6 @@ int demo(int argc, char** argv);
 int validate(int argc, char** argv);
 int fmt(int argc, char** argv);
 int schema(int argc, char** argv);
+int plan(int argc, char** argv);
 
 }  // namespace r3dm::cli

@@ -1,5 +1,8 @@
 // r3dm-edit: the subcommand table, "did you mean", and nothing else.
+#include <osg/Notify>
+
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <string>
 #include <vector>
@@ -23,6 +26,7 @@ const Command kCommands[] = {
     {"validate", "check manifests: every problem at its source position", r3dm::cli::validate},
     {"fmt", "rewrite a manifest in the canonical form, or convert TOML <-> XML", r3dm::cli::fmt},
     {"schema", "print the manifest schemas (JSON Schema or XSD) generated from the key declarations", r3dm::cli::schema},
+    {"plan", "resolve a manifest against a dataset: every edit's tiles, files and nodes at every level", r3dm::cli::plan},
     {"demo", "run the main job on the procedural sample dataset", r3dm::cli::demo},
 };
 
@@ -34,6 +38,8 @@ void usage(FILE* f) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  // OSG plugins chat on stdout at NOTICE level (e.g. OBJ files without materials).
+  if (!std::getenv("OSG_NOTIFY_LEVEL")) osg::setNotifyLevel(osg::WARN);
   if (argc < 2) {
     usage(stderr);
     return r3dm::exit_code::kUsage;

@@ -11,9 +11,12 @@
 #include "cli/parse.h"
 #include "compiler/canonical.h"
 #include "compiler/coverage.h"
+#include "compiler/resolve.h"
+#include "runtime/plan.h"
 #include "compiler/schema_gen.h"
 #include "compiler/validate.h"
 #include "compiler/writer.h"
+#include "compiler/manifest.h"
 #include "runtime/dataset.h"
 
 namespace r3dm::cli {
@@ -137,6 +140,42 @@ int schema(int argc, char** argv) {
     return exit_code::kUsage;
   }
   std::fputs((json ? manifest_json_schema() : manifest_xsd()).c_str(), stdout);
+  return exit_code::kOk;
+}
+
+// The dataset a manifest is planned against: --dataset, else the manifest's own 'dataset' key.
+std::string dataset_for(const Manifest& m, const std::string& given) {
+  if (!given.empty()) return given;
+  if (m.dataset.empty()) return "";
+  return (fs::path(m.path).parent_path() / m.dataset).lexically_normal().string();
+}
+
+int plan(int argc, char** argv) {
+  CLI::App app{"Resolve a manifest against a dataset and print the plan: per edit its resolved parameters, tiles per "
+               "level, and the files and transform nodes to rewrite."};
+  app.name("r3dm-edit plan");
+  std::string file, dataset;
+  bool json = false, outside = false;
+  app.add_option("MANIFEST", file, "manifest file (.toml or .xml)")->required();
+  app.add_option("--dataset", dataset, "dataset folder (default: the manifest's 'dataset')");
+  app.add_flag("--json", json, "stable machine-readable plan (docs/plan-format.md)");
+  app.add_flag("--allow-outside-paths", outside, "as for validate");
+  if (int rc = parse(app, argc, argv); rc >= 0) return rc;
+  Diagnostics d;
+  Manifest m;
+  if (!load_manifest(file, ValidateOptions{outside}, d, m)) {
+    std::fputs(d.render().c_str(), stderr);
+    return exit_code::kFailed;
+  }
+  const std::string ds = dataset_for(m, dataset);
+  if (ds.empty()) {
+    std::fprintf(stderr, "r3dm-edit plan: no dataset: pass --dataset DIR or set 'dataset' in %s\n", file.c_str());
+    return exit_code::kUsage;
+  }
+  auto p = resolve(m, ds, d);
+  std::fputs(d.render().c_str(), stderr);
+  if (!p) return exit_code::kFailed;
+  std::fputs((json ? plan_json(*p) : plan_text(*p)).c_str(), stdout);
   return exit_code::kOk;
 }
 

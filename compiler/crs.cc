@@ -36,6 +36,13 @@ CrsInfo describe_uncached(const std::string& text) {
     }
     const PJ_TYPE t = proj_get_type(horizontal);
     info.geographic = t == PJ_TYPE_GEOGRAPHIC_2D_CRS || t == PJ_TYPE_GEOGRAPHIC_3D_CRS || t == PJ_TYPE_GEOGRAPHIC_CRS;
+    if (t == PJ_TYPE_GEOGRAPHIC_3D_CRS) info.has_vertical = true, info.vertical_name = "ellipsoidal";
+    if (proj_get_type(crs) == PJ_TYPE_COMPOUND_CRS)
+      if (PJ* v = proj_crs_get_sub_crs(ctx, crs, 1)) {
+        const char* vn = proj_get_name(v);
+        info.vertical_name = vn ? vn : "";
+        proj_destroy(v);
+      }
     if (sub) proj_destroy(sub);
   }
   if (crs) proj_destroy(crs);
@@ -69,12 +76,18 @@ CrsTransform& CrsTransform::operator=(CrsTransform&& o) noexcept {
   return *this;
 }
 
-std::unique_ptr<CrsTransform> CrsTransform::create(const std::string& from, const std::string& to, std::string* error) {
+std::unique_ptr<CrsTransform> CrsTransform::create(const std::string& from, const std::string& to, std::string* error,
+                                                   bool allow_ballpark) {
   std::unique_ptr<CrsTransform> t(new CrsTransform);
   PJ_CONTEXT* ctx = proj_context_create();
   proj_log_level(ctx, PJ_LOG_NONE);
   t->ctx_ = ctx;
-  PJ* raw = proj_create_crs_to_crs(ctx, from.c_str(), to.c_str(), nullptr);
+  PJ* src = proj_create(ctx, from.c_str());
+  PJ* dst = proj_create(ctx, to.c_str());
+  const char* no_ballpark[] = {"ALLOW_BALLPARK=NO", nullptr};
+  PJ* raw = src && dst ? proj_create_crs_to_crs_from_pj(ctx, src, dst, nullptr, allow_ballpark ? nullptr : no_ballpark) : nullptr;
+  if (src) proj_destroy(src);
+  if (dst) proj_destroy(dst);
   if (!raw) {
     const int e = proj_context_errno(ctx);
     if (error) *error = "no transformation from " + from + " to " + to + (e ? std::string(" (") + proj_context_errno_string(ctx, e) + ")" : "");

@@ -7,7 +7,8 @@ namespace r3dm {
 struct CrsInfo {
   bool ok = false;
   bool geographic = false;   // horizontal part in degrees
-  bool has_vertical = false; // a compound CRS with a vertical part
+  bool has_vertical = false; // a compound CRS with a vertical part, or geographic 3-D
+  std::string vertical_name; // the vertical part's name ("ellipsoidal" for geographic 3-D)
   std::string name;          // PROJ's name for it
   std::string error;         // when !ok
 };
@@ -31,7 +32,10 @@ class CrsTransform {
   CrsTransform(CrsTransform&&) noexcept;
   CrsTransform& operator=(CrsTransform&&) noexcept;
   // nullptr and a message when PROJ has no transformation between them.
-  static std::unique_ptr<CrsTransform> create(const std::string& from, const std::string& to, std::string* error);
+  // With allow_ballpark = false, fails unless PROJ has a real transformation (e.g. the geoid
+  // grid between two vertical datums) rather than a "ballpark" one that ignores the shift.
+  static std::unique_ptr<CrsTransform> create(const std::string& from, const std::string& to, std::string* error,
+                                              bool allow_ballpark = true);
   // Transforms points in place; false (with a message) if any point fails.
   bool apply(std::vector<std::array<double, 3>>& xyz, std::string* error) const;
 

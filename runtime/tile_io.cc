@@ -11,6 +11,8 @@
 #include <osgDB/WriteFile>
 
 #include <algorithm>
+#include <mutex>
+#include <sstream>
 #include <cfloat>
 #include <limits>
 
@@ -103,6 +105,39 @@ osg::ref_ptr<osg::Node> make_tile_file(const TileFileLayout& l) {
 }
 
 namespace {
+
+// osgDB loads plugins and serializer wrappers lazily, and that loading is not thread-safe:
+// two workers meeting .osgb at once can each fail to find the plugin. Load everything a tile
+// file needs once, by writing and reading a complete sample tile in memory.
+void preload_plugins() {
+  static std::once_flag once;
+  std::call_once(once, [] {
+    TileMesh m;
+    m.key = {1, 0, 0};
+    m.xyz = {0, 0, 0, 1, 0, 0, 0, 1, 0};
+    m.uv = {0, 0, 1, 0, 0, 1};
+    m.indices = {0, 1, 2};
+    m.texture_size = 8;
+    m.rgb.assign(8 * 8 * 3, 128);
+    TileFileLayout l;
+    l.key = m.key;
+    l.own = make_tile_transform(m);
+    l.leaves.push_back(make_tile_transform(m));
+    l.child_files.push_back("x.osgb");
+    l.radius = 1;
+    osg::ref_ptr<osg::Node> n = make_tile_file(l);
+    for (const char* ext : {"osgb", "ive", "osgt"}) {
+      osgDB::ReaderWriter* rw = osgDB::Registry::instance()->getReaderWriterForExtension(ext);
+      if (!rw) continue;
+      std::stringstream ss;
+      auto opt = osg::ref_ptr<osgDB::Options>(new osgDB::Options("WriteImageHint=IncludeData"));
+      rw->writeNode(*n, ss, opt.get());
+      ss.seekg(0);
+      rw->readNode(ss, opt.get());
+    }
+  });
+}
+
 osg::ref_ptr<osgDB::Options> options_for(const fs::path& file) {
   auto opt = make<osgDB::Options>();
   if (file.extension() == ".osgb" || file.extension() == ".osgt")
@@ -112,6 +147,7 @@ osg::ref_ptr<osgDB::Options> options_for(const fs::path& file) {
 }  // namespace
 
 Status write_node(const osg::Node& node, const fs::path& file) {
+  preload_plugins();
   osgDB::ReaderWriter::WriteResult r =
       osgDB::Registry::instance()->writeNode(node, file.string(), options_for(file).get());
   if (!r.success())
@@ -122,6 +158,7 @@ Status write_node(const osg::Node& node, const fs::path& file) {
 }
 
 Result<osg::ref_ptr<osg::Node>> read_node(const fs::path& file) {
+  preload_plugins();
   std::error_code ec;
   if (!fs::is_regular_file(file, ec)) return Status::error(file.string() + ": no such file");
   osgDB::ReaderWriter::ReadResult r =
