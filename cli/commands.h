@@ -9,5 +9,6 @@ int validate(int argc, char** argv);
 int fmt(int argc, char** argv);
 int schema(int argc, char** argv);
 int plan(int argc, char** argv);
+int build(int argc, char** argv);
 
 }  // namespace r3dm::cli

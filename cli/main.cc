@@ -27,6 +27,7 @@ const Command kCommands[] = {
     {"fmt", "rewrite a manifest in the canonical form, or convert TOML <-> XML", r3dm::cli::fmt},
     {"schema", "print the manifest schemas (JSON Schema or XSD) generated from the key declarations", r3dm::cli::schema},
     {"plan", "resolve a manifest against a dataset: every edit's tiles, files and nodes at every level", r3dm::cli::plan},
+    {"build", "bake a manifest's edits through every level of detail into a new dataset", r3dm::cli::build},
     {"demo", "run the main job on the procedural sample dataset", r3dm::cli::demo},
 };
 

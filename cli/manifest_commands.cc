@@ -5,13 +5,16 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <thread>
 
 #include "cli/commands.h"
 #include "cli/exit_codes.h"
 #include "cli/parse.h"
 #include "compiler/canonical.h"
 #include "compiler/coverage.h"
+#include "cli/progress.h"
 #include "compiler/resolve.h"
+#include "runtime/executor.h"
 #include "runtime/plan.h"
 #include "compiler/schema_gen.h"
 #include "compiler/validate.h"
@@ -176,6 +179,64 @@ int plan(int argc, char** argv) {
   std::fputs(d.render().c_str(), stderr);
   if (!p) return exit_code::kFailed;
   std::fputs((json ? plan_json(*p) : plan_text(*p)).c_str(), stdout);
+  return exit_code::kOk;
+}
+
+int build(int argc, char** argv) {
+  CLI::App app{"Bake a manifest's edits through every level of detail into a new dataset at --out (staged, then "
+               "published by rename; the source dataset is only read)."};
+  app.name("r3dm-edit build");
+  std::string file, dataset, out;
+  int jobs = int(std::max(1u, std::thread::hardware_concurrency()));
+  bool quiet = false, outside = false;
+  app.add_option("MANIFEST", file, "manifest file (.toml or .xml)")->required();
+  app.add_option("--dataset", dataset, "source dataset (default: the manifest's 'dataset')");
+  app.add_option("--out", out, "output dataset folder (replaced if it is a previous build output)")->required();
+  app.add_option("-j,--jobs", jobs, "worker threads (the output is identical for any value)")->check(CLI::Range(1, 256));
+  app.add_flag("-q,--quiet", quiet, "no progress output");
+  app.add_flag("--allow-outside-paths", outside, "as for validate");
+  if (int rc = parse(app, argc, argv); rc >= 0) return rc;
+  Diagnostics d;
+  Manifest m;
+  if (!load_manifest(file, ValidateOptions{outside}, d, m)) {
+    std::fputs(d.render().c_str(), stderr);
+    return exit_code::kFailed;
+  }
+  const std::string ds = dataset_for(m, dataset);
+  if (ds.empty()) {
+    std::fprintf(stderr, "r3dm-edit build: no dataset: pass --dataset DIR or set 'dataset' in %s\n", file.c_str());
+    return exit_code::kUsage;
+  }
+  auto p = resolve(m, ds, d);
+  std::fputs(d.render().c_str(), stderr);
+  if (!p) return exit_code::kFailed;
+  for (const PlanEdit& e : p->edits)
+    if (e.kind == "model")
+      std::fprintf(stderr, "r3dm-edit build: warning: model '%s' is not placed: model insertion is not implemented in this "
+                           "version (its clear_footprint, if any, is applied)\n", e.id.c_str());
+  BuildOptions o;
+  o.out = out;
+  o.jobs = jobs;
+  ProgressPrinter progress(quiet);
+  o.progress = progress.fn();
+  // Test hook: end the process abruptly after N rewritten files, as a kill would.
+  if (const char* n = std::getenv("R3DM_TEST_ABORT_AFTER_FILES")) {
+    const size_t limit = size_t(std::atoll(n));
+    o.after_file = [limit](size_t done) {
+      if (done >= limit) std::_Exit(137);
+    };
+  }
+  auto r = r3dm::build(*p, o);
+  progress.finish();
+  if (!r.ok()) {
+    std::fprintf(stderr, "r3dm-edit build: error: %s\n", r.status().message().c_str());
+    return exit_code::kRuntime;
+  }
+  std::printf("build: %zu file(s) rewritten, %zu linked, %zu copied; tiles rewritten per level:", r->files_rewritten,
+              r->files_linked, r->files_copied);
+  for (const auto& [lv, n] : r->tiles_per_level) std::printf(" %d:%zu", lv, n);
+  std::printf("; %zu vertices moved, %zu triangles added; %.2f s\nthe edited dataset is in %s\n", r->vertices_moved,
+              r->triangles_added, r->seconds, fs::absolute(out).string().c_str());
   return exit_code::kOk;
 }
 

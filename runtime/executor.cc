@@ -1,0 +1,404 @@
+#include "runtime/executor.h"
+
+#include <osg/Geode>
+#include <osg/Geometry>
+#include <osg/PagedLOD>
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <mutex>
+#include <set>
+#include <thread>
+
+#include "runtime/fsutil.h"
+#include "runtime/json.h"
+#include "runtime/kernels/boundary_insert.h"
+#include "runtime/kernels/height_ops.h"
+#include "runtime/kernels/propagate.h"
+#include "runtime/sha256.h"
+#include "runtime/tile_io.h"
+#include "runtime/version.h"
+
+namespace r3dm {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+HeightOp make_op(const PlanEdit& e) {
+  HeightOp op;
+  op.kind = e.kind == "offset" ? HeightOp::Kind::kOffset : HeightOp::Kind::kFlatten;
+  for (const PlanPolygon& p : e.polygons) {
+    op.outers.push_back(p.outer);
+    op.holes.push_back(p.holes);
+  }
+  op.blend = e.blend;
+  op.a = e.plane_a, op.b = e.plane_b, op.c = e.plane_c;
+  op.dz = e.dz;
+  op.mode = e.mode == "cut" ? HeightOp::Mode::kCut : e.mode == "fill" ? HeightOp::Mode::kFill : HeightOp::Mode::kBoth;
+  return op;
+}
+
+std::vector<std::vector<std::array<double, 2>>> rings_of(const PlanEdit& e) {
+  std::vector<std::vector<std::array<double, 2>>> r;
+  for (const PlanPolygon& p : e.polygons) {
+    r.push_back(p.outer);
+    for (const auto& h : p.holes) r.push_back(h);
+  }
+  return r;
+}
+
+// A tile's terrain, in world coordinates, with what is needed to write it back.
+struct TileWork {
+  TileMesh original;        // as read
+  WorldMesh mesh;           // being edited
+  size_t moved = 0;         // original vertices whose z changed
+  size_t added_triangles = 0;
+};
+
+TileWork load_work(const TileMesh& m) {
+  TileWork w;
+  w.original = m;
+  for (size_t v = 0; v < m.vertex_count(); ++v)
+    w.mesh.add(m.anchor[0] + double(m.xyz[3 * v]), m.anchor[1] + double(m.xyz[3 * v + 1]), m.anchor[2] + double(m.xyz[3 * v + 2]),
+               m.uv.empty() ? 0.f : m.uv[2 * v], m.uv.empty() ? 0.f : m.uv[2 * v + 1]);
+  w.mesh.tri = m.indices;
+  return w;
+}
+
+// Splits along the edit's boundaries where they cross the tile (with a margin), then applies
+// `z_of` to every vertex the edit may touch.
+template <class ZFn>
+void edit_tile(TileWork& w, const PlanEdit& e, const HeightOp& op, const std::array<double, 4>& tile_box, ZFn z_of) {
+  for (const auto& s : boundary_segments(rings_of(e), e.blend)) {
+    const double x0 = std::min(s[0][0], s[1][0]), x1 = std::max(s[0][0], s[1][0]);
+    const double y0 = std::min(s[0][1], s[1][1]), y1 = std::max(s[0][1], s[1][1]);
+    if (x1 < tile_box[0] || x0 > tile_box[2] || y1 < tile_box[1] || y0 > tile_box[3]) continue;
+    insert_segment(w.mesh, s[0], s[1]);
+  }
+  for (size_t v = 0; v < w.mesh.size(); ++v) {
+    if (!op.touches(w.mesh.x[v], w.mesh.y[v])) continue;
+    w.mesh.z[v] = z_of(w.mesh.x[v], w.mesh.y[v], w.mesh.z[v]);
+  }
+}
+
+// Writes the edited arrays back into the transform's terrain Geometry. Original vertices keep
+// their exact float values unless their height changed.
+void store(TileWork& w, osg::MatrixTransform& t) {
+  const TileMesh& o = w.original;
+  osg::Geometry* g = nullptr;
+  osg::Geode* geode = t.getChild(0)->asGeode();
+  for (unsigned i = 0; i < geode->getNumDrawables() && !g; ++i)
+    if (geode->getDrawable(i)->getName() == kTerrainGeometryName) g = geode->getDrawable(i)->asGeometry();
+  if (!g) g = geode->getDrawable(0)->asGeometry();
+  const size_t n = w.mesh.size(), n0 = o.vertex_count();
+  auto* v = new osg::Vec3Array(unsigned(n));
+  auto* uv = new osg::Vec2Array(unsigned(n));
+  for (size_t i = 0; i < n; ++i) {
+    if (i < n0) {
+      const float z = float(w.mesh.z[i] - o.anchor[2]);
+      (*v)[i].set(o.xyz[3 * i], o.xyz[3 * i + 1], w.mesh.z[i] == o.anchor[2] + double(o.xyz[3 * i + 2]) ? o.xyz[3 * i + 2] : z);
+      if ((*v)[i].z() != o.xyz[3 * i + 2]) ++w.moved;
+    } else {
+      (*v)[i].set(float(w.mesh.x[i] - o.anchor[0]), float(w.mesh.y[i] - o.anchor[1]), float(w.mesh.z[i] - o.anchor[2]));
+    }
+    (*uv)[i].set(w.mesh.u[i], w.mesh.v[i]);
+  }
+  g->setVertexArray(v);
+  if (!o.uv.empty()) g->setTexCoordArray(0, uv, osg::Array::BIND_PER_VERTEX);
+  g->removePrimitiveSet(0, g->getNumPrimitiveSets());
+  g->addPrimitiveSet(new osg::DrawElementsUInt(GL_TRIANGLES, w.mesh.tri.begin(), w.mesh.tri.end()));
+  g->dirtyBound();
+  w.added_triangles = w.mesh.tri.size() / 3 - o.indices.size() / 3;
+}
+
+Box3 local_bounds(const osg::MatrixTransform& t) {
+  auto m = read_tile_mesh(t);
+  return m.ok() ? m->bounds() : Box3{};
+}
+
+struct FileResult {
+  Status status;
+  std::map<TileKey, Box3> boxes;  // new local bounds of every rewritten transform
+  std::map<int, size_t> tiles;
+  size_t moved = 0, added = 0;
+  double zlo = 1e300, zhi = -1e300;
+  std::string sha_in, sha_out, sha_desc_in, sha_desc_out;
+};
+
+struct Executor {
+  const Plan& plan;
+  const BuildOptions& opt;
+  fs::path src, staging;
+  std::vector<HeightOp> ops;
+  std::map<size_t, std::unique_ptr<DeltaField>> deltas;  // per non-direct edit
+  std::map<TileKey, TileWork> leaves;                    // phase 1 results
+  std::map<TileKey, Box3> child_boxes;                   // rewritten, for parents' descriptors
+  std::map<TileKey, std::pair<double, double>> child_z;  // world z range of a rewritten subtree
+  std::set<size_t> skip;                                 // edits this executor does not apply
+
+  std::array<double, 4> tile_box(const TileKey& k, double margin) const {
+    const TileGrid& g = plan.info.grid;
+    return {g.min_x(k) - margin, g.min_y(k) - margin, g.max_x(k) + margin, g.max_y(k) + margin};
+  }
+
+  // Phase 1: every finest-level tile of the plan, edited in order; snapshots for propagation.
+  Status leaves_phase() {
+    std::map<TileKey, std::vector<size_t>> leaf_edits;
+    std::map<TileKey, std::string> leaf_file;
+    for (const PlanFile& f : plan.files)
+      for (const PlanTile& t : f.tiles)
+        if (t.key.level == plan.info.grid.leaf_level) leaf_edits[t.key] = t.edits, leaf_file[t.key] = f.path;
+    std::map<std::string, osg::ref_ptr<osg::Node>> files;
+    for (const auto& [k, path] : leaf_file)
+      if (!files.count(path)) {
+        auto n = read_node(src / path);
+        if (!n.ok()) return n.status();
+        files[path] = *n;
+      }
+    for (size_t i = 0; i < plan.edits.size(); ++i)
+      if (plan.edits[i].propagate != "direct") deltas[i] = std::make_unique<DeltaField>();
+    // Sequential over tiles in key order: deterministic, and leaves are cheap next to I/O.
+    for (const auto& [k, edits] : leaf_edits) {
+      auto ts = find_transforms(files[leaf_file[k]].get());
+      auto it = ts.find(k.name());
+      if (it == ts.end()) return Status::error(leaf_file[k] + ": transform " + k.name() + " not found (the plan does not match the dataset)");
+      auto mesh = read_tile_mesh(*it->second);
+      if (!mesh.ok()) return Status::error(leaf_file[k] + ": " + mesh.status().message());
+      TileWork w = load_work(*mesh);
+      const auto box = tile_box(k, 1e-9);
+      for (size_t e : edits) {
+        if (skip.count(e)) continue;
+        const bool snap = deltas.count(e) > 0;
+        WorldMesh before;
+        if (snap) before = w.mesh;
+        edit_tile(w, plan.edits[e], ops[e], box, [&](double x, double y, double z) { return ops[e].apply(x, y, z); });
+        if (snap) deltas[e]->add_tile(k.x, k.y, before, w.mesh);
+      }
+      leaves.emplace(k, std::move(w));
+    }
+    const TileGrid& g = plan.info.grid;
+    for (auto& [e, d] : deltas) d->finish(g.tile_size(g.leaf_level), g.origin_x, g.origin_y);
+    return {};
+  }
+
+  FileResult file_job(const PlanFile& f) {
+    FileResult r;
+    const fs::path in = src / f.path, out = staging / f.path;
+    r.sha_in = sha256_file(in);
+    auto node = read_node(in);
+    if (!node.ok()) {
+      r.status = node.status();
+      return r;
+    }
+    auto ts = find_transforms(node->get());
+    for (const PlanTile& t : f.tiles) {
+      auto it = ts.find(t.node);
+      if (it == ts.end()) {
+        r.status = Status::error(f.path + ": transform " + t.node + " not found (the plan does not match the dataset)");
+        return r;
+      }
+      TileWork local;
+      TileWork* w = nullptr;
+      if (t.key.level == plan.info.grid.leaf_level) {
+        w = &leaves.at(t.key);
+      } else {
+        auto mesh = read_tile_mesh(*it->second);
+        if (!mesh.ok()) {
+          r.status = Status::error(f.path + ": " + mesh.status().message());
+          return r;
+        }
+        local = load_work(*mesh);
+        w = &local;
+        const auto box = tile_box(t.key, 1e-9);
+        for (size_t e : t.edits) {
+          if (skip.count(e)) continue;
+          const PlanEdit& pe = plan.edits[e];
+          if (pe.propagate == "direct" || !deltas.count(e))
+            edit_tile(*w, pe, ops[e], box, [&](double x, double y, double z) { return ops[e].apply(x, y, z); });
+          else
+            edit_tile(*w, pe, ops[e], box, [&](double x, double y, double z) { return z + deltas.at(e)->sample(pe.propagate, x, y); });
+        }
+      }
+      TileWork copy = *w;  // leaves are shared read-only between jobs
+      store(copy, *it->second);
+      r.moved += copy.moved;
+      r.added += copy.added_triangles;
+      r.tiles[t.key.level] += 1;
+      const Box3 b = local_bounds(*it->second);
+      r.boxes[t.key] = b;
+      r.zlo = std::min(r.zlo, copy.original.anchor[2] + b.min[2]);
+      r.zhi = std::max(r.zhi, copy.original.anchor[2] + b.max[2]);
+    }
+    // Descriptor: own box, children's boxes (leaves here, or rewritten child files).
+    auto desc = read_descriptor(src / plan.info.descriptor_path(f.key));
+    if (!desc.ok()) {
+      r.status = desc.status();
+      return r;
+    }
+    r.sha_desc_in = sha256_file(src / plan.info.descriptor_path(f.key));
+    double zlo = desc->translate[2] + desc->bbox.min[2], zhi = desc->translate[2] + desc->bbox.max[2];
+    if (auto b = r.boxes.find(f.key); b != r.boxes.end()) desc->bbox = b->second;
+    zlo = std::min(zlo, desc->translate[2] + desc->bbox.min[2]);
+    zhi = std::max(zhi, desc->translate[2] + desc->bbox.max[2]);
+    for (DescriptorLevel& c : desc->children) {
+      auto k = TileKey::parse(c.name);
+      if (!k) continue;
+      if (auto b = r.boxes.find(*k); b != r.boxes.end()) c.bbox = b->second;
+      else if (auto cb = child_boxes.find(*k); cb != child_boxes.end()) c.bbox = cb->second;
+      zlo = std::min(zlo, c.translate[2] + c.bbox.min[2]);
+      zhi = std::max(zhi, c.translate[2] + c.bbox.max[2]);
+      if (auto cz = child_z.find(*k); cz != child_z.end()) zlo = std::min(zlo, cz->second.first), zhi = std::max(zhi, cz->second.second);
+    }
+    r.zlo = zlo, r.zhi = zhi;
+    // The PagedLOD's bounding sphere follows the new height range.
+    if (auto* plod = dynamic_cast<osg::PagedLOD*>(node->get())) {
+      const double s = plan.info.grid.tile_size(f.key.level);
+      const double radius = 0.5 * std::sqrt(2 * s * s + (zhi - zlo) * (zhi - zlo));
+      const osg::Vec3d c = plod->getCenter();
+      plod->setCenter(osg::Vec3d(c.x(), c.y(), 0.5 * (zlo + zhi)));
+      plod->setRadius(float(radius));
+      const float range = float(kLodRangeFactor * radius);
+      for (unsigned i = 0; i < plod->getNumRanges(); ++i) {
+        if (plod->getMaxRange(i) >= FLT_MAX) plod->setRange(i, range, FLT_MAX);
+        else plod->setRange(i, 0.0f, range);
+      }
+    }
+    std::error_code ec;
+    fs::create_directories(out.parent_path(), ec);
+    if (Status s = write_node(**node, out); !s.ok()) {
+      r.status = s;
+      return r;
+    }
+    const fs::path dout = staging / plan.info.descriptor_path(f.key);
+    if (Status s = write_descriptor(dout, *desc); !s.ok()) {
+      r.status = s;
+      return r;
+    }
+    r.sha_out = sha256_file(out);
+    r.sha_desc_out = sha256_file(dout);
+    return r;
+  }
+};
+
+Status link_or_copy(const fs::path& from, const fs::path& to, BuildSummary& sum) {
+  std::error_code ec;
+  fs::create_directories(to.parent_path(), ec);
+  fs::create_hard_link(from, to, ec);
+  if (!ec) {
+    ++sum.files_linked;
+    return {};
+  }
+  fs::copy_file(from, to, fs::copy_options::overwrite_existing, ec);
+  if (ec) return Status::error(to.string() + ": cannot link or copy from the source: " + ec.message());
+  ++sum.files_copied;
+  return {};
+}
+
+}  // namespace
+
+Result<BuildSummary> build(const Plan& plan, const BuildOptions& opt) {
+  const auto t0 = std::chrono::steady_clock::now();
+  const fs::path src = plan.dataset;
+  if (opt.out.empty()) return Status::error("--out is required");
+  if (path_within(opt.out, src)) return Status::error(opt.out.string() + ": the output must not be inside the source dataset " + src.string());
+  if (path_within(src, opt.out)) return Status::error(opt.out.string() + ": the output must not contain the source dataset " + src.string());
+  std::error_code ec;
+  if (fs::exists(opt.out, ec) && !fs::exists(opt.out / "r3dm-edit.lock", ec))
+    return Status::error(opt.out.string() + ": exists and is not an r3dm-edit build output (no r3dm-edit.lock); choose another --out");
+  Executor x{plan, opt, src, staging_path(opt.out), {}, {}, {}, {}, {}, {}};
+  if (Status s = prepare_staging(x.staging); !s.ok()) return s;
+  for (const PlanEdit& e : plan.edits) x.ops.push_back(make_op(e));
+  // Model insertion (issue 6) is not part of this executor yet: the plan's model edits are
+  // reported by the caller and skipped here; their clear_footprint flattens do run.
+  for (size_t i = 0; i < plan.edits.size(); ++i)
+    if (plan.edits[i].kind == "model") x.skip.insert(i);
+  if (Status s = x.leaves_phase(); !s.ok()) return s;
+
+  BuildSummary sum;
+  std::set<std::string> rewritten;
+  for (const PlanFile& f : plan.files) {
+    rewritten.insert(f.path);
+    rewritten.insert(plan.info.descriptor_path(f.key));
+  }
+  // Untouched files: hard links into the staging tree.
+  for (auto it = fs::recursive_directory_iterator(src, ec); !ec && it != fs::recursive_directory_iterator(); it.increment(ec)) {
+    if (!it->is_regular_file(ec)) continue;
+    const std::string rel = fs::relative(it->path(), src).generic_string();
+    if (rel == "dataset.xml" || rel == "r3dm-edit.lock" || rewritten.count(rel)) continue;
+    if (Status s = link_or_copy(it->path(), x.staging / rel, sum); !s.ok()) return s;
+  }
+  // Rewritten files, finest file level first (a descriptor lists its children's new boxes).
+  std::map<std::string, std::array<std::string, 4>> hashes;  // path -> in, out, desc in, desc out
+  size_t done = 0;
+  double zlo = plan.info.extent.min[2], zhi = plan.info.extent.max[2];
+  std::mutex mu;
+  for (int L = plan.info.grid.leaf_level - 1; L >= plan.info.root_level; --L) {
+    std::vector<const PlanFile*> jobs;
+    for (const PlanFile& f : plan.files)
+      if (f.key.level == L) jobs.push_back(&f);
+    std::vector<FileResult> results(jobs.size());
+    std::atomic<size_t> next{0};
+    auto worker = [&] {
+      for (size_t i; (i = next.fetch_add(1)) < jobs.size();) {
+        results[i] = x.file_job(*jobs[i]);
+        std::lock_guard<std::mutex> lock(mu);
+        ++done;
+        if (opt.progress) opt.progress("build", done, plan.files.size());
+        if (opt.after_file) opt.after_file(done);
+      }
+    };
+    std::vector<std::thread> pool;
+    for (int t = 1; t < std::min<int>(opt.jobs, int(jobs.size())); ++t) pool.emplace_back(worker);
+    worker();
+    for (auto& t : pool) t.join();
+    for (size_t i = 0; i < jobs.size(); ++i) {
+      FileResult& r = results[i];
+      if (!r.status.ok()) return r.status;
+      for (const auto& [k, b] : r.boxes) x.child_boxes[k] = b;
+      x.child_z[jobs[i]->key] = {r.zlo, r.zhi};
+      for (const auto& [lv, n] : r.tiles) sum.tiles_per_level[lv] += n;
+      sum.vertices_moved += r.moved;
+      sum.triangles_added += r.added;
+      zlo = std::min(zlo, r.zlo), zhi = std::max(zhi, r.zhi);
+      hashes[jobs[i]->path] = {r.sha_in, r.sha_out, "", ""};
+      hashes[plan.info.descriptor_path(jobs[i]->key)] = {r.sha_desc_in, r.sha_desc_out, "", ""};
+    }
+  }
+  sum.files_rewritten = plan.files.size();
+  DatasetInfo info = plan.info;
+  info.extent.min[2] = zlo;
+  info.extent.max[2] = zhi;
+  if (Status s = write_dataset_info(x.staging / "dataset.xml", info); !s.ok()) return s;
+  // The lock file: what was read and written, by content.
+  JsonWriter j;
+  j.begin_object();
+  j.key("tool").value(std::string("r3dm-edit ") + version());
+  j.key("manifest").value(fs::path(plan.manifest).filename().string());
+  j.key("manifest_sha256").value(plan.manifest_hash);
+  j.key("plan_sha256").value(plan.hash);
+  j.key("inputs").begin_object();
+  j.key("dataset.xml").value(sha256_file(src / "dataset.xml"));
+  for (const auto& [path, h] : hashes) j.key(path).value(h[0]);
+  for (const PlanEdit& e : plan.edits)
+    if (!e.model_file.empty()) j.key(e.model_file).value(sha256_file(e.model_file));
+  j.end_object();
+  j.key("outputs").begin_object();
+  j.key("dataset.xml").value(sha256_file(x.staging / "dataset.xml"));
+  for (const auto& [path, h] : hashes) j.key(path).value(h[1]);
+  j.end_object();
+  j.end_object();
+  {
+    FILE* f = std::fopen((x.staging / "r3dm-edit.lock").c_str(), "wb");
+    if (!f) return Status::error((x.staging / "r3dm-edit.lock").string() + ": cannot write");
+    std::fputs(j.str().c_str(), f);
+    std::fclose(f);
+  }
+  if (Status s = publish(x.staging, opt.out, true); !s.ok()) return s;
+  sum.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return sum;
+}
+
+}  // namespace r3dm

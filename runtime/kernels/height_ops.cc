@@ -1,0 +1,63 @@
+#include "runtime/kernels/height_ops.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace r3dm {
+
+namespace {
+using Ring = std::vector<std::array<double, 2>>;
+
+bool in_ring(double x, double y, const Ring& r) {
+  bool in = false;
+  for (size_t i = 0, j = r.size() - 1; i < r.size(); j = i++)
+    if ((r[i][1] > y) != (r[j][1] > y) && x < (r[j][0] - r[i][0]) * (y - r[i][1]) / (r[j][1] - r[i][1]) + r[i][0]) in = !in;
+  return in;
+}
+double dist2_ring(double x, double y, const Ring& r) {
+  double best = 1e300;
+  for (size_t i = 0; i < r.size(); ++i) {
+    const auto& p = r[i];
+    const auto& q = r[(i + 1) % r.size()];
+    const double dx = q[0] - p[0], dy = q[1] - p[1], l2 = dx * dx + dy * dy;
+    const double t = l2 > 0 ? std::clamp(((x - p[0]) * dx + (y - p[1]) * dy) / l2, 0.0, 1.0) : 0.0;
+    const double ex = p[0] + t * dx - x, ey = p[1] + t * dy - y;
+    best = std::min(best, ex * ex + ey * ey);
+  }
+  return best;
+}
+}  // namespace
+
+double HeightOp::weight(double x, double y) const {
+  double d2 = 1e300;
+  for (size_t p = 0; p < outers.size(); ++p) {
+    bool inside = in_ring(x, y, outers[p]);
+    for (const Ring& h : holes[p]) inside = inside && !in_ring(x, y, h);
+    if (inside) return 1.0;
+    if (blend > 0) {
+      d2 = std::min(d2, dist2_ring(x, y, outers[p]));
+      for (const Ring& h : holes[p]) d2 = std::min(d2, dist2_ring(x, y, h));
+    }
+  }
+  if (blend <= 0 || d2 >= blend * blend) return 0.0;
+  const double t = 1.0 - std::sqrt(d2) / blend;
+  return t * t * (3 - 2 * t);
+}
+
+double HeightOp::apply(double x, double y, double z) const {
+  const double w = weight(x, y);
+  if (w <= 0) return z;
+  if (kind == Kind::kOffset) return w == 1.0 ? z + dz : z + w * dz;
+  const double t = a * x + b * y + c;
+  if ((mode == Mode::kCut && t >= z) || (mode == Mode::kFill && t <= z)) return z;
+  return w == 1.0 ? t : z + w * (t - z);
+}
+
+std::array<double, 4> HeightOp::bounds() const {
+  std::array<double, 4> r{1e300, 1e300, -1e300, -1e300};
+  for (const Ring& o : outers)
+    for (const auto& p : o) r = {std::min(r[0], p[0]), std::min(r[1], p[1]), std::max(r[2], p[0]), std::max(r[3], p[1])};
+  return {r[0] - blend, r[1] - blend, r[2] + blend, r[3] + blend};
+}
+
+}  // namespace r3dm

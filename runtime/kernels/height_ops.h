@@ -1,0 +1,29 @@
+#pragma once
+// Height operators of flatten and offset edits, evaluated at world positions: weight 1 inside
+// the footprint, a C1 smoothstep across the blend band, 0 beyond (where z is left untouched).
+#include <array>
+#include <vector>
+
+namespace r3dm {
+
+struct HeightOp {
+  enum class Kind { kFlatten, kOffset } kind = Kind::kFlatten;
+  // Polygons: outer rings counter-clockwise, holes clockwise, not closed.
+  std::vector<std::vector<std::array<double, 2>>> outers;
+  std::vector<std::vector<std::vector<std::array<double, 2>>>> holes;  // per polygon
+  double blend = 0;
+  double a = 0, b = 0, c = 0;  // flatten target z = a x + b y + c
+  double dz = 0;               // offset
+  enum class Mode { kBoth, kCut, kFill } mode = Mode::kBoth;
+
+  // 1 inside, smoothstep(1 - d / blend) at distance d < blend outside, else 0.
+  double weight(double x, double y) const;
+  // The edited height; returns z itself (bit for bit) where the weight is 0.
+  double apply(double x, double y, double z) const;
+  // Whether (x, y) is inside the region the operator may change (footprint + blend).
+  bool touches(double x, double y) const { return weight(x, y) > 0; }
+  // xmin ymin xmax ymax of footprint + blend.
+  std::array<double, 4> bounds() const;
+};
+
+}  // namespace r3dm

@@ -1,0 +1,222 @@
+// build end to end on the small procedural dataset: heights at every level, bit-identity
+// outside, no cracks, all propagation modes, determinism, and a killed build.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+
+#include "compiler/resolve.h"
+#include "compiler/validate.h"
+#include "runtime/executor.h"
+#include "runtime/inspect.h"
+#include "runtime/kernels/height_ops.h"
+#include "runtime/synth/synth.h"
+#include "runtime/tile_io.h"
+#include "tests/test_util.h"
+
+namespace r3dm {
+namespace {
+
+namespace fs = std::filesystem;
+
+const char* kManifest = R"(schema_version = 1
+crs = "EPSG:3006+5613"
+
+[[edit]]
+id = "pad"
+kind = "flatten"
+height = 70.0
+blend = 6.0
+
+[edit.footprint]
+polygon = [[536870.5, 6475040.5], [536930.5, 6475047.0], [536925.0, 6475101.5], [536880.0, 6475090.0]]
+
+[[edit]]
+id = "dyke"
+kind = "offset"
+dz = 2.5
+
+[edit.footprint]
+polygon = [[536990.0, 6475150.0], [537060.0, 6475150.0], [537060.0, 6475170.0], [536990.0, 6475170.0]]
+)";
+
+class Build : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    dir_ = new fs::path(test::temp_dir("build"));
+    ASSERT_TRUE(synth(test::small_options(*dir_ / "src")).ok());
+  }
+  static void TearDownTestSuite() { delete dir_; }
+
+  static Plan make_plan(const std::string& text, const std::string& name = "m.toml") {
+    std::ofstream(*dir_ / name) << text;
+    Diagnostics d;
+    Manifest m;
+    EXPECT_TRUE(load_manifest((*dir_ / name).string(), {}, d, m)) << d.render();
+    auto p = resolve(m, (*dir_ / "src").string(), d);
+    EXPECT_TRUE(p) << d.render();
+    return *p;
+  }
+  static fs::path run(const Plan& p, const std::string& out, int jobs = 1) {
+    BuildOptions o;
+    o.out = *dir_ / out;
+    o.jobs = jobs;
+    auto r = build(p, o);
+    EXPECT_TRUE(r.ok()) << r.status().message();
+    return o.out;
+  }
+  // Every transform of a level with its mesh, from a dataset.
+  static std::map<TileKey, TileMesh> level_meshes(const fs::path& ds, int level) {
+    std::map<TileKey, TileMesh> out;
+    auto info = Dataset::open(ds);
+    for (const auto& e : fs::recursive_directory_iterator(ds)) {
+      if (e.path().extension() != ".osgb") continue;
+      auto n = read_node(e.path());
+      for (auto& [name, t] : find_transforms(n->get())) {
+        auto k = TileKey::parse(name);
+        if (k && k->level == level) out[*k] = *read_tile_mesh(*t);
+      }
+    }
+    return out;
+  }
+  static std::string problems(const fs::path& ds) {
+    auto r = inspect(ds, true);
+    if (!r.ok()) return r.status().message();
+    std::string s;
+    for (const Problem& p : r->problems) s += p.file + " " + p.node + ": " + p.message + "\n";
+    return s;
+  }
+  static fs::path* dir_;
+};
+fs::path* Build::dir_ = nullptr;
+
+TEST_F(Build, FinestLevelHeightsAndBitIdentityOutside) {
+  const Plan p = make_plan(kManifest);
+  const fs::path out = run(p, "out");
+  EXPECT_EQ(problems(out), "");  // links, names, descriptors, and no cracks at any level
+  HeightOp pad, dyke;
+  pad.outers = {p.edits[0].polygons[0].outer};
+  pad.holes = {{}};
+  pad.blend = 6;
+  dyke.outers = {p.edits[1].polygons[0].outer};
+  dyke.holes = {{}};
+  const auto before = level_meshes(*dir_ / "src", 15), after = level_meshes(out, 15);
+  size_t inside = 0, raised = 0, outside = 0;
+  for (const auto& [k, a] : after) {
+    const TileMesh& b = before.at(k);
+    ASSERT_GE(a.vertex_count(), b.vertex_count());
+    for (size_t v = 0; v < a.vertex_count(); ++v) {
+      const double x = a.anchor[0] + a.xyz[3 * v], y = a.anchor[1] + a.xyz[3 * v + 1], z = a.anchor[2] + a.xyz[3 * v + 2];
+      if (pad.weight(x, y) == 1.0) {
+        EXPECT_LE(std::fabs(z - 70.0), 1e-3) << k.name() << " vertex " << v;
+        ++inside;
+      }
+      if (v >= b.vertex_count()) continue;  // vertices added on the boundaries
+      // Original vertices keep their x, y, u, v; outside every edit, their z bit for bit.
+      EXPECT_EQ(std::memcmp(&a.xyz[3 * v], &b.xyz[3 * v], 2 * sizeof(float)), 0);
+      EXPECT_EQ(std::memcmp(&a.uv[2 * v], &b.uv[2 * v], 2 * sizeof(float)), 0);
+      if (dyke.weight(x, y) == 1.0) {
+        EXPECT_EQ(a.xyz[3 * v + 2], float(double(b.xyz[3 * v + 2]) + 2.5)) << "offset adds exactly dz";
+        ++raised;
+      } else if (pad.weight(x, y) == 0.0 && dyke.weight(x, y) == 0.0) {
+        EXPECT_EQ(std::memcmp(&a.xyz[3 * v + 2], &b.xyz[3 * v + 2], sizeof(float)), 0) << k.name() << " vertex " << v;
+        ++outside;
+      }
+    }
+  }
+  EXPECT_GT(inside, 20u);
+  EXPECT_GT(raised, 0u);
+  EXPECT_GT(outside, 100u);
+  // Files of tiles outside every influence region are byte-identical (hard links).
+  const auto src = test::read_tree(*dir_ / "src"), dst = test::read_tree(out);
+  std::set<std::string> rewritten;
+  for (const PlanFile& f : p.files) rewritten.insert(f.path), rewritten.insert(p.info.descriptor_path(f.key));
+  size_t same = 0;
+  for (const auto& [path, bytes] : src) {
+    if (rewritten.count(path) || path == "dataset.xml") continue;
+    ASSERT_TRUE(dst.count(path)) << path;
+    EXPECT_TRUE(dst.at(path) == bytes) << path;
+    ++same;
+  }
+  EXPECT_GT(same, 0u);
+  EXPECT_TRUE(dst.count("r3dm-edit.lock"));
+  EXPECT_NE(dst.at("r3dm-edit.lock").find(p.hash), std::string::npos);
+}
+
+TEST_F(Build, EveryLevelFollowsAndModesAgree) {
+  std::map<std::string, std::map<TileKey, TileMesh>> coarse;
+  for (const std::string mode : {"direct", "raycast", "nearest", "linear"}) {
+    std::string text = kManifest;
+    text.insert(text.find("blend = 6.0"), "propagate = \"" + mode + "\"\n");
+    const fs::path out = run(make_plan(text, mode + ".toml"), "out-" + mode);
+    EXPECT_EQ(problems(out), "") << mode;
+    coarse[mode] = level_meshes(out, 14);
+  }
+  auto info = Dataset::open(*dir_ / "src");
+  const double d14 = info->info.grid.tile_size(14) / info->info.grid_cells;  // level 14 sample spacing
+  const double tol = info->info.tin_error * d14 * 2;                          // that level's TIN error, both surfaces
+  HeightOp pad;
+  pad.outers = {make_plan(kManifest).edits[0].polygons[0].outer};
+  pad.holes = {{}};
+  size_t checked = 0;
+  for (const auto& [k, m] : coarse["direct"])
+    for (size_t v = 0; v < m.vertex_count(); ++v) {
+      const double x = m.anchor[0] + m.xyz[3 * v], y = m.anchor[1] + m.xyz[3 * v + 1];
+      if (pad.weight(x, y) < 1.0) continue;
+      EXPECT_NEAR(m.xyz[3 * v + 2], 70.0, 1e-3) << "direct: the operator itself at level 14";
+      for (const std::string mode : {"raycast", "nearest", "linear"}) {
+        const TileMesh& o = coarse[mode].at(k);
+        // Same boundaries inserted: same vertex order at this level.
+        ASSERT_EQ(o.vertex_count(), m.vertex_count()) << mode;
+        EXPECT_NEAR(o.xyz[3 * v + 2], 70.0, tol) << mode << " at " << x << ", " << y;
+      }
+      ++checked;
+    }
+  EXPECT_GT(checked, 4u);
+  // nearest and linear are the same method (the kd-tree is only faster).
+  for (const auto& [k, m] : coarse["nearest"]) EXPECT_EQ(m.xyz, coarse["linear"].at(k).xyz);
+}
+
+TEST_F(Build, DeterministicForAnyJobCount) {
+  const Plan p = make_plan(kManifest);
+  const auto a = test::read_tree(run(p, "j1", 1)), b = test::read_tree(run(p, "j2", 2)), c = test::read_tree(run(p, "j2b", 2));
+  ASSERT_EQ(a.size(), b.size());
+  for (const auto& [path, bytes] : a) {
+    EXPECT_TRUE(b.at(path) == bytes) << path << " differs between -j1 and -j2";
+    EXPECT_TRUE(c.at(path) == bytes) << path << " differs between two runs";
+  }
+}
+
+TEST_F(Build, KilledBuildLeavesThePreviousOutputAndRerunMatches) {
+  const fs::path m = *dir_ / "kill.toml";
+  std::ofstream(m) << kManifest;
+  const std::string cli = std::string(R3DM_CLI) + " build -q " + m.string() + " --dataset " + (*dir_ / "src").string();
+  std::string out;
+  ASSERT_EQ(test::run(cli + " --out " + (*dir_ / "whole").string(), &out), 0) << out;
+  // A previous output at --out, then a build killed after two files.
+  ASSERT_EQ(test::run(cli + " --out " + (*dir_ / "killed").string(), &out), 0) << out;
+  const auto previous = test::read_tree(*dir_ / "killed");
+  EXPECT_NE(test::run("R3DM_TEST_ABORT_AFTER_FILES=2 " + cli + " --out " + (*dir_ / "killed").string(), &out), 0);
+  EXPECT_TRUE(test::read_tree(*dir_ / "killed") == previous) << "the killed build touched the previous output";
+  ASSERT_EQ(test::run(cli + " --out " + (*dir_ / "killed").string(), &out), 0) << out;
+  EXPECT_TRUE(test::read_tree(*dir_ / "killed") == test::read_tree(*dir_ / "whole"));
+}
+
+TEST_F(Build, RefusesOutputsInsideTheSourceAndForeignFolders) {
+  const Plan p = make_plan(kManifest);
+  BuildOptions o;
+  o.out = *dir_ / "src" / "out";
+  auto r = build(p, o);
+  ASSERT_FALSE(r.ok());
+  EXPECT_NE(r.status().message().find("inside the source"), std::string::npos);
+  fs::create_directories(*dir_ / "mine");
+  std::ofstream(*dir_ / "mine" / "notes.txt") << "keep";
+  o.out = *dir_ / "mine";
+  EXPECT_FALSE(build(p, o).ok());
+  EXPECT_TRUE(fs::exists(*dir_ / "mine" / "notes.txt"));
+}
+
+}  // namespace
+}  // namespace r3dm
