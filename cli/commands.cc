@@ -118,14 +118,17 @@ int inspect(int argc, char** argv) {
 }
 
 int demo(int argc, char** argv) {
-  CLI::App app{"The main job on the procedural sample dataset: synth, then inspect --check."};
+  CLI::App app{"The main job on the procedural sample dataset: synth, inspect --check, validate, plan and build "
+               "the airfield example (edits/airfield.toml), inspect --check the result."};
   app.name("r3dm-edit demo");
-  std::string work = "build/demo";
+  std::string work = "build/demo", manifest = "edits/airfield.toml";
   int jobs = 2;
-  app.add_option("--work", work, "folder for the demo's dataset and outputs");
+  app.add_option("--work", work, "folder for the demo's datasets");
+  app.add_option("--manifest", manifest, "the edit manifest to build");
   app.add_option("-j,--jobs", jobs, "worker threads");
   if (int rc = parse(app, argc, argv); rc >= 0) return rc;
-  const fs::path dataset = fs::path(work) / "dataset";
+  const fs::path dataset = fs::path(work) / "dataset", edited = fs::path(work) / "edited";
+  std::printf("== 1. synth: the procedural sample dataset\n");
   SynthOptions o;
   o.out = dataset;
   o.force = true;
@@ -140,16 +143,37 @@ int demo(int argc, char** argv) {
   }
   print_synth_summary(*s, dataset);
   auto r = r3dm::inspect(dataset, true);
-  if (!r.ok()) {
-    std::fprintf(stderr, "demo: inspect failed: %s\n", r.status().message().c_str());
+  if (!r.ok() || !r->problems.empty()) {
+    std::fprintf(stderr, "demo: the synthesized dataset fails inspect --check\n");
+    return exit_code::kFailed;
+  }
+  std::printf("\n== 2. inspect --check\n");
+  std::fputs(format_report(*r, dataset).c_str(), stdout);
+  std::printf("check: ok\n");
+  std::printf("\n== 3. validate, plan, build %s\n", manifest.c_str());
+  std::string jobs_text = std::to_string(jobs);
+  std::vector<std::string> v_args = {"validate", manifest, "--dataset", dataset.string()};
+  std::vector<std::string> p_args = {"plan", manifest, "--dataset", dataset.string()};
+  std::vector<std::string> b_args = {"build", manifest, "--dataset", dataset.string(), "--out", edited.string(), "-j", jobs_text};
+  auto call = [](int (*fn)(int, char**), std::vector<std::string> args) {
+    std::vector<char*> av;
+    for (std::string& a : args) av.push_back(a.data());
+    return fn(int(av.size()), av.data());
+  };
+  if (int rc = call(validate, v_args); rc != 0) return rc;
+  if (int rc = call(plan, p_args); rc != 0) return rc;
+  if (int rc = call(build, b_args); rc != 0) return rc;
+  auto e = r3dm::inspect(edited, true);
+  if (!e.ok()) {
+    std::fprintf(stderr, "demo: inspect of the edited dataset failed: %s\n", e.status().message().c_str());
     return exit_code::kRuntime;
   }
-  std::fputs(format_report(*r, dataset).c_str(), stdout);
-  print_problems(*r);
-  std::printf("check: %s\n", r->problems.empty() ? "ok" : "FAILED");
-  std::printf("\nThe demo dataset is in %s (open %s in osgviewer).\n", fs::absolute(dataset).string().c_str(),
-              (fs::absolute(dataset) / r->info.file_path(r->info.roots.front())).string().c_str());
-  return r->problems.empty() ? exit_code::kOk : exit_code::kFailed;
+  print_problems(*e);
+  std::printf("\n== 4. inspect --check of the edited dataset: %s\n", e->problems.empty() ? "ok" : "FAILED");
+  std::printf("\nThe sample dataset is in %s\nThe edited dataset is in %s\n(open %s in osgviewer)\n",
+              fs::absolute(dataset).string().c_str(), fs::absolute(edited).string().c_str(),
+              (fs::absolute(edited) / e->info.file_path(e->info.roots.front())).string().c_str());
+  return e->problems.empty() ? exit_code::kOk : exit_code::kFailed;
 }
 
 }  // namespace r3dm::cli
