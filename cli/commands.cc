@@ -11,6 +11,7 @@
 #include "cli/progress.h"
 #include "runtime/dataset.h"
 #include "runtime/inspect.h"
+#include "runtime/snapshot.h"
 #include "runtime/synth/synth.h"
 
 namespace r3dm::cli {
@@ -115,6 +116,26 @@ int inspect(int argc, char** argv) {
     if (check) std::printf("check: %s\n", r->problems.empty() ? "ok" : (std::to_string(r->problems.size()) + " problem(s)").c_str());
   }
   return r->problems.empty() ? exit_code::kOk : exit_code::kFailed;
+}
+
+int snapshot(int argc, char** argv) {
+  CLI::App app{"Write a top-down hillshade PNG of one level of a dataset: how the before/after pictures in docs/ are made."};
+  app.name("r3dm-edit snapshot");
+  std::string dir, out;
+  std::vector<double> bbox;
+  SnapshotOptions o;
+  app.add_option("DATASET", dir, "dataset folder")->required();
+  app.add_option("--out", out, "PNG file to write")->required();
+  app.add_option("--level", o.level, "level to draw (default: the finest)");
+  app.add_option("--bbox", bbox, "xmin ymin xmax ymax in the dataset CRS (default: the whole extent)")->expected(4);
+  app.add_option("--pixel", o.pixel, "metres per pixel");
+  if (int rc = parse(app, argc, argv); rc >= 0) return rc;
+  if (!bbox.empty()) o.bbox = {bbox[0], bbox[1], bbox[2], bbox[3]};
+  if (Status s = r3dm::snapshot(dir, o, out); !s.ok()) {
+    std::fprintf(stderr, "r3dm-edit snapshot: error: %s\n", s.message().c_str());
+    return exit_code::kRuntime;
+  }
+  return exit_code::kOk;
 }
 
 int demo(int argc, char** argv) {

@@ -10,5 +10,6 @@ int fmt(int argc, char** argv);
 int schema(int argc, char** argv);
 int plan(int argc, char** argv);
 int build(int argc, char** argv);
+int snapshot(int argc, char** argv);
 
 }  // namespace r3dm::cli

@@ -142,8 +142,8 @@ std::vector<std::array<P2, 2>> boundary_segments(const std::vector<std::vector<P
       const double turn = (b[0] - a[0]) * (c[1] - b[1]) - (b[1] - a[1]) * (c[0] - b[0]);
       if (turn <= 0) continue;  // concave corner: the parallel edges overlap inside the band
       double a1 = std::atan2(n1[1], n1[0]), a2 = std::atan2(n2[1], n2[0]);
-      while (a2 > a1) a2 -= 2 * M_PI;  // convex corners turn the normal clockwise
-      const int steps = std::max(1, int(std::ceil((a1 - a2) / arc_step)));
+      while (a2 < a1) a2 += 2 * M_PI;  // at a convex (left) turn the normal turns left too
+      const int steps = std::max(1, int(std::ceil((a2 - a1) / arc_step)));
       P2 prev{b[0] + blend * n1[0], b[1] + blend * n1[1]};
       for (int s = 1; s <= steps; ++s) {
         const double ang = a1 + (a2 - a1) * s / steps;
