@@ -220,3 +220,64 @@ TEST_F(Build, RefusesOutputsInsideTheSourceAndForeignFolders) {
 
 }  // namespace
 }  // namespace r3dm
+
+namespace r3dm {
+namespace {
+
+// A real DEM in international feet: the manifest is in EPSG:2994 (feet) too, the dataset in
+// the same projection converted to metres; PROJ does the conversion.
+TEST(BuildReal, AutzenFeetFlatten) {
+  const std::string dem = test::shared_data("autzen/autzen_trim_dsm_3ft.tif");
+  if (dem.empty()) GTEST_SKIP() << "../shared/data not present";
+  const fs::path dir = test::temp_dir("build_autzen");
+  SynthOptions o;
+  o.out = dir / "src";
+  o.dem = dem;
+  o.texture_size = 32;
+  o.jobs = 2;
+  ASSERT_TRUE(synth(o).ok());
+  std::ofstream(dir / "m.toml") << "schema_version = 1\ncrs = \"EPSG:2994\"\n\n[[edit]]\nid = \"field\"\nkind = \"flatten\"\n"
+                                   "height = \"median\"\nblend = 3.0\n\n[edit.footprint]\npolygon = [[636500.0, 849150.0], "
+                                   "[636700.0, 849150.0], [636700.0, 849300.0], [636500.0, 849300.0]]\n";
+  Diagnostics d;
+  Manifest m;
+  ASSERT_TRUE(load_manifest((dir / "m.toml").string(), {}, d, m)) << d.render();
+  auto p = resolve(m, o.out.string(), d);
+  ASSERT_TRUE(p) << d.render();
+  // 200 ft = 60.96 m: the footprint arrives in metres.
+  const auto& ring = p->edits[0].polygons[0].outer;
+  double w = 0;
+  for (const auto& q : ring) w = std::max(w, q[0] - ring[0][0]);
+  EXPECT_NEAR(w, 60.96, 1e-3);
+  BuildOptions bo;
+  bo.out = dir / "out";
+  bo.jobs = 2;
+  ASSERT_TRUE(build(*p, bo).ok());
+  auto r = inspect(bo.out, true);
+  ASSERT_TRUE(r.ok());
+  std::string probs;
+  for (const Problem& pr : r->problems) probs += pr.file + " " + pr.node + ": " + pr.message + "\n";
+  EXPECT_EQ(probs, "");
+  HeightOp op;
+  op.outers = {ring};
+  op.holes = {{}};
+  size_t inside = 0;
+  for (const auto& e : fs::recursive_directory_iterator(bo.out)) {
+    if (e.path().extension() != ".osgb") continue;
+    auto n = read_node(e.path());
+    for (auto& [name, t] : find_transforms(n->get())) {
+      auto k = TileKey::parse(name);
+      if (!k || k->level != 15) continue;
+      auto mesh = read_tile_mesh(*t);
+      for (size_t v = 0; v < mesh->vertex_count(); ++v)
+        if (op.weight(mesh->anchor[0] + mesh->xyz[3 * v], mesh->anchor[1] + mesh->xyz[3 * v + 1]) == 1.0) {
+          EXPECT_NEAR(mesh->xyz[3 * v + 2], p->edits[0].plane_c, 1e-3);
+          ++inside;
+        }
+    }
+  }
+  EXPECT_GT(inside, 10u);
+}
+
+}  // namespace
+}  // namespace r3dm
