@@ -210,10 +210,6 @@ int build(int argc, char** argv) {
   auto p = resolve(m, ds, d);
   std::fputs(d.render().c_str(), stderr);
   if (!p) return exit_code::kFailed;
-  for (const PlanEdit& e : p->edits)
-    if (e.kind == "model")
-      std::fprintf(stderr, "r3dm-edit build: warning: model '%s' is not placed: model insertion is not implemented in this "
-                           "version (its clear_footprint, if any, is applied)\n", e.id.c_str());
   BuildOptions o;
   o.out = out;
   o.jobs = jobs;

@@ -512,7 +512,9 @@ struct Resolver {
       }
       add(std::move(c), ed.loc, out);
     }
-    if (!tiles(e, coarsest, ed.loc)) return false;
+    // Tiles of every level: levels coarser than min_level get no geometry, but their bounds
+    // (PagedLOD spheres, descriptor boxes) must still contain the model's finer copies.
+    if (!tiles(e, ds.info.root_level, ed.loc)) return false;
     add(std::move(e), ed.loc, out);
     return true;
   }

@@ -17,6 +17,7 @@
 #include "runtime/kernels/boundary_insert.h"
 #include "runtime/kernels/height_ops.h"
 #include "runtime/kernels/propagate.h"
+#include "runtime/model_pieces.h"
 #include "runtime/sha256.h"
 #include "runtime/tile_io.h"
 #include "runtime/version.h"
@@ -114,9 +115,18 @@ void store(TileWork& w, osg::MatrixTransform& t) {
   w.added_triangles = w.mesh.tri.size() / 3 - o.indices.size() / 3;
 }
 
-Box3 local_bounds(const osg::MatrixTransform& t) {
-  auto m = read_tile_mesh(t);
-  return m.ok() ? m->bounds() : Box3{};
+// Local bounds of every Geometry under a transform: terrain and inserted models.
+Box3 local_bounds(osg::MatrixTransform& t) {
+  Box3 b;
+  b.min = {1e300, 1e300, 1e300};
+  b.max = {-1e300, -1e300, -1e300};
+  osg::Geode* geode = t.getChild(0)->asGeode();
+  for (unsigned i = 0; geode && i < geode->getNumDrawables(); ++i)
+    if (const osg::Geometry* g = geode->getDrawable(i)->asGeometry())
+      if (const auto* v = dynamic_cast<const osg::Vec3Array*>(g->getVertexArray()))
+        for (const osg::Vec3& p : *v)
+          for (int k = 0; k < 3; ++k) b.min[size_t(k)] = std::min(b.min[size_t(k)], double(p[k])), b.max[size_t(k)] = std::max(b.max[size_t(k)], double(p[k]));
+  return b;
 }
 
 struct FileResult {
@@ -137,7 +147,8 @@ struct Executor {
   std::map<TileKey, TileWork> leaves;                    // phase 1 results
   std::map<TileKey, Box3> child_boxes;                   // rewritten, for parents' descriptors
   std::map<TileKey, std::pair<double, double>> child_z;  // world z range of a rewritten subtree
-  std::set<size_t> skip;                                 // edits this executor does not apply
+  std::set<size_t> skip;                                 // edits that are not height operators
+  std::map<size_t, std::map<int, std::vector<ModelPiece>>> models;  // per model edit, per level
 
   std::array<double, 4> tile_box(const TileKey& k, double margin) const {
     const TileGrid& g = plan.info.grid;
@@ -226,6 +237,20 @@ struct Executor {
       store(copy, *it->second);
       r.moved += copy.moved;
       r.added += copy.added_triangles;
+      // Inserted models go into the tile's single Geode, one named Geometry per piece.
+      osg::Geode* geode = it->second->getChild(0)->asGeode();
+      const TileGrid& g = plan.info.grid;
+      for (size_t e : t.edits) {
+        auto m = models.find(e);
+        if (m == models.end()) continue;
+        auto lv = m->second.find(t.key.level);
+        if (lv == m->second.end()) continue;  // coarser than min_level: bounds only
+        for (auto& geom : pieces_in_tile(lv->second, g.min_x(t.key), g.min_y(t.key), g.max_x(t.key), g.max_y(t.key),
+                                         copy.original.anchor, "r3dm-edit:" + plan.edits[e].id)) {
+          r.added += geom->getPrimitiveSet(0)->getNumIndices() / 3;
+          geode->addDrawable(geom.get());
+        }
+      }
       r.tiles[t.key.level] += 1;
       const Box3 b = local_bounds(*it->second);
       r.boxes[t.key] = b;
@@ -308,13 +333,23 @@ Result<BuildSummary> build(const Plan& plan, const BuildOptions& opt) {
   std::error_code ec;
   if (fs::exists(opt.out, ec) && !fs::exists(opt.out / "r3dm-edit.lock", ec))
     return Status::error(opt.out.string() + ": exists and is not an r3dm-edit build output (no r3dm-edit.lock); choose another --out");
-  Executor x{plan, opt, src, staging_path(opt.out), {}, {}, {}, {}, {}, {}};
+  Executor x{plan, opt, src, staging_path(opt.out), {}, {}, {}, {}, {}, {}, {}};
   if (Status s = prepare_staging(x.staging); !s.ok()) return s;
   for (const PlanEdit& e : plan.edits) x.ops.push_back(make_op(e));
-  // Model insertion (issue 6) is not part of this executor yet: the plan's model edits are
-  // reported by the caller and skipped here; their clear_footprint flattens do run.
-  for (size_t i = 0; i < plan.edits.size(); ++i)
-    if (plan.edits[i].kind == "model") x.skip.insert(i);
+  // Models: placed once, then one simplified copy per coarser level down to min_level.
+  for (size_t i = 0; i < plan.edits.size(); ++i) {
+    const PlanEdit& e = plan.edits[i];
+    if (e.kind != "model") continue;
+    x.skip.insert(i);  // not a height operator
+    auto pieces = load_model_pieces(e.model_file, e.placement);
+    if (!pieces.ok()) return Status::error("model '" + e.id + "': " + pieces.status().message());
+    auto& levels = x.models[i];
+    levels[plan.info.grid.leaf_level] = std::move(*pieces);
+    for (int L = plan.info.grid.leaf_level - 1; L >= e.min_level; --L) {
+      const double err = e.simplify_error > 0 ? e.simplify_error * std::ldexp(1.0, plan.info.grid.leaf_level - L) : plan.info.resolution(L);
+      levels[L] = simplify_pieces(levels[L + 1], e.simplify_ratio, err);
+    }
+  }
   if (Status s = x.leaves_phase(); !s.ok()) return s;
 
   BuildSummary sum;
@@ -325,7 +360,7 @@ Result<BuildSummary> build(const Plan& plan, const BuildOptions& opt) {
   }
   // Untouched files: hard links into the staging tree.
   for (auto it = fs::recursive_directory_iterator(src, ec); !ec && it != fs::recursive_directory_iterator(); it.increment(ec)) {
-    if (!it->is_regular_file(ec)) continue;
+    if (!it->is_regular_file(ec)) continue;  // (osgDB plugins for models were loaded above, single-threaded)
     const std::string rel = fs::relative(it->path(), src).generic_string();
     if (rel == "dataset.xml" || rel == "r3dm-edit.lock" || rewritten.count(rel)) continue;
     if (Status s = link_or_copy(it->path(), x.staging / rel, sum); !s.ok()) return s;

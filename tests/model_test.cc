@@ -1,0 +1,237 @@
+// Model insertion: placement, orientation, per-level simplified copies, terrain untouched,
+// models across tile corners, bounds that contain them.
+#include <gtest/gtest.h>
+#include <osg/Geode>
+#include <osg/Geometry>
+#include <osg/PagedLOD>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "compiler/resolve.h"
+#include "compiler/validate.h"
+#include "runtime/executor.h"
+#include "runtime/inspect.h"
+#include "runtime/synth/synth.h"
+#include "runtime/tile_io.h"
+#include "tests/test_util.h"
+
+namespace r3dm {
+namespace {
+
+namespace fs = std::filesystem;
+
+struct Placed {
+  std::map<int, size_t> triangles;  // per level, summed over tiles
+  std::map<int, size_t> tiles;      // tiles holding a piece, per level
+  double x0 = 1e300, y0 = 1e300, z0 = 1e300, x1 = -1e300, y1 = -1e300, z1 = -1e300;  // finest level, world
+  std::vector<std::array<double, 3>> finest;  // world vertices at the finest level
+  double max_normal_error = 0;
+};
+
+Placed collect(const fs::path& ds, const std::string& id) {
+  Placed p;
+  auto info = Dataset::open(ds);
+  for (const auto& e : fs::recursive_directory_iterator(ds)) {
+    if (e.path().extension() != ".osgb") continue;
+    auto n = read_node(e.path());
+    for (osg::MatrixTransform* t : find_transforms_all(n->get())) {
+      auto k = TileKey::parse(t->getName());
+      const osg::Vec3d a = t->getMatrix().getTrans();
+      osg::Geode* g = t->getChild(0)->asGeode();
+      bool any = false;
+      for (unsigned i = 0; i < g->getNumDrawables(); ++i) {
+        osg::Geometry* geom = g->getDrawable(i)->asGeometry();
+        if (!geom || geom->getName() != "r3dm-edit:" + id) continue;
+        any = true;
+        p.triangles[k->level] += geom->getPrimitiveSet(0)->getNumIndices() / 3;
+        if (const auto* nv = dynamic_cast<const osg::Vec3Array*>(geom->getNormalArray()))
+          for (const osg::Vec3& q : *nv) p.max_normal_error = std::max(p.max_normal_error, std::fabs(double(q.length()) - 1));
+        if (k->level != info->info.grid.leaf_level) continue;
+        for (const osg::Vec3& q : *static_cast<const osg::Vec3Array*>(geom->getVertexArray())) {
+          const double x = a.x() + q.x(), y = a.y() + q.y(), z = a.z() + q.z();
+          p.finest.push_back({x, y, z});
+          p.x0 = std::min(p.x0, x), p.x1 = std::max(p.x1, x), p.y0 = std::min(p.y0, y), p.y1 = std::max(p.y1, y);
+          p.z0 = std::min(p.z0, z), p.z1 = std::max(p.z1, z);
+        }
+      }
+      p.tiles[k->level] += any;
+    }
+  }
+  return p;
+}
+
+class Models : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    dir_ = new fs::path(test::temp_dir("models"));
+    ASSERT_TRUE(synth(test::small_options(*dir_ / "src")).ok());
+    const fs::path models = fs::path(R3DM_SOURCE_DIR) / "edits/models";
+    fs::copy_file(models / "arrow_tower.obj", *dir_ / "arrow_tower.obj");
+    fs::copy_file(models / "arrow_tower.mtl", *dir_ / "arrow_tower.mtl");
+    // The same tower written y-up (OBJ/glTF convention): (x, up, -north).
+    std::ifstream in(models / "arrow_tower.obj");
+    std::ofstream out(*dir_ / "tower_yup.obj");
+    for (std::string line; std::getline(in, line);) {
+      if (line.rfind("v ", 0) == 0) {
+        double x, y, z;
+        std::sscanf(line.c_str(), "v %lf %lf %lf", &x, &y, &z);
+        out << "v " << x << " " << z << " " << -y << "\n";
+      } else if (line.rfind("mtllib", 0) != 0 && line.rfind("usemtl", 0) != 0) {
+        out << line << "\n";
+      }
+    }
+  }
+  static void TearDownTestSuite() { delete dir_; }
+
+  static Plan plan(const std::string& edit) {
+    std::ofstream(*dir_ / "m.toml") << "schema_version = 1\ncrs = \"EPSG:3006+5613\"\n\n" << edit;
+    Diagnostics d;
+    Manifest m;
+    EXPECT_TRUE(load_manifest((*dir_ / "m.toml").string(), {}, d, m)) << d.render();
+    auto p = resolve(m, (*dir_ / "src").string(), d);
+    EXPECT_TRUE(p) << d.render();
+    return *p;
+  }
+  static fs::path run(const Plan& p, const std::string& name) {
+    BuildOptions o;
+    o.out = *dir_ / name;
+    o.jobs = 2;
+    auto r = build(p, o);
+    EXPECT_TRUE(r.ok()) << r.status().message();
+    return o.out;
+  }
+  static std::string tower(const std::string& id, double x, double y, double heading, const std::string& extra = "") {
+    std::ostringstream s;
+    s.precision(12);
+    s << "[[edit]]\nid = \"" << id << "\"\nkind = \"model\"\nsource = \"arrow_tower.obj\"\nposition = [" << x << ", " << y
+      << ", 80.0]\nheading = " << heading << "\nanchor = \"base-center\"\n" << extra;
+    return s.str();
+  }
+  static fs::path* dir_;
+};
+fs::path* Models::dir_ = nullptr;
+
+TEST_F(Models, PlacementAndHeading) {
+  const Plan p = plan(tower("east", 536900.0, 6475100.0, 90.0) + "\n" + tower("north", 537000.0, 6475200.0, 0.0));
+  const fs::path out = run(p, "heading");
+  // The tower spans x -6..16, y -6..6, z 0..30; base-center moves x by -5. At heading 90 the
+  // model's +x (its wing) points grid east, at 0 grid north.
+  const Placed e = collect(out, "east"), n = collect(out, "north");
+  EXPECT_NEAR(e.x0, 536900.0 - 11, 0.01);
+  EXPECT_NEAR(e.x1, 536900.0 + 11, 0.01);
+  EXPECT_NEAR(e.y0, 6475100.0 - 6, 0.01);
+  EXPECT_NEAR(e.y1, 6475100.0 + 6, 0.01);
+  EXPECT_NEAR(e.z0, 80.0, 0.01);
+  EXPECT_NEAR(e.z1, 110.0, 0.01);
+  EXPECT_NEAR(n.y1, 6475200.0 + 11, 0.01);  // the wing tip north
+  EXPECT_NEAR(n.x1, 537000.0 + 6, 0.01);
+  EXPECT_LT(e.max_normal_error, 1e-5);
+  auto r = inspect(out, true);
+  ASSERT_TRUE(r.ok());
+  EXPECT_TRUE(r->problems.empty()) << r->problems[0].file << ": " << r->problems[0].message;
+}
+
+TEST_F(Models, YUpModelMatchesZUp) {
+  std::string y = tower("y", 536900.0, 6475100.0, 30.0, "up_axis = \"y\"\n");
+  y.replace(y.find("arrow_tower.obj"), 15, "tower_yup.obj");
+  const Placed a = collect(run(plan(tower("z", 536900.0, 6475100.0, 30.0)), "zup"), "z");
+  const Placed b = collect(run(plan(y), "yup"), "y");
+  EXPECT_NEAR(a.x0, b.x0, 1e-3);
+  EXPECT_NEAR(a.x1, b.x1, 1e-3);
+  EXPECT_NEAR(a.y0, b.y0, 1e-3);
+  EXPECT_NEAR(a.y1, b.y1, 1e-3);
+  EXPECT_NEAR(a.z1, b.z1, 1e-3);
+}
+
+TEST_F(Models, AcrossATileCornerAndBoundsContainIt) {
+  // (536896, 6475072) is the corner of four finest tiles.
+  const Plan p = plan(tower("corner", 536896.0 + 5, 6475072.0, 90.0));
+  const fs::path out = run(p, "corner");
+  const Placed c = collect(out, "corner");
+  EXPECT_EQ(c.tiles.at(15), 4u);
+  EXPECT_NEAR(c.x0, 536896.0 - 6, 0.01);
+  EXPECT_NEAR(c.x1, 536896.0 + 16, 0.01);
+  // Every PagedLOD on the way from the root contains the whole model.
+  auto info = Dataset::open(out);
+  for (int L = info->info.root_level; L < info->info.grid.leaf_level; ++L) {
+    const TileKey k = info->info.grid.key_at(L, 536896.0, 6475072.0);
+    auto n = read_node(info->file(k));
+    ASSERT_TRUE(n.ok());
+    auto* plod = dynamic_cast<osg::PagedLOD*>(n->get());
+    ASSERT_NE(plod, nullptr);
+    for (const auto& v : c.finest) {
+      const TileKey vk = info->info.grid.key_at(L, v[0], v[1]);
+      if (vk != k) continue;
+      const double d = (osg::Vec3d(v[0], v[1], v[2]) - osg::Vec3d(plod->getCenter())).length();
+      EXPECT_LE(d, plod->getRadius() + 0.5) << "level " << L;
+    }
+  }
+  auto r = inspect(out, true);
+  ASSERT_TRUE(r.ok());
+  EXPECT_TRUE(r->problems.empty()) << r->problems[0].file << ": " << r->problems[0].message;
+}
+
+TEST_F(Models, TerrainUntouchedWithoutClearFootprint) {
+  const Plan p = plan(tower("t", 536950.0, 6475130.0, 45.0));
+  const fs::path out = run(p, "terrain");
+  for (const PlanFile& f : p.files) {
+    auto a = read_node(*dir_ / "src" / f.path), b = read_node(out / f.path);
+    for (auto& [name, t] : find_transforms(a->get())) {
+      auto ma = read_tile_mesh(*t), mb = read_tile_mesh(*find_transforms(b->get()).at(name));
+      EXPECT_EQ(ma->xyz, mb->xyz) << name;
+      EXPECT_EQ(ma->uv, mb->uv) << name;
+      EXPECT_EQ(ma->indices, mb->indices) << name;
+    }
+  }
+}
+
+TEST(ModelsReal, PartDieuLevelsHalveDownToMinLevel) {
+  const std::string obj = test::shared_data("part_dieu/tour_part_dieu_0.obj");
+  if (obj.empty()) GTEST_SKIP() << "../shared/data not present";
+  const fs::path dir = test::temp_dir("partdieu");
+  SynthOptions o;
+  o.out = dir / "src";
+  o.levels = 4;
+  o.texture_size = 32;
+  o.extent = std::array<double, 4>{536576.0, 6474752.0, 537088.0, 6475264.0};
+  ASSERT_TRUE(synth(o).ok());
+  fs::copy_file(obj, dir / "tower.obj");
+  std::ofstream(dir / "m.toml") << "schema_version = 1\ncrs = \"EPSG:3006+5613\"\n\n[[edit]]\nid = \"pd\"\nkind = \"model\"\n"
+                                   "source = \"tower.obj\"\nposition = [536830.0, 6475010.0, \"terrain\"]\nanchor = \"base-center\"\n"
+                                   "min_level = 13\n";
+  Diagnostics d;
+  Manifest m;
+  ASSERT_TRUE(load_manifest((dir / "m.toml").string(), {}, d, m)) << d.render();
+  auto p = resolve(m, o.out.string(), d);
+  ASSERT_TRUE(p) << d.render();
+  BuildOptions bo;
+  bo.out = dir / "out";
+  bo.jobs = 2;
+  ASSERT_TRUE(build(*p, bo).ok());
+  const Placed pl = collect(bo.out, "pd");
+  ASSERT_TRUE(pl.triangles.count(15) && pl.triangles.count(14) && pl.triangles.count(13));
+  EXPECT_EQ(pl.triangles.count(12), 0u) << "levels coarser than min_level carry no copy";
+  EXPECT_GE(pl.triangles.at(15), 1100u);  // LOD0: 1176 faces, split into tiles
+  EXPECT_LE(pl.triangles.at(14), pl.triangles.at(15) / 2 + 12);
+  EXPECT_LE(pl.triangles.at(13), pl.triangles.at(14) / 2 + 12);
+  // The placed height range is the model's own z range (z up, metres): nothing rotated it.
+  double zmin = 1e300, zmax = -1e300;
+  std::ifstream f(obj);
+  for (std::string line; std::getline(f, line);)
+    if (line.rfind("v ", 0) == 0) {
+      double x, y, z;
+      std::sscanf(line.c_str(), "v %lf %lf %lf", &x, &y, &z);
+      zmin = std::min(zmin, z), zmax = std::max(zmax, z);
+    }
+  EXPECT_NEAR(pl.z1 - pl.z0, zmax - zmin, 0.01);
+  EXPECT_GT(zmax, 157.0);  // the real 158 m skyscraper
+  auto r = inspect(bo.out, true);
+  ASSERT_TRUE(r.ok());
+  EXPECT_TRUE(r->problems.empty()) << r->problems[0].file << ": " << r->problems[0].message;
+}
+
+}  // namespace
+}  // namespace r3dm
