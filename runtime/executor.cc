@@ -71,9 +71,11 @@ TileWork load_work(const TileMesh& m) {
 
 // Splits along the edit's boundaries where they cross the tile (with a margin), then applies
 // `z_of` to every vertex the edit may touch.
+// The blend band's outer edge is inserted at the finest level only: coarser TINs follow the
+// footprint's own edge, which keeps their triangle counts (and draw cost) close to the original.
 template <class ZFn>
-void edit_tile(TileWork& w, const PlanEdit& e, const HeightOp& op, const std::array<double, 4>& tile_box, ZFn z_of) {
-  for (const auto& s : boundary_segments(rings_of(e), e.blend)) {
+void edit_tile(TileWork& w, const PlanEdit& e, const HeightOp& op, const std::array<double, 4>& tile_box, bool finest, ZFn z_of) {
+  for (const auto& s : boundary_segments(rings_of(e), finest ? e.blend : 0.0)) {
     const double x0 = std::min(s[0][0], s[1][0]), x1 = std::max(s[0][0], s[1][0]);
     const double y0 = std::min(s[0][1], s[1][1]), y1 = std::max(s[0][1], s[1][1]);
     if (x1 < tile_box[0] || x0 > tile_box[2] || y1 < tile_box[1] || y0 > tile_box[3]) continue;
@@ -185,7 +187,7 @@ struct Executor {
         const bool snap = deltas.count(e) > 0;
         WorldMesh before;
         if (snap) before = w.mesh;
-        edit_tile(w, plan.edits[e], ops[e], box, [&](double x, double y, double z) { return ops[e].apply(x, y, z); });
+        edit_tile(w, plan.edits[e], ops[e], box, true, [&](double x, double y, double z) { return ops[e].apply(x, y, z); });
         if (snap) deltas[e]->add_tile(k.x, k.y, before, w.mesh);
       }
       leaves.emplace(k, std::move(w));
@@ -228,9 +230,9 @@ struct Executor {
           if (skip.count(e)) continue;
           const PlanEdit& pe = plan.edits[e];
           if (pe.propagate == "direct" || !deltas.count(e))
-            edit_tile(*w, pe, ops[e], box, [&](double x, double y, double z) { return ops[e].apply(x, y, z); });
+            edit_tile(*w, pe, ops[e], box, false, [&](double x, double y, double z) { return ops[e].apply(x, y, z); });
           else
-            edit_tile(*w, pe, ops[e], box, [&](double x, double y, double z) { return z + deltas.at(e)->sample(pe.propagate, x, y); });
+            edit_tile(*w, pe, ops[e], box, false, [&](double x, double y, double z) { return z + deltas.at(e)->sample(pe.propagate, x, y); });
         }
       }
       TileWork copy = *w;  // leaves are shared read-only between jobs

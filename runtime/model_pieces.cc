@@ -120,6 +120,8 @@ std::vector<ModelPiece> simplify_pieces(const std::vector<ModelPiece>& prev, dou
       for (size_t i = 0; i < p.xyz.size(); i += 3) f[i] = float(p.xyz[i] - ox), f[i + 1] = float(p.xyz[i + 1] - oy), f[i + 2] = float(p.xyz[i + 2] - oz);
       const size_t target = std::max(floor_tris, size_t(std::floor(double(tris) * ratio)));
       q.tri = simplify_triangles(f, p.tri, target, float(error));
+      // A copy that collapsed below the floor would make the model vanish: keep the finer one.
+      if (q.tri.size() < 3 * floor_tris) q.tri = p.tri;
     }
     q.state = halve_textures(p.state.get());
     if (!q.tri.empty()) out.push_back(std::move(q));
