@@ -153,6 +153,26 @@ std::string dataset_for(const Manifest& m, const std::string& given) {
   return (fs::path(m.path).parent_path() / m.dataset).lexically_normal().string();
 }
 
+// Loads and validates a manifest and resolves it against its dataset, printing diagnostics;
+// -1 with the plan set, or the exit status.
+int load_and_resolve(const char* command, const std::string& file, const std::string& dataset, bool outside,
+                     std::optional<Plan>& plan) {
+  Diagnostics d;
+  Manifest m;
+  if (!load_manifest(file, ValidateOptions{outside}, d, m)) {
+    std::fputs(d.render().c_str(), stderr);
+    return exit_code::kFailed;
+  }
+  const std::string ds = dataset_for(m, dataset);
+  if (ds.empty()) {
+    std::fprintf(stderr, "r3dm-edit %s: no dataset: pass --dataset DIR or set 'dataset' in %s\n", command, file.c_str());
+    return exit_code::kUsage;
+  }
+  plan = resolve(m, ds, d);
+  std::fputs(d.render().c_str(), stderr);
+  return plan ? -1 : exit_code::kFailed;
+}
+
 int plan(int argc, char** argv) {
   CLI::App app{"Resolve a manifest against a dataset and print the plan: per edit its resolved parameters, tiles per "
                "level, and the files and transform nodes to rewrite."};
@@ -164,20 +184,8 @@ int plan(int argc, char** argv) {
   app.add_flag("--json", json, "stable machine-readable plan (docs/plan-format.md)");
   app.add_flag("--allow-outside-paths", outside, "as for validate");
   if (int rc = parse(app, argc, argv); rc >= 0) return rc;
-  Diagnostics d;
-  Manifest m;
-  if (!load_manifest(file, ValidateOptions{outside}, d, m)) {
-    std::fputs(d.render().c_str(), stderr);
-    return exit_code::kFailed;
-  }
-  const std::string ds = dataset_for(m, dataset);
-  if (ds.empty()) {
-    std::fprintf(stderr, "r3dm-edit plan: no dataset: pass --dataset DIR or set 'dataset' in %s\n", file.c_str());
-    return exit_code::kUsage;
-  }
-  auto p = resolve(m, ds, d);
-  std::fputs(d.render().c_str(), stderr);
-  if (!p) return exit_code::kFailed;
+  std::optional<Plan> p;
+  if (int rc = load_and_resolve("plan", file, dataset, outside, p); rc >= 0) return rc;
   std::fputs((json ? plan_json(*p) : plan_text(*p)).c_str(), stdout);
   return exit_code::kOk;
 }
@@ -196,20 +204,8 @@ int build(int argc, char** argv) {
   app.add_flag("-q,--quiet", quiet, "no progress output");
   app.add_flag("--allow-outside-paths", outside, "as for validate");
   if (int rc = parse(app, argc, argv); rc >= 0) return rc;
-  Diagnostics d;
-  Manifest m;
-  if (!load_manifest(file, ValidateOptions{outside}, d, m)) {
-    std::fputs(d.render().c_str(), stderr);
-    return exit_code::kFailed;
-  }
-  const std::string ds = dataset_for(m, dataset);
-  if (ds.empty()) {
-    std::fprintf(stderr, "r3dm-edit build: no dataset: pass --dataset DIR or set 'dataset' in %s\n", file.c_str());
-    return exit_code::kUsage;
-  }
-  auto p = resolve(m, ds, d);
-  std::fputs(d.render().c_str(), stderr);
-  if (!p) return exit_code::kFailed;
+  std::optional<Plan> p;
+  if (int rc = load_and_resolve("build", file, dataset, outside, p); rc >= 0) return rc;
   BuildOptions o;
   o.out = out;
   o.jobs = jobs;

@@ -8,6 +8,7 @@
 
 #include "compiler/edits/edit_kind.h"
 #include "compiler/validate.h"
+#include "runtime/json.h"
 
 namespace r3dm {
 
@@ -41,27 +42,8 @@ std::string number_text(const SNode& v, bool as_float) {
   return format_float(v.number);
 }
 
-std::string toml_string(const std::string& s) {
-  std::string o = "\"";
-  for (unsigned char c : s) {
-    switch (c) {
-      case '"': o += "\\\""; break;
-      case '\\': o += "\\\\"; break;
-      case '\n': o += "\\n"; break;
-      case '\t': o += "\\t"; break;
-      case '\r': o += "\\r"; break;
-      default:
-        if (c < 0x20 || c == 0x7f) {
-          char b[8];
-          std::snprintf(b, sizeof b, "\\u%04x", c);
-          o += b;
-        } else {
-          o += char(c);
-        }
-    }
-  }
-  return o + "\"";
-}
+// TOML basic strings take JSON's escapes, plus DEL.
+std::string toml_string(const std::string& s) { return JsonWriter::quote(s, true); }
 
 std::string toml_scalar(const SNode& v, bool as_float) {
   switch (v.type) {

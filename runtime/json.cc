@@ -7,7 +7,7 @@
 
 namespace r3dm {
 
-std::string JsonWriter::quote(const std::string& s) {
+std::string JsonWriter::quote(const std::string& s, bool escape_del) {
   std::string o = "\"";
   for (unsigned char c : s) {
     switch (c) {
@@ -17,7 +17,7 @@ std::string JsonWriter::quote(const std::string& s) {
       case '\r': o += "\\r"; break;
       case '\t': o += "\\t"; break;
       default:
-        if (c < 0x20) {
+        if (c < 0x20 || (escape_del && c == 0x7f)) {
           char b[8];
           std::snprintf(b, sizeof b, "\\u%04x", c);
           o += b;

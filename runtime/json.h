@@ -23,7 +23,8 @@ class JsonWriter {
   JsonWriter& null();
   const std::string& str() const { return out_; }
 
-  static std::string quote(const std::string& s);
+  // A double-quoted string with JSON escapes; with escape_del also U+007F (TOML forbids it raw).
+  static std::string quote(const std::string& s, bool escape_del = false);
 
  private:
   void before_value();
