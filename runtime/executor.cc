@@ -19,6 +19,7 @@
 #include "runtime/kernels/propagate.h"
 #include "runtime/model_pieces.h"
 #include "runtime/sha256.h"
+#include "runtime/texture_atlas.h"
 #include "runtime/tile_io.h"
 #include "runtime/version.h"
 
@@ -242,16 +243,20 @@ struct Executor {
       // Inserted models go into the tile's single Geode, one named Geometry per piece.
       osg::Geode* geode = it->second->getChild(0)->asGeode();
       const TileGrid& g = plan.info.grid;
+      std::vector<osg::ref_ptr<osg::Geometry>> added;
       for (size_t e : t.edits) {
         auto m = models.find(e);
         if (m == models.end()) continue;
         auto lv = m->second.find(t.key.level);
         if (lv == m->second.end()) continue;  // coarser than min_level: bounds only
         for (auto& geom : pieces_in_tile(lv->second, g.min_x(t.key), g.min_y(t.key), g.max_x(t.key), g.max_y(t.key),
-                                         copy.original.anchor, "r3dm-edit:" + plan.edits[e].id)) {
-          r.added += geom->getPrimitiveSet(0)->getNumIndices() / 3;
-          geode->addDrawable(geom.get());
-        }
+                                         copy.original.anchor, "r3dm-edit:" + plan.edits[e].id))
+          added.push_back(geom);
+      }
+      pack_texture_atlas(added);
+      for (auto& geom : added) {
+        r.added += geom->getPrimitiveSet(0)->getNumIndices() / 3;
+        geode->addDrawable(geom.get());
       }
       r.tiles[t.key.level] += 1;
       const Box3 b = local_bounds(*it->second);

@@ -8,6 +8,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <cstring>
 #include <sstream>
 
 #include "compiler/resolve.h"
@@ -240,6 +241,75 @@ TEST(ModelsReal, PartDieuLevelsHalveDownToMinLevel) {
   auto r = inspect(bo.out, true);
   ASSERT_TRUE(r.ok());
   EXPECT_TRUE(r->problems.empty()) << r->problems[0].file << ": " << r->problems[0].message;
+}
+
+}  // namespace
+}  // namespace r3dm
+
+#include <osg/Image>
+#include <osg/Texture2D>
+#include <osgDB/WriteFile>
+
+namespace r3dm {
+namespace {
+
+// A model with two textured parts: one atlas (one state set) per tile, textures halved per level.
+TEST(ModelsTextured, AtlasPerTileAndTexturesHalvePerLevel) {
+  const fs::path dir = test::temp_dir("textured");
+  ASSERT_TRUE(synth(test::small_options(dir / "src")).ok());
+  osg::ref_ptr<osg::Geode> geode = new osg::Geode;
+  for (int part = 0; part < 2; ++part) {
+    osg::ref_ptr<osg::Image> img = new osg::Image;
+    img->allocateImage(64, 64, 1, GL_RGB, GL_UNSIGNED_BYTE);
+    std::memset(img->data(), part ? 200 : 40, 64 * 64 * 3);
+    img->setFileName(part ? "b.rgb" : "a.rgb");
+    osg::ref_ptr<osg::Geometry> g = new osg::Geometry;
+    auto* v = new osg::Vec3Array;
+    const float x = float(part) * 12.0f;
+    v->push_back({x, 0, 0}), v->push_back({x + 10, 0, 0}), v->push_back({x + 10, 0, 10}), v->push_back({x, 0, 10});
+    g->setVertexArray(v);
+    auto* uv = new osg::Vec2Array;
+    uv->push_back({0, 0}), uv->push_back({1, 0}), uv->push_back({1, 1}), uv->push_back({0, 1});
+    g->setTexCoordArray(0, uv, osg::Array::BIND_PER_VERTEX);
+    g->addPrimitiveSet(new osg::DrawArrays(GL_QUADS, 0, 4));
+    g->getOrCreateStateSet()->setTextureAttributeAndModes(0, new osg::Texture2D(img.get()), osg::StateAttribute::ON);
+    geode->addDrawable(g.get());
+  }
+  ASSERT_TRUE(osgDB::writeNodeFile(*geode, (dir / "sign.osgt").string(), new osgDB::Options("WriteImageHint=IncludeData")));
+  std::ofstream(dir / "m.toml") << "schema_version = 1\ncrs = \"EPSG:3006+5613\"\n\n[[edit]]\nid = \"sign\"\nkind = \"model\"\n"
+                                   "source = \"sign.osgt\"\nposition = [536900.0, 6475100.0, 80.0]\nmin_level = 13\n";
+  Diagnostics d;
+  Manifest m;
+  ASSERT_TRUE(load_manifest((dir / "m.toml").string(), {}, d, m)) << d.render();
+  auto p = resolve(m, (dir / "src").string(), d);
+  ASSERT_TRUE(p) << d.render();
+  BuildOptions o;
+  o.out = dir / "out";
+  ASSERT_TRUE(build(*p, o).ok());
+  std::map<int, int> texture_size;
+  for (const auto& e : fs::recursive_directory_iterator(o.out)) {
+    if (e.path().extension() != ".osgb") continue;
+    auto n = read_node(e.path());
+    for (osg::MatrixTransform* t : find_transforms_all(n->get())) {
+      auto k = TileKey::parse(t->getName());
+      std::set<const osg::StateSet*> states;
+      osg::Geode* g = t->getChild(0)->asGeode();
+      for (unsigned i = 0; i < g->getNumDrawables(); ++i) {
+        osg::Geometry* geom = g->getDrawable(i)->asGeometry();
+        if (geom->getName() != "r3dm-edit:sign") continue;
+        states.insert(geom->getStateSet());
+        const auto* tex = dynamic_cast<const osg::Texture2D*>(geom->getStateSet()->getTextureAttribute(0, osg::StateAttribute::TEXTURE));
+        ASSERT_NE(tex, nullptr);
+        ASSERT_NE(tex->getImage(), nullptr);
+        texture_size[k->level] = std::max(texture_size[k->level], tex->getImage()->s());
+      }
+      EXPECT_LE(states.size(), 1u) << t->getName() << ": both parts should share one atlas";
+    }
+  }
+  ASSERT_TRUE(texture_size.count(15) && texture_size.count(14) && texture_size.count(13));
+  // The atlas of the two 64-texel images at the finest level; each coarser level at most half.
+  EXPECT_LE(texture_size.at(14) * 2, texture_size.at(15));
+  EXPECT_LE(texture_size.at(13) * 2, texture_size.at(14));
 }
 
 }  // namespace
