@@ -11,5 +11,7 @@ int schema(int argc, char** argv);
 int plan(int argc, char** argv);
 int build(int argc, char** argv);
 int snapshot(int argc, char** argv);
+int select(int argc, char** argv);
+int extract(int argc, char** argv);
 
 }  // namespace r3dm::cli

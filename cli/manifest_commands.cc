@@ -14,6 +14,8 @@
 #include "compiler/coverage.h"
 #include "cli/progress.h"
 #include "compiler/resolve.h"
+#include "compiler/select.h"
+#include "runtime/extract.h"
 #include "runtime/executor.h"
 #include "runtime/plan.h"
 #include "compiler/schema_gen.h"
@@ -229,6 +231,85 @@ int build(int argc, char** argv) {
   for (const auto& [lv, n] : r->tiles_per_level) std::printf(" %d:%zu", lv, n);
   std::printf("; %zu vertices moved, %zu triangles added; %.2f s\nthe edited dataset is in %s\n", r->vertices_moved,
               r->triangles_added, r->seconds, fs::absolute(out).string().c_str());
+  return exit_code::kOk;
+}
+
+namespace {
+
+// --bbox / --footprint / --crs, shared by select and extract.
+struct AreaArgs {
+  std::string dataset, footprint, crs;
+  std::vector<double> bbox;
+  void add(CLI::App& app) {
+    app.add_option("DATASET", dataset, "dataset folder")->required();
+    auto* b = app.add_option("--bbox", bbox, "xmin ymin xmax ymax")->expected(4);
+    auto* f = app.add_option("--footprint", footprint, "a .geojson or .wkt file");
+    b->excludes(f);
+    app.add_option("--crs", crs, "CRS of --bbox or a WKT footprint (default: the dataset's)");
+  }
+  // -1 with the selected chains, or an exit status.
+  int run(std::optional<Dataset>& ds, std::vector<TileChain>& chains) {
+    if (bbox.empty() && footprint.empty()) {
+      std::fprintf(stderr, "give --bbox or --footprint\n");
+      return exit_code::kUsage;
+    }
+    auto d = Dataset::open(dataset);
+    if (!d.ok()) {
+      std::fprintf(stderr, "error: %s\n", d.status().message().c_str());
+      return exit_code::kRuntime;
+    }
+    Diagnostics diags;
+    std::vector<PlanPolygon> area;
+    if (!selection_area(bbox, footprint, crs, d->info, area, diags)) {
+      std::fputs(diags.render().c_str(), stderr);
+      return exit_code::kFailed;
+    }
+    chains = select_tiles(*d, area);
+    ds = std::move(*d);
+    return -1;
+  }
+};
+
+}  // namespace
+
+int select(int argc, char** argv) {
+  CLI::App app{"List the finest tiles under an area, each with the file and transform node of every level from finest "
+               "to root (the seed's Fig. 3.4 list, computed)."};
+  app.name("r3dm-edit select");
+  AreaArgs a;
+  bool json = false;
+  a.add(app);
+  app.add_flag("--json", json, "machine-readable output");
+  if (int rc = parse(app, argc, argv); rc >= 0) return rc;
+  std::optional<Dataset> ds;
+  std::vector<TileChain> chains;
+  if (int rc = a.run(ds, chains); rc >= 0) return rc;
+  std::fputs((json ? chains_json(chains) : chains_text(chains)).c_str(), stdout);
+  return exit_code::kOk;
+}
+
+int extract(int argc, char** argv) {
+  CLI::App app{"Merge the finest tiles under an area into one editable file (.osgt .osgb .flt .obj) in world-aligned "
+               "coordinates around a stated origin, one group per tile; edit it, then use it as a 'patch' edit."};
+  app.name("r3dm-edit extract");
+  AreaArgs a;
+  std::string out;
+  a.add(app);
+  app.add_option("--out", out, "the file to write")->required();
+  if (int rc = parse(app, argc, argv); rc >= 0) return rc;
+  std::optional<Dataset> ds;
+  std::vector<TileChain> chains;
+  if (int rc = a.run(ds, chains); rc >= 0) return rc;
+  std::vector<TileKey> leaves;
+  for (const TileChain& c : chains) leaves.push_back(c.leaf);
+  auto r = r3dm::extract(*ds, leaves, out);
+  if (!r.ok()) {
+    std::fprintf(stderr, "r3dm-edit extract: error: %s\n", r.status().message().c_str());
+    return exit_code::kRuntime;
+  }
+  std::printf("extract: %zu tile(s), %zu triangles to %s\norigin = [%.3f, %.3f, %.3f]   (file coordinates + origin = dataset "
+              "coordinates; give it to the patch edit as 'origin')\n",
+              r->tiles, r->triangles, out.c_str(), r->origin[0], r->origin[1], r->origin[2]);
   return exit_code::kOk;
 }
 

@@ -67,6 +67,14 @@ struct ModelEdit {
   double simplify_error = 0;     // 0: from each level's resolution
 };
 
+struct PatchEdit {
+  std::string source;       // absolute path of the sculpted extract
+  std::string source_text;
+  std::string propagate = "raycast";
+  std::array<double, 3> origin{0, 0, 0};
+  bool has_origin = false;  // else read from the file
+};
+
 struct Edit {
   std::string id;
   std::string kind;
@@ -78,6 +86,7 @@ struct Edit {
   FlattenEdit flatten;      // kind == "flatten"
   OffsetEdit offset;        // kind == "offset"
   ModelEdit model;          // kind == "model"
+  PatchEdit patch;          // kind == "patch"
 };
 
 struct Manifest {

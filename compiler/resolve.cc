@@ -1,5 +1,6 @@
 #include "compiler/resolve.h"
 
+#include <osg/Geode>
 #include <osg/Matrixd>
 
 #include <Eigen/Dense>
@@ -13,6 +14,7 @@
 
 #include "compiler/crs.h"
 #include "compiler/footprint.h"
+#include "compiler/region.h"
 #include "runtime/dataset.h"
 #include "runtime/kernels/tin_locator.h"
 #include "runtime/model_io.h"
@@ -29,65 +31,6 @@ constexpr double kPi = 3.14159265358979323846;
 
 std::string loc_text(const Loc& l) {
   return (l.file ? l.file->path : std::string()) + ":" + std::to_string(l.line) + ":" + std::to_string(l.col);
-}
-
-// ---- geometry helpers -------------------------------------------------------------------
-
-bool in_polygon(const PlanPoint& p, const PlanPolygon& poly) {
-  if (!point_in_ring(p, poly.outer)) return false;
-  for (const auto& h : poly.holes)
-    if (point_in_ring(p, h)) return false;
-  return true;
-}
-
-double seg_dist2(const PlanPoint& p, const PlanPoint& a, const PlanPoint& b) {
-  const double dx = b[0] - a[0], dy = b[1] - a[1];
-  const double l2 = dx * dx + dy * dy;
-  double t = l2 > 0 ? ((p[0] - a[0]) * dx + (p[1] - a[1]) * dy) / l2 : 0;
-  t = std::clamp(t, 0.0, 1.0);
-  const double ex = a[0] + t * dx - p[0], ey = a[1] + t * dy - p[1];
-  return ex * ex + ey * ey;
-}
-
-// Does the square [x0,x1]x[y0,y1] come within `blend` of the polygons (or overlap them)?
-bool square_touches(const std::vector<PlanPolygon>& polys, double x0, double y0, double x1, double y1, double blend) {
-  const PlanPoint c{0.5 * (x0 + x1), 0.5 * (y0 + y1)};
-  for (const PlanPolygon& p : polys) {
-    if (in_polygon(c, p)) return true;
-    auto ring_touch = [&](const std::vector<PlanPoint>& r) {
-      for (size_t i = 0; i < r.size(); ++i) {
-        const PlanPoint& a = r[i];
-        const PlanPoint& b = r[(i + 1) % r.size()];
-        // Edge inside the grown square?
-        if (std::max(a[0], b[0]) < x0 - blend || std::min(a[0], b[0]) > x1 + blend || std::max(a[1], b[1]) < y0 - blend ||
-            std::min(a[1], b[1]) > y1 + blend)
-          continue;
-        if (a[0] >= x0 && a[0] <= x1 && a[1] >= y0 && a[1] <= y1) return true;
-        // Distance from the square's corners and edges to the segment.
-        const PlanPoint corners[4] = {{x0, y0}, {x1, y0}, {x1, y1}, {x0, y1}};
-        for (int k = 0; k < 4; ++k) {
-          if (seg_dist2(corners[k], a, b) <= blend * blend) return true;
-          if (seg_dist2(a, corners[k], corners[(k + 1) % 4]) <= blend * blend) return true;
-          if (seg_dist2(b, corners[k], corners[(k + 1) % 4]) <= blend * blend) return true;
-        }
-        // Proper crossing of the segment with a square edge.
-        for (int k = 0; k < 4; ++k) {
-          const PlanPoint& c0 = corners[k];
-          const PlanPoint& c1 = corners[(k + 1) % 4];
-          auto orient = [](const PlanPoint& o, const PlanPoint& u, const PlanPoint& v) {
-            return (u[0] - o[0]) * (v[1] - o[1]) - (u[1] - o[1]) * (v[0] - o[0]);
-          };
-          const double d1 = orient(c0, c1, a), d2 = orient(c0, c1, b), d3 = orient(a, b, c0), d4 = orient(a, b, c1);
-          if (((d1 > 0) != (d2 > 0)) && ((d3 > 0) != (d4 > 0))) return true;
-        }
-      }
-      return false;
-    };
-    if (ring_touch(p.outer)) return true;
-    for (const auto& h : p.holes)
-      if (ring_touch(h)) return true;
-  }
-  return false;
 }
 
 // ---- the dataset seen through descriptors and leaf meshes (opened lazily, cached) ---------
@@ -519,6 +462,102 @@ struct Resolver {
     return true;
   }
 
+  // A sculpted extract: its tile groups, checked against the dataset, become the patched
+  // finest tiles; every ancestor follows by propagation.
+  bool patch_edit(const Edit& ed, std::vector<PlanEdit>& out) {
+    const PatchEdit& pa = ed.patch;
+    auto node = read_model(pa.source);
+    if (!node.ok()) {
+      diags.error(ed.loc, node.status().message());
+      return false;
+    }
+    struct Names : osg::NodeVisitor {
+      Names() : osg::NodeVisitor(TRAVERSE_ALL_CHILDREN) {}
+      void apply(osg::Node& n) override {
+        add(n);
+        traverse(n);
+      }
+      void apply(osg::Geode& g) override {
+        add(g);
+        for (unsigned i = 0; i < g.getNumDrawables(); ++i) names.insert(g.getDrawable(i)->getName());
+      }
+      void add(osg::Node& n) {
+        names.insert(n.getName());
+        for (const std::string& d : n.getDescriptions()) descriptions.push_back(d);
+      }
+      std::set<std::string> names;
+      std::vector<std::string> descriptions;
+    } v;
+    (*node)->accept(v);
+    PlanEdit e;
+    e.id = ed.id;
+    e.kind = "patch";
+    e.source = loc_text(ed.loc);
+    e.model_file = pa.source;
+    e.propagate = pa.propagate;
+    std::set<std::string> listed;
+    bool has_list = false, file_origin = false;
+    for (const std::string& d : v.descriptions) {
+      std::istringstream in(d);
+      std::string word;
+      in >> word;
+      if (word == "origin") file_origin = bool(in >> e.position[0] >> e.position[1] >> e.position[2]);
+      if (word == "tiles") {
+        has_list = true;
+        for (std::string t; in >> t;) listed.insert(t);
+      }
+    }
+    if (pa.has_origin) e.position = pa.origin;
+    if (!pa.has_origin && !file_origin) {
+      diags.error(ed.loc, "patch '" + ed.id + "': " + pa.source_text + " does not state its origin (this format drops it); add origin = [x, y, z] as extract printed it");
+      return false;
+    }
+    const TileGrid& g = ds.info.grid;
+    std::set<TileKey> leaves;
+    bool ok = true;
+    for (const std::string& n : v.names) {
+      auto k = TileKey::find_in(n, g.leaf_level);
+      if (!k) {
+        if (auto other = TileKey::parse(n); other && n.rfind("map_", 0) == 0) {
+          diags.error(ed.loc, "patch '" + ed.id + "': group '" + n + "' is not a finest-level tile (level " + std::to_string(g.leaf_level) + ")");
+          ok = false;
+        }
+        continue;
+      }
+      if (!view.exists(*k)) {
+        diags.error(ed.loc, "patch '" + ed.id + "': group '" + n + "' names " + k->name() + ", a tile the dataset does not have");
+        ok = false;
+      } else {
+        leaves.insert(*k);
+      }
+    }
+    for (const std::string& t : listed)
+      if (auto k = TileKey::parse(t); k && !leaves.count(*k)) {
+        diags.error(ed.loc, "patch '" + ed.id + "': group '" + t + "' of the extract is missing from " + pa.source_text);
+        ok = false;
+      }
+    if (!ok) return false;
+    if (leaves.empty()) {
+      diags.error(ed.loc, "patch '" + ed.id + "': " + pa.source_text + " holds no group named after a finest-level tile (map_" +
+                              std::to_string(g.leaf_level) + "_X_Y)");
+      return false;
+    }
+    (void)has_list;
+    e.tiles_per_level.assign(size_t(g.leaf_level - ds.info.root_level + 1), {});
+    for (const TileKey& k : leaves) {
+      e.polygons.push_back(PlanPolygon{{{g.min_x(k), g.min_y(k)}, {g.max_x(k), g.min_y(k)}, {g.max_x(k), g.max_y(k)}, {g.min_x(k), g.max_y(k)}}, {}});
+      for (TileKey t = k; t.level >= ds.info.root_level; t = t.parent()) {
+        auto& lv = e.tiles_per_level[size_t(t.level - ds.info.root_level)];
+        if (std::find(lv.begin(), lv.end(), t) == lv.end()) lv.push_back(t);
+        if (t.level == 0) break;
+      }
+    }
+    for (auto& lv : e.tiles_per_level) std::sort(lv.begin(), lv.end());
+    influence(e);
+    add(std::move(e), ed.loc, out);
+    return true;
+  }
+
   static std::vector<PlanPoint> convex_hull(std::vector<PlanPoint> p) {
     std::sort(p.begin(), p.end());
     p.erase(std::unique(p.begin(), p.end()), p.end());
@@ -619,7 +658,7 @@ std::optional<Plan> resolve(const Manifest& m, const std::string& dataset_dir, D
   bool ok = true;
   for (const Edit& e : m.edits) {
     if (!e.enabled) continue;
-    ok = (e.kind == "model" ? r.model_edit(e, plan.edits) : r.height_edit(e, plan.edits)) && ok;
+    ok = (e.kind == "model" ? r.model_edit(e, plan.edits) : e.kind == "patch" ? r.patch_edit(e, plan.edits) : r.height_edit(e, plan.edits)) && ok;
   }
   if (!ok) return std::nullopt;
   r.overlaps(plan.edits);
@@ -672,6 +711,9 @@ std::string plan_text(const Plan& p) {
       o << "  mode      " << e.mode << ", blend " << f2(e.blend) << " m, propagate " << e.propagate << "\n";
     } else if (e.kind == "offset") {
       o << "  dz        " << f2(e.dz) << " m, blend " << f2(e.blend) << " m, propagate " << e.propagate << "\n";
+    } else if (e.kind == "patch") {
+      o << "  patch     " << fs::path(e.model_file).filename().string() << ", origin " << f2(e.position[0]) << " " << f2(e.position[1]) << " "
+        << f2(e.position[2]) << ", propagate " << e.propagate << "\n";
     } else {
       o << "  model     " << fs::path(e.model_file).filename().string() << " at " << f2(e.position[0]) << " " << f2(e.position[1])
         << " " << f2(e.position[2]) << (e.z_from_terrain ? " (z from terrain)" : "") << ", grid heading " << f2(e.grid_heading)

@@ -277,7 +277,7 @@ Manifest validate(const SyntaxTree& tree, const ValidateOptions& options, Diagno
       TableDecl common{label, common_edit_keys()};
       for (const KeyDecl& k : common.keys)
         if (const SNode* v = t.get(k.name)) ck.value(*v, k, label);
-      if (!t.get("kind")) diags.error(t.key_loc, label + " is missing required key 'kind' (one of flatten, offset, model)");
+      if (!t.get("kind")) diags.error(t.key_loc, label + " is missing required key 'kind' (one of flatten, offset, model, patch)");
       if (!t.get("id")) diags.error(t.key_loc, label + " is missing required key 'id'");
       continue;
     }

@@ -3,6 +3,7 @@
 #include <osg/Geode>
 #include <osg/Geometry>
 #include <osg/PagedLOD>
+#include <osg/TriangleIndexFunctor>
 
 #include <algorithm>
 #include <atomic>
@@ -17,6 +18,7 @@
 #include "runtime/kernels/boundary_insert.h"
 #include "runtime/kernels/height_ops.h"
 #include "runtime/kernels/propagate.h"
+#include "runtime/model_io.h"
 #include "runtime/model_pieces.h"
 #include "runtime/sha256.h"
 #include "runtime/texture_atlas.h"
@@ -58,7 +60,42 @@ struct TileWork {
   WorldMesh mesh;           // being edited
   size_t moved = 0;         // original vertices whose z changed
   size_t added_triangles = 0;
+  bool replaced = false;    // a patch replaced the whole mesh
 };
+
+// The triangles of a mesh as position triplets rounded to 0.1 mm, each rotated to start at its
+// smallest corner, sorted: equal when two meshes describe the same surface whatever the vertex
+// order or duplication a modelling tool's round trip introduced.
+std::vector<std::array<int64_t, 9>> triangle_set(const WorldMesh& m, const std::array<double, 3>& origin) {
+  std::vector<std::array<int64_t, 9>> out;
+  auto q = [](double v) { return int64_t(std::llround(v * 1e4)); };
+  for (size_t t = 0; t + 2 < m.tri.size(); t += 3) {
+    std::array<std::array<int64_t, 3>, 3> c;
+    for (int k = 0; k < 3; ++k) {
+      const uint32_t v = m.tri[t + size_t(k)];
+      c[size_t(k)] = {q(m.x[v] - origin[0]), q(m.y[v] - origin[1]), q(m.z[v] - origin[2])};
+    }
+    const size_t s = size_t(std::min_element(c.begin(), c.end()) - c.begin());
+    std::array<int64_t, 9> r;
+    for (size_t k = 0; k < 3; ++k)
+      for (size_t d = 0; d < 3; ++d) r[3 * k + d] = c[(s + k) % 3][d];
+    out.push_back(r);
+  }
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+// Vertices on the tile square's border, rounded to 0.1 mm: what neighbours must agree on.
+std::vector<std::array<int64_t, 3>> border_set(const WorldMesh& m, const std::array<double, 4>& sq) {
+  std::vector<std::array<int64_t, 3>> out;
+  const double eps = 1e-6 * (sq[2] - sq[0]);
+  for (size_t v = 0; v < m.size(); ++v)
+    if (std::fabs(m.x[v] - sq[0]) < eps || std::fabs(m.x[v] - sq[2]) < eps || std::fabs(m.y[v] - sq[1]) < eps || std::fabs(m.y[v] - sq[3]) < eps)
+      out.push_back({std::llround(m.x[v] * 1e4), std::llround(m.y[v] * 1e4), std::llround(m.z[v] * 1e3)});
+  std::sort(out.begin(), out.end());
+  out.erase(std::unique(out.begin(), out.end()), out.end());
+  return out;
+}
 
 TileWork load_work(const TileMesh& m) {
   TileWork w;
@@ -76,7 +113,8 @@ TileWork load_work(const TileMesh& m) {
 // footprint's own edge, which keeps their triangle counts (and draw cost) close to the original.
 template <class ZFn>
 void edit_tile(TileWork& w, const PlanEdit& e, const HeightOp& op, const std::array<double, 4>& tile_box, bool finest, ZFn z_of) {
-  for (const auto& s : boundary_segments(rings_of(e), finest ? e.blend : 0.0)) {
+  for (const auto& s : e.kind == "patch" ? std::vector<std::array<std::array<double, 2>, 2>>{}
+                                         : boundary_segments(rings_of(e), finest ? e.blend : 0.0)) {
     const double x0 = std::min(s[0][0], s[1][0]), x1 = std::max(s[0][0], s[1][0]);
     const double y0 = std::min(s[0][1], s[1][1]), y1 = std::max(s[0][1], s[1][1]);
     if (x1 < tile_box[0] || x0 > tile_box[2] || y1 < tile_box[1] || y0 > tile_box[3]) continue;
@@ -97,7 +135,7 @@ void store(TileWork& w, osg::MatrixTransform& t) {
   for (unsigned i = 0; i < geode->getNumDrawables() && !g; ++i)
     if (geode->getDrawable(i)->getName() == kTerrainGeometryName) g = geode->getDrawable(i)->asGeometry();
   if (!g) g = geode->getDrawable(0)->asGeometry();
-  const size_t n = w.mesh.size(), n0 = o.vertex_count();
+  const size_t n = w.mesh.size(), n0 = w.replaced ? 0 : o.vertex_count();
   auto* v = new osg::Vec3Array(unsigned(n));
   auto* uv = new osg::Vec2Array(unsigned(n));
   for (size_t i = 0; i < n; ++i) {
@@ -115,7 +153,7 @@ void store(TileWork& w, osg::MatrixTransform& t) {
   g->removePrimitiveSet(0, g->getNumPrimitiveSets());
   g->addPrimitiveSet(new osg::DrawElementsUInt(GL_TRIANGLES, w.mesh.tri.begin(), w.mesh.tri.end()));
   g->dirtyBound();
-  w.added_triangles = w.mesh.tri.size() / 3 - o.indices.size() / 3;
+  w.added_triangles = w.mesh.tri.size() / 3 > o.indices.size() / 3 ? w.mesh.tri.size() / 3 - o.indices.size() / 3 : 0;
 }
 
 // Local bounds of every Geometry under a transform: terrain and inserted models.
@@ -139,6 +177,7 @@ struct FileResult {
   size_t moved = 0, added = 0;
   double zlo = 1e300, zhi = -1e300;
   std::string sha_in, sha_out, sha_desc_in, sha_desc_out;
+  bool unchanged = true;  // no transform of the file changed: the source file is kept as it is
 };
 
 struct Executor {
@@ -152,6 +191,8 @@ struct Executor {
   std::map<TileKey, std::pair<double, double>> child_z;  // world z range of a rewritten subtree
   std::set<size_t> skip;                                 // edits that are not height operators
   std::map<size_t, std::map<int, std::vector<ModelPiece>>> models;  // per model edit, per level
+  std::map<size_t, std::map<TileKey, WorldMesh>> patches;            // per patch edit, per finest tile
+  std::set<TileKey> patched;                                         // finest tiles a patch changed
 
   std::array<double, 4> tile_box(const TileKey& k, double margin) const {
     const TileGrid& g = plan.info.grid;
@@ -184,6 +225,25 @@ struct Executor {
       TileWork w = load_work(*mesh);
       const auto box = tile_box(k, 1e-9);
       for (size_t e : edits) {
+        if (auto pt = patches.find(e); pt != patches.end()) {
+          WorldMesh before = w.mesh;
+          const WorldMesh& sculpt = pt->second.at(k);
+          const std::array<double, 3> o{plan.edits[e].position[0], plan.edits[e].position[1], plan.edits[e].position[2]};
+          if (triangle_set(sculpt, o) != triangle_set(w.mesh, o)) {
+            // Repaired by construction: the tile's pieces were merged into one mesh; the
+            // transform, its name and matrix, and the texture stay the dataset's own.
+            w.mesh = sculpt;
+            const double s = plan.info.grid.tile_size(k.level);
+            for (size_t v = 0; v < w.mesh.size(); ++v) {
+              w.mesh.u[v] = float((w.mesh.x[v] - plan.info.grid.min_x(k)) / s);
+              w.mesh.v[v] = float((w.mesh.y[v] - plan.info.grid.min_y(k)) / s);
+            }
+            w.replaced = true;
+            patched.insert(k);
+          }
+          deltas[e]->add_tile(k.x, k.y, before, w.mesh);
+          continue;
+        }
         if (skip.count(e)) continue;
         const bool snap = deltas.count(e) > 0;
         WorldMesh before;
@@ -195,6 +255,29 @@ struct Executor {
     }
     const TileGrid& g = plan.info.grid;
     for (auto& [e, d] : deltas) d->finish(g.tile_size(g.leaf_level), g.origin_x, g.origin_y);
+    // Tile borders: a patch may move border vertices only where the neighbour across is patched
+    // the same way; otherwise the neighbours would crack apart.
+    for (const TileKey& k : patched) {
+      const TileWork& w = leaves.at(k);
+      const auto sq = tile_box(k, 0);
+      auto side = [&](const std::vector<std::array<int64_t, 3>>& pts, int which) {
+        std::vector<std::array<int64_t, 3>> s;
+        const int64_t edge = std::llround((which == 0 ? sq[0] : which == 1 ? sq[2] : which == 2 ? sq[1] : sq[3]) * 1e4);
+        for (const auto& p : pts)
+          if ((which < 2 ? p[0] : p[1]) == edge) s.push_back(p);
+        return s;
+      };
+      const auto now = border_set(w.mesh, sq), was = border_set(load_work(w.original).mesh, sq);
+      const TileKey nb[4] = {{k.level, k.x - 1, k.y}, {k.level, k.x + 1, k.y}, {k.level, k.x, k.y - 1}, {k.level, k.x, k.y + 1}};
+      for (int sd = 0; sd < 4; ++sd) {
+        if (side(now, sd) == side(was, sd)) continue;
+        auto it = leaves.find(nb[sd]);
+        if (it != leaves.end() && patched.count(nb[sd]) && side(border_set(it->second.mesh, tile_box(nb[sd], 0)), sd ^ 1) == side(now, sd))
+          continue;
+        return Status::error("patch moves border vertices of " + k.name() + " towards " + nb[sd].name() +
+                             " without the same change there; keep tile borders fixed in the modelling tool, or extract and sculpt the neighbour too");
+      }
+    }
     return {};
   }
 
@@ -237,6 +320,13 @@ struct Executor {
         }
       }
       TileWork copy = *w;  // leaves are shared read-only between jobs
+      const bool same = !copy.replaced && copy.mesh.size() == copy.original.vertex_count() && copy.mesh.tri == copy.original.indices &&
+                        [&] {
+                          for (size_t v = 0; v < copy.mesh.size(); ++v)
+                            if (copy.mesh.z[v] != copy.original.anchor[2] + double(copy.original.xyz[3 * v + 2])) return false;
+                          return true;
+                        }();
+      if (!same) r.unchanged = false;
       store(copy, *it->second);
       r.moved += copy.moved;
       r.added += copy.added_triangles;
@@ -254,6 +344,7 @@ struct Executor {
           added.push_back(geom);
       }
       pack_texture_atlas(added);
+      if (!added.empty()) r.unchanged = false;
       for (auto& geom : added) {
         r.added += geom->getPrimitiveSet(0)->getNumIndices() / 3;
         geode->addDrawable(geom.get());
@@ -298,6 +389,7 @@ struct Executor {
         else plod->setRange(i, 0.0f, range);
       }
     }
+    if (r.unchanged) return r;  // e.g. a patch that changed nothing: keep the source bytes
     std::error_code ec;
     fs::create_directories(out.parent_path(), ec);
     if (Status s = write_node(**node, out); !s.ok()) {
@@ -314,6 +406,69 @@ struct Executor {
     return r;
   }
 };
+
+// The sculpted file split back: every Geometry goes to the tile named by itself, its Geode or
+// the nearest enclosing node (extra groups, several Geodes, split Geometries are all fine);
+// positions get the extract's origin back and are welded per tile.
+Status load_patch(const Plan& plan, size_t index, std::map<TileKey, WorldMesh>& out) {
+  const PlanEdit& e = plan.edits[index];
+  auto node = read_model(e.model_file);
+  if (!node.ok()) return node.status();
+  struct Split : osg::NodeVisitor {
+    Split() : osg::NodeVisitor(TRAVERSE_ALL_CHILDREN) {}
+    void apply(osg::Geode& g) override {
+      for (unsigned i = 0; i < g.getNumDrawables(); ++i)
+        if (osg::Geometry* geom = g.getDrawable(i)->asGeometry()) take(*geom, g);
+    }
+    void take(osg::Geometry& geom, osg::Geode& g) {
+      std::optional<TileKey> k = TileKey::find_in(geom.getName(), leaf);
+      if (!k) k = TileKey::find_in(g.getName(), leaf);
+      for (auto it = getNodePath().rbegin(); !k && it != getNodePath().rend(); ++it) k = TileKey::find_in((*it)->getName(), leaf);
+      if (!k) return;
+      const auto* v = dynamic_cast<const osg::Vec3Array*>(geom.getVertexArray());
+      if (!v) return;
+      const osg::Matrixd m = osg::computeLocalToWorld(getNodePath());
+      WorldMesh& w = (*out)[*k];
+      auto& weld = welds[*k];
+      std::vector<uint32_t> map(v->size());
+      for (size_t i = 0; i < v->size(); ++i) {
+        const osg::Vec3d p = osg::Vec3d((*v)[i]) * m;
+        const std::array<double, 3> q{p.x() + origin[0], p.y() + origin[1], p.z() + origin[2]};
+        auto [it, fresh] = weld.emplace(q, uint32_t(w.size()));
+        if (fresh) w.add(q[0], q[1], q[2], 0, 0);
+        map[i] = it->second;
+      }
+      struct C {
+        std::vector<uint32_t>* t;
+        const std::vector<uint32_t>* m;
+        void operator()(unsigned a, unsigned b, unsigned c) {
+          if ((*m)[a] != (*m)[b] && (*m)[b] != (*m)[c] && (*m)[a] != (*m)[c]) t->insert(t->end(), {(*m)[a], (*m)[b], (*m)[c]});
+        }
+      };
+      osg::TriangleIndexFunctor<C> f;
+      f.t = &w.tri;
+      f.m = &map;
+      geom.accept(f);
+    }
+    int leaf = 0;
+    std::array<double, 3> origin{};
+    std::map<TileKey, WorldMesh>* out = nullptr;
+    std::map<TileKey, std::map<std::array<double, 3>, uint32_t>> welds;
+  } split;
+  split.leaf = plan.info.grid.leaf_level;
+  split.origin = e.position;
+  split.out = &out;
+  (*node)->accept(split);
+  for (const auto& t : e.tiles_per_level.back())
+    if (!out.count(t)) return Status::error(e.model_file + ": no geometry for tile " + t.name());
+  // Counter-clockwise seen from above, as the dataset's TINs (some exporters flip faces).
+  for (auto& [k, w] : out)
+    for (size_t t = 0; t + 2 < w.tri.size(); t += 3) {
+      const uint32_t a = w.tri[t], b = w.tri[t + 1], c = w.tri[t + 2];
+      if ((w.x[b] - w.x[a]) * (w.y[c] - w.y[a]) - (w.y[b] - w.y[a]) * (w.x[c] - w.x[a]) < 0) std::swap(w.tri[t + 1], w.tri[t + 2]);
+    }
+  return {};
+}
 
 Status link_or_copy(const fs::path& from, const fs::path& to, BuildSummary& sum) {
   std::error_code ec;
@@ -357,6 +512,9 @@ Result<BuildSummary> build(const Plan& plan, const BuildOptions& opt) {
       levels[L] = simplify_pieces(levels[L + 1], e.simplify_ratio, err);
     }
   }
+  for (size_t i = 0; i < plan.edits.size(); ++i)
+    if (plan.edits[i].kind == "patch")
+      if (Status s = load_patch(plan, i, x.patches[i]); !s.ok()) return s;
   if (Status s = x.leaves_phase(); !s.ok()) return s;
 
   BuildSummary sum;
@@ -399,6 +557,12 @@ Result<BuildSummary> build(const Plan& plan, const BuildOptions& opt) {
     for (size_t i = 0; i < jobs.size(); ++i) {
       FileResult& r = results[i];
       if (!r.status.ok()) return r.status;
+      if (r.unchanged) {
+        for (const std::string& rel : {jobs[i]->path, plan.info.descriptor_path(jobs[i]->key)})
+          if (Status s = link_or_copy(src / rel, x.staging / rel, sum); !s.ok()) return s;
+        r.sha_out = r.sha_in;
+        r.sha_desc_out = r.sha_desc_in = sha256_file(src / plan.info.descriptor_path(jobs[i]->key));
+      }
       for (const auto& [k, b] : r.boxes) x.child_boxes[k] = b;
       x.child_z[jobs[i]->key] = {r.zlo, r.zhi};
       for (const auto& [lv, n] : r.tiles) sum.tiles_per_level[lv] += n;

@@ -44,6 +44,10 @@ void edit_json(JsonWriter& j, const PlanEdit& e, bool with_tiles, int root_level
     j.key("height_samples").value(e.height_samples);
   }
   if (e.kind == "offset") j.key("dz").value(e.dz, 4);
+  if (e.kind == "patch") {
+    j.key("patch_file").value(e.model_file);
+    j.key("origin").begin_array().value(e.position[0], 4).value(e.position[1], 4).value(e.position[2], 4).end_array();
+  }
   if (e.kind == "model") {
     j.key("model_file").value(e.model_file);
     j.key("position").begin_array().value(e.position[0], 4).value(e.position[1], 4).value(e.position[2], 4).end_array();

@@ -1,6 +1,8 @@
 #include "runtime/tile_key.h"
 
+#include <cctype>
 #include <charconv>
+#include <string>
 #include <cmath>
 
 namespace r3dm {
@@ -43,6 +45,29 @@ std::optional<TileKey> TileKey::parse(std::string_view s) {
   }
   if (!s.empty() || parts[0] < 0 || parts[0] > 40) return std::nullopt;
   return TileKey{int(parts[0]), parts[1], parts[2]};
+}
+
+std::optional<TileKey> TileKey::find_in(std::string_view s, int level) {
+  const std::string prefix = "map_" + std::to_string(level) + "_";
+  for (size_t at = s.find(prefix); at != std::string_view::npos; at = s.find(prefix, at + 1)) {
+    // Take "map_L_X_Y" and stop before whatever the exporter appended.
+    size_t end = at + prefix.size();
+    int parts = 0;
+    while (parts < 2 && end < s.size()) {
+      const size_t start = end;
+      if (s[end] == '-') ++end;
+      while (end < s.size() && std::isdigit(static_cast<unsigned char>(s[end]))) ++end;
+      if (end == start || (s[start] == '-' && end == start + 1)) break;
+      ++parts;
+      if (parts < 2) {
+        if (end >= s.size() || s[end] != '_') break;
+        ++end;
+      }
+    }
+    if (parts == 2)
+      if (auto k = parse(s.substr(at, end - at)); k && k->level == level) return k;
+  }
+  return std::nullopt;
 }
 
 double TileGrid::tile_size(int level) const { return std::ldexp(leaf_size, leaf_level - level); }

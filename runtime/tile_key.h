@@ -25,6 +25,9 @@ struct TileKey {
   std::string name() const;
   // Parses "map_L_X_Y" (optionally with a file extension); nullopt if malformed.
   static std::optional<TileKey> parse(std::string_view name);
+  // The first "map_L_X_Y" of the given level inside a longer name (exporters decorate group
+  // names, e.g. OBJ's "root_map_15_1_2_0"); nullopt if there is none.
+  static std::optional<TileKey> find_in(std::string_view name, int level);
 
   friend bool operator==(const TileKey&, const TileKey&) = default;
   friend auto operator<=>(const TileKey&, const TileKey&) = default;

@@ -51,3 +51,17 @@ TEST(TileGrid, BoundsAndLookup) {
 
 }  // namespace
 }  // namespace r3dm
+
+namespace r3dm {
+namespace {
+
+TEST(TileKey, FindInDecoratedNames) {
+  EXPECT_EQ(TileKey::find_in("r3dm-extract_map_15_8389_101173_map_15_8389_101173_0", 15), (TileKey{15, 8389, 101173}));
+  EXPECT_EQ(TileKey::find_in("map_15_-3_7", 15), (TileKey{15, -3, 7}));
+  EXPECT_FALSE(TileKey::find_in("map_14_1_2", 15).has_value());
+  EXPECT_FALSE(TileKey::find_in("map_15_1", 15).has_value());
+  EXPECT_FALSE(TileKey::find_in("terrain", 15).has_value());
+}
+
+}  // namespace
+}  // namespace r3dm

@@ -9,7 +9,7 @@ const std::vector<std::string> kPropagations = {"direct", "raycast", "nearest", 
 std::vector<KeyDecl> common_edit_keys() {
   return {
       {"id", KeyType::kString, true, "unique name of the edit, used in plans, logs and node names"},
-      {"kind", KeyType::kChoice, true, "what the edit does", {"flatten", "offset", "model"}},
+      {"kind", KeyType::kChoice, true, "what the edit does", {"flatten", "offset", "model", "patch"}},
       {"enabled", KeyType::kBool, false, "false keeps the edit in the manifest but skips it"},
       {"order", KeyType::kInteger, false, "application order; edits without it have 0; ties keep file order"},
       {"note", KeyType::kString, false, "free text for reviewers"},
@@ -17,7 +17,7 @@ std::vector<KeyDecl> common_edit_keys() {
 }
 
 const std::vector<const EditKind*>& edit_kinds() {
-  static const std::vector<const EditKind*> kinds = {&flatten_kind(), &offset_kind(), &model_kind()};
+  static const std::vector<const EditKind*> kinds = {&flatten_kind(), &offset_kind(), &model_kind(), &patch_kind()};
   return kinds;
 }
 

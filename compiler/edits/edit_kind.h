@@ -30,6 +30,7 @@ extern const std::vector<std::string> kPropagations;   // direct raycast nearest
 const EditKind& flatten_kind();
 const EditKind& offset_kind();
 const EditKind& model_kind();
+const EditKind& patch_kind();
 
 // All kinds, in documentation order.
 const std::vector<const EditKind*>& edit_kinds();

@@ -1,0 +1,68 @@
+#include "compiler/region.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "compiler/footprint.h"
+
+namespace r3dm {
+
+
+bool in_polygon(const PlanPoint& p, const PlanPolygon& poly) {
+  if (!point_in_ring(p, poly.outer)) return false;
+  for (const auto& h : poly.holes)
+    if (point_in_ring(p, h)) return false;
+  return true;
+}
+
+double seg_dist2(const PlanPoint& p, const PlanPoint& a, const PlanPoint& b) {
+  const double dx = b[0] - a[0], dy = b[1] - a[1];
+  const double l2 = dx * dx + dy * dy;
+  double t = l2 > 0 ? ((p[0] - a[0]) * dx + (p[1] - a[1]) * dy) / l2 : 0;
+  t = std::clamp(t, 0.0, 1.0);
+  const double ex = a[0] + t * dx - p[0], ey = a[1] + t * dy - p[1];
+  return ex * ex + ey * ey;
+}
+
+// Does the square [x0,x1]x[y0,y1] come within `blend` of the polygons (or overlap them)?
+bool square_touches(const std::vector<PlanPolygon>& polys, double x0, double y0, double x1, double y1, double blend) {
+  const PlanPoint c{0.5 * (x0 + x1), 0.5 * (y0 + y1)};
+  for (const PlanPolygon& p : polys) {
+    if (in_polygon(c, p)) return true;
+    auto ring_touch = [&](const std::vector<PlanPoint>& r) {
+      for (size_t i = 0; i < r.size(); ++i) {
+        const PlanPoint& a = r[i];
+        const PlanPoint& b = r[(i + 1) % r.size()];
+        // Edge inside the grown square?
+        if (std::max(a[0], b[0]) < x0 - blend || std::min(a[0], b[0]) > x1 + blend || std::max(a[1], b[1]) < y0 - blend ||
+            std::min(a[1], b[1]) > y1 + blend)
+          continue;
+        if (a[0] >= x0 && a[0] <= x1 && a[1] >= y0 && a[1] <= y1) return true;
+        // Distance from the square's corners and edges to the segment.
+        const PlanPoint corners[4] = {{x0, y0}, {x1, y0}, {x1, y1}, {x0, y1}};
+        for (int k = 0; k < 4; ++k) {
+          if (seg_dist2(corners[k], a, b) <= blend * blend) return true;
+          if (seg_dist2(a, corners[k], corners[(k + 1) % 4]) <= blend * blend) return true;
+          if (seg_dist2(b, corners[k], corners[(k + 1) % 4]) <= blend * blend) return true;
+        }
+        // Proper crossing of the segment with a square edge.
+        for (int k = 0; k < 4; ++k) {
+          const PlanPoint& c0 = corners[k];
+          const PlanPoint& c1 = corners[(k + 1) % 4];
+          auto orient = [](const PlanPoint& o, const PlanPoint& u, const PlanPoint& v) {
+            return (u[0] - o[0]) * (v[1] - o[1]) - (u[1] - o[1]) * (v[0] - o[0]);
+          };
+          const double d1 = orient(c0, c1, a), d2 = orient(c0, c1, b), d3 = orient(a, b, c0), d4 = orient(a, b, c1);
+          if (((d1 > 0) != (d2 > 0)) && ((d3 > 0) != (d4 > 0))) return true;
+        }
+      }
+      return false;
+    };
+    if (ring_touch(p.outer)) return true;
+    for (const auto& h : p.holes)
+      if (ring_touch(h)) return true;
+  }
+  return false;
+}
+
+}  // namespace r3dm
