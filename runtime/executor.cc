@@ -260,9 +260,9 @@ struct Executor {
     for (const TileKey& k : patched) {
       const TileWork& w = leaves.at(k);
       const auto sq = tile_box(k, 0);
-      auto side = [&](const std::vector<std::array<int64_t, 3>>& pts, int which) {
+      auto side = [](const std::vector<std::array<int64_t, 3>>& pts, int which, const std::array<double, 4>& box) {
         std::vector<std::array<int64_t, 3>> s;
-        const int64_t edge = std::llround((which == 0 ? sq[0] : which == 1 ? sq[2] : which == 2 ? sq[1] : sq[3]) * 1e4);
+        const int64_t edge = std::llround((which == 0 ? box[0] : which == 1 ? box[2] : which == 2 ? box[1] : box[3]) * 1e4);
         for (const auto& p : pts)
           if ((which < 2 ? p[0] : p[1]) == edge) s.push_back(p);
         return s;
@@ -270,9 +270,10 @@ struct Executor {
       const auto now = border_set(w.mesh, sq), was = border_set(load_work(w.original).mesh, sq);
       const TileKey nb[4] = {{k.level, k.x - 1, k.y}, {k.level, k.x + 1, k.y}, {k.level, k.x, k.y - 1}, {k.level, k.x, k.y + 1}};
       for (int sd = 0; sd < 4; ++sd) {
-        if (side(now, sd) == side(was, sd)) continue;
+        if (side(now, sd, sq) == side(was, sd, sq)) continue;
         auto it = leaves.find(nb[sd]);
-        if (it != leaves.end() && patched.count(nb[sd]) && side(border_set(it->second.mesh, tile_box(nb[sd], 0)), sd ^ 1) == side(now, sd))
+        const auto nsq = tile_box(nb[sd], 0);
+        if (it != leaves.end() && patched.count(nb[sd]) && side(border_set(it->second.mesh, nsq), sd ^ 1, nsq) == side(now, sd, sq))
           continue;
         return Status::error("patch moves border vertices of " + k.name() + " towards " + nb[sd].name() +
                              " without the same change there; keep tile borders fixed in the modelling tool, or extract and sculpt the neighbour too");
@@ -362,6 +363,7 @@ struct Executor {
       return r;
     }
     r.sha_desc_in = sha256_file(src / plan.info.descriptor_path(f.key));
+    const TileDescriptor original_desc = *desc;
     double zlo = desc->translate[2] + desc->bbox.min[2], zhi = desc->translate[2] + desc->bbox.max[2];
     if (auto b = r.boxes.find(f.key); b != r.boxes.end()) desc->bbox = b->second;
     zlo = std::min(zlo, desc->translate[2] + desc->bbox.min[2]);
@@ -376,6 +378,16 @@ struct Executor {
       if (auto cz = child_z.find(*k); cz != child_z.end()) zlo = std::min(zlo, cz->second.first), zhi = std::max(zhi, cz->second.second);
     }
     r.zlo = zlo, r.zhi = zhi;
+    // A file is kept as it was only if its descriptor (children's boxes) did not change either.
+    // (descriptors print six decimals: compare at that precision)
+    auto same_box = [](const Box3& a, const Box3& b) {
+      for (int k = 0; k < 3; ++k)
+        if (std::fabs(a.min[size_t(k)] - b.min[size_t(k)]) > 1e-5 || std::fabs(a.max[size_t(k)] - b.max[size_t(k)]) > 1e-5) return false;
+      return true;
+    };
+    if (!same_box(desc->bbox, original_desc.bbox)) r.unchanged = false;
+    for (size_t i = 0; i < desc->children.size(); ++i)
+      if (!same_box(desc->children[i].bbox, original_desc.children[i].bbox)) r.unchanged = false;
     // The PagedLOD's bounding sphere follows the new height range.
     if (auto* plod = dynamic_cast<osg::PagedLOD*>(node->get())) {
       const double s = plan.info.grid.tile_size(f.key.level);

@@ -1,0 +1,235 @@
+// The sculpt workflow: select, extract, a scripted "modelling tool", patch, propagate.
+#include <gtest/gtest.h>
+#include <osg/Geode>
+#include <osg/Geometry>
+#include <osgDB/ReadFile>
+#include <osgDB/WriteFile>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+
+#include "compiler/resolve.h"
+#include "compiler/select.h"
+#include "compiler/validate.h"
+#include "runtime/executor.h"
+#include "runtime/extract.h"
+#include "runtime/inspect.h"
+#include "runtime/synth/synth.h"
+#include "runtime/tile_io.h"
+#include "tests/test_util.h"
+
+namespace r3dm {
+namespace {
+
+namespace fs = std::filesystem;
+
+// The modelling tool: lowers everything within `radius` of (cx, cy) (file coordinates) by up
+// to `depth` with a smooth bowl, optionally also moving `border_x` vertices, then saves.
+void sculpt(const fs::path& in, const fs::path& out, double cx, double cy, double radius, double depth, double border_x = NAN) {
+  osg::ref_ptr<osgDB::Options> opt = new osgDB::Options(in.extension() == ".obj" ? "noRotation" : "");
+  osg::ref_ptr<osg::Node> n = osgDB::readRefNodeFile(in.string(), opt.get());
+  ASSERT_TRUE(n);
+  struct V : osg::NodeVisitor {
+    V() : osg::NodeVisitor(TRAVERSE_ALL_CHILDREN) {}
+    void apply(osg::Geode& g) override {
+      for (unsigned i = 0; i < g.getNumDrawables(); ++i)
+        if (auto* geom = g.getDrawable(i)->asGeometry())
+          if (auto* v = dynamic_cast<osg::Vec3Array*>(geom->getVertexArray())) {
+            for (osg::Vec3& p : *v) {
+              const double r = std::hypot(p.x() - cx, p.y() - cy);
+              if (r < radius) p.z() -= float(depth * (1 - (r / radius) * (r / radius)));
+              if (std::isfinite(bx) && std::fabs(p.x() - bx) < 1e-3) p.z() += 1.0f;
+            }
+            v->dirty();
+          }
+    }
+    double cx, cy, radius, depth, bx;
+  } v;
+  v.cx = cx, v.cy = cy, v.radius = radius, v.depth = depth, v.bx = border_x;
+  n->accept(v);
+  ASSERT_TRUE(osgDB::writeNodeFile(*n, out.string(), new osgDB::Options(out.extension() == ".osgt" ? "WriteImageHint=IncludeData" : "")));
+}
+
+class Sculpt : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    dir_ = new fs::path(test::temp_dir("sculpt"));
+    ASSERT_TRUE(synth(test::small_options(*dir_ / "src")).ok());
+  }
+  static void TearDownTestSuite() { delete dir_; }
+  // Extract the four tiles around (536960, 6475136) into `file`; returns the origin.
+  static std::array<double, 3> do_extract(const fs::path& file) {
+    auto ds = Dataset::open(*dir_ / "src");
+    Diagnostics d;
+    std::vector<PlanPolygon> area;
+    EXPECT_TRUE(selection_area({536900, 6475100, 537020, 6475170}, "", "", ds->info, area, d)) << d.render();
+    std::vector<TileKey> leaves;
+    for (const TileChain& c : select_tiles(*ds, area)) leaves.push_back(c.leaf);
+    EXPECT_EQ(leaves.size(), 4u);
+    auto r = extract(*ds, leaves, file);
+    EXPECT_TRUE(r.ok()) << r.status().message();
+    return r->origin;
+  }
+  static std::optional<Plan> plan(const std::string& source, const std::array<double, 3>& origin, Diagnostics& d) {
+    {
+      std::ofstream f(*dir_ / "p.toml");
+      f.precision(17);
+      f << "schema_version = 1\ncrs = \"EPSG:3006+5613\"\n\n[[edit]]\nid = \"sculpt\"\nkind = \"patch\"\n"
+                                       "source = \"" << source << "\"\norigin = [" << origin[0] << ", " << origin[1] << ", " << origin[2] << "]\n";
+    }
+    Manifest m;
+    if (!load_manifest((*dir_ / "p.toml").string(), {}, d, m)) return std::nullopt;
+    return resolve(m, (*dir_ / "src").string(), d);
+  }
+  static fs::path* dir_;
+};
+fs::path* Sculpt::dir_ = nullptr;
+
+TEST_F(Sculpt, SelectListsEveryLevel) {
+  auto ds = Dataset::open(*dir_ / "src");
+  Diagnostics d;
+  std::vector<PlanPolygon> area;
+  ASSERT_TRUE(selection_area({536850, 6475020, 536870, 6475040}, "", "", ds->info, area, d));
+  const auto chains = select_tiles(*ds, area);
+  ASSERT_EQ(chains.size(), 1u);
+  EXPECT_EQ(chains_text(chains),
+            "map_15_8388_101172:  14/4194/map_14_4194_50586.osgb#map_15_8388_101172  14/4194/map_14_4194_50586.osgb#map_14_4194_50586  "
+            "13/2097/map_13_2097_25293.osgb#map_13_2097_25293\n1 finest tile(s)\n");
+}
+
+TEST_F(Sculpt, RoundTripOfAnUnmodifiedExtractIsIdentity) {
+  for (const std::string ext : {".osgt", ".flt", ".obj"}) {
+    const auto origin = do_extract(*dir_ / ("same" + ext));
+    Diagnostics d;
+    auto p = plan("same" + ext, origin, d);
+    ASSERT_TRUE(p) << d.render();
+    BuildOptions o;
+    o.out = *dir_ / ("rt" + ext);
+    ASSERT_TRUE(build(*p, o).ok());
+    auto a = test::read_tree(*dir_ / "src"), b = test::read_tree(o.out);
+    b.erase("r3dm-edit.lock");
+    EXPECT_TRUE(a == b) << ext << ": the round trip changed the dataset";
+  }
+}
+
+TEST_F(Sculpt, SculptPropagatesToEveryLevelWithoutCracks) {
+  for (const std::string ext : {".flt", ".obj"}) {
+    const auto origin = do_extract(*dir_ / ("base" + ext));
+    // A 6 m deep bowl of radius 60 m around the corner the four extracted tiles share: the
+    // borders between them move (the same way on both sides), the block's outer border not.
+    sculpt(*dir_ / ("base" + ext), *dir_ / ("bowl" + ext), 0, 0, 60, 6);
+    Diagnostics d;
+    auto p = plan("bowl" + ext, origin, d);
+    ASSERT_TRUE(p) << d.render();
+    BuildOptions o;
+    o.out = *dir_ / ("sculpted" + ext);
+    o.jobs = 2;
+    auto r = build(*p, o);
+    ASSERT_TRUE(r.ok()) << r.status().message();
+    auto rep = inspect(o.out, true);
+    ASSERT_TRUE(rep.ok());
+    EXPECT_TRUE(rep->problems.empty()) << ext << ": " << rep->problems[0].file << " " << rep->problems[0].message;
+    // Every level is lower at the bowl's centre than before.
+    auto before = Dataset::open(*dir_ / "src"), after = Dataset::open(o.out);
+    const double x = origin[0], y = origin[1];
+    int levels_checked = 0;
+    for (int L = before->info.root_level; L <= before->info.grid.leaf_level; ++L) {
+      const TileKey k = before->info.grid.key_at(L, x, y);
+      auto surface = [&](const Dataset& ds) {
+        auto n = read_node(ds.file(ds.info.file_key(k)));
+        auto m = read_tile_mesh(*find_transforms(n->get()).at(k.name()));
+        // The vertex nearest the bowl's centre.
+        double best = 1e300, z = 0;
+        for (size_t v = 0; v < m->vertex_count(); ++v) {
+          const double dd = std::hypot(m->anchor[0] + m->xyz[3 * v] - x, m->anchor[1] + m->xyz[3 * v + 1] - y);
+          if (dd < best) best = dd, z = m->xyz[3 * v + 2];
+        }
+        return std::make_pair(best, z);
+      };
+      const auto b = surface(*before), a = surface(*after);
+      if (b.first < 40) {
+        EXPECT_LT(a.second, b.second - 0.5) << ext << " level " << L;
+        ++levels_checked;
+      }
+    }
+    EXPECT_GE(levels_checked, 2) << "the finest and at least one coarser level";
+    EXPECT_GT(r->vertices_moved, 0u) << "coarser vertices followed the sculpt";
+  }
+}
+
+TEST_F(Sculpt, MovedBorderIsRefused) {
+  const auto origin = do_extract(*dir_ / "b.osgt");
+  // x = -64 is the west edge of the extract: its neighbours were not extracted.
+  sculpt(*dir_ / "b.osgt", *dir_ / "b2.osgt", 30, 30, 10, 1, -64.0);
+  Diagnostics d;
+  auto p = plan("b2.osgt", origin, d);
+  ASSERT_TRUE(p) << d.render();
+  BuildOptions o;
+  o.out = *dir_ / "refused";
+  auto r = build(*p, o);
+  ASSERT_FALSE(r.ok());
+  EXPECT_NE(r.status().message().find("patch moves border vertices of"), std::string::npos) << r.status().message();
+  EXPECT_FALSE(fs::exists(o.out));
+}
+
+TEST_F(Sculpt, ExporterDamageIsRepaired) {
+  // What an OpenFlight -> .ive round trip does (thesis 3.4): extra Group levels, one Geode per
+  // Geometry, a tile's mesh split into several Geometries.
+  const auto origin = do_extract(*dir_ / "d.osgt");
+  sculpt(*dir_ / "d.osgt", *dir_ / "d1.osgt", 30, 30, 20, 3);
+  osg::ref_ptr<osg::Node> n = osgDB::readRefNodeFile((*dir_ / "d1.osgt").string());
+  osg::ref_ptr<osg::Group> damaged = new osg::Group;
+  damaged->setDescriptions(n->getDescriptions());
+  for (unsigned c = 0; c < n->asGroup()->getNumChildren(); ++c) {
+    osg::Group* tile = n->asGroup()->getChild(c)->asGroup();
+    osg::Geometry* g = tile->getChild(0)->asGeode()->getDrawable(0)->asGeometry();
+    osg::ref_ptr<osg::Group> extra = new osg::Group;
+    extra->setName(tile->getName());
+    osg::ref_ptr<osg::Group> inner = new osg::Group;  // an unnamed level in between
+    extra->addChild(inner.get());
+    const auto* idx = static_cast<const osg::DrawElementsUInt*>(g->getPrimitiveSet(0));
+    const size_t half = (idx->size() / 6) * 3;
+    for (int part = 0; part < 2; ++part) {
+      osg::ref_ptr<osg::Geometry> piece = new osg::Geometry(*g, osg::CopyOp::SHALLOW_COPY);
+      piece->setName("");
+      piece->removePrimitiveSet(0, piece->getNumPrimitiveSets());
+      piece->addPrimitiveSet(new osg::DrawElementsUInt(GL_TRIANGLES, idx->begin() + long(part ? half : 0), part ? idx->end() : idx->begin() + long(half)));
+      osg::ref_ptr<osg::Geode> geode = new osg::Geode;
+      geode->addDrawable(piece.get());
+      inner->addChild(geode.get());
+    }
+    damaged->addChild(extra.get());
+  }
+  ASSERT_TRUE(osgDB::writeNodeFile(*damaged, (*dir_ / "damaged.osgt").string(), new osgDB::Options("WriteImageHint=IncludeData")));
+  Diagnostics d;
+  auto p = plan("damaged.osgt", origin, d);
+  ASSERT_TRUE(p) << d.render();
+  BuildOptions o;
+  o.out = *dir_ / "repaired";
+  ASSERT_TRUE(build(*p, o).ok());
+  auto rep = inspect(o.out, true);  // one transform per tile, named, one Geode, right file, no cracks
+  ASSERT_TRUE(rep.ok());
+  EXPECT_TRUE(rep->problems.empty()) << rep->problems[0].file << " " << rep->problems[0].message;
+  for (const PlanFile& f : p->files) {
+    auto node = read_node(o.out / f.path);
+    for (auto& [name, t] : find_transforms(node->get())) {
+      ASSERT_EQ(t->getNumChildren(), 1u) << name;
+      EXPECT_EQ(t->getChild(0)->asGeode()->getNumDrawables(), 1u) << name;
+    }
+  }
+}
+
+TEST_F(Sculpt, UnknownAndMissingGroupsAreErrors) {
+  const auto origin = do_extract(*dir_ / "g.osgt");
+  osg::ref_ptr<osg::Node> n = osgDB::readRefNodeFile((*dir_ / "g.osgt").string());
+  n->asGroup()->getChild(0)->setName("map_15_1_1");  // renamed: unknown, and its tile missing
+  ASSERT_TRUE(osgDB::writeNodeFile(*n, (*dir_ / "g2.osgt").string()));
+  Diagnostics d;
+  EXPECT_FALSE(plan("g2.osgt", origin, d));
+  const std::string r = d.render();
+  EXPECT_NE(r.find("group 'map_15_1_1' names map_15_1_1, a tile the dataset does not have"), std::string::npos) << r;
+}
+
+}  // namespace
+}  // namespace r3dm
