@@ -422,6 +422,47 @@ struct Executor {
 // The sculpted file split back: every Geometry goes to the tile named by itself, its Geode or
 // the nearest enclosing node (extra groups, several Geodes, split Geometries are all fine);
 // positions get the extract's origin back and are welded per tile.
+// Geometry that is not terrain any more (a building modelled on top of the TIN) is a connected
+// piece that does not reach the tile's border: it leaves the terrain and becomes a model piece.
+std::vector<ModelPiece> split_new_geometry(WorldMesh& w, const std::array<double, 4>& sq) {
+  const size_t n = w.size();
+  std::vector<uint32_t> parent(n);
+  for (size_t i = 0; i < n; ++i) parent[i] = uint32_t(i);
+  auto find = [&](uint32_t a) {
+    while (parent[a] != a) a = parent[a] = parent[parent[a]];
+    return a;
+  };
+  for (size_t t = 0; t + 2 < w.tri.size(); t += 3)
+    for (int k = 1; k < 3; ++k) parent[find(w.tri[t + size_t(k)])] = find(w.tri[t]);
+  const double eps = 1e-6 * (sq[2] - sq[0]);
+  std::set<uint32_t> terrain;
+  for (size_t v = 0; v < n; ++v)
+    if (std::fabs(w.x[v] - sq[0]) < eps || std::fabs(w.x[v] - sq[2]) < eps || std::fabs(w.y[v] - sq[1]) < eps || std::fabs(w.y[v] - sq[3]) < eps)
+      terrain.insert(find(uint32_t(v)));
+  std::map<uint32_t, ModelPiece> pieces;
+  std::vector<uint32_t> keep;
+  for (size_t t = 0; t + 2 < w.tri.size(); t += 3) {
+    const uint32_t c = find(w.tri[t]);
+    if (terrain.count(c) || terrain.empty()) {
+      keep.insert(keep.end(), {w.tri[t], w.tri[t + 1], w.tri[t + 2]});
+      continue;
+    }
+    ModelPiece& p = pieces[c];
+    for (int k = 0; k < 3; ++k) {
+      const uint32_t v = w.tri[t + size_t(k)];
+      p.tri.push_back(uint32_t(p.xyz.size() / 3));
+      p.xyz.insert(p.xyz.end(), {w.x[v], w.y[v], w.z[v]});
+    }
+  }
+  w.tri.swap(keep);
+  std::vector<ModelPiece> out;
+  for (auto& [c, p] : pieces) {
+    p.state = new osg::StateSet;
+    out.push_back(std::move(p));
+  }
+  return out;
+}
+
 Status load_patch(const Plan& plan, size_t index, std::map<TileKey, WorldMesh>& out) {
   const PlanEdit& e = plan.edits[index];
   auto node = read_model(e.model_file);
@@ -524,9 +565,26 @@ Result<BuildSummary> build(const Plan& plan, const BuildOptions& opt) {
       levels[L] = simplify_pieces(levels[L + 1], e.simplify_ratio, err);
     }
   }
-  for (size_t i = 0; i < plan.edits.size(); ++i)
-    if (plan.edits[i].kind == "patch")
-      if (Status s = load_patch(plan, i, x.patches[i]); !s.ok()) return s;
+  for (size_t i = 0; i < plan.edits.size(); ++i) {
+    if (plan.edits[i].kind != "patch") continue;
+    if (Status s = load_patch(plan, i, x.patches[i]); !s.ok()) return s;
+    // New geometry goes the model path: placed at the finest level, simplified per coarser level
+    // while it is larger than about a texel there.
+    std::vector<ModelPiece> fresh;
+    for (auto& [k, w] : x.patches[i])
+      for (ModelPiece& p : split_new_geometry(w, x.tile_box(k, 0))) fresh.push_back(std::move(p));
+    if (fresh.empty()) continue;
+    double lo[3] = {1e300, 1e300, 1e300}, hi[3] = {-1e300, -1e300, -1e300};
+    for (const ModelPiece& p : fresh)
+      for (size_t v = 0; v < p.xyz.size(); v += 3)
+        for (int k = 0; k < 3; ++k) lo[k] = std::min(lo[k], p.xyz[v + size_t(k)]), hi[k] = std::max(hi[k], p.xyz[v + size_t(k)]);
+    const double size = std::max({hi[0] - lo[0], hi[1] - lo[1], hi[2] - lo[2]});
+    auto& levels = x.models[i];
+    const int leaf = plan.info.grid.leaf_level;
+    levels[leaf] = std::move(fresh);
+    for (int L = leaf - 1; L >= plan.info.root_level && size >= plan.info.resolution(L); --L)
+      levels[L] = simplify_pieces(levels[L + 1], 0.5, plan.info.resolution(L));
+  }
   if (Status s = x.leaves_phase(); !s.ok()) return s;
 
   BuildSummary sum;

@@ -233,3 +233,123 @@ TEST_F(Sculpt, UnknownAndMissingGroupsAreErrors) {
 
 }  // namespace
 }  // namespace r3dm
+
+namespace r3dm {
+namespace {
+
+// A building modelled on top of the TIN (a separate closed box) is not terrain: it becomes a
+// model piece at the finest level and simplified copies on coarser ones; the TIN stays.
+TEST(SculptNewGeometry, ModelledBuildingBecomesAModel) {
+  const fs::path dir = test::temp_dir("sculpt_new");
+  ASSERT_TRUE(synth(test::small_options(dir / "src")).ok());
+  auto ds = Dataset::open(dir / "src");
+  const TileKey k{15, 8389, 101173};
+  auto r = extract(*ds, {k}, dir / "one.osgt");
+  ASSERT_TRUE(r.ok());
+  osg::ref_ptr<osg::Node> n = osgDB::readRefNodeFile((dir / "one.osgt").string());
+  osg::Geode* geode = n->asGroup()->getChild(0)->asGroup()->getChild(0)->asGeode();
+  // A 12 m x 12 m x 30 m box standing in the tile (file coordinates: the origin is its south-west corner).
+  osg::ref_ptr<osg::Geometry> box = new osg::Geometry;
+  auto* v = new osg::Vec3Array;
+  const float x0 = 20, y0 = 20, x1 = 32, y1 = 32, z0 = 60, z1 = 90;
+  const float c[8][3] = {{x0, y0, z0}, {x1, y0, z0}, {x1, y1, z0}, {x0, y1, z0}, {x0, y0, z1}, {x1, y0, z1}, {x1, y1, z1}, {x0, y1, z1}};
+  for (const auto& p : c) v->push_back(osg::Vec3(p[0], p[1], p[2]));
+  box->setVertexArray(v);
+  const unsigned q[6][4] = {{0, 3, 2, 1}, {4, 5, 6, 7}, {0, 1, 5, 4}, {1, 2, 6, 5}, {2, 3, 7, 6}, {3, 0, 4, 7}};
+  auto* idx = new osg::DrawElementsUInt(GL_TRIANGLES);
+  for (const auto& f : q)
+    for (unsigned i : {f[0], f[1], f[2], f[0], f[2], f[3]}) idx->push_back(i);
+  box->addPrimitiveSet(idx);
+  geode->addDrawable(box.get());
+  ASSERT_TRUE(osgDB::writeNodeFile(*n, (dir / "built.osgt").string(), new osgDB::Options("WriteImageHint=IncludeData")));
+  {
+    std::ofstream f(dir / "p.toml");
+    f.precision(17);
+    f << "schema_version = 1\ncrs = \"EPSG:3006+5613\"\n\n[[edit]]\nid = \"hall\"\nkind = \"patch\"\nsource = \"built.osgt\"\n";
+  }
+  Diagnostics d;
+  Manifest m;
+  ASSERT_TRUE(load_manifest((dir / "p.toml").string(), {}, d, m)) << d.render();
+  auto p = resolve(m, (dir / "src").string(), d);
+  ASSERT_TRUE(p) << d.render();
+  BuildOptions o;
+  o.out = dir / "out";
+  ASSERT_TRUE(build(*p, o).ok());
+  auto rep = inspect(o.out, true);
+  ASSERT_TRUE(rep.ok());
+  EXPECT_TRUE(rep->problems.empty()) << rep->problems[0].file << " " << rep->problems[0].message;
+  std::map<int, size_t> tris;
+  for (int L = 13; L <= 15; ++L) {
+    const TileKey t = k.ancestor(L);
+    auto node = read_node(o.out / ds->info.file_path(ds->info.file_key(t)));
+    osg::MatrixTransform* mt = find_transforms(node->get()).at(t.name());
+    osg::Geode* g = mt->getChild(0)->asGeode();
+    for (unsigned i = 0; i < g->getNumDrawables(); ++i)
+      if (g->getDrawable(i)->getName() == "r3dm-edit:hall") tris[L] += g->getDrawable(i)->asGeometry()->getPrimitiveSet(0)->getNumIndices() / 3;
+    if (L == 15) {
+      // The terrain of the tile is what it was.
+      auto before = read_node(dir / "src" / ds->info.file_path(ds->info.file_key(t)));
+      EXPECT_EQ(read_tile_mesh(*mt)->xyz, read_tile_mesh(*find_transforms(before->get()).at(t.name()))->xyz);
+    }
+  }
+  EXPECT_EQ(tris[15], 12u);
+  EXPECT_GT(tris[14], 0u);
+  EXPECT_LE(tris[14], tris[15]);
+}
+
+}  // namespace
+}  // namespace r3dm
+
+namespace r3dm {
+namespace {
+
+TEST(SculptReal, IgnLidarRoundTripAndSculpt) {
+  const std::string dem = test::shared_data("ign_lidarhd/ign_lidarhd_dsm_0.5m.tif");
+  if (dem.empty()) GTEST_SKIP() << "../shared/data not present";
+  const fs::path dir = test::temp_dir("sculpt_ign");
+  SynthOptions so;
+  so.out = dir / "src";
+  so.dem = dem;
+  so.texture_size = 32;
+  so.jobs = 2;
+  ASSERT_TRUE(synth(so).ok());
+  auto ds = Dataset::open(so.out);
+  const double cx = 0.5 * (ds->info.extent.min[0] + ds->info.extent.max[0]), cy = 0.5 * (ds->info.extent.min[1] + ds->info.extent.max[1]);
+  Diagnostics d;
+  std::vector<PlanPolygon> area;
+  ASSERT_TRUE(selection_area({cx - 60, cy - 60, cx + 60, cy + 60}, "", "", ds->info, area, d)) << d.render();
+  std::vector<TileKey> leaves;
+  for (const TileChain& c : select_tiles(*ds, area)) leaves.push_back(c.leaf);
+  ASSERT_EQ(leaves.size(), 4u);
+  auto ex = extract(*ds, leaves, dir / "ign.flt");
+  ASSERT_TRUE(ex.ok()) << ex.status().message();
+  auto run = [&](const std::string& file, const fs::path& out) {
+    {
+      std::ofstream f(dir / "p.toml");
+      f.precision(17);
+      f << "schema_version = 1\ncrs = \"EPSG:2154\"\n\n[[edit]]\nid = \"s\"\nkind = \"patch\"\nsource = \"" << file << "\"\norigin = ["
+        << ex->origin[0] << ", " << ex->origin[1] << ", " << ex->origin[2] << "]\n";
+    }
+    Diagnostics dd;
+    Manifest m;
+    EXPECT_TRUE(load_manifest((dir / "p.toml").string(), {}, dd, m)) << dd.render();
+    auto p = resolve(m, so.out.string(), dd);
+    EXPECT_TRUE(p) << dd.render();
+    BuildOptions o;
+    o.out = out;
+    auto r = build(*p, o);
+    EXPECT_TRUE(r.ok()) << r.status().message();
+  };
+  run("ign.flt", dir / "same");
+  auto a = test::read_tree(so.out), b = test::read_tree(dir / "same");
+  b.erase("r3dm-edit.lock");
+  EXPECT_TRUE(a == b) << "extract + patch of the unmodified .flt changed the dataset";
+  sculpt(dir / "ign.flt", dir / "bowl.flt", 0, 0, 50, 3);
+  run("bowl.flt", dir / "bowl");
+  auto rep = inspect(dir / "bowl", true);
+  ASSERT_TRUE(rep.ok());
+  EXPECT_TRUE(rep->problems.empty()) << rep->problems[0].file << " " << rep->problems[0].message;
+}
+
+}  // namespace
+}  // namespace r3dm
