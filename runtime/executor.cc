@@ -388,12 +388,22 @@ struct Executor {
     if (!same_box(desc->bbox, original_desc.bbox)) r.unchanged = false;
     for (size_t i = 0; i < desc->children.size(); ++i)
       if (!same_box(desc->children[i].bbox, original_desc.children[i].bbox)) r.unchanged = false;
-    // The PagedLOD's bounding sphere follows the new height range.
+    // The PagedLOD's bounding sphere follows the new geometry: the tile square, widened by
+    // anything (an inserted model's triangles) that reaches past it, over the new height range.
     if (auto* plod = dynamic_cast<osg::PagedLOD*>(node->get())) {
-      const double s = plan.info.grid.tile_size(f.key.level);
-      const double radius = 0.5 * std::sqrt(2 * s * s + (zhi - zlo) * (zhi - zlo));
+      const TileGrid& g = plan.info.grid;
+      double x0 = g.min_x(f.key), y0 = g.min_y(f.key), x1 = g.max_x(f.key), y1 = g.max_y(f.key);
+      auto widen = [&](const std::array<double, 3>& t, const Box3& b) {
+        x0 = std::min(x0, t[0] + b.min[0]), x1 = std::max(x1, t[0] + b.max[0]);
+        y0 = std::min(y0, t[1] + b.min[1]), y1 = std::max(y1, t[1] + b.max[1]);
+      };
+      widen(desc->translate, desc->bbox);
+      for (const DescriptorLevel& c : desc->children) widen(c.translate, c.bbox);
+      const double radius = 0.5 * std::sqrt((x1 - x0) * (x1 - x0) + (y1 - y0) * (y1 - y0) + (zhi - zlo) * (zhi - zlo));
       const osg::Vec3d c = plod->getCenter();
-      plod->setCenter(osg::Vec3d(c.x(), c.y(), 0.5 * (zlo + zhi)));
+      const bool square = x0 == g.min_x(f.key) && y0 == g.min_y(f.key) && x1 == g.max_x(f.key) && y1 == g.max_y(f.key);
+      // (unwidened: keep synth's centre in x, y exactly)
+      plod->setCenter(square ? osg::Vec3d(c.x(), c.y(), 0.5 * (zlo + zhi)) : osg::Vec3d(0.5 * (x0 + x1), 0.5 * (y0 + y1), 0.5 * (zlo + zhi)));
       plod->setRadius(float(radius));
       const float range = float(kLodRangeFactor * radius);
       for (unsigned i = 0; i < plod->getNumRanges(); ++i) {
