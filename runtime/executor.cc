@@ -668,8 +668,12 @@ Result<BuildSummary> build(const Plan& plan, const BuildOptions& opt) {
   j.key("inputs").begin_object();
   j.key("dataset.xml").value(sha256_file(src / "dataset.xml"));
   for (const auto& [path, h] : hashes) j.key(path).value(h[0]);
+  // Model and patch files by their path relative to the manifest: the lock stays the same on
+  // every machine that builds the same checkout.
   for (const PlanEdit& e : plan.edits)
-    if (!e.model_file.empty()) j.key(e.model_file).value(sha256_file(e.model_file));
+    if (!e.model_file.empty())
+      j.key(fs::path(e.model_file).lexically_relative(fs::absolute(plan.manifest).parent_path()).generic_string())
+          .value(sha256_file(e.model_file));
   j.end_object();
   j.key("outputs").begin_object();
   j.key("dataset.xml").value(sha256_file(x.staging / "dataset.xml"));
