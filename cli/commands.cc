@@ -191,9 +191,10 @@ int demo(int argc, char** argv) {
   }
   print_problems(*e);
   std::printf("\n== 4. inspect --check of the edited dataset: %s\n", e->problems.empty() ? "ok" : "FAILED");
-  std::printf("\nThe sample dataset is in %s\nThe edited dataset is in %s\n(open %s in osgviewer)\n",
-              fs::absolute(dataset).string().c_str(), fs::absolute(edited).string().c_str(),
-              (fs::absolute(edited) / e->info.file_path(e->info.roots.front())).string().c_str());
+  std::string roots;
+  for (const TileKey& k : e->info.roots) roots += " " + (fs::absolute(edited) / e->info.file_path(k)).string();
+  std::printf("\nThe sample dataset is in %s\nThe edited dataset is in %s\nView it with: osgviewer%s\n",
+              fs::absolute(dataset).string().c_str(), fs::absolute(edited).string().c_str(), roots.c_str());
   return e->problems.empty() ? exit_code::kOk : exit_code::kFailed;
 }
 
