@@ -63,7 +63,29 @@ void insert_point(WorldMesh& m, const P2& p) {
       m.tri.insert(m.tri.end(), {b, c, n, c, a, n});
       return;
     }
-    return;  // on an edge: the crossing pass of the segments through it splits it consistently
+    // On an edge: split it, and the triangle on its other side, at one shared vertex.
+    const int k = w0 == 0 ? 1 : w1 == 0 ? 2 : 0;  // the edge (v[k], v[k+1]) holds p
+    uint32_t ea = m.tri[3 * t + size_t(k)], eb = m.tri[3 * t + size_t((k + 1) % 3)];
+    if (lex_less(m, eb, ea)) std::swap(ea, eb);
+    const double len = std::hypot(m.x[eb] - m.x[ea], m.y[eb] - m.y[ea]);
+    const double tt = len > 0 ? std::hypot(p[0] - m.x[ea], p[1] - m.y[ea]) / len : 0.0;
+    const uint32_t n = split_point(m, ea, eb, tt);
+    m.x[n] = p[0], m.y[n] = p[1];  // exactly the requested point
+    std::vector<uint32_t> out;
+    for (size_t u = 0; u < m.tri.size() / 3; ++u) {
+      const uint32_t v[3] = {m.tri[3 * u], m.tri[3 * u + 1], m.tri[3 * u + 2]};
+      int e = -1;
+      for (int j = 0; j < 3; ++j)
+        if ((v[j] == ea && v[(j + 1) % 3] == eb) || (v[j] == eb && v[(j + 1) % 3] == ea)) e = j;
+      if (e < 0) {
+        out.insert(out.end(), v, v + 3);
+        continue;
+      }
+      const uint32_t p0 = v[e], p1 = v[(e + 1) % 3], p2 = v[(e + 2) % 3];
+      out.insert(out.end(), {p0, n, p2, n, p1, p2});
+    }
+    m.tri.swap(out);
+    return;
   }
 }
 

@@ -79,3 +79,20 @@ TEST(BoundaryInsert, BlendCurveStaysOutsideAtConvexCorners) {
 
 }  // namespace
 }  // namespace r3dm
+
+namespace r3dm {
+namespace {
+
+TEST(BoundaryInsert, SegmentEndOnAnExistingEdgeBecomesAVertex) {
+  WorldMesh m = square(0);
+  // (5, 5) lies on the diagonal 0-2 shared by both triangles.
+  insert_segment(m, {5, 5}, {8, 2});
+  EXPECT_NEAR(area(m), 100.0, 1e-9);
+  bool found = false;
+  for (size_t v = 4; v < m.size(); ++v) found = found || (m.x[v] == 5.0 && m.y[v] == 5.0);
+  EXPECT_TRUE(found);
+  EXPECT_EQ(m.tri.size() % 3, 0u);
+}
+
+}  // namespace
+}  // namespace r3dm
