@@ -340,7 +340,7 @@ struct Executor {
         if (m == models.end()) continue;
         auto lv = m->second.find(t.key.level);
         if (lv == m->second.end()) continue;  // coarser than min_level: bounds only
-        for (auto& geom : pieces_in_tile(lv->second, g.min_x(t.key), g.min_y(t.key), g.max_x(t.key), g.max_y(t.key),
+        for (auto& geom : pieces_in_tile(lv->second, t.key, g.min_x(t.key), g.min_y(t.key), g.max_x(t.key), g.max_y(t.key),
                                          copy.original.anchor, "r3dm-edit:" + plan.edits[e].id))
           added.push_back(geom);
       }
@@ -581,8 +581,18 @@ Result<BuildSummary> build(const Plan& plan, const BuildOptions& opt) {
     // New geometry goes the model path: placed at the finest level, simplified per coarser level
     // while it is larger than about a texel there.
     std::vector<ModelPiece> fresh;
+    const TileGrid& grid = plan.info.grid;
     for (auto& [k, w] : x.patches[i])
-      for (ModelPiece& p : split_new_geometry(w, x.tile_box(k, 0))) fresh.push_back(std::move(p));
+      for (ModelPiece& p : split_new_geometry(w, x.tile_box(k, 0))) {
+        // Each triangle stays in a patched tile: the one under its centroid, else its own.
+        for (size_t t = 0; t + 2 < p.tri.size(); t += 3) {
+          double cx = 0, cy = 0;
+          for (int c = 0; c < 3; ++c) cx += p.xyz[3 * p.tri[t + size_t(c)]] / 3, cy += p.xyz[3 * p.tri[t + size_t(c)] + 1] / 3;
+          const TileKey under = grid.key_at(grid.leaf_level, cx, cy);
+          p.owner.push_back(x.patches[i].count(under) ? under : k);
+        }
+        fresh.push_back(std::move(p));
+      }
     if (fresh.empty()) continue;
     double lo[3] = {1e300, 1e300, 1e300}, hi[3] = {-1e300, -1e300, -1e300};
     for (const ModelPiece& p : fresh)

@@ -113,6 +113,7 @@ std::vector<ModelPiece> simplify_pieces(const std::vector<ModelPiece>& prev, dou
   std::vector<ModelPiece> out;
   for (const ModelPiece& p : prev) {
     ModelPiece q = p;
+    q.owner.clear();  // coarser copies go by centroid
     const size_t tris = p.tri.size() / 3, floor_tris = 12;
     if (tris > floor_tris) {
       std::vector<float> f(p.xyz.size());
@@ -129,8 +130,9 @@ std::vector<ModelPiece> simplify_pieces(const std::vector<ModelPiece>& prev, dou
   return out;
 }
 
-std::vector<osg::ref_ptr<osg::Geometry>> pieces_in_tile(const std::vector<ModelPiece>& pieces, double x0, double y0, double x1,
-                                                        double y1, const std::array<double, 3>& anchor, const std::string& name) {
+std::vector<osg::ref_ptr<osg::Geometry>> pieces_in_tile(const std::vector<ModelPiece>& pieces, const TileKey& key, double x0,
+                                                        double y0, double x1, double y1, const std::array<double, 3>& anchor,
+                                                        const std::string& name) {
   std::vector<osg::ref_ptr<osg::Geometry>> out;
   for (const ModelPiece& p : pieces) {
     std::vector<uint32_t> remap(p.xyz.size() / 3, UINT32_MAX), tri;
@@ -139,7 +141,7 @@ std::vector<osg::ref_ptr<osg::Geometry>> pieces_in_tile(const std::vector<ModelP
       double cx = 0, cy = 0;
       for (int k = 0; k < 3; ++k) cx += p.xyz[3 * p.tri[t + size_t(k)]], cy += p.xyz[3 * p.tri[t + size_t(k)] + 1];
       cx /= 3, cy /= 3;
-      if (cx < x0 || cx >= x1 || cy < y0 || cy >= y1) continue;
+      if (!p.owner.empty() ? p.owner[t / 3] != key : (cx < x0 || cx >= x1 || cy < y0 || cy >= y1)) continue;
       for (int k = 0; k < 3; ++k) {
         const uint32_t v = p.tri[t + size_t(k)];
         if (remap[v] == UINT32_MAX) remap[v] = uint32_t(used.size()), used.push_back(v);

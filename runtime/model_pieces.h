@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "runtime/result.h"
+#include "runtime/tile_key.h"
 
 namespace r3dm {
 
@@ -20,6 +21,9 @@ struct ModelPiece {
   std::vector<double> xyz;
   std::vector<float> normal, color, uv;  // 3, 4, 2 per vertex, or empty
   std::vector<uint32_t> tri;
+  // The tile each triangle belongs to, where that is not simply the tile of its centroid (a
+  // patch's new geometry stays with a patched tile); empty: by centroid.
+  std::vector<TileKey> owner;
 };
 
 // Loads `file` and places it with the column-major model -> dataset matrix. Normals go through
@@ -33,8 +37,9 @@ std::vector<ModelPiece> simplify_pieces(const std::vector<ModelPiece>& previous,
 // The triangles of the pieces whose centroid lies in [x0, x1) x [y0, y1), as Geometries local
 // to `anchor`, named `name`. Each triangle goes to exactly one tile, so a model across tile
 // borders renders complete; the tile's bounds grow to contain the triangles it got.
-std::vector<osg::ref_ptr<osg::Geometry>> pieces_in_tile(const std::vector<ModelPiece>& pieces, double x0, double y0, double x1,
-                                                        double y1, const std::array<double, 3>& anchor, const std::string& name);
+std::vector<osg::ref_ptr<osg::Geometry>> pieces_in_tile(const std::vector<ModelPiece>& pieces, const TileKey& key, double x0,
+                                                        double y0, double x1, double y1, const std::array<double, 3>& anchor,
+                                                        const std::string& name);
 
 size_t triangle_count(const std::vector<ModelPiece>& pieces);
 

@@ -248,10 +248,11 @@ TEST(SculptNewGeometry, ModelledBuildingBecomesAModel) {
   ASSERT_TRUE(r.ok());
   osg::ref_ptr<osg::Node> n = osgDB::readRefNodeFile((dir / "one.osgt").string());
   osg::Geode* geode = n->asGroup()->getChild(0)->asGroup()->getChild(0)->asGeode();
-  // A 12 m x 12 m x 30 m box standing in the tile (file coordinates: the origin is its south-west corner).
+  // A 12 m x 12 m x 30 m box, half over the west neighbour (not extracted): it stays with this tile
+  // (file coordinates: the origin is the tile's south-west corner).
   osg::ref_ptr<osg::Geometry> box = new osg::Geometry;
   auto* v = new osg::Vec3Array;
-  const float x0 = 20, y0 = 20, x1 = 32, y1 = 32, z0 = 60, z1 = 90;
+  const float x0 = -8, y0 = 20, x1 = 4, y1 = 32, z0 = 60, z1 = 90;
   const float c[8][3] = {{x0, y0, z0}, {x1, y0, z0}, {x1, y1, z0}, {x0, y1, z0}, {x0, y0, z1}, {x1, y0, z1}, {x1, y1, z1}, {x0, y1, z1}};
   for (const auto& p : c) v->push_back(osg::Vec3(p[0], p[1], p[2]));
   box->setVertexArray(v);
