@@ -156,20 +156,6 @@ void store(TileWork& w, osg::MatrixTransform& t) {
   w.added_triangles = w.mesh.tri.size() / 3 > o.indices.size() / 3 ? w.mesh.tri.size() / 3 - o.indices.size() / 3 : 0;
 }
 
-// Local bounds of every Geometry under a transform: terrain and inserted models.
-Box3 local_bounds(osg::MatrixTransform& t) {
-  Box3 b;
-  b.min = {1e300, 1e300, 1e300};
-  b.max = {-1e300, -1e300, -1e300};
-  osg::Geode* geode = t.getChild(0)->asGeode();
-  for (unsigned i = 0; geode && i < geode->getNumDrawables(); ++i)
-    if (const osg::Geometry* g = geode->getDrawable(i)->asGeometry())
-      if (const auto* v = dynamic_cast<const osg::Vec3Array*>(g->getVertexArray()))
-        for (const osg::Vec3& p : *v)
-          for (int k = 0; k < 3; ++k) b.min[size_t(k)] = std::min(b.min[size_t(k)], double(p[k])), b.max[size_t(k)] = std::max(b.max[size_t(k)], double(p[k]));
-  return b;
-}
-
 struct FileResult {
   Status status;
   std::map<TileKey, Box3> boxes;  // new local bounds of every rewritten transform
@@ -351,7 +337,7 @@ struct Executor {
         geode->addDrawable(geom.get());
       }
       r.tiles[t.key.level] += 1;
-      const Box3 b = local_bounds(*it->second);
+      const Box3 b = geometry_bounds(*it->second);  // terrain and inserted models
       r.boxes[t.key] = b;
       r.zlo = std::min(r.zlo, copy.original.anchor[2] + b.min[2]);
       r.zhi = std::max(r.zhi, copy.original.anchor[2] + b.max[2]);
@@ -501,17 +487,11 @@ Status load_patch(const Plan& plan, size_t index, std::map<TileKey, WorldMesh>& 
         if (fresh) w.add(q[0], q[1], q[2], 0, 0);
         map[i] = it->second;
       }
-      struct C {
-        std::vector<uint32_t>* t;
-        const std::vector<uint32_t>* m;
-        void operator()(unsigned a, unsigned b, unsigned c) {
-          if ((*m)[a] != (*m)[b] && (*m)[b] != (*m)[c] && (*m)[a] != (*m)[c]) t->insert(t->end(), {(*m)[a], (*m)[b], (*m)[c]});
-        }
-      };
-      osg::TriangleIndexFunctor<C> f;
-      f.t = &w.tri;
-      f.m = &map;
-      geom.accept(f);
+      const std::vector<uint32_t> tris = triangle_indices(geom);
+      for (size_t t = 0; t + 2 < tris.size(); t += 3) {
+        const uint32_t a = map[tris[t]], b = map[tris[t + 1]], c = map[tris[t + 2]];
+        if (a != b && b != c && a != c) w.tri.insert(w.tri.end(), {a, b, c});  // welding may collapse some
+      }
     }
     int leaf = 0;
     std::array<double, 3> origin{};

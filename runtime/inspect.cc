@@ -45,24 +45,6 @@ Borders borders_of(const TileMesh& m, double s) {
   return b;
 }
 
-// Local bounds of every vertex of every Geometry below a transform.
-class BoundsVisitor : public osg::NodeVisitor {
- public:
-  BoundsVisitor() : osg::NodeVisitor(TRAVERSE_ALL_CHILDREN) {
-    b.min = {DBL_MAX, DBL_MAX, DBL_MAX};
-    b.max = {-DBL_MAX, -DBL_MAX, -DBL_MAX};
-  }
-  void apply(osg::Geometry& g) override {
-    if (const auto* v = dynamic_cast<const osg::Vec3Array*>(g.getVertexArray()))
-      for (const osg::Vec3& p : *v)
-        for (int k = 0; k < 3; ++k) {
-          b.min[k] = std::min(b.min[k], double(p[k]));
-          b.max[k] = std::max(b.max[k], double(p[k]));
-        }
-  }
-  Box3 b;
-};
-
 bool box_close(const Box3& a, const Box3& b) {
   for (int k = 0; k < 3; ++k)
     if (std::fabs(a.min[k] - b.min[k]) > kBoxTolerance || std::fabs(a.max[k] - b.max[k]) > kBoxTolerance)
@@ -109,10 +91,9 @@ struct Walker {
       if (std::fabs(a.x() - entry->translate[0]) > kBoxTolerance || std::fabs(a.y() - entry->translate[1]) > kBoxTolerance ||
           std::fabs(a.z() - entry->translate[2]) > kBoxTolerance)
         problem(file, t.getName(), "descriptor translate differs from the transform's translation");
-      BoundsVisitor bv;
-      t.accept(bv);
-      if (!box_close(bv.b, entry->bbox))
-        problem(file, t.getName(), "descriptor bbox " + box_text(entry->bbox) + " differs from the geometry's " + box_text(bv.b));
+      const Box3 geom = geometry_bounds(t);
+      if (!box_close(geom, entry->bbox))
+        problem(file, t.getName(), "descriptor bbox " + box_text(entry->bbox) + " differs from the geometry's " + box_text(geom));
     }
     borders[expect] = borders_of(*mesh, ds.info.grid.tile_size(expect.level));
   }
@@ -193,9 +174,7 @@ struct Walker {
       auto e = entries.find(ck->name());
       if (e == entries.end()) {
         if (check) problem(drel, ck->name(), "child file has no <lod><level> entry in the descriptor");
-        queue.push_back({*ck, DescriptorLevel{}});
-        queue.back().second.bbox = Box3{};
-        queue.back().second.name = "";  // no entry to compare against
+        queue.push_back({*ck, DescriptorLevel{}});  // no entry to compare against
       } else {
         queue.push_back({*ck, *e->second});
         entries.erase(e);

@@ -11,15 +11,11 @@
 
 #include "runtime/kernels/simplify.h"
 #include "runtime/model_io.h"
+#include "runtime/tile_io.h"
 
 namespace r3dm {
 
 namespace {
-
-struct Collect {
-  std::vector<uint32_t>* out = nullptr;
-  void operator()(unsigned a, unsigned b, unsigned c) { out->insert(out->end(), {a, b, c}); }
-};
 
 class PieceVisitor : public osg::NodeVisitor {
  public:
@@ -36,11 +32,7 @@ class PieceVisitor : public osg::NodeVisitor {
     const auto* v = dynamic_cast<const osg::Vec3Array*>(g.getVertexArray());
     if (!v || v->empty()) return;
     ModelPiece p;
-    Collect c;
-    c.out = &p.tri;
-    osg::TriangleIndexFunctor<Collect> f;
-    static_cast<Collect&>(f) = c;
-    g.accept(f);
+    p.tri = triangle_indices(g);
     if (p.tri.empty()) return;
     const osg::Matrixd m = osg::computeLocalToWorld(getNodePath()) * placement_;
     osg::Matrixd inv;

@@ -208,6 +208,28 @@ struct IndexCollector {
 };
 }  // namespace
 
+std::vector<uint32_t> triangle_indices(const osg::Geometry& g) {
+  std::vector<uint32_t> out;
+  osg::TriangleIndexFunctor<IndexCollector> f;
+  f.out = &out;
+  const_cast<osg::Geometry&>(g).accept(f);
+  return out;
+}
+
+Box3 geometry_bounds(osg::Node& node) {
+  struct V : osg::NodeVisitor {
+    V() : osg::NodeVisitor(TRAVERSE_ALL_CHILDREN) {}
+    void apply(osg::Geometry& g) override {
+      if (const auto* v = dynamic_cast<const osg::Vec3Array*>(g.getVertexArray()))
+        for (const osg::Vec3& p : *v)
+          for (size_t k = 0; k < 3; ++k) b.min[k] = std::min(b.min[k], double(p[int(k)])), b.max[k] = std::max(b.max[k], double(p[int(k)]));
+    }
+    Box3 b{{DBL_MAX, DBL_MAX, DBL_MAX}, {-DBL_MAX, -DBL_MAX, -DBL_MAX}};
+  } v;
+  node.accept(v);
+  return v.b;
+}
+
 std::vector<osg::MatrixTransform*> find_transforms_all(osg::Node* root) {
   TransformCollector c;
   if (root) root->accept(c);
@@ -256,9 +278,7 @@ Result<TileMesh> read_tile_mesh(const osg::MatrixTransform& t) {
   if (const auto* uv = dynamic_cast<const osg::Vec2Array*>(geom->getTexCoordArray(0))) {
     for (const osg::Vec2& q : *uv) m.uv.insert(m.uv.end(), {q.x(), q.y()});
   }
-  osg::TriangleIndexFunctor<IndexCollector> f;
-  f.out = &m.indices;
-  const_cast<osg::Geometry*>(geom)->accept(f);
+  m.indices = triangle_indices(*geom);
   for (uint32_t i : m.indices)
     if (i >= v->size()) return Status::error(where + ": triangle index out of range");
   return m;

@@ -1,6 +1,7 @@
 #pragma once
 // Tile files in and out: the OSG scene graph of one R3DM tile file (docs/dataset-format.md),
 // built from plain arrays and read back into them. Both .osgb and .ive go through osgDB.
+#include <osg/Geometry>
 #include <osg/MatrixTransform>
 #include <osg/Node>
 #include <osg/ref_ptr>
@@ -65,6 +66,13 @@ std::vector<osg::MatrixTransform*> find_transforms_all(osg::Node* root);
 // Reads the terrain of a transform back into arrays: the Geometry named "terrain" of its
 // Geode (or its first Geometry). Fails with a message if the structure is not the expected one.
 Result<TileMesh> read_tile_mesh(const osg::MatrixTransform& t);
+
+// The triangles of a Geometry as vertex indices (strips, fans and quads expanded).
+std::vector<uint32_t> triangle_indices(const osg::Geometry& g);
+
+// Bounds of every vertex of every Geometry below a node, in the node's own coordinates
+// (transforms inside it are not applied: for a tile transform, local to its anchor).
+Box3 geometry_bounds(osg::Node& node);
 
 // Triangle and vertex counts of all Geometries below a node (terrain and anything added).
 struct MeshCounts {
