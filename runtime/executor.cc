@@ -107,14 +107,13 @@ TileWork load_work(const TileMesh& m) {
   return w;
 }
 
-// Splits along the edit's boundaries where they cross the tile (with a margin), then applies
-// `z_of` to every vertex the edit may touch.
-// The blend band's outer edge is inserted at the finest level only: coarser TINs follow the
-// footprint's own edge, which keeps their triangle counts (and draw cost) close to the original.
+using Segments = std::vector<std::array<std::array<double, 2>, 2>>;
+
+// Splits along the edit's boundary segments where they cross the tile, then applies `z_of` to
+// every vertex the edit may touch.
 template <class ZFn>
-void edit_tile(TileWork& w, const PlanEdit& e, const HeightOp& op, const std::array<double, 4>& tile_box, bool finest, ZFn z_of) {
-  for (const auto& s : e.kind == "patch" ? std::vector<std::array<std::array<double, 2>, 2>>{}
-                                         : boundary_segments(rings_of(e), finest ? e.blend : 0.0)) {
+void edit_tile(TileWork& w, const Segments& segments, const HeightOp& op, const std::array<double, 4>& tile_box, ZFn z_of) {
+  for (const auto& s : segments) {
     const double x0 = std::min(s[0][0], s[1][0]), x1 = std::max(s[0][0], s[1][0]);
     const double y0 = std::min(s[0][1], s[1][1]), y1 = std::max(s[0][1], s[1][1]);
     if (x1 < tile_box[0] || x0 > tile_box[2] || y1 < tile_box[1] || y0 > tile_box[3]) continue;
@@ -175,6 +174,10 @@ struct Executor {
   std::map<TileKey, TileWork> leaves;                    // phase 1 results
   std::map<TileKey, Box3> child_boxes;                   // rewritten, for parents' descriptors
   std::map<TileKey, std::pair<double, double>> child_z;  // world z range of a rewritten subtree
+  // Boundaries each edit inserts, computed once: at the finest level the footprint and the
+  // blend band's outer edge; coarser TINs follow only the footprint's own edge, which keeps their
+  // triangle counts (and draw cost) close to the original. None for patches.
+  std::vector<Segments> finest_segments, coarse_segments;
   std::set<size_t> skip;                                 // edits that are not height operators
   std::map<size_t, std::map<int, std::vector<ModelPiece>>> models;  // per model edit, per level
   std::map<size_t, std::map<TileKey, WorldMesh>> patches;            // per patch edit, per finest tile
@@ -234,7 +237,7 @@ struct Executor {
         const bool snap = deltas.count(e) > 0;
         WorldMesh before;
         if (snap) before = w.mesh;
-        edit_tile(w, plan.edits[e], ops[e], box, true, [&](double x, double y, double z) { return ops[e].apply(x, y, z); });
+        edit_tile(w, finest_segments[e], ops[e], box, [&](double x, double y, double z) { return ops[e].apply(x, y, z); });
         if (snap) deltas[e]->add_tile(k.x, k.y, before, w.mesh);
       }
       leaves.emplace(k, std::move(w));
@@ -301,9 +304,9 @@ struct Executor {
           if (skip.count(e)) continue;
           const PlanEdit& pe = plan.edits[e];
           if (pe.propagate == "direct" || !deltas.count(e))
-            edit_tile(*w, pe, ops[e], box, false, [&](double x, double y, double z) { return ops[e].apply(x, y, z); });
+            edit_tile(*w, coarse_segments[e], ops[e], box, [&](double x, double y, double z) { return ops[e].apply(x, y, z); });
           else
-            edit_tile(*w, pe, ops[e], box, false, [&](double x, double y, double z) { return z + deltas.at(e)->sample(pe.propagate, x, y); });
+            edit_tile(*w, coarse_segments[e], ops[e], box, [&](double x, double y, double z) { return z + deltas.at(e)->sample(pe.propagate, x, y); });
         }
       }
       TileWork copy = *w;  // leaves are shared read-only between jobs
@@ -538,9 +541,14 @@ Result<BuildSummary> build(const Plan& plan, const BuildOptions& opt) {
   std::error_code ec;
   if (fs::exists(opt.out, ec) && !fs::exists(opt.out / "r3dm-edit.lock", ec))
     return Status::error(opt.out.string() + ": exists and is not an r3dm-edit build output (no r3dm-edit.lock); choose another --out");
-  Executor x{plan, opt, src, staging_path(opt.out), {}, {}, {}, {}, {}, {}, {}};
+  Executor x{plan, opt, src, staging_path(opt.out), {}, {}, {}, {}, {}, {}, {}, {}, {}};
   if (Status s = prepare_staging(x.staging); !s.ok()) return s;
-  for (const PlanEdit& e : plan.edits) x.ops.push_back(make_op(e));
+  for (const PlanEdit& e : plan.edits) {
+    x.ops.push_back(make_op(e));
+    const bool inserts = e.kind == "flatten" || e.kind == "offset";
+    x.finest_segments.push_back(inserts ? boundary_segments(rings_of(e), e.blend) : Segments{});
+    x.coarse_segments.push_back(inserts ? boundary_segments(rings_of(e), 0.0) : Segments{});
+  }
   // Models: placed once, then one simplified copy per coarser level down to min_level.
   for (size_t i = 0; i < plan.edits.size(); ++i) {
     const PlanEdit& e = plan.edits[i];
