@@ -14,6 +14,7 @@
 
 #include "compiler/crs.h"
 #include "compiler/footprint.h"
+#include "compiler/dataset_view.h"
 #include "compiler/region.h"
 #include "runtime/dataset.h"
 #include "runtime/kernels/tin_locator.h"
@@ -32,86 +33,6 @@ constexpr double kPi = 3.14159265358979323846;
 std::string loc_text(const Loc& l) {
   return (l.file ? l.file->path : std::string()) + ":" + std::to_string(l.line) + ":" + std::to_string(l.col);
 }
-
-// ---- the dataset seen through descriptors and leaf meshes (opened lazily, cached) ---------
-
-class DatasetView {
- public:
-  explicit DatasetView(const Dataset& ds) : ds_(ds) {}
-
-  // Whether tile k exists, confirmed by a descriptor; its file and node name.
-  bool exists(const TileKey& k) {
-    const TileKey f = ds_.info.file_key(k);
-    const TileDescriptor* d = descriptor(f);
-    if (!d) return false;
-    if (k.level != ds_.info.grid.leaf_level) return d->name.empty() || d->name == k.name();
-    for (const DescriptorLevel& l : d->children)
-      if (l.name == k.name()) return true;
-    return false;
-  }
-
-  // The finest-level surface at a dataset position; nullopt where no leaf tile holds it.
-  std::optional<double> terrain(double x, double y) {
-    const TileKey k = ds_.info.grid.key_at(ds_.info.grid.leaf_level, x, y);
-    const Leaf* leaf = leaf_mesh(k);
-    if (!leaf) return std::nullopt;
-    return leaf->locator->height(x, y);
-  }
-
-  size_t files_opened() const { return files_.size(); }
-  size_t descriptors_read() const { return descriptors_.size(); }
-
- private:
-  struct Leaf {
-    std::vector<double> xyz;
-    std::vector<uint32_t> idx;
-    std::unique_ptr<TinLocator> locator;
-  };
-
-  const TileDescriptor* descriptor(const TileKey& f) {
-    auto it = descriptors_.find(f);
-    if (it == descriptors_.end()) {
-      std::optional<TileDescriptor> d;
-      std::error_code ec;
-      if (fs::exists(ds_.descriptor(f), ec))
-        if (auto r = read_descriptor(ds_.descriptor(f)); r.ok()) d = std::move(*r);
-      it = descriptors_.emplace(f, std::move(d)).first;
-    }
-    return it->second ? &*it->second : nullptr;
-  }
-
-  const Leaf* leaf_mesh(const TileKey& k) {
-    auto it = leaves_.find(k);
-    if (it != leaves_.end()) return it->second.get();
-    std::unique_ptr<Leaf> leaf;
-    if (exists(k)) {
-      const TileKey f = ds_.info.file_key(k);
-      auto fit = files_.find(f);
-      if (fit == files_.end()) {
-        auto n = read_node(ds_.file(f));
-        fit = files_.emplace(f, n.ok() ? *n : osg::ref_ptr<osg::Node>()).first;
-      }
-      if (fit->second) {
-        auto ts = find_transforms(fit->second.get());
-        auto t = ts.find(k.name());
-        if (t != ts.end())
-          if (auto m = read_tile_mesh(*t->second); m.ok()) {
-            leaf = std::make_unique<Leaf>();
-            for (size_t v = 0; v < m->vertex_count(); ++v)
-              for (int c = 0; c < 3; ++c) leaf->xyz.push_back(m->anchor[size_t(c)] + double(m->xyz[3 * v + size_t(c)]));
-            leaf->idx = m->indices;
-            leaf->locator = std::make_unique<TinLocator>(leaf->xyz, leaf->idx);
-          }
-      }
-    }
-    return leaves_.emplace(k, std::move(leaf)).first->second.get();
-  }
-
-  const Dataset& ds_;
-  std::map<TileKey, std::optional<TileDescriptor>> descriptors_;
-  std::map<TileKey, osg::ref_ptr<osg::Node>> files_;
-  std::map<TileKey, std::unique_ptr<Leaf>> leaves_;
-};
 
 // ---- the resolver --------------------------------------------------------------------------
 

@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "compiler/crs.h"
+#include "compiler/dataset_view.h"
 #include "compiler/footprint.h"
 #include "compiler/region.h"
 #include "runtime/json.h"
@@ -96,7 +97,7 @@ std::vector<TileChain> select_tiles(const Dataset& ds, const std::vector<PlanPol
     for (const PlanPoint& q : p.outer) x0 = std::min(x0, q[0]), x1 = std::max(x1, q[0]), y0 = std::min(y0, q[1]), y1 = std::max(y1, q[1]);
   std::vector<TileChain> out;
   if (area.empty()) return out;
-  std::map<TileKey, std::vector<std::string>> children;  // descriptors read, by file tile
+  DatasetView view(ds);
   const TileKey a = g.key_at(g.leaf_level, x0, y0), b = g.key_at(g.leaf_level, x1, y1);
   for (int64_t y = a.y; y <= b.y; ++y)
     for (int64_t x = a.x; x <= b.x; ++x) {
@@ -104,15 +105,7 @@ std::vector<TileChain> select_tiles(const Dataset& ds, const std::vector<PlanPol
       // Touching only along a border does not select a tile.
       const double e = 1e-9 * g.leaf_size;
       if (!square_touches(area, g.min_x(k) + e, g.min_y(k) + e, g.max_x(k) - e, g.max_y(k) - e, 0)) continue;
-      const TileKey f = k.parent();
-      auto it = children.find(f);
-      if (it == children.end()) {
-        std::vector<std::string> names;
-        if (auto d = read_descriptor(ds.descriptor(f)); d.ok())
-          for (const auto& c : d->children) names.push_back(c.name);
-        it = children.emplace(f, names).first;
-      }
-      if (std::find(it->second.begin(), it->second.end(), k.name()) == it->second.end()) continue;
+      if (!view.exists(k)) continue;
       TileChain c{k, {}};
       for (TileKey t = k; t.level >= ds.info.root_level; t = t.parent()) {
         c.levels.push_back({ds.info.file_path(ds.info.file_key(t)), t.name()});

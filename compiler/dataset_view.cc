@@ -1,0 +1,74 @@
+#include "compiler/dataset_view.h"
+
+#include <filesystem>
+
+#include "runtime/tile_io.h"
+
+namespace r3dm {
+
+namespace fs = std::filesystem;
+
+struct DatasetView::Leaf {
+  std::vector<double> xyz;
+  std::vector<uint32_t> idx;
+  std::unique_ptr<TinLocator> locator;
+};
+
+DatasetView::DatasetView(const Dataset& ds) : ds_(ds) {}
+DatasetView::~DatasetView() = default;
+
+bool DatasetView::exists(const TileKey& k) {
+  const TileDescriptor* d = descriptor(ds_.info.file_key(k));
+  if (!d) return false;
+  if (k.level != ds_.info.grid.leaf_level) return d->name.empty() || d->name == k.name();
+  for (const DescriptorLevel& l : d->children)
+    if (l.name == k.name()) return true;
+  return false;
+}
+
+std::optional<double> DatasetView::terrain(double x, double y) {
+  const Leaf* leaf = leaf_mesh(ds_.info.grid.key_at(ds_.info.grid.leaf_level, x, y));
+  if (!leaf) return std::nullopt;
+  return leaf->locator->height(x, y);
+}
+
+const TileDescriptor* DatasetView::descriptor(const TileKey& f) {
+  auto it = descriptors_.find(f);
+  if (it == descriptors_.end()) {
+    std::optional<TileDescriptor> d;
+    std::error_code ec;
+    if (fs::exists(ds_.descriptor(f), ec))
+      if (auto r = read_descriptor(ds_.descriptor(f)); r.ok()) d = std::move(*r);
+    it = descriptors_.emplace(f, std::move(d)).first;
+  }
+  return it->second ? &*it->second : nullptr;
+}
+
+const DatasetView::Leaf* DatasetView::leaf_mesh(const TileKey& k) {
+  auto it = leaves_.find(k);
+  if (it != leaves_.end()) return it->second.get();
+  std::unique_ptr<Leaf> leaf;
+  if (exists(k)) {
+    const TileKey f = ds_.info.file_key(k);
+    auto fit = files_.find(f);
+    if (fit == files_.end()) {
+      auto n = read_node(ds_.file(f));
+      fit = files_.emplace(f, n.ok() ? *n : osg::ref_ptr<osg::Node>()).first;
+    }
+    if (fit->second) {
+      auto ts = find_transforms(fit->second.get());
+      auto t = ts.find(k.name());
+      if (t != ts.end())
+        if (auto m = read_tile_mesh(*t->second); m.ok()) {
+          leaf = std::make_unique<Leaf>();
+          for (size_t v = 0; v < m->vertex_count(); ++v)
+            for (int c = 0; c < 3; ++c) leaf->xyz.push_back(m->anchor[size_t(c)] + double(m->xyz[3 * v + size_t(c)]));
+          leaf->idx = m->indices;
+          leaf->locator = std::make_unique<TinLocator>(leaf->xyz, leaf->idx);
+        }
+    }
+  }
+  return leaves_.emplace(k, std::move(leaf)).first->second.get();
+}
+
+}  // namespace r3dm

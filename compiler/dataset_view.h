@@ -1,0 +1,38 @@
+#pragma once
+// The dataset as resolve and select see it: tile existence confirmed by descriptors and the
+// finest-level surface, each file read lazily, once, and only when asked for.
+#include <osg/Node>
+#include <osg/ref_ptr>
+
+#include <map>
+#include <memory>
+#include <optional>
+#include <vector>
+
+#include "runtime/dataset.h"
+#include "runtime/kernels/tin_locator.h"
+
+namespace r3dm {
+
+class DatasetView {
+ public:
+  explicit DatasetView(const Dataset& ds);
+  ~DatasetView();
+
+  // Whether tile k exists: its file's descriptor names it (a finest tile: its parent's lists it).
+  bool exists(const TileKey& k);
+  // The finest-level surface at a dataset position; nullopt where no finest tile holds it.
+  std::optional<double> terrain(double x, double y);
+
+ private:
+  struct Leaf;
+  const TileDescriptor* descriptor(const TileKey& file_key);
+  const Leaf* leaf_mesh(const TileKey& k);
+
+  const Dataset& ds_;
+  std::map<TileKey, std::optional<TileDescriptor>> descriptors_;
+  std::map<TileKey, osg::ref_ptr<osg::Node>> files_;
+  std::map<TileKey, std::unique_ptr<Leaf>> leaves_;
+};
+
+}  // namespace r3dm
