@@ -1,5 +1,7 @@
 #include "runtime/fsutil.h"
 
+#include <cctype>
+
 namespace r3dm {
 
 namespace fs = std::filesystem;
@@ -52,6 +54,12 @@ bool path_within(const fs::path& inner, const fs::path& outer) {
     if (ai == a.end() || *ai != *bi) return false;
   }
   return true;
+}
+
+std::string lowercase_extension(const fs::path& file) {
+  std::string ext = file.extension().string();
+  for (char& c : ext) c = char(std::tolower(static_cast<unsigned char>(c)));
+  return ext;
 }
 
 uint64_t tree_size(const fs::path& dir) {

@@ -2,6 +2,7 @@
 // Filesystem steps shared by every command that writes a dataset: staging and publishing.
 #include <cstdint>
 #include <filesystem>
+#include <string>
 
 #include "runtime/result.h"
 
@@ -20,6 +21,9 @@ Status publish(const std::filesystem::path& staging, const std::filesystem::path
 
 // True if `inner` is `outer` or lies inside it (after resolving both).
 bool path_within(const std::filesystem::path& inner, const std::filesystem::path& outer);
+
+// A file's extension in lower case, with its dot (".obj" for "Tower.OBJ"): what picks a format.
+std::string lowercase_extension(const std::filesystem::path& file);
 
 // Sum of the sizes of the regular files below `dir`.
 uint64_t tree_size(const std::filesystem::path& dir);

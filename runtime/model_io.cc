@@ -3,8 +3,9 @@
 #include <osg/ComputeBoundsVisitor>
 #include <osgDB/ReadFile>
 
-#include <cctype>
 #include <filesystem>
+
+#include "runtime/fsutil.h"
 
 namespace r3dm {
 
@@ -13,8 +14,7 @@ Result<osg::ref_ptr<osg::Node>> read_model(const std::string& path) {
   if (!std::filesystem::is_regular_file(path, ec)) return Status::error(path + ": model file not found");
   // OSG's OBJ reader turns models from y-up to z-up by itself; r3dm-edit reads them as written
   // and applies the manifest's up_axis instead, so one rule holds for every format.
-  std::string ext = std::filesystem::path(path).extension().string();
-  for (char& c : ext) c = char(std::tolower(static_cast<unsigned char>(c)));
+  const std::string ext = lowercase_extension(path);
   osg::ref_ptr<osgDB::Options> opt = new osgDB::Options(ext == ".obj" ? "noRotation" : "");
   osg::ref_ptr<osg::Node> n = osgDB::readRefNodeFile(path, opt.get());
   if (!n) return Status::error(path + ": osgDB cannot read this model (is the plugin for its format installed?)");

@@ -2,8 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cctype>
 #include <filesystem>
+
+#include "runtime/fsutil.h"
 
 namespace r3dm {
 
@@ -16,8 +17,7 @@ void lower(const SNode& t, ValidateContext& ctx, Edit& e) {
   ModelEdit& m = e.model;
   if (const SNode* s = t.get("source"); s && s->is_string()) {
     m.source_text = s->str;
-    std::string ext = std::filesystem::path(s->str).extension().string();
-    std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return char(std::tolower(c)); });
+    const std::string ext = lowercase_extension(s->str);
     if (std::find(kModelFormats.begin(), kModelFormats.end(), ext) == kModelFormats.end()) {
       std::string list;
       for (const std::string& f : kModelFormats) list += (list.empty() ? "" : " ") + f;

@@ -1,9 +1,10 @@
 #include "compiler/edits/patch.h"
 
 #include <algorithm>
-#include <cctype>
 #include <cmath>
 #include <filesystem>
+
+#include "runtime/fsutil.h"
 
 namespace r3dm {
 
@@ -13,8 +14,7 @@ void lower(const SNode& t, ValidateContext& ctx, Edit& e) {
   PatchEdit& p = e.patch;
   if (const SNode* s = t.get("source"); s && s->is_string()) {
     p.source_text = s->str;
-    std::string ext = std::filesystem::path(s->str).extension().string();
-    std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return char(std::tolower(c)); });
+    const std::string ext = lowercase_extension(s->str);
     if (ext != ".osgt" && ext != ".osgb" && ext != ".flt" && ext != ".obj" && ext != ".ive" && ext != ".osg")
       ctx.diags.error(s->loc, "a patch source is an edited extract: .osgt .osgb .flt .obj .ive or .osg, not '" + ext + "'");
     else if (auto f = ctx.path(t, "source", "patch file"))
