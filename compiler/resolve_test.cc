@@ -28,11 +28,7 @@ class Resolve : public ::testing::Test {
   static void TearDownTestSuite() { delete dir_; }
 
   std::optional<Plan> plan(const std::string& body, Diagnostics& d, const std::string& crs = "EPSG:3006+5613") {
-    const fs::path m = *dir_ / "m.toml";
-    std::ofstream(m) << "schema_version = 1\ncrs = \"" << crs << "\"\n\n" << body;
-    Manifest man;
-    if (!load_manifest(m.string(), {}, d, man)) return std::nullopt;
-    return resolve(man, (*dir_ / "ds").string(), d);
+    return test::plan_manifest(*dir_ / "m.toml", "schema_version = 1\ncrs = \"" + crs + "\"\n\n" + body, *dir_ / "ds", d);
   }
   static fs::path* dir_;
 };

@@ -51,11 +51,8 @@ class Build : public ::testing::Test {
   static void TearDownTestSuite() { delete dir_; }
 
   static Plan make_plan(const std::string& text, const std::string& name = "m.toml") {
-    std::ofstream(*dir_ / name) << text;
     Diagnostics d;
-    Manifest m;
-    EXPECT_TRUE(load_manifest((*dir_ / name).string(), {}, d, m)) << d.render();
-    auto p = resolve(m, (*dir_ / "src").string(), d);
+    auto p = test::plan_manifest(*dir_ / name, text, *dir_ / "src", d);
     EXPECT_TRUE(p) << d.render();
     return *p;
   }
@@ -236,13 +233,12 @@ TEST(BuildReal, AutzenFeetFlatten) {
   o.texture_size = 32;
   o.jobs = 2;
   ASSERT_TRUE(synth(o).ok());
-  std::ofstream(dir / "m.toml") << "schema_version = 1\ncrs = \"EPSG:2994\"\n\n[[edit]]\nid = \"field\"\nkind = \"flatten\"\n"
-                                   "height = \"median\"\nblend = 3.0\n\n[edit.footprint]\npolygon = [[636500.0, 849150.0], "
-                                   "[636700.0, 849150.0], [636700.0, 849300.0], [636500.0, 849300.0]]\n";
   Diagnostics d;
-  Manifest m;
-  ASSERT_TRUE(load_manifest((dir / "m.toml").string(), {}, d, m)) << d.render();
-  auto p = resolve(m, o.out.string(), d);
+  auto p = test::plan_manifest(dir / "m.toml",
+                               "schema_version = 1\ncrs = \"EPSG:2994\"\n\n[[edit]]\nid = \"field\"\nkind = \"flatten\"\n"
+                               "height = \"median\"\nblend = 3.0\n\n[edit.footprint]\npolygon = [[636500.0, 849150.0], "
+                               "[636700.0, 849150.0], [636700.0, 849300.0], [636500.0, 849300.0]]\n",
+                               o.out, d);
   ASSERT_TRUE(p) << d.render();
   // 200 ft = 60.96 m: the footprint arrives in metres.
   const auto& ring = p->edits[0].polygons[0].outer;

@@ -88,11 +88,8 @@ class Models : public ::testing::Test {
   static void TearDownTestSuite() { delete dir_; }
 
   static Plan plan(const std::string& edit) {
-    std::ofstream(*dir_ / "m.toml") << "schema_version = 1\ncrs = \"EPSG:3006+5613\"\n\n" << edit;
     Diagnostics d;
-    Manifest m;
-    EXPECT_TRUE(load_manifest((*dir_ / "m.toml").string(), {}, d, m)) << d.render();
-    auto p = resolve(m, (*dir_ / "src").string(), d);
+    auto p = test::plan_manifest(*dir_ / "m.toml", "schema_version = 1\ncrs = \"EPSG:3006+5613\"\n\n" + edit, *dir_ / "src", d);
     EXPECT_TRUE(p) << d.render();
     return *p;
   }
@@ -209,13 +206,12 @@ TEST(ModelsReal, PartDieuLevelsHalveDownToMinLevel) {
   o.extent = std::array<double, 4>{536576.0, 6474752.0, 537088.0, 6475264.0};
   ASSERT_TRUE(synth(o).ok());
   fs::copy_file(obj, dir / "tower.obj");
-  std::ofstream(dir / "m.toml") << "schema_version = 1\ncrs = \"EPSG:3006+5613\"\n\n[[edit]]\nid = \"pd\"\nkind = \"model\"\n"
-                                   "source = \"tower.obj\"\nposition = [536830.0, 6475010.0, \"terrain\"]\nanchor = \"base-center\"\n"
-                                   "min_level = 13\n";
   Diagnostics d;
-  Manifest m;
-  ASSERT_TRUE(load_manifest((dir / "m.toml").string(), {}, d, m)) << d.render();
-  auto p = resolve(m, o.out.string(), d);
+  auto p = test::plan_manifest(dir / "m.toml",
+                               "schema_version = 1\ncrs = \"EPSG:3006+5613\"\n\n[[edit]]\nid = \"pd\"\nkind = \"model\"\n"
+                               "source = \"tower.obj\"\nposition = [536830.0, 6475010.0, \"terrain\"]\nanchor = \"base-center\"\n"
+                               "min_level = 13\n",
+                               o.out, d);
   ASSERT_TRUE(p) << d.render();
   BuildOptions bo;
   bo.out = dir / "out";
@@ -276,12 +272,11 @@ TEST(ModelsTextured, AtlasPerTileAndTexturesHalvePerLevel) {
     geode->addDrawable(g.get());
   }
   ASSERT_TRUE(osgDB::writeNodeFile(*geode, (dir / "sign.osgt").string(), new osgDB::Options("WriteImageHint=IncludeData")));
-  std::ofstream(dir / "m.toml") << "schema_version = 1\ncrs = \"EPSG:3006+5613\"\n\n[[edit]]\nid = \"sign\"\nkind = \"model\"\n"
-                                   "source = \"sign.osgt\"\nposition = [536900.0, 6475100.0, 80.0]\nmin_level = 13\n";
   Diagnostics d;
-  Manifest m;
-  ASSERT_TRUE(load_manifest((dir / "m.toml").string(), {}, d, m)) << d.render();
-  auto p = resolve(m, (dir / "src").string(), d);
+  auto p = test::plan_manifest(dir / "m.toml",
+                               "schema_version = 1\ncrs = \"EPSG:3006+5613\"\n\n[[edit]]\nid = \"sign\"\nkind = \"model\"\n"
+                               "source = \"sign.osgt\"\nposition = [536900.0, 6475100.0, 80.0]\nmin_level = 13\n",
+                               dir / "src", d);
   ASSERT_TRUE(p) << d.render();
   BuildOptions o;
   o.out = dir / "out";

@@ -8,6 +8,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <sstream>
 
 #include "compiler/resolve.h"
 #include "compiler/select.h"
@@ -72,15 +73,11 @@ class Sculpt : public ::testing::Test {
     return r->origin;
   }
   static std::optional<Plan> plan(const std::string& source, const std::array<double, 3>& origin, Diagnostics& d) {
-    {
-      std::ofstream f(*dir_ / "p.toml");
-      f.precision(17);
-      f << "schema_version = 1\ncrs = \"EPSG:3006+5613\"\n\n[[edit]]\nid = \"sculpt\"\nkind = \"patch\"\n"
-                                       "source = \"" << source << "\"\norigin = [" << origin[0] << ", " << origin[1] << ", " << origin[2] << "]\n";
-    }
-    Manifest m;
-    if (!load_manifest((*dir_ / "p.toml").string(), {}, d, m)) return std::nullopt;
-    return resolve(m, (*dir_ / "src").string(), d);
+    std::ostringstream f;
+    f.precision(17);
+    f << "schema_version = 1\ncrs = \"EPSG:3006+5613\"\n\n[[edit]]\nid = \"sculpt\"\nkind = \"patch\"\n"
+      << "source = \"" << source << "\"\norigin = [" << origin[0] << ", " << origin[1] << ", " << origin[2] << "]\n";
+    return test::plan_manifest(*dir_ / "p.toml", f.str(), *dir_ / "src", d);
   }
   static fs::path* dir_;
 };
@@ -263,15 +260,10 @@ TEST(SculptNewGeometry, ModelledBuildingBecomesAModel) {
   box->addPrimitiveSet(idx);
   geode->addDrawable(box.get());
   ASSERT_TRUE(osgDB::writeNodeFile(*n, (dir / "built.osgt").string(), new osgDB::Options("WriteImageHint=IncludeData")));
-  {
-    std::ofstream f(dir / "p.toml");
-    f.precision(17);
-    f << "schema_version = 1\ncrs = \"EPSG:3006+5613\"\n\n[[edit]]\nid = \"hall\"\nkind = \"patch\"\nsource = \"built.osgt\"\n";
-  }
   Diagnostics d;
-  Manifest m;
-  ASSERT_TRUE(load_manifest((dir / "p.toml").string(), {}, d, m)) << d.render();
-  auto p = resolve(m, (dir / "src").string(), d);
+  auto p = test::plan_manifest(dir / "p.toml",
+                               "schema_version = 1\ncrs = \"EPSG:3006+5613\"\n\n[[edit]]\nid = \"hall\"\nkind = \"patch\"\nsource = \"built.osgt\"\n",
+                               dir / "src", d);
   ASSERT_TRUE(p) << d.render();
   BuildOptions o;
   o.out = dir / "out";
@@ -325,17 +317,13 @@ TEST(SculptReal, IgnLidarRoundTripAndSculpt) {
   auto ex = extract(*ds, leaves, dir / "ign.flt");
   ASSERT_TRUE(ex.ok()) << ex.status().message();
   auto run = [&](const std::string& file, const fs::path& out) {
-    {
-      std::ofstream f(dir / "p.toml");
-      f.precision(17);
-      f << "schema_version = 1\ncrs = \"EPSG:2154\"\n\n[[edit]]\nid = \"s\"\nkind = \"patch\"\nsource = \"" << file << "\"\norigin = ["
-        << ex->origin[0] << ", " << ex->origin[1] << ", " << ex->origin[2] << "]\n";
-    }
+    std::ostringstream f;
+    f.precision(17);
+    f << "schema_version = 1\ncrs = \"EPSG:2154\"\n\n[[edit]]\nid = \"s\"\nkind = \"patch\"\nsource = \"" << file << "\"\norigin = ["
+      << ex->origin[0] << ", " << ex->origin[1] << ", " << ex->origin[2] << "]\n";
     Diagnostics dd;
-    Manifest m;
-    EXPECT_TRUE(load_manifest((dir / "p.toml").string(), {}, dd, m)) << dd.render();
-    auto p = resolve(m, so.out.string(), dd);
-    EXPECT_TRUE(p) << dd.render();
+    auto p = test::plan_manifest(dir / "p.toml", f.str(), so.out, dd);
+    ASSERT_TRUE(p) << dd.render();
     BuildOptions o;
     o.out = out;
     auto r = build(*p, o);

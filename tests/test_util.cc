@@ -7,6 +7,9 @@
 #include <fstream>
 #include <sstream>
 
+#include "compiler/resolve.h"
+#include "compiler/validate.h"
+
 namespace r3dm::test {
 
 namespace fs = std::filesystem;
@@ -43,6 +46,16 @@ SynthOptions small_options(const fs::path& out) {
   o.levels = 3;
   o.texture_size = 32;
   return o;
+}
+
+std::optional<Plan> plan_manifest(const fs::path& file, const std::string& text, const fs::path& dataset, Diagnostics& diags) {
+  {
+    std::ofstream f(file, std::ios::binary);
+    f << text;
+  }
+  Manifest m;
+  if (!load_manifest(file.string(), {}, diags, m)) return std::nullopt;
+  return resolve(m, dataset.string(), diags);
 }
 
 std::string shared_data(const std::string& rel) {

@@ -4,6 +4,10 @@
 #include <map>
 #include <string>
 
+#include <optional>
+
+#include "compiler/diagnostics.h"
+#include "runtime/plan.h"
 #include "runtime/synth/synth.h"
 
 namespace r3dm::test {
@@ -16,6 +20,11 @@ std::map<std::string, std::string> read_tree(const std::filesystem::path& dir);
 
 // Options for a small procedural dataset (256 m x 256 m, 3 levels, 32 texels): fast to make.
 SynthOptions small_options(const std::filesystem::path& out);
+
+// Writes `text` to `file`, validates it and resolves it against `dataset`: the plan, or nullopt
+// with the reasons in `diags`.
+std::optional<Plan> plan_manifest(const std::filesystem::path& file, const std::string& text,
+                                  const std::filesystem::path& dataset, Diagnostics& diags);
 
 // Path of ../shared/data/<rel>; "" when the shared data is not present.
 std::string shared_data(const std::string& rel);
