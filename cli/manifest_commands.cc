@@ -198,9 +198,10 @@ int build(int argc, char** argv) {
   app.name("r3dm-edit build");
   std::string file, dataset, out;
   int jobs = int(std::max(1u, std::thread::hardware_concurrency()));
-  bool quiet = false, outside = false;
+  bool quiet = false, outside = false, no_wait = false;
   app.add_option("MANIFEST", file, "manifest file (.toml or .xml)")->required();
   app.add_option("--dataset", dataset, "source dataset (default: the manifest's 'dataset')");
+  app.add_flag("--no-wait", no_wait, "if another build of --out is running, fail (exit 3) instead of waiting for it");
   app.add_option("--out", out, "output dataset folder (replaced if it is a previous build output)")->required();
   app.add_option("-j,--jobs", jobs, "worker threads (the output is identical for any value)")->check(CLI::Range(1, 256));
   app.add_flag("-q,--quiet", quiet, "no progress output");
@@ -211,6 +212,8 @@ int build(int argc, char** argv) {
   BuildOptions o;
   o.out = out;
   o.jobs = jobs;
+  o.wait = !no_wait;
+  o.note = [](const std::string& m) { std::fprintf(stderr, "r3dm-edit build: %s\n", m.c_str()); };
   ProgressPrinter progress(quiet);
   o.progress = progress.fn();
   // Test hook: end the process abruptly after N rewritten files, as a kill would.
@@ -224,8 +227,9 @@ int build(int argc, char** argv) {
   progress.finish();
   if (!r.ok()) {
     std::fprintf(stderr, "r3dm-edit build: error: %s\n", r.status().message().c_str());
-    return exit_code::kRuntime;
+    return r.status().input() ? exit_code::kFailed : exit_code::kRuntime;
   }
+  for (const std::string& m : r->recovered) std::fprintf(stderr, "r3dm-edit build: recovered: %s\n", m.c_str());
   std::printf("build: %zu file(s) rewritten, %zu linked, %zu copied; tiles rewritten per level:", r->files_rewritten,
               r->files_linked, r->files_copied);
   for (const auto& [lv, n] : r->tiles_per_level) std::printf(" %d:%zu", lv, n);

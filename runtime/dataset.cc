@@ -1,5 +1,8 @@
 #include "runtime/dataset.h"
 
+#include "runtime/bounded_read.h"
+#include "runtime/safe_write.h"
+
 #include <tinyxml2.h>
 
 #include <cmath>
@@ -51,12 +54,7 @@ XMLElement* add(XMLElement* parent, const char* name, const std::string& text) {
 Status save(XMLDocument& doc, const fs::path& file) {
   tinyxml2::XMLPrinter printer;
   doc.Print(&printer);
-  FILE* f = std::fopen(file.c_str(), "wb");
-  if (!f) return Status::error(file.string() + ": cannot write");
-  const size_t n = size_t(printer.CStrSize() - 1);
-  const bool ok = std::fwrite(printer.CStr(), 1, n, f) == n;
-  if (std::fclose(f) != 0 || !ok) return Status::error(file.string() + ": write failed");
-  return {};
+  return write_file_atomic(file, std::string_view(printer.CStr(), size_t(printer.CStrSize() - 1)));
 }
 
 // Reads whitespace-separated numbers; fails unless exactly `n` finite values are present.
@@ -110,11 +108,13 @@ struct Reader {
 };
 
 Result<const XMLElement*> load(XMLDocument& doc, const fs::path& file, const char* root) {
-  if (doc.LoadFile(file.c_str()) != tinyxml2::XML_SUCCESS)
-    return Status::error(file.string() + ": " + (doc.ErrorStr() ? doc.ErrorStr() : "unreadable"));
+  auto text = read_file_bounded(file, uint64_t(64) << 20);  // (a FIFO or device would block tinyxml2)
+  if (!text.ok()) return text.status();
+  if (doc.Parse(text->data(), text->size()) != tinyxml2::XML_SUCCESS)
+    return Status::input_error(file.string() + ": not valid XML (" + (doc.ErrorStr() ? doc.ErrorStr() : "unreadable") + ")");
   const XMLElement* r = doc.RootElement();
   if (!r || std::string(r->Name()) != root)
-    return Status::error(file.string() + ": root element must be <" + root + ">");
+    return Status::input_error(file.string() + ": root element must be <" + root + ">");
   return r;
 }
 
@@ -201,7 +201,7 @@ Result<DatasetInfo> read_dataset_info(const fs::path& file) {
     else if (info.hcs.empty())
       rd.error = file.string() + ": <hcs> is empty";
   }
-  if (!rd.error.empty()) return Status::error(rd.error);
+  if (!rd.error.empty()) return Status::input_error(rd.error);
   return info;
 }
 
@@ -272,7 +272,7 @@ Result<TileDescriptor> read_descriptor(const fs::path& file) {
       }
     }
   }
-  if (!rd.error.empty()) return Status::error(rd.error);
+  if (!rd.error.empty()) return Status::input_error(rd.error);
   return d;
 }
 

@@ -3,7 +3,6 @@
 #include <osg/Geode>
 #include <osg/Geometry>
 #include <osg/PagedLOD>
-#include <osg/TriangleIndexFunctor>
 
 #include <algorithm>
 #include <atomic>
@@ -14,6 +13,10 @@
 #include <thread>
 
 #include "runtime/fsutil.h"
+#include "runtime/lock_file.h"
+#include "runtime/output_dir.h"
+#include "runtime/safe_write.h"
+#include "runtime/source_tree.h"
 #include "runtime/json.h"
 #include "runtime/kernels/boundary_insert.h"
 #include "runtime/kernels/height_ops.h"
@@ -183,6 +186,31 @@ struct Executor {
   std::map<size_t, std::map<TileKey, WorldMesh>> patches;            // per patch edit, per finest tile
   std::set<TileKey> patched;                                         // finest tiles a patch changed
 
+  // A file of the source by its dataset-relative path; a symbolic link that leads out of the
+  // source dataset is refused (a build must never read, and so never link, outside it).
+  Result<fs::path> inside_source(const std::string& rel) const {
+    std::error_code ec;
+    const fs::path real = fs::canonical(src / rel, ec);
+    if (ec) return Status::input_error((src / rel).string() + ": missing from the source dataset (" + ec.message() + ")");
+    if (!path_within(real, src))
+      return Status::input_error((src / rel).string() + ": a symbolic link to " + real.string() + ", outside the source dataset");
+    return real;
+  }
+  Result<osg::ref_ptr<osg::Node>> read_source_node(const std::string& rel) const {
+    auto p = inside_source(rel);
+    if (!p.ok()) return p.status();
+    auto n = read_node(*p);
+    if (!n.ok()) return n.status();
+    return n;
+  }
+  Result<TileDescriptor> read_source_descriptor(const std::string& rel) const {
+    auto p = inside_source(rel);
+    if (!p.ok()) return p.status();
+    auto d = read_descriptor(*p);
+    if (!d.ok()) return Status::input_error(d.status().message() + " (the descriptor of a tile the plan edits)");
+    return d;
+  }
+
   std::array<double, 4> tile_box(const TileKey& k, double margin) const {
     const TileGrid& g = plan.info.grid;
     return {g.min_x(k) - margin, g.min_y(k) - margin, g.max_x(k) + margin, g.max_y(k) + margin};
@@ -198,7 +226,7 @@ struct Executor {
     std::map<std::string, osg::ref_ptr<osg::Node>> files;
     for (const auto& [k, path] : leaf_file)
       if (!files.count(path)) {
-        auto n = read_node(src / path);
+        auto n = read_source_node(path);
         if (!n.ok()) return n.status();
         files[path] = *n;
       }
@@ -273,9 +301,9 @@ struct Executor {
 
   FileResult file_job(const PlanFile& f) {
     FileResult r;
-    const fs::path in = src / f.path, out = staging / f.path;
-    r.sha_in = sha256_file(in);
-    auto node = read_node(in);
+    const fs::path out = staging / f.path;
+    auto node = read_source_node(f.path);
+    r.sha_in = sha256_file(src / f.path);
     if (!node.ok()) {
       r.status = node.status();
       return r;
@@ -346,7 +374,7 @@ struct Executor {
       r.zhi = std::max(r.zhi, copy.original.anchor[2] + b.max[2]);
     }
     // Descriptor: own box, children's boxes (leaves here, or rewritten child files).
-    auto desc = read_descriptor(src / plan.info.descriptor_path(f.key));
+    auto desc = read_source_descriptor(plan.info.descriptor_path(f.key));
     if (!desc.ok()) {
       r.status = desc.status();
       return r;
@@ -516,33 +544,28 @@ Status load_patch(const Plan& plan, size_t index, std::map<TileKey, WorldMesh>& 
   return {};
 }
 
-Status link_or_copy(const fs::path& from, const fs::path& to, BuildSummary& sum) {
-  std::error_code ec;
-  fs::create_directories(to.parent_path(), ec);
-  fs::create_hard_link(from, to, ec);
-  if (!ec) {
-    ++sum.files_linked;
-    return {};
-  }
-  fs::copy_file(from, to, fs::copy_options::overwrite_existing, ec);
-  if (ec) return Status::error(to.string() + ": cannot link or copy from the source: " + ec.message());
-  ++sum.files_copied;
-  return {};
-}
-
 }  // namespace
 
 Result<BuildSummary> build(const Plan& plan, const BuildOptions& opt) {
   const auto t0 = std::chrono::steady_clock::now();
-  const fs::path src = plan.dataset;
-  if (opt.out.empty()) return Status::error("--out is required");
-  if (path_within(opt.out, src)) return Status::error(opt.out.string() + ": the output must not be inside the source dataset " + src.string());
-  if (path_within(src, opt.out)) return Status::error(opt.out.string() + ": the output must not contain the source dataset " + src.string());
   std::error_code ec;
+  // The real source folder: every read and every link is checked to stay inside it.
+  const fs::path src = fs::canonical(plan.dataset, ec);
+  if (ec) return Status::input_error(plan.dataset + ": cannot open the source dataset: " + ec.message());
+  if (opt.out.empty()) return Status::error("--out is required");
+  if (path_within(opt.out, src)) return Status::input_error(opt.out.string() + ": the output must not be inside the source dataset " + src.string());
+  if (path_within(src, opt.out)) return Status::input_error(opt.out.string() + ": the output must not contain the source dataset " + src.string());
+  OutputDirOptions dir_options;
+  dir_options.wait = opt.wait;
+  dir_options.note = opt.note;
+  dir_options.protect = {src};
+  auto outdir = OutputDir::open(opt.out, dir_options);
+  if (!outdir.ok()) return outdir.status();
+  BuildSummary sum;
+  sum.recovered = (*outdir)->recovered();
   if (fs::exists(opt.out, ec) && !fs::exists(opt.out / "r3dm-edit.lock", ec))
-    return Status::error(opt.out.string() + ": exists and is not an r3dm-edit build output (no r3dm-edit.lock); choose another --out");
-  Executor x{plan, opt, src, staging_path(opt.out), {}, {}, {}, {}, {}, {}, {}, {}, {}};
-  if (Status s = prepare_staging(x.staging); !s.ok()) return s;
+    return Status::input_error(opt.out.string() + ": exists and is not an r3dm-edit build output (no r3dm-edit.lock); choose another --out");
+  Executor x{plan, opt, src, (*outdir)->staging(), {}, {}, {}, {}, {}, {}, {}, {}, {}};
   for (const PlanEdit& e : plan.edits) {
     x.ops.push_back(make_op(e));
     const bool inserts = e.kind == "flatten" || e.kind == "offset";
@@ -595,21 +618,16 @@ Result<BuildSummary> build(const Plan& plan, const BuildOptions& opt) {
   }
   if (Status s = x.leaves_phase(); !s.ok()) return s;
 
-  BuildSummary sum;
-  std::set<std::string> rewritten;
+  std::set<std::string> rewritten{"dataset.xml", "r3dm-edit.lock"};
   for (const PlanFile& f : plan.files) {
     rewritten.insert(f.path);
     rewritten.insert(plan.info.descriptor_path(f.key));
   }
   // Untouched files: hard links into the staging tree.
-  for (auto it = fs::recursive_directory_iterator(src, ec); !ec && it != fs::recursive_directory_iterator(); it.increment(ec)) {
-    if (!it->is_regular_file(ec)) continue;  // (osgDB plugins for models were loaded above, single-threaded)
-    const std::string rel = fs::relative(it->path(), src).generic_string();
-    if (rel == "dataset.xml" || rel == "r3dm-edit.lock" || rewritten.count(rel)) continue;
-    if (Status s = link_or_copy(it->path(), x.staging / rel, sum); !s.ok()) return s;
-  }
+  LinkCounts links;
+  if (Status s = link_untouched(src, x.staging, rewritten, links); !s.ok()) return s;
   // Rewritten files, finest file level first (a descriptor lists its children's new boxes).
-  std::map<std::string, std::array<std::string, 4>> hashes;  // path -> in, out, desc in, desc out
+  LockHashes hashes;  // path -> source and output SHA-256
   size_t done = 0;
   double zlo = plan.info.extent.min[2], zhi = plan.info.extent.max[2];
   std::mutex mu;
@@ -636,8 +654,11 @@ Result<BuildSummary> build(const Plan& plan, const BuildOptions& opt) {
       FileResult& r = results[i];
       if (!r.status.ok()) return r.status;
       if (r.unchanged) {
-        for (const std::string& rel : {jobs[i]->path, plan.info.descriptor_path(jobs[i]->key)})
-          if (Status s = link_or_copy(src / rel, x.staging / rel, sum); !s.ok()) return s;
+        for (const std::string& rel : {jobs[i]->path, plan.info.descriptor_path(jobs[i]->key)}) {
+          auto from = x.inside_source(rel);
+          if (!from.ok()) return from.status();
+          if (Status s = link_or_copy(*from, x.staging / rel, links); !s.ok()) return s;
+        }
         r.sha_out = r.sha_in;
         r.sha_desc_out = r.sha_desc_in = sha256_file(src / plan.info.descriptor_path(jobs[i]->key));
       }
@@ -647,8 +668,8 @@ Result<BuildSummary> build(const Plan& plan, const BuildOptions& opt) {
       sum.vertices_moved += r.moved;
       sum.triangles_added += r.added;
       zlo = std::min(zlo, r.zlo), zhi = std::max(zhi, r.zhi);
-      hashes[jobs[i]->path] = {r.sha_in, r.sha_out, "", ""};
-      hashes[plan.info.descriptor_path(jobs[i]->key)] = {r.sha_desc_in, r.sha_desc_out, "", ""};
+      hashes[jobs[i]->path] = {r.sha_in, r.sha_out};
+      hashes[plan.info.descriptor_path(jobs[i]->key)] = {r.sha_desc_in, r.sha_desc_out};
     }
   }
   sum.files_rewritten = plan.files.size();
@@ -656,35 +677,10 @@ Result<BuildSummary> build(const Plan& plan, const BuildOptions& opt) {
   info.extent.min[2] = zlo;
   info.extent.max[2] = zhi;
   if (Status s = write_dataset_info(x.staging / "dataset.xml", info); !s.ok()) return s;
-  // The lock file: what was read and written, by content.
-  JsonWriter j;
-  j.begin_object();
-  j.key("tool").value(std::string("r3dm-edit ") + version());
-  j.key("manifest").value(fs::path(plan.manifest).filename().string());
-  j.key("manifest_sha256").value(plan.manifest_hash);
-  j.key("plan_sha256").value(plan.hash);
-  j.key("inputs").begin_object();
-  j.key("dataset.xml").value(sha256_file(src / "dataset.xml"));
-  for (const auto& [path, h] : hashes) j.key(path).value(h[0]);
-  // Model and patch files by their path relative to the manifest: the lock stays the same on
-  // every machine that builds the same checkout.
-  for (const PlanEdit& e : plan.edits)
-    if (!e.model_file.empty())
-      j.key(fs::path(e.model_file).lexically_relative(fs::absolute(plan.manifest).parent_path()).generic_string())
-          .value(sha256_file(e.model_file));
-  j.end_object();
-  j.key("outputs").begin_object();
-  j.key("dataset.xml").value(sha256_file(x.staging / "dataset.xml"));
-  for (const auto& [path, h] : hashes) j.key(path).value(h[1]);
-  j.end_object();
-  j.end_object();
-  {
-    FILE* f = std::fopen((x.staging / "r3dm-edit.lock").c_str(), "wb");
-    if (!f) return Status::error((x.staging / "r3dm-edit.lock").string() + ": cannot write");
-    std::fputs(j.str().c_str(), f);
-    std::fclose(f);
-  }
-  if (Status s = publish(x.staging, opt.out, true); !s.ok()) return s;
+  sum.files_linked = links.linked, sum.files_copied = links.copied;
+  const std::string lock = lock_file_json(plan, src, x.staging, hashes);
+  if (Status s = write_file_atomic(x.staging / "r3dm-edit.lock", lock); !s.ok()) return s;
+  if (Status s = (*outdir)->publish(true); !s.ok()) return s;
   sum.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return sum;
 }

@@ -4,6 +4,8 @@
 #include <filesystem>
 #include <functional>
 #include <map>
+#include <string>
+#include <vector>
 
 #include "runtime/plan.h"
 #include "runtime/progress.h"
@@ -17,7 +19,8 @@ struct BuildOptions {
   ProgressFn progress;
   // Test hook: called after each rewritten file with the count so far (may abort the process).
   std::function<void(size_t)> after_file;
-  std::string manifest_text_hash;  // for the lock file
+  bool wait = true;  // another build holds OUT: wait (true) or fail at once
+  std::function<void(const std::string&)> note;  // told once when waiting for that build
 };
 
 struct BuildSummary {
@@ -25,13 +28,20 @@ struct BuildSummary {
   size_t files_rewritten = 0, files_linked = 0, files_copied = 0;
   size_t vertices_moved = 0, triangles_added = 0;
   double seconds = 0;
+  std::vector<std::string> recovered;  // what was found of an interrupted earlier build, and done
 };
 
 // Contract:
-//  - the source dataset is only read; `out` must not be inside it nor contain it;
-//  - the result is written into a staging folder beside `out` and published by rename, so a
-//    build killed at any moment leaves the previous `out` as it was;
+//  - the source dataset is only read; `out` must not be inside it nor contain it; every file read
+//    or linked resolves (after symbolic links) inside it, else an input error naming the file;
+//  - one build per `out` at a time (OutputDir: a flock beside it); the result is written into a
+//    fresh staging folder and published by rename, so a build killed at any moment leaves the
+//    previous `out` or the complete new one (after the next build's recovery);
+//  - every file is written new and renamed into place (safe_write.h), never written into, so a
+//    hard link can never carry a write back into the source;
 //  - files the plan does not touch are hard-linked (copied where links are impossible);
+//  - a corrupt source tile or descriptor the plan reads is an input error (Status::input()),
+//    and nothing is published;
 //  - same plan and dataset -> byte-identical output for any `jobs`;
 //  - `out/r3dm-edit.lock` lists the SHA-256 of every input read and every output written.
 Result<BuildSummary> build(const Plan& plan, const BuildOptions& options);

@@ -6,45 +6,6 @@ namespace r3dm {
 
 namespace fs = std::filesystem;
 
-fs::path staging_path(const fs::path& out) {
-  const fs::path abs = fs::absolute(out).lexically_normal();
-  const fs::path name = abs.has_filename() ? abs.filename() : abs.parent_path().filename();
-  const fs::path parent = abs.has_filename() ? abs.parent_path() : abs.parent_path().parent_path();
-  return parent / ("." + name.string() + ".r3dm-staging");
-}
-
-Status prepare_staging(const fs::path& staging) {
-  std::error_code ec;
-  fs::remove_all(staging, ec);
-  if (ec) return Status::error(staging.string() + ": cannot remove stale staging folder: " + ec.message());
-  fs::create_directories(staging, ec);
-  if (ec) return Status::error(staging.string() + ": cannot create: " + ec.message());
-  return {};
-}
-
-Status publish(const fs::path& staging, const fs::path& out, bool replace) {
-  std::error_code ec;
-  const bool exists = fs::exists(out, ec);
-  if (exists && !replace)
-    return Status::error(out.string() + ": already exists; remove it or choose another --out");
-  fs::path old;
-  if (exists) {
-    old = staging;
-    old += ".old";
-    fs::remove_all(old, ec);
-    fs::rename(out, old, ec);
-    if (ec) return Status::error(out.string() + ": cannot move the previous version aside: " + ec.message());
-  }
-  fs::rename(staging, out, ec);
-  if (ec) {
-    std::error_code ignored;
-    if (exists) fs::rename(old, out, ignored);
-    return Status::error(out.string() + ": cannot publish: " + ec.message());
-  }
-  if (exists) fs::remove_all(old, ec);
-  return {};
-}
-
 bool path_within(const fs::path& inner, const fs::path& outer) {
   std::error_code ec;
   const fs::path a = fs::weakly_canonical(inner, ec), b = fs::weakly_canonical(outer, ec);

@@ -1,5 +1,5 @@
 #pragma once
-// Filesystem steps shared by every command that writes a dataset: staging and publishing.
+// Small filesystem helpers (staging and publishing: output_dir.h; writing: safe_write.h).
 #include <cstdint>
 #include <filesystem>
 #include <string>
@@ -7,17 +7,6 @@
 #include "runtime/result.h"
 
 namespace r3dm {
-
-// The staging folder for `out`: a hidden sibling, so that the final rename stays on one
-// filesystem and a killed run never leaves a half-written `out`.
-std::filesystem::path staging_path(const std::filesystem::path& out);
-
-// Removes a stale staging folder and creates it empty.
-Status prepare_staging(const std::filesystem::path& staging);
-
-// Moves `staging` to `out`. An existing `out` is replaced only when `replace` is true (it is
-// moved aside first and removed after the new one is in place).
-Status publish(const std::filesystem::path& staging, const std::filesystem::path& out, bool replace);
 
 // True if `inner` is `outer` or lies inside it (after resolving both).
 bool path_within(const std::filesystem::path& inner, const std::filesystem::path& outer);

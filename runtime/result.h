@@ -10,13 +10,22 @@ namespace r3dm {
 class Status {
  public:
   Status() = default;
+  // An environment or I/O failure (exit status 3 in the CLI).
   static Status error(std::string message) { return Status(std::move(message)); }
+  // The input itself is wrong: a corrupt tile, a file that is not what it must be (exit 1).
+  static Status input_error(std::string message) {
+    Status s(std::move(message));
+    s.input_ = true;
+    return s;
+  }
   bool ok() const { return !failed_; }
+  bool input() const { return input_; }
   const std::string& message() const { return message_; }
 
  private:
   explicit Status(std::string message) : failed_(true), message_(std::move(message)) {}
   bool failed_ = false;
+  bool input_ = false;
   std::string message_;
 };
 

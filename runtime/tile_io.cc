@@ -4,6 +4,7 @@
 #include <osg/Geometry>
 #include <osg/Image>
 #include <osg/PagedLOD>
+#include <osg/ProxyNode>
 #include <osg/Texture2D>
 #include <osg/TriangleIndexFunctor>
 #include <osgDB/ReadFile>
@@ -11,10 +12,15 @@
 #include <osgDB/WriteFile>
 
 #include <algorithm>
+#include <cctype>
 #include <mutex>
 #include <sstream>
 #include <cfloat>
+#include <cmath>
 #include <limits>
+
+#include "runtime/bounded_read.h"
+#include "runtime/safe_write.h"
 
 namespace r3dm {
 
@@ -138,35 +144,100 @@ void preload_plugins() {
   });
 }
 
-osg::ref_ptr<osgDB::Options> options_for(const fs::path& file) {
+osg::ref_ptr<osgDB::Options> write_options_for(const std::string& ext) {
   auto opt = make<osgDB::Options>();
-  if (file.extension() == ".osgb" || file.extension() == ".osgt")
-    opt->setOptionString("WriteImageHint=IncludeData");
+  if (ext == "osgb" || ext == "osgt") opt->setOptionString("WriteImageHint=IncludeData");
+  if (ext == "osgt") opt->setPluginStringData("fileType", "Ascii");
+  if (ext == "osgb") opt->setPluginStringData("fileType", "Binary");
   return opt;
+}
+
+// What makes a written file depend on where it was read from or written to: a PagedLOD's or
+// ProxyNode's DatabasePath (osgDB fills it with the folder a file was read from, and a pager
+// resolves children as DatabasePath + file name), and image file names with folders in them.
+// Cleared, so that children resolve against the written file's own folder.
+struct LocationScrubber : osg::NodeVisitor {
+  LocationScrubber() : osg::NodeVisitor(TRAVERSE_ALL_CHILDREN) {}
+  void apply(osg::PagedLOD& p) override {
+    p.setDatabasePath("");
+    traverse(p);
+  }
+  void apply(osg::ProxyNode& p) override {
+    p.setDatabasePath("");
+    traverse(p);
+  }
+  void apply(osg::Node& n) override {
+    scrub(n.getStateSet());
+    traverse(n);
+  }
+  void apply(osg::Geode& g) override {
+    scrub(g.getStateSet());
+    for (unsigned i = 0; i < g.getNumDrawables(); ++i) scrub(g.getDrawable(i)->getStateSet());
+    traverse(g);
+  }
+  void scrub(osg::StateSet* ss) {
+    if (!ss) return;
+    for (unsigned u = 0; u < ss->getTextureAttributeList().size(); ++u) {
+      auto* tex = dynamic_cast<osg::Texture*>(ss->getTextureAttribute(u, osg::StateAttribute::TEXTURE));
+      if (!tex) continue;
+      for (unsigned i = 0; i < tex->getNumImages(); ++i)
+        if (osg::Image* img = tex->getImage(i)) img->setFileName(fs::path(img->getFileName()).filename().string());
+    }
+  }
+};
+
+std::string extension_of(const fs::path& file) {
+  std::string ext = file.extension().string();
+  if (!ext.empty()) ext.erase(0, 1);
+  for (char& c : ext) c = char(std::tolower(static_cast<unsigned char>(c)));
+  return ext;
 }
 }  // namespace
 
-Status write_node(const osg::Node& node, const fs::path& file) {
+Result<std::string> serialize_node(osg::Node& node, const std::string& ext) {
   preload_plugins();
-  osgDB::ReaderWriter::WriteResult r =
-      osgDB::Registry::instance()->writeNode(node, file.string(), options_for(file).get());
-  if (!r.success())
-    return Status::error(file.string() + ": cannot write (" +
-                         (r.message().empty() ? "no osgDB plugin for this format" : r.message()) +
-                         ")");
-  return {};
+  LocationScrubber scrub;
+  node.accept(scrub);
+  osgDB::ReaderWriter* rw = osgDB::Registry::instance()->getReaderWriterForExtension(ext);
+  if (!rw) return Status::error("no osgDB plugin writes ." + ext);
+  std::ostringstream out(std::ios::out | std::ios::binary);
+  out.imbue(std::locale::classic());
+  out.precision(9);  // .osgt: every float exactly (9 significant digits round-trip a float)
+  osgDB::ReaderWriter::WriteResult r = rw->writeNode(node, out, write_options_for(ext).get());
+  if (!r.success() || !out) return Status::error("osgDB cannot write ." + ext + (r.message().empty() ? "" : " (" + r.message() + ")"));
+  return out.str();
+}
+
+Status write_node(osg::Node& node, const fs::path& file) {
+  auto bytes = serialize_node(node, extension_of(file));
+  if (!bytes.ok()) return Status::error(file.string() + ": " + bytes.status().message());
+  return write_file_atomic(file, *bytes);
 }
 
 Result<osg::ref_ptr<osg::Node>> read_node(const fs::path& file) {
   preload_plugins();
-  std::error_code ec;
-  if (!fs::is_regular_file(file, ec)) return Status::error(file.string() + ": no such file");
-  osgDB::ReaderWriter::ReadResult r =
-      osgDB::Registry::instance()->readNode(file.string(), osgDB::Registry::instance()->getOptions());
+  auto bytes = read_file_bounded(file, kMaxTileFileBytes);
+  if (!bytes.ok()) return bytes.status();
+  osgDB::ReaderWriter* rw = osgDB::Registry::instance()->getReaderWriterForExtension(extension_of(file));
+  if (!rw) return Status::input_error(file.string() + ": no osgDB plugin reads this format");
+  // From memory, with the file's folder as the database path (as osgDB's own file reading
+  // does): a corrupt file cannot make osgDB open other files, and its size bounds what it holds.
+  auto opt = make<osgDB::Options>();
+  opt->getDatabasePathList().push_front(file.parent_path().string());
+  osgDB::ReaderWriter::ReadResult r;
+  try {
+    std::istringstream in(*bytes, std::ios::in | std::ios::binary);
+    r = rw->readNode(in, opt.get());
+  } catch (const std::bad_alloc&) {
+    return Status::input_error(file.string() + ": corrupt tile file (an array size beyond memory)");
+  } catch (const std::exception& e) {
+    return Status::input_error(file.string() + ": corrupt tile file (" + e.what() + ")");
+  }
   if (!r.validNode())
-    return Status::error(file.string() + ": osgDB cannot read it" +
-                         (r.message().empty() ? std::string() : " (" + r.message() + ")"));
-  return osg::ref_ptr<osg::Node>(r.getNode());
+    return Status::input_error(file.string() + ": osgDB cannot read it" + (r.message().empty() ? std::string() : " (" + r.message() + ")"));
+  osg::ref_ptr<osg::Node> node = r.getNode();
+  if (Status s = check_geometries(*node); !s.ok()) return Status::input_error(file.string() + ": " + s.message());
+  return node;
 }
 
 namespace {
@@ -246,6 +317,67 @@ MeshCounts count_meshes(osg::Node* root) {
   MeshCounter c;
   if (root) root->accept(c);
   return c.counts;
+}
+
+namespace {
+// The first inconsistency of one Geometry, or "".
+std::string geometry_problem(const osg::Geometry& g) {
+  const osg::Array* va = g.getVertexArray();
+  if (!va) return "has no vertex array";
+  const auto* v = dynamic_cast<const osg::Vec3Array*>(va);
+  if (!v) return "vertices are not a float Vec3Array";
+  const size_t n = v->size();
+  for (const osg::Vec3& p : *v)
+    if (!std::isfinite(p.x()) || !std::isfinite(p.y()) || !std::isfinite(p.z())) return "has a non-finite vertex";
+  auto per_vertex = [n](const osg::Array* a) { return !a || a->getBinding() != osg::Array::BIND_PER_VERTEX || a->getNumElements() == n; };
+  if (!per_vertex(g.getNormalArray())) return "normal array length differs from the vertex count";
+  if (!per_vertex(g.getColorArray())) return "colour array length differs from the vertex count";
+  for (unsigned u = 0; u < g.getNumTexCoordArrays(); ++u)
+    if (!per_vertex(g.getTexCoordArray(u))) return "texture coordinate array length differs from the vertex count";
+  for (unsigned i = 0; i < g.getNumPrimitiveSets(); ++i) {
+    const osg::PrimitiveSet* ps = g.getPrimitiveSet(i);
+    if (const auto* da = dynamic_cast<const osg::DrawArrays*>(ps)) {
+      if (da->getFirst() < 0 || da->getCount() < 0 || size_t(da->getFirst()) + size_t(da->getCount()) > n)
+        return "draw range beyond the vertex array";
+      continue;
+    }
+    if (const auto* dl = dynamic_cast<const osg::DrawArrayLengths*>(ps)) {
+      size_t total = size_t(std::max(0, dl->getFirst()));
+      for (int len : *dl) total += size_t(std::max(0, len));
+      if (dl->getFirst() < 0 || total > n) return "draw range beyond the vertex array";
+      continue;
+    }
+    if (const auto* de = dynamic_cast<const osg::DrawElements*>(ps)) {
+      for (unsigned k = 0; k < de->getNumIndices(); ++k)
+        if (de->index(k) >= n) return "triangle index out of range";
+      continue;
+    }
+    return "has a primitive set of an unknown type";
+  }
+  return "";
+}
+}  // namespace
+
+Status check_geometries(osg::Node& root) {
+  struct V : osg::NodeVisitor {
+    V() : osg::NodeVisitor(TRAVERSE_ALL_CHILDREN) {}
+    void apply(osg::Geometry& g) override {
+      if (!problem.empty()) return;
+      const std::string p = geometry_problem(g);
+      if (p.empty()) return;
+      std::string where = g.getName().empty() ? "a geometry" : "geometry '" + g.getName() + "'";
+      for (auto it = getNodePath().rbegin(); it != getNodePath().rend(); ++it)
+        if (dynamic_cast<osg::MatrixTransform*>(*it)) {
+          where += " of transform '" + (*it)->getName() + "'";
+          break;
+        }
+      problem = where + " " + p;
+    }
+    std::string problem;
+  } v;
+  root.accept(v);
+  if (!v.problem.empty()) return Status::error("corrupt tile file: " + v.problem);
+  return {};
 }
 
 Result<TileMesh> read_tile_mesh(const osg::MatrixTransform& t) {

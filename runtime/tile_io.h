@@ -53,10 +53,26 @@ struct TileFileLayout {
 inline constexpr double kLodRangeFactor = 3.0;
 osg::ref_ptr<osg::Node> make_tile_file(const TileFileLayout& layout);
 
-// Writes a node to `file` (.osgb with images embedded, or .ive), deterministically.
-Status write_node(const osg::Node& node, const std::filesystem::path& file);
-// Reads any file osgDB can read; error if it cannot.
+// The bytes of `node` in format `ext` ("osgb", "ive", "osgt", ...), deterministically: images
+// embedded, floats in .osgt with 9 significant digits. Before writing, every PagedLOD's and
+// ProxyNode's DatabasePath is cleared and image file names lose their folders, so nothing written
+// depends on where the node was read from: a pager resolves children against the file's folder.
+Result<std::string> serialize_node(osg::Node& node, const std::string& ext);
+// serialize_node, then write_file_atomic: a new file renamed over `file`, never a write into an
+// existing one (safe_write.h).
+Status write_node(osg::Node& node, const std::filesystem::path& file);
+
+// Largest tile file read (bytes); larger is an input error.
+inline constexpr uint64_t kMaxTileFileBytes = uint64_t(2) << 30;
+// Reads a tile file: a regular file (after symlinks) of at most kMaxTileFileBytes, parsed from
+// memory so that it cannot make osgDB open other files; a parse that throws (a corrupt array
+// size) and geometry that fails check_geometries are input errors (Status::input()) naming it.
 Result<osg::ref_ptr<osg::Node>> read_node(const std::filesystem::path& file);
+
+// Every Geometry below `root` is consistent: a float Vec3Array of finite vertices, per-vertex
+// arrays (normals, colours, texture coordinates) as long as it, every primitive's indices in
+// range. The first problem found, naming the geometry's transform.
+Status check_geometries(osg::Node& root);
 
 // Every MatrixTransform below `root` by name (a name seen twice maps to the first; see
 // find_transforms_all for the full list).

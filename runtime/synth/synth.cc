@@ -11,6 +11,7 @@
 
 #include "runtime/dataset.h"
 #include "runtime/fsutil.h"
+#include "runtime/output_dir.h"
 #include "runtime/kernels/height_grid.h"
 #include "runtime/kernels/tin.h"
 #include "runtime/synth/height_source.h"
@@ -300,8 +301,9 @@ Result<SynthSummary> synth(const SynthOptions& o) {
   }
   info.roots.assign(levels.back().tiles.begin(), levels.back().tiles.end());
 
-  c.staging = staging_path(o.out);
-  if (Status s = prepare_staging(c.staging); !s.ok()) return s;
+  auto outdir = OutputDir::open(o.out, OutputDirOptions{});
+  if (!outdir.ok()) return outdir.status();
+  c.staging = (*outdir)->staging();
 
   SynthSummary sum;
   size_t total_files = 0, done_files = 0;
@@ -348,14 +350,11 @@ Result<SynthSummary> synth(const SynthOptions& o) {
       world.max = {std::max(world.max[0], info.grid.min_x(k) + s), std::max(world.max[1], info.grid.min_y(k) + s), std::max(world.max[2], r.zhi)};
     }
   }
-  if (!failure.ok()) {
-    fs::remove_all(c.staging, ec);
-    return failure;
-  }
+  if (!failure.ok()) return failure;  // (the staging folder goes with `outdir`)
   info.extent = world;
   if (Status s = write_dataset_info(c.staging / "dataset.xml", info); !s.ok()) return s;
   sum.bytes = tree_size(c.staging);
-  if (Status s = publish(c.staging, o.out, o.force); !s.ok()) return s;
+  if (Status s = (*outdir)->publish(o.force); !s.ok()) return s;
   sum.max_tin_error = info.tin_error * d_leaf;
   sum.hcs = info.hcs;
   sum.vcs = info.vcs;

@@ -1,0 +1,162 @@
+#include "runtime/output_dir.h"
+
+#include <fcntl.h>
+#include <sys/file.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstring>
+#include <fstream>
+#include <random>
+#include <sstream>
+
+#include "runtime/fsutil.h"
+#include "runtime/safe_write.h"
+
+namespace r3dm {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+constexpr const char* kMarker = ".r3dm-staging";
+
+std::string unique_id() {
+  std::random_device rd;
+  char b[32];
+  std::snprintf(b, sizeof b, "%d-%08x", int(::getpid()), unsigned(rd()));
+  return b;
+}
+
+bool has_marker(const fs::path& dir) {
+  std::error_code ec;
+  return fs::is_regular_file(dir / kMarker, ec) && !fs::is_symlink(dir, ec);
+}
+
+// Reads "key value" lines.
+std::string journal_value(const std::string& text, const std::string& key) {
+  std::istringstream in(text);
+  std::string k, v;
+  while (in >> k >> v)
+    if (k == key) return v;
+  return "";
+}
+
+}  // namespace
+
+Result<std::unique_ptr<OutputDir>> OutputDir::open(const fs::path& out, const OutputDirOptions& opt) {
+  std::unique_ptr<OutputDir> d(new OutputDir);
+  const fs::path abs = fs::absolute(out).lexically_normal();
+  d->out_ = abs.has_filename() ? abs : abs.parent_path();
+  d->parent_ = d->out_.parent_path();
+  d->name_ = d->out_.filename().string();
+  d->journal_ = d->parent_ / ("." + d->name_ + ".r3dm-journal");
+  d->protect_ = opt.protect;
+  std::error_code ec;
+  if (!fs::is_directory(d->parent_, ec)) fs::create_directories(d->parent_, ec);
+  if (ec) return Status::error(d->parent_.string() + ": cannot create: " + ec.message());
+  const fs::path lock = d->parent_ / ("." + d->name_ + ".r3dm-lock");
+  d->lock_fd_ = ::open(lock.c_str(), O_RDWR | O_CREAT | O_CLOEXEC | O_NOFOLLOW, 0644);
+  if (d->lock_fd_ < 0) return Status::error(lock.string() + ": cannot open the build lock: " + std::strerror(errno));
+  if (::flock(d->lock_fd_, LOCK_EX | LOCK_NB) != 0) {
+    char pid[32] = {0};
+    [[maybe_unused]] ssize_t n = ::pread(d->lock_fd_, pid, sizeof pid - 1, 0);
+    const std::string who = std::string("another r3dm-edit (pid ") + (pid[0] ? pid : "?") + ")";
+    if (!opt.wait) return Status::error(d->out_.string() + ": " + who + " is building it now (lock " + lock.string() + ")");
+    if (opt.note) opt.note("waiting for " + who + " to finish building " + d->out_.string());
+    while (::flock(d->lock_fd_, LOCK_EX) != 0)
+      if (errno != EINTR) return Status::error(lock.string() + ": cannot lock: " + std::strerror(errno));
+  }
+  const std::string me = std::to_string(::getpid()) + "\n";
+  if (::ftruncate(d->lock_fd_, 0) != 0 || ::pwrite(d->lock_fd_, me.data(), me.size(), 0) != ssize_t(me.size())) {
+    // Only informative (who holds the lock); the flock itself is what excludes.
+  }
+  if (Status s = d->recover(); !s.ok()) return s;
+  // Stale staging folders of ours (a build killed before its publish).
+  for (auto it = fs::directory_iterator(d->parent_, ec); !ec && it != fs::directory_iterator(); it.increment(ec)) {
+    const std::string n = it->path().filename().string();
+    if (n.rfind("." + d->name_ + ".r3dm-staging-", 0) == 0 && has_marker(it->path())) {
+      if (Status s = d->remove_ours(it->path()); !s.ok()) return s;
+      d->recovered_.push_back("removed the staging folder of an interrupted build (" + n + ")");
+    }
+  }
+  d->staging_ = d->parent_ / ("." + d->name_ + ".r3dm-staging-" + unique_id());
+  if (!fs::create_directory(d->staging_, ec) || ec)
+    return Status::error(d->staging_.string() + ": cannot create the staging folder: " + (ec ? ec.message() : "exists"));
+  if (Status s = write_file_atomic(d->staging_ / kMarker, "r3dm-edit staging folder of " + d->name_ + "\n"); !s.ok()) return s;
+  return d;
+}
+
+OutputDir::~OutputDir() {
+  if (!published_ && !staging_.empty() && has_marker(staging_)) remove_ours(staging_);
+  if (lock_fd_ >= 0) ::close(lock_fd_);  // releases the flock
+}
+
+Status OutputDir::remove_ours(const fs::path& dir) {
+  for (const fs::path& p : protect_)
+    if (path_within(p, dir)) return Status::error(dir.string() + ": not removed: it holds " + p.string());
+  std::error_code ec;
+  fs::remove_all(dir, ec);
+  if (ec) return Status::error(dir.string() + ": cannot remove: " + ec.message());
+  return {};
+}
+
+// The journal names the staging folder S that replaces OUT and the backup B of the previous OUT.
+// OUT present: the publish finished (or never moved anything): B and an unpublished S go.
+// OUT absent: S complete -> it becomes OUT; else B is restored.
+Status OutputDir::recover() {
+  std::error_code ec;
+  if (!fs::exists(journal_, ec)) return {};
+  std::string text;
+  {
+    std::ifstream in(journal_);
+    std::ostringstream s;
+    s << in.rdbuf();
+    text = s.str();
+  }
+  const std::string sname = journal_value(text, "staging"), bname = journal_value(text, "old");
+  auto ours = [&](const std::string& n, const char* kind) {
+    return !n.empty() && n.find('/') == std::string::npos && n.rfind("." + name_ + ".r3dm-" + kind + "-", 0) == 0;
+  };
+  const fs::path S = ours(sname, "staging") ? parent_ / sname : fs::path(), B = ours(bname, "old") ? parent_ / bname : fs::path();
+  const bool out_there = fs::exists(out_, ec);
+  if (!out_there && !S.empty() && fs::exists(S / "r3dm-edit.lock", ec) && fs::exists(S / "dataset.xml", ec)) {
+    if (Status s = rename_path(S, out_); !s.ok()) return s;
+    recovered_.push_back("completed an interrupted publish: " + out_.string() + " is the new build it was publishing");
+  } else if (!out_there && !B.empty() && fs::exists(B, ec)) {
+    if (Status s = rename_path(B, out_); !s.ok()) return s;
+    recovered_.push_back("restored the previous " + out_.string() + " that an interrupted publish had moved aside");
+  }
+  if (!B.empty() && fs::exists(B, ec))
+    if (Status s = remove_ours(B); !s.ok()) return s;
+  if (!S.empty() && fs::exists(S, ec) && !fs::equivalent(S, out_, ec))
+    if (Status s = remove_ours(S); !s.ok()) return s;
+  if (Status s = fsync_dir(parent_); !s.ok()) return s;
+  fs::remove(journal_, ec);
+  return {};
+}
+
+Status OutputDir::publish(bool replace) {
+  std::error_code ec;
+  const bool exists = fs::exists(out_, ec) || fs::is_symlink(out_, ec);
+  if (exists && !replace) return Status::error(out_.string() + ": already exists; remove it or choose another --out");
+  if (exists && (fs::is_symlink(out_, ec) || !fs::is_directory(out_, ec)))
+    return Status::error(out_.string() + ": exists and is not a folder; not replaced");
+  if (Status s = fsync_dir(staging_); !s.ok()) return s;
+  const fs::path old = parent_ / ("." + name_ + ".r3dm-old-" + unique_id());
+  const std::string journal = "staging " + staging_.filename().string() + "\nold " + old.filename().string() + "\n";
+  if (Status s = write_file_atomic(journal_, journal); !s.ok()) return s;
+  if (Status s = fsync_dir(parent_); !s.ok()) return s;
+  fs::remove(staging_ / kMarker, ec);  // from here on the journal, not the marker, says it is ours
+  // A failed rename leaves the journal: recover() puts the previous OUT back and removes ours.
+  if (exists)
+    if (Status s = rename_path(out_, old); !s.ok()) return recover(), s;
+  if (Status s = rename_path(staging_, out_); !s.ok()) return recover(), s;
+  published_ = true;
+  if (Status s = fsync_dir(parent_); !s.ok()) return s;
+  if (exists) fs::remove_all(old, ec);
+  fs::remove(journal_, ec);
+  return {};
+}
+
+}  // namespace r3dm
