@@ -97,6 +97,9 @@ struct Manifest {
   std::string crs;
   std::string units = "m";
   std::vector<Edit> edits;  // in application order (order, then file position)
+  // SHA-256 of the canonical TOML form: the same for any spelling, comment or syntax (TOML or
+  // XML) of the same content. Set by load_manifest.
+  std::string canonical_sha256;
 };
 
 }  // namespace r3dm

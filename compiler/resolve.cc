@@ -575,7 +575,7 @@ std::optional<Plan> resolve(const Manifest& m, const std::string& dataset_dir, D
   plan.dataset = dataset_dir;
   plan.info = ds->info;
   plan.manifest = m.path;
-  plan.manifest_hash = sha256_file(m.path);
+  plan.manifest_hash = m.canonical_sha256;  // content, not the file as spelled or commented
   bool ok = true;
   for (const Edit& e : m.edits) {
     if (!e.enabled) continue;

@@ -1,5 +1,8 @@
 #include "compiler/validate.h"
 
+#include "compiler/writer.h"
+#include "runtime/sha256.h"
+
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
@@ -312,6 +315,7 @@ bool load_manifest(const std::string& path, const ValidateOptions& options, Diag
   SyntaxTree tree;
   if (!parse_manifest_file(path, tree, diags)) return false;
   out = validate(tree, options, diags);
+  if (!diags.has_errors()) out.canonical_sha256 = sha256_hex(write_toml(tree));
   if (tree_out) *tree_out = std::move(tree);
   return !diags.has_errors();
 }

@@ -8,14 +8,61 @@
 
 #include <cmath>
 #include <map>
+#include <vector>
 
+#include <unistd.h>
+
+#include "runtime/safe_write.h"
 #include "runtime/tile_io.h"
 
 namespace r3dm {
 
 namespace fs = std::filesystem;
 
+namespace {
+
+// The folder holding `p` that is an R3DM dataset (has dataset.xml), or "".
+fs::path dataset_around(const fs::path& p) {
+  std::error_code ec;
+  for (fs::path d = fs::weakly_canonical(fs::absolute(p), ec).parent_path(); !d.empty(); d = d.parent_path()) {
+    if (fs::exists(d / "dataset.xml", ec)) return d;
+    if (d == d.root_path()) break;
+  }
+  return {};
+}
+
+// Formats whose plugins write side files (OBJ's .mtl, OpenFlight's texture .attr, and the
+// textures themselves) are written into a fresh folder beside `out`, with that folder as the
+// working folder (the OpenFlight plugin writes .attr files relative to it), then every file is
+// renamed into out's folder: nothing lands in the caller's working folder, nothing existing
+// is written into. Single-threaded: the working folder is the process's.
+Status write_with_side_files(osg::Node& root, const std::vector<osg::ref_ptr<osg::Image>>& textures, const fs::path& out) {
+  std::error_code ec;
+  const fs::path dir = fs::absolute(out).parent_path();
+  fs::create_directories(dir, ec);
+  const fs::path tmp = dir / (".r3dm-extract-" + std::to_string(::getpid()));
+  fs::remove_all(tmp, ec);
+  if (!fs::create_directory(tmp, ec)) return Status::error(tmp.string() + ": cannot create: " + ec.message());
+  const fs::path cwd = fs::current_path(ec);
+  fs::current_path(tmp, ec);
+  bool ok = !ec;
+  for (const auto& img : textures) ok = ok && osgDB::writeImageFile(*img, img->getFileName());
+  ok = ok && osgDB::writeNodeFile(root, out.filename().string());
+  fs::current_path(cwd, ec);
+  Status status;
+  if (!ok) status = Status::error(out.string() + ": osgDB could not write it (is the plugin for " + out.extension().string() + " installed?)");
+  for (auto it = fs::directory_iterator(tmp, ec); status.ok() && !ec && it != fs::directory_iterator(); it.increment(ec))
+    status = rename_path(it->path(), dir / it->path().filename());
+  fs::remove_all(tmp, ec);
+  return status;
+}
+
+}  // namespace
+
 Result<ExtractResult> extract(const Dataset& ds, const std::vector<TileKey>& leaves, const fs::path& out) {
+  if (const fs::path d = dataset_around(out); !d.empty())
+    return Status::input_error(out.string() + ": inside the dataset " + d.string() +
+                               "; write extracts outside every dataset (its files may be hard links into a source)");
   if (leaves.empty()) return Status::error("nothing to extract: the area holds no finest-level tile");
   const std::string ext = out.extension().string();
   if (ext != ".osgt" && ext != ".osgb" && ext != ".flt" && ext != ".obj")
@@ -30,6 +77,7 @@ Result<ExtractResult> extract(const Dataset& ds, const std::vector<TileKey>& lea
   osg::ref_ptr<osg::Group> root = new osg::Group;
   root->setName("r3dm-extract");
   std::string tiles = "tiles";
+  std::vector<osg::ref_ptr<osg::Image>> textures;
   std::map<TileKey, osg::ref_ptr<osg::Node>> files;
   for (const TileKey& k : leaves) {
     const TileKey f = k.parent();
@@ -62,13 +110,13 @@ Result<ExtractResult> extract(const Dataset& ds, const std::vector<TileKey>& lea
       if (src_geode->getDrawable(i)->getName() == kTerrainGeometryName && src_geode->getDrawable(i)->getStateSet()) {
         osg::StateSet* ss = src_geode->getDrawable(i)->getStateSet();
         geom->setStateSet(ss);
-        // Formats that reference textures by file get them written beside the extract.
+        // Formats that reference textures by file get them written beside the extract (by
+        // write_with_side_files, which writes them from the image's own name).
         if (ext == ".obj" || ext == ".flt")
           if (auto* tex = dynamic_cast<osg::Texture2D*>(ss->getTextureAttribute(0, osg::StateAttribute::TEXTURE)))
             if (osg::Image* img = tex->getImage()) {
-              const std::string name = k.name() + ".png";
-              img->setFileName(name);
-              osgDB::writeImageFile(*img, (out.parent_path() / name).string());
+              img->setFileName(k.name() + ".png");
+              textures.push_back(img);
             }
       }
     osg::ref_ptr<osg::Geode> geode = new osg::Geode;
@@ -87,11 +135,13 @@ Result<ExtractResult> extract(const Dataset& ds, const std::vector<TileKey>& lea
   root->addDescription("r3dm-extract 1");
   root->addDescription(o);
   root->addDescription(tiles);
-  std::error_code ec;
-  if (out.has_parent_path()) fs::create_directories(out.parent_path(), ec);
-  osg::ref_ptr<osgDB::Options> opt = new osgDB::Options(ext == ".osgt" || ext == ".osgb" ? "WriteImageHint=IncludeData" : "");
-  if (!osgDB::writeNodeFile(*root, out.string(), opt.get()))
-    return Status::error(out.string() + ": osgDB could not write it (is the plugin for " + ext + " installed?)");
+  if (ext == ".osgt" || ext == ".osgb") {  // one file, textures embedded, floats exact
+    std::error_code ec;
+    if (out.has_parent_path()) fs::create_directories(out.parent_path(), ec);
+    if (Status s = write_node(*root, out); !s.ok()) return s;
+  } else if (Status s = write_with_side_files(*root, textures, out); !s.ok()) {
+    return s;
+  }
   return r;
 }
 

@@ -12,6 +12,7 @@
 
 #include "runtime/fsutil.h"
 #include "runtime/json.h"
+#include "runtime/pager_check.h"
 #include "runtime/tile_io.h"
 
 namespace r3dm {
@@ -216,6 +217,22 @@ struct Walker {
   }
 };
 
+// The dataset as a viewer pages it (pager_check.h): links that leave the dataset, depend on the
+// working folder or do not load, and tiles the pager never reaches.
+void pager_problems(const fs::path& dir, const std::set<TileKey>& tiles, InspectReport& rep) {
+  auto pr = page_like_a_viewer(dir);
+  if (!pr.ok()) {
+    rep.problems.push_back({"", "", "paging like a viewer failed: " + pr.status().message()});
+    return;
+  }
+  for (const std::string& f : pr->opened_outside)
+    rep.problems.push_back({"", "", "a viewer paging this dataset opens " + f + ", outside the dataset"});
+  for (const std::string& p : pr->problems) rep.problems.push_back({"", "", "paging like a viewer: " + p});
+  if (!pr->opened_outside.empty() || !pr->problems.empty()) return;
+  for (const TileKey& k : tiles)
+    if (!pr->transforms.count(k.name())) rep.problems.push_back({"", k.name(), "not reached by a viewer paging from the roots"});
+}
+
 }  // namespace
 
 Result<InspectReport> inspect(const fs::path& dir, bool check, const ProgressFn& progress) {
@@ -237,7 +254,10 @@ Result<InspectReport> inspect(const fs::path& dir, bool check, const ProgressFn&
     if (progress) progress("inspect", done, done + queue.size());
     if (!check && rep.problems.size() > before) return Status::error(rep.problems.back().file + ": " + rep.problems.back().message);
   }
-  if (check) w.cracks();
+  if (check) {
+    w.cracks();
+    pager_problems(dir, w.seen_tiles, rep);
+  }
   return rep;
 }
 

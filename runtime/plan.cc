@@ -26,11 +26,13 @@ void polygons_json(JsonWriter& j, const std::vector<PlanPolygon>& ps) {
   j.end_array();
 }
 
-void edit_json(JsonWriter& j, const PlanEdit& e, bool with_tiles, int root_level) {
+// `for_hash`: content only (see plan_edit_text).
+void edit_json(JsonWriter& j, const PlanEdit& e, bool with_tiles, int root_level, bool for_hash = false) {
+  const std::string file = for_hash && !e.model_file.empty() ? "sha256:" + sha256_file(e.model_file) : e.model_file;
   j.begin_object();
   j.key("id").value(e.id);
   j.key("kind").value(e.kind);
-  if (!e.source.empty()) j.key("source").value(e.source);
+  if (!e.source.empty() && !for_hash) j.key("source").value(e.source);
   if (e.kind != "model") {
     j.key("polygons");
     polygons_json(j, e.polygons);
@@ -45,11 +47,11 @@ void edit_json(JsonWriter& j, const PlanEdit& e, bool with_tiles, int root_level
   }
   if (e.kind == "offset") j.key("dz").value(e.dz, 4);
   if (e.kind == "patch") {
-    j.key("patch_file").value(e.model_file);
+    j.key("patch_file").value(file);
     j.key("origin").begin_array().value(e.position[0], 4).value(e.position[1], 4).value(e.position[2], 4).end_array();
   }
   if (e.kind == "model") {
-    j.key("model_file").value(e.model_file);
+    j.key("model_file").value(file);
     j.key("position").begin_array().value(e.position[0], 4).value(e.position[1], 4).value(e.position[2], 4).end_array();
     j.key("grid_heading").value(e.grid_heading, 6);
     j.key("z_from_terrain").value(e.z_from_terrain);
@@ -79,7 +81,7 @@ void edit_json(JsonWriter& j, const PlanEdit& e, bool with_tiles, int root_level
 
 std::string plan_edit_text(const PlanEdit& e) {
   JsonWriter j;
-  edit_json(j, e, false, 0);
+  edit_json(j, e, false, 0, true);
   return j.str();
 }
 

@@ -64,13 +64,14 @@ struct Plan {
   std::string dataset;              // dataset folder as given
   DatasetInfo info;
   std::string manifest;             // manifest path
-  std::string manifest_hash;        // SHA-256 of the manifest file's bytes
+  std::string manifest_hash;        // SHA-256 of the manifest's canonical form (comments aside)
   std::vector<PlanEdit> edits;      // application order; disabled edits are absent
   std::vector<PlanFile> files;      // sorted by path
   std::string hash;                 // SHA-256 over all tile hashes
 };
 
-// The canonical text of one edit's parameters (what tile hashes are made of).
+// The canonical text of one edit's parameters (what tile hashes are made of): content only, no
+// source position, model and patch files by the SHA-256 of their bytes, not their path.
 std::string plan_edit_text(const PlanEdit& e);
 // Fills every tile's hash and the plan's hash from the edits' canonical texts.
 void hash_plan(Plan& p);
