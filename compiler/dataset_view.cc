@@ -1,5 +1,6 @@
 #include "compiler/dataset_view.h"
 
+#include <algorithm>
 #include <filesystem>
 
 #include "runtime/tile_io.h"
@@ -17,10 +18,26 @@ struct DatasetView::Leaf {
 DatasetView::DatasetView(const Dataset& ds) : ds_(ds) {}
 DatasetView::~DatasetView() = default;
 
+// Existence follows the links a viewer follows: dataset.xml lists the root files, each file's
+// descriptor lists its children. Whatever is listed must then be readable.
+bool DatasetView::file_exists(const TileKey& f) {
+  if (auto it = file_exists_.find(f); it != file_exists_.end()) return it->second;
+  bool yes = false;
+  if (f.level <= ds_.info.root_level) {
+    yes = std::binary_search(ds_.info.roots.begin(), ds_.info.roots.end(), f);
+  } else if (file_exists(f.parent())) {
+    if (const TileDescriptor* d = descriptor(f.parent()))
+      for (const DescriptorLevel& l : d->children) yes = yes || l.name == f.name();
+  }
+  return file_exists_[f] = yes;
+}
+
 bool DatasetView::exists(const TileKey& k) {
-  const TileDescriptor* d = descriptor(ds_.info.file_key(k));
+  const TileKey f = ds_.info.file_key(k);
+  if (!file_exists(f)) return false;
+  const TileDescriptor* d = descriptor(f);
   if (!d) return false;
-  if (k.level != ds_.info.grid.leaf_level) return d->name.empty() || d->name == k.name();
+  if (k.level != ds_.info.grid.leaf_level) return true;
   for (const DescriptorLevel& l : d->children)
     if (l.name == k.name()) return true;
   return false;
@@ -36,9 +53,8 @@ const TileDescriptor* DatasetView::descriptor(const TileKey& f) {
   auto it = descriptors_.find(f);
   if (it == descriptors_.end()) {
     std::optional<TileDescriptor> d;
-    std::error_code ec;
-    if (fs::exists(ds_.descriptor(f), ec))
-      if (auto r = read_descriptor(ds_.descriptor(f)); r.ok()) d = std::move(*r);
+    if (auto r = read_descriptor(ds_.descriptor(f)); r.ok()) d = std::move(*r);
+    else errors_.push_back(r.status().message() + " (the descriptor of tile file " + ds_.info.file_path(f) + ", listed by the dataset)");
     it = descriptors_.emplace(f, std::move(d)).first;
   }
   return it->second ? &*it->second : nullptr;
@@ -53,13 +69,15 @@ const DatasetView::Leaf* DatasetView::leaf_mesh(const TileKey& k) {
     auto fit = files_.find(f);
     if (fit == files_.end()) {
       auto n = read_node(ds_.file(f));
+      if (!n.ok()) errors_.push_back(n.status().message());
       fit = files_.emplace(f, n.ok() ? *n : osg::ref_ptr<osg::Node>()).first;
     }
     if (fit->second) {
       auto ts = find_transforms(fit->second.get());
       auto t = ts.find(k.name());
-      if (t != ts.end())
-        if (auto m = read_tile_mesh(*t->second); m.ok()) {
+      auto m = t != ts.end() ? read_tile_mesh(*t->second) : Result<TileMesh>(Status::error("no transform " + k.name()));
+      if (!m.ok()) errors_.push_back(ds_.info.file_path(f) + ": " + m.status().message());
+      if (m.ok()) {
           leaf = std::make_unique<Leaf>();
           for (size_t v = 0; v < m->vertex_count(); ++v)
             for (int c = 0; c < 3; ++c) leaf->xyz.push_back(m->anchor[size_t(c)] + double(m->xyz[3 * v + size_t(c)]));

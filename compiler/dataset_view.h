@@ -7,6 +7,7 @@
 #include <map>
 #include <memory>
 #include <optional>
+#include <string>
 #include <vector>
 
 #include "runtime/dataset.h"
@@ -23,9 +24,13 @@ class DatasetView {
   bool exists(const TileKey& k);
   // The finest-level surface at a dataset position; nullopt where no finest tile holds it.
   std::optional<double> terrain(double x, double y);
+  // Files that should exist (dataset.xml or a parent descriptor names them) but are missing,
+  // unreadable or corrupt, one message each naming the file; resolve fails on any of them.
+  const std::vector<std::string>& errors() const { return errors_; }
 
  private:
   struct Leaf;
+  bool file_exists(const TileKey& file_key);
   const TileDescriptor* descriptor(const TileKey& file_key);
   const Leaf* leaf_mesh(const TileKey& k);
 
@@ -33,6 +38,8 @@ class DatasetView {
   std::map<TileKey, std::optional<TileDescriptor>> descriptors_;
   std::map<TileKey, osg::ref_ptr<osg::Node>> files_;
   std::map<TileKey, std::unique_ptr<Leaf>> leaves_;
+  std::map<TileKey, bool> file_exists_;
+  std::vector<std::string> errors_;
 };
 
 }  // namespace r3dm

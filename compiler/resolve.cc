@@ -581,7 +581,9 @@ std::optional<Plan> resolve(const Manifest& m, const std::string& dataset_dir, D
     if (!e.enabled) continue;
     ok = (e.kind == "model" ? r.model_edit(e, plan.edits) : e.kind == "patch" ? r.patch_edit(e, plan.edits) : r.height_edit(e, plan.edits)) && ok;
   }
-  if (!ok) return std::nullopt;
+  // A corrupt or missing file the edits needed: an error naming it, never a silent gap.
+  for (const std::string& e : r.view.errors()) diags.error(Loc{}, e);
+  if (!ok || !r.view.errors().empty()) return std::nullopt;
   r.overlaps(plan.edits);
   // Files and transforms.
   std::map<std::string, PlanFile> files;
