@@ -75,20 +75,35 @@ Result<std::unique_ptr<OutputDir>> OutputDir::open(const fs::path& out, const Ou
   // Stale staging folders of ours (a build killed before its publish).
   for (auto it = fs::directory_iterator(d->parent_, ec); !ec && it != fs::directory_iterator(); it.increment(ec)) {
     const std::string n = it->path().filename().string();
-    if (n.rfind("." + d->name_ + ".r3dm-staging-", 0) == 0 && has_marker(it->path())) {
+    // A journal's temporary file: a kill came before its rename (the journal never existed).
+    if (n.rfind("." + d->name_ + ".r3dm-journal.r3dm-tmp-", 0) == 0 && fs::is_regular_file(it->symlink_status(ec))) {
+      fs::remove(it->path(), ec);
+      continue;
+    }
+    if (n.rfind("." + d->name_ + ".r3dm-staging-", 0) != 0 || fs::is_symlink(it->path(), ec)) continue;
+    std::error_code empty_ec;
+    if (fs::is_directory(it->path(), ec) && fs::is_empty(it->path(), empty_ec)) {
+      fs::remove(it->path(), ec);  // killed between creating it and marking it: rmdir only removes an empty folder
+    } else if (has_marker(it->path())) {
       if (Status s = d->remove_ours(it->path()); !s.ok()) return s;
       d->recovered_.push_back("removed the staging folder of an interrupted build (" + n + ")");
     }
   }
-  d->staging_ = d->parent_ / ("." + d->name_ + ".r3dm-staging-" + unique_id());
-  if (!fs::create_directory(d->staging_, ec) || ec)
-    return Status::error(d->staging_.string() + ": cannot create the staging folder: " + (ec ? ec.message() : "exists"));
-  if (Status s = write_file_atomic(d->staging_ / kMarker, "r3dm-edit staging folder of " + d->name_ + "\n"); !s.ok()) return s;
+  const fs::path staging = d->parent_ / ("." + d->name_ + ".r3dm-staging-" + unique_id());
+  if (!fs::create_directory(staging, ec) || ec)
+    return Status::error(staging.string() + ": cannot create the staging folder: " + (ec ? ec.message() : "exists"));
+  d->staging_ = staging;  // created new by us: from here on the destructor removes it unless published
+  // The marker is created in place (O_EXCL, in a folder made new just now): a kill at any moment
+  // leaves an empty folder or one with the marker, both recognisably ours.
+  const int mfd = ::open((staging / kMarker).c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0644);
+  if (mfd < 0) return Status::error(write_error(errno, staging / kMarker));
+  ::close(mfd);
   return d;
 }
 
 OutputDir::~OutputDir() {
-  if (!published_ && !staging_.empty() && has_marker(staging_)) remove_ours(staging_);
+  // This process created staging_ (a fresh name): it is ours whether or not the marker got there.
+  if (!published_ && !staging_.empty() && !fs::is_symlink(staging_)) remove_ours(staging_);
   if (lock_fd_ >= 0) ::close(lock_fd_);  // releases the flock
 }
 
@@ -137,6 +152,13 @@ Status OutputDir::recover() {
 }
 
 Status OutputDir::publish(bool replace) {
+  Status s = publish_steps(replace);
+  // Failed once the journal was written: it says what to undo (the previous OUT back, ours gone).
+  if (!s.ok() && fs::exists(journal_)) recover();
+  return s;
+}
+
+Status OutputDir::publish_steps(bool replace) {
   std::error_code ec;
   const bool exists = fs::exists(out_, ec) || fs::is_symlink(out_, ec);
   if (exists && !replace) return Status::error(out_.string() + ": already exists; remove it or choose another --out");
@@ -148,10 +170,9 @@ Status OutputDir::publish(bool replace) {
   if (Status s = write_file_atomic(journal_, journal); !s.ok()) return s;
   if (Status s = fsync_dir(parent_); !s.ok()) return s;
   fs::remove(staging_ / kMarker, ec);  // from here on the journal, not the marker, says it is ours
-  // A failed rename leaves the journal: recover() puts the previous OUT back and removes ours.
   if (exists)
-    if (Status s = rename_path(out_, old); !s.ok()) return recover(), s;
-  if (Status s = rename_path(staging_, out_); !s.ok()) return recover(), s;
+    if (Status s = rename_path(out_, old); !s.ok()) return s;
+  if (Status s = rename_path(staging_, out_); !s.ok()) return s;
   published_ = true;
   if (Status s = fsync_dir(parent_); !s.ok()) return s;
   if (exists) fs::remove_all(old, ec);

@@ -48,6 +48,7 @@ class OutputDir {
  private:
   OutputDir() = default;
   Status recover();
+  Status publish_steps(bool replace);
   Status remove_ours(const std::filesystem::path& dir);
 
   std::filesystem::path out_, parent_, staging_, journal_;

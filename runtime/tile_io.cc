@@ -15,6 +15,8 @@
 #include <cctype>
 #include <mutex>
 #include <sstream>
+#include <stdexcept>
+#include <streambuf>
 #include <cfloat>
 #include <cmath>
 #include <limits>
@@ -186,6 +188,37 @@ struct LocationScrubber : osg::NodeVisitor {
   }
 };
 
+// A file's bytes as a stream that gives up when read past its end again and again: OSG's binary
+// reader does not stop at the end of a corrupt stream (a garbage count makes it loop, reading
+// nothing, for minutes); an exception out of the stream buffer makes the istream rethrow it
+// (badbit is in its exception mask) and ends the parse.
+class BoundedBuf : public std::streambuf {
+ public:
+  explicit BoundedBuf(std::string& bytes) {
+    char* b = bytes.data();
+    setg(b, b, b + bytes.size());
+  }
+
+ protected:
+  int_type underflow() override {
+    if (gptr() < egptr()) return traits_type::to_int_type(*gptr());
+    if (++past_end_ > 64) throw std::runtime_error("read past the end of the file");
+    return traits_type::eof();
+  }
+  pos_type seekoff(off_type off, std::ios_base::seekdir dir, std::ios_base::openmode) override {
+    const off_type base = dir == std::ios_base::beg ? 0 : dir == std::ios_base::cur ? gptr() - eback() : egptr() - eback();
+    return seekpos(pos_type(base + off), std::ios_base::in);
+  }
+  pos_type seekpos(pos_type pos, std::ios_base::openmode) override {
+    if (off_type(pos) < 0 || off_type(pos) > egptr() - eback()) return pos_type(off_type(-1));
+    setg(eback(), eback() + off_type(pos), egptr());
+    return pos;
+  }
+
+ private:
+  int past_end_ = 0;
+};
+
 std::string extension_of(const fs::path& file) {
   std::string ext = file.extension().string();
   if (!ext.empty()) ext.erase(0, 1);
@@ -226,7 +259,9 @@ Result<osg::ref_ptr<osg::Node>> read_node(const fs::path& file) {
   opt->getDatabasePathList().push_front(file.parent_path().string());
   osgDB::ReaderWriter::ReadResult r;
   try {
-    std::istringstream in(*bytes, std::ios::in | std::ios::binary);
+    BoundedBuf buf(*bytes);
+    std::istream in(&buf);
+    in.exceptions(std::ios::badbit | std::ios::failbit);
     r = rw->readNode(in, opt.get());
   } catch (const std::bad_alloc&) {
     return Status::input_error(file.string() + ": corrupt tile file (an array size beyond memory)");
