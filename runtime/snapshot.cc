@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "runtime/dataset.h"
+#include "runtime/safe_write.h"
 #include "runtime/tile_io.h"
 
 namespace r3dm {
@@ -89,10 +90,18 @@ Status snapshot(const fs::path& dir, const SnapshotOptions& o, const fs::path& p
   int bands[3] = {1, 2, 3};
   if (m->RasterIO(GF_Write, 0, 0, w, h, rgb.data(), w, h, GDT_Byte, 3, bands, 3, w * 3, 1, nullptr) != CE_None)
     return Status::error("cannot fill the image");
+  // Encoded in memory, then written new and renamed (safe_write.h): never into an existing file.
   const char* opts[] = {"WORLDFILE=NO", nullptr};
-  std::unique_ptr<GDALDataset> out(pngd->CreateCopy(png.c_str(), m.get(), FALSE, const_cast<char**>(opts), nullptr, nullptr));
-  if (!out) return Status::error(png.string() + ": cannot write PNG");
-  return {};
+  const std::string mem_name = "/vsimem/r3dm-snapshot-" + std::to_string(reinterpret_cast<uintptr_t>(&rgb)) + ".png";
+  std::unique_ptr<GDALDataset> out(pngd->CreateCopy(mem_name.c_str(), m.get(), FALSE, const_cast<char**>(opts), nullptr, nullptr));
+  if (!out) return Status::error(png.string() + ": cannot encode PNG");
+  out.reset();  // flushes into the memory file
+  vsi_l_offset size = 0;
+  GByte* data = VSIGetMemFileBuffer(mem_name.c_str(), &size, FALSE);
+  Status s = data ? write_file_atomic(png, std::string_view(reinterpret_cast<const char*>(data), size_t(size)))
+                  : Status::error(png.string() + ": cannot encode PNG");
+  VSIUnlink(mem_name.c_str());
+  return s;
 }
 
 }  // namespace r3dm

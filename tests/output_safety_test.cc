@@ -171,5 +171,17 @@ TEST(SourceSafety, ExtractRefusesAnOutputInsideADataset) {
   EXPECT_EQ(sha_tree(proj / "src"), src_sha);
 }
 
+// Any file r3dm-edit writes replaces its path instead of writing into it: a hard link to it
+// elsewhere (a source file linked into an output) keeps its bytes.
+TEST(SourceSafety, SnapshotReplacesAHardLinkedPathInsteadOfWritingThroughIt) {
+  const fs::path dir = make_project("snapshot_link");
+  std::ofstream(dir / "precious.png") << "user bytes";
+  fs::create_hard_link(dir / "precious.png", dir / "snap.png");
+  std::string log;
+  ASSERT_EQ(test::run(kCli + " snapshot " + (dir / "proj" / "src").string() + " --out " + (dir / "snap.png").string(), &log), 0) << log;
+  EXPECT_EQ(test::read_tree(dir).at("precious.png"), "user bytes");
+  EXPECT_EQ(test::read_tree(dir).at("snap.png").substr(1, 3), "PNG");
+}
+
 }  // namespace
 }  // namespace r3dm
