@@ -4,7 +4,9 @@
 // the TOML and XML spellings of one example giving the same tiles.
 #include <gtest/gtest.h>
 
+#include <cstdlib>
 #include <filesystem>
+#include <fstream>
 #include <regex>
 
 #include "runtime/pager_check.h"
@@ -65,6 +67,22 @@ TEST(ExampleBuilds, EveryExamplePagesAtEveryLevel) {
     }
   }
   EXPECT_TRUE(test::read_tree(dir / "dataset") == source) << "a build changed the source";
+  // The bytes of every example's output, recorded: a refactoring must not change them (and a
+  // change that should is reviewed as a diff of this file). R3DM_UPDATE_GOLDEN=1 rewrites it.
+  std::string digests;
+  for (const auto& [name, tiles] : built) {
+    std::string all;
+    for (const auto& [path, bytes] : tiles) all += path + " " + sha256_hex(bytes) + "\n";
+    digests += name + " " + sha256_hex(all) + "\n";
+  }
+  const fs::path golden = fs::path(R3DM_SOURCE_DIR) / "tests/golden/example_outputs.txt";
+  if (std::getenv("R3DM_UPDATE_GOLDEN")) {
+    fs::create_directories(golden.parent_path());
+    std::ofstream(golden, std::ios::binary) << digests;
+  }
+  std::string recorded;
+  ASSERT_EQ(test::run("cat " + golden.string(), &recorded), 0) << "missing " << golden << " (run with R3DM_UPDATE_GOLDEN=1)";
+  EXPECT_EQ(digests, recorded) << "example outputs changed";
 }
 
 }  // namespace
