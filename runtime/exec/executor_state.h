@@ -1,0 +1,81 @@
+#pragma once
+// The build executor's working state, shared by its phases (leaves.cc: the finest level;
+// file_job.cc: one output file; executor.cc: the order of things and publishing). Internal to
+// runtime/: the public contract is runtime/executor.h.
+#include <osg/Node>
+#include <osg/ref_ptr>
+
+#include <filesystem>
+#include <map>
+#include <memory>
+#include <set>
+#include <string>
+#include <vector>
+
+#include "runtime/exec/tile_work.h"
+#include "runtime/executor.h"
+#include "runtime/kernels/propagate.h"
+#include "runtime/model_pieces.h"
+
+namespace r3dm::exec {
+
+// What one output file's job produced.
+struct FileResult {
+  Status status;
+  std::map<TileKey, Box3> boxes;  // new local bounds of every rewritten transform
+  std::map<int, size_t> tiles;
+  size_t moved = 0, added = 0;
+  double zlo = 1e300, zhi = -1e300;
+  std::string sha_in, sha_out, sha_desc_in, sha_desc_out;
+  bool unchanged = true;  // no transform of the file changed: the source file is kept as it is
+};
+
+struct Executor {
+  Executor(const Plan& p, const BuildOptions& o, std::filesystem::path source, std::filesystem::path staging_dir)
+      : plan(p), opt(o), src(std::move(source)), staging(std::move(staging_dir)) {}
+
+  const Plan& plan;
+  const BuildOptions& opt;
+  std::filesystem::path src, staging;  // src: the source's real path
+  std::vector<HeightOp> ops;
+  std::map<size_t, std::unique_ptr<DeltaField>> deltas;  // per non-direct edit
+  std::map<TileKey, TileWork> leaves;                    // phase 1 results
+  std::map<TileKey, Box3> child_boxes;                   // rewritten, for parents' descriptors
+  std::map<TileKey, std::pair<double, double>> child_z;  // world z range of a rewritten subtree
+  // Boundaries each edit inserts, computed once: at the finest level the footprint and the
+  // blend band's outer edge; coarser TINs follow only the footprint's own edge, which keeps their
+  // triangle counts (and draw cost) close to the original. None for patches.
+  std::vector<Segments> finest_segments, coarse_segments;
+  std::set<size_t> skip;                                            // edits that are not height operators
+  std::map<size_t, std::map<int, std::vector<ModelPiece>>> models;  // per model edit, per level
+  std::map<size_t, std::map<TileKey, WorldMesh>> patches;           // per patch edit, per finest tile
+  std::set<TileKey> patched;                                        // finest tiles a patch changed
+
+  // A file of the source by its dataset-relative path; a symbolic link that leads out of the
+  // source dataset is refused (a build must never read, and so never link, outside it).
+  Result<std::filesystem::path> inside_source(const std::string& rel) const;
+  Result<osg::ref_ptr<osg::Node>> read_source_node(const std::string& rel) const;
+  Result<TileDescriptor> read_source_descriptor(const std::string& rel) const;
+
+  std::array<double, 4> tile_box(const TileKey& k, double margin) const {
+    const TileGrid& g = plan.info.grid;
+    return {g.min_x(k) - margin, g.min_y(k) - margin, g.max_x(k) + margin, g.max_y(k) + margin};
+  }
+
+  // Phase 1 (leaves.cc): every finest-level tile of the plan, edited in order; snapshots for
+  // propagation; patches' tile borders checked against their neighbours.
+  Status leaves_phase();
+  // One output file (file_job.cc): its transforms edited (coarse ones here, leaves from phase
+  // 1), models inserted, descriptor and PagedLOD bounds updated, written into staging.
+  FileResult file_job(const PlanFile& f);
+
+ private:
+  void edit_leaf(const TileKey& k, const std::vector<size_t>& edits, TileWork& w);
+  void apply_patch(const TileKey& k, size_t e, TileWork& w);
+  Status check_patched_borders() const;
+  Status edit_transform(const PlanTile& t, osg::MatrixTransform& mt, FileResult& r, const std::string& path);
+  void insert_models(const PlanTile& t, osg::MatrixTransform& mt, const TileWork& w, FileResult& r);
+  Result<TileDescriptor> update_descriptor(const PlanFile& f, FileResult& r);
+};
+
+}  // namespace r3dm::exec

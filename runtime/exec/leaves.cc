@@ -1,0 +1,102 @@
+// Phase 1 of a build: the finest level, where every edit is applied exactly.
+#include <cmath>
+
+#include "runtime/exec/executor_state.h"
+
+namespace r3dm::exec {
+
+// Repaired by construction: the tile's pieces were merged into one mesh; the transform, its name
+// and matrix, and the texture stay the dataset's own. A sculpt that changed nothing keeps the tile.
+void Executor::apply_patch(const TileKey& k, size_t e, TileWork& w) {
+  WorldMesh before = w.mesh;
+  const WorldMesh& sculpt = patches.at(e).at(k);
+  const std::array<double, 3> o{plan.edits[e].position[0], plan.edits[e].position[1], plan.edits[e].position[2]};
+  if (triangle_set(sculpt, o) != triangle_set(w.mesh, o)) {
+    w.mesh = sculpt;
+    const double s = plan.info.grid.tile_size(k.level);
+    for (size_t v = 0; v < w.mesh.size(); ++v) {
+      w.mesh.u[v] = float((w.mesh.x[v] - plan.info.grid.min_x(k)) / s);
+      w.mesh.v[v] = float((w.mesh.y[v] - plan.info.grid.min_y(k)) / s);
+    }
+    w.replaced = true;
+    patched.insert(k);
+  }
+  deltas[e]->add_tile(k.x, k.y, before, w.mesh);
+}
+
+void Executor::edit_leaf(const TileKey& k, const std::vector<size_t>& edits, TileWork& w) {
+  const auto box = tile_box(k, 1e-9);
+  for (size_t e : edits) {
+    if (patches.count(e)) {
+      apply_patch(k, e, w);
+      continue;
+    }
+    if (skip.count(e)) continue;
+    const bool snap = deltas.count(e) > 0;
+    WorldMesh before;
+    if (snap) before = w.mesh;
+    edit_tile(w, finest_segments[e], ops[e], box, [&](double x, double y, double z) { return ops[e].apply(x, y, z); });
+    if (snap) deltas[e]->add_tile(k.x, k.y, before, w.mesh);
+  }
+}
+
+Status Executor::leaves_phase() {
+  std::map<TileKey, std::vector<size_t>> leaf_edits;
+  std::map<TileKey, std::string> leaf_file;
+  for (const PlanFile& f : plan.files)
+    for (const PlanTile& t : f.tiles)
+      if (t.key.level == plan.info.grid.leaf_level) leaf_edits[t.key] = t.edits, leaf_file[t.key] = f.path;
+  std::map<std::string, osg::ref_ptr<osg::Node>> files;
+  for (const auto& [k, path] : leaf_file)
+    if (!files.count(path)) {
+      auto n = read_source_node(path);
+      if (!n.ok()) return n.status();
+      files[path] = *n;
+    }
+  for (size_t i = 0; i < plan.edits.size(); ++i)
+    if (plan.edits[i].propagate != "direct") deltas[i] = std::make_unique<DeltaField>();
+  // Sequential over tiles in key order: deterministic, and leaves are cheap next to I/O.
+  for (const auto& [k, edits] : leaf_edits) {
+    auto ts = find_transforms(files[leaf_file[k]].get());
+    auto it = ts.find(k.name());
+    if (it == ts.end()) return Status::error(leaf_file[k] + ": transform " + k.name() + " not found (the plan does not match the dataset)");
+    auto mesh = read_tile_mesh(*it->second);
+    if (!mesh.ok()) return Status::input_error(leaf_file[k] + ": " + mesh.status().message());
+    TileWork w = load_work(*mesh);
+    edit_leaf(k, edits, w);
+    leaves.emplace(k, std::move(w));
+  }
+  const TileGrid& g = plan.info.grid;
+  for (auto& [e, d] : deltas) d->finish(g.tile_size(g.leaf_level), g.origin_x, g.origin_y);
+  return check_patched_borders();
+}
+
+// Tile borders: a patch may move border vertices only where the neighbour across is patched the
+// same way; otherwise the neighbours would crack apart.
+Status Executor::check_patched_borders() const {
+  auto side = [](const std::vector<std::array<int64_t, 3>>& pts, int which, const std::array<double, 4>& box) {
+    std::vector<std::array<int64_t, 3>> s;
+    const int64_t edge = std::llround((which == 0 ? box[0] : which == 1 ? box[2] : which == 2 ? box[1] : box[3]) * 1e4);
+    for (const auto& p : pts)
+      if ((which < 2 ? p[0] : p[1]) == edge) s.push_back(p);
+    return s;
+  };
+  for (const TileKey& k : patched) {
+    const TileWork& w = leaves.at(k);
+    const auto sq = tile_box(k, 0);
+    const auto now = border_set(w.mesh, sq), was = border_set(load_work(w.original).mesh, sq);
+    const TileKey nb[4] = {{k.level, k.x - 1, k.y}, {k.level, k.x + 1, k.y}, {k.level, k.x, k.y - 1}, {k.level, k.x, k.y + 1}};
+    for (int sd = 0; sd < 4; ++sd) {
+      if (side(now, sd, sq) == side(was, sd, sq)) continue;
+      auto it = leaves.find(nb[sd]);
+      const auto nsq = tile_box(nb[sd], 0);
+      if (it != leaves.end() && patched.count(nb[sd]) && side(border_set(it->second.mesh, nsq), sd ^ 1, nsq) == side(now, sd, sq))
+        continue;
+      return Status::error("patch moves border vertices of " + k.name() + " towards " + nb[sd].name() +
+                           " without the same change there; keep tile borders fixed in the modelling tool, or extract and sculpt the neighbour too");
+    }
+  }
+  return {};
+}
+
+}  // namespace r3dm::exec

@@ -1,0 +1,32 @@
+#include "runtime/exec/executor_state.h"
+
+#include "runtime/fsutil.h"
+
+namespace r3dm::exec {
+
+namespace fs = std::filesystem;
+
+Result<fs::path> Executor::inside_source(const std::string& rel) const {
+  std::error_code ec;
+  const fs::path real = fs::canonical(src / rel, ec);
+  if (ec) return Status::input_error((src / rel).string() + ": missing from the source dataset (" + ec.message() + ")");
+  if (!path_within(real, src))
+    return Status::input_error((src / rel).string() + ": a symbolic link to " + real.string() + ", outside the source dataset");
+  return real;
+}
+
+Result<osg::ref_ptr<osg::Node>> Executor::read_source_node(const std::string& rel) const {
+  auto p = inside_source(rel);
+  if (!p.ok()) return p.status();
+  return read_node(*p);
+}
+
+Result<TileDescriptor> Executor::read_source_descriptor(const std::string& rel) const {
+  auto p = inside_source(rel);
+  if (!p.ok()) return p.status();
+  auto d = read_descriptor(*p);
+  if (!d.ok()) return Status::input_error(d.status().message() + " (the descriptor of a tile the plan edits)");
+  return d;
+}
+
+}  // namespace r3dm::exec

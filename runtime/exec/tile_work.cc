@@ -1,0 +1,109 @@
+#include "runtime/exec/tile_work.h"
+
+#include <osg/Geode>
+#include <osg/Geometry>
+
+#include <algorithm>
+#include <cmath>
+
+namespace r3dm::exec {
+
+HeightOp make_op(const PlanEdit& e) {
+  HeightOp op;
+  op.kind = e.kind == "offset" ? HeightOp::Kind::kOffset : HeightOp::Kind::kFlatten;
+  for (const PlanPolygon& p : e.polygons) {
+    op.outers.push_back(p.outer);
+    op.holes.push_back(p.holes);
+  }
+  op.blend = e.blend;
+  op.a = e.plane_a, op.b = e.plane_b, op.c = e.plane_c;
+  op.dz = e.dz;
+  op.mode = e.mode == "cut" ? HeightOp::Mode::kCut : e.mode == "fill" ? HeightOp::Mode::kFill : HeightOp::Mode::kBoth;
+  return op;
+}
+
+std::vector<std::vector<std::array<double, 2>>> rings_of(const PlanEdit& e) {
+  std::vector<std::vector<std::array<double, 2>>> r;
+  for (const PlanPolygon& p : e.polygons) {
+    r.push_back(p.outer);
+    for (const auto& h : p.holes) r.push_back(h);
+  }
+  return r;
+}
+
+std::vector<std::array<int64_t, 9>> triangle_set(const WorldMesh& m, const std::array<double, 3>& origin) {
+  std::vector<std::array<int64_t, 9>> out;
+  auto q = [](double v) { return int64_t(std::llround(v * 1e4)); };
+  for (size_t t = 0; t + 2 < m.tri.size(); t += 3) {
+    std::array<std::array<int64_t, 3>, 3> c;
+    for (int k = 0; k < 3; ++k) {
+      const uint32_t v = m.tri[t + size_t(k)];
+      c[size_t(k)] = {q(m.x[v] - origin[0]), q(m.y[v] - origin[1]), q(m.z[v] - origin[2])};
+    }
+    const size_t s = size_t(std::min_element(c.begin(), c.end()) - c.begin());
+    std::array<int64_t, 9> r;
+    for (size_t k = 0; k < 3; ++k)
+      for (size_t d = 0; d < 3; ++d) r[3 * k + d] = c[(s + k) % 3][d];
+    out.push_back(r);
+  }
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+std::vector<std::array<int64_t, 3>> border_set(const WorldMesh& m, const std::array<double, 4>& sq) {
+  std::vector<std::array<int64_t, 3>> out;
+  const double eps = 1e-6 * (sq[2] - sq[0]);
+  for (size_t v = 0; v < m.size(); ++v)
+    if (std::fabs(m.x[v] - sq[0]) < eps || std::fabs(m.x[v] - sq[2]) < eps || std::fabs(m.y[v] - sq[1]) < eps || std::fabs(m.y[v] - sq[3]) < eps)
+      out.push_back({std::llround(m.x[v] * 1e4), std::llround(m.y[v] * 1e4), std::llround(m.z[v] * 1e3)});
+  std::sort(out.begin(), out.end());
+  out.erase(std::unique(out.begin(), out.end()), out.end());
+  return out;
+}
+
+TileWork load_work(const TileMesh& m) {
+  TileWork w;
+  w.original = m;
+  for (size_t v = 0; v < m.vertex_count(); ++v)
+    w.mesh.add(m.anchor[0] + double(m.xyz[3 * v]), m.anchor[1] + double(m.xyz[3 * v + 1]), m.anchor[2] + double(m.xyz[3 * v + 2]),
+               m.uv.empty() ? 0.f : m.uv[2 * v], m.uv.empty() ? 0.f : m.uv[2 * v + 1]);
+  w.mesh.tri = m.indices;
+  return w;
+}
+
+void store(TileWork& w, osg::MatrixTransform& t) {
+  const TileMesh& o = w.original;
+  osg::Geometry* g = nullptr;
+  osg::Geode* geode = t.getChild(0)->asGeode();
+  for (unsigned i = 0; i < geode->getNumDrawables() && !g; ++i)
+    if (geode->getDrawable(i)->getName() == kTerrainGeometryName) g = geode->getDrawable(i)->asGeometry();
+  if (!g) g = geode->getDrawable(0)->asGeometry();
+  const size_t n = w.mesh.size(), n0 = w.replaced ? 0 : o.vertex_count();
+  auto* v = new osg::Vec3Array(unsigned(n));
+  auto* uv = new osg::Vec2Array(unsigned(n));
+  for (size_t i = 0; i < n; ++i) {
+    if (i < n0) {
+      const float z = float(w.mesh.z[i] - o.anchor[2]);
+      (*v)[i].set(o.xyz[3 * i], o.xyz[3 * i + 1], w.mesh.z[i] == o.anchor[2] + double(o.xyz[3 * i + 2]) ? o.xyz[3 * i + 2] : z);
+      if ((*v)[i].z() != o.xyz[3 * i + 2]) ++w.moved;
+    } else {
+      (*v)[i].set(float(w.mesh.x[i] - o.anchor[0]), float(w.mesh.y[i] - o.anchor[1]), float(w.mesh.z[i] - o.anchor[2]));
+    }
+    (*uv)[i].set(w.mesh.u[i], w.mesh.v[i]);
+  }
+  g->setVertexArray(v);
+  if (!o.uv.empty()) g->setTexCoordArray(0, uv, osg::Array::BIND_PER_VERTEX);
+  g->removePrimitiveSet(0, g->getNumPrimitiveSets());
+  g->addPrimitiveSet(new osg::DrawElementsUInt(GL_TRIANGLES, w.mesh.tri.begin(), w.mesh.tri.end()));
+  g->dirtyBound();
+  w.added_triangles = w.mesh.tri.size() / 3 > o.indices.size() / 3 ? w.mesh.tri.size() / 3 - o.indices.size() / 3 : 0;
+}
+
+bool unchanged(const TileWork& w) {
+  if (w.replaced || w.mesh.size() != w.original.vertex_count() || w.mesh.tri != w.original.indices) return false;
+  for (size_t v = 0; v < w.mesh.size(); ++v)
+    if (w.mesh.z[v] != w.original.anchor[2] + double(w.original.xyz[3 * v + 2])) return false;
+  return true;
+}
+
+}  // namespace r3dm::exec
