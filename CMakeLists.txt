@@ -49,7 +49,7 @@ target_link_libraries(r3dm_core PUBLIC
   nanoflann::nanoflann PROJ::proj GDAL::GDAL meshoptimizer::meshoptimizer Threads::Threads)
 target_compile_options(r3dm_core PRIVATE ${R3DM_WARNINGS})
 
-add_executable(r3dm-edit cli/main.cc cli/commands.cc cli/manifest_commands.cc cli/progress.cc)
+add_executable(r3dm-edit cli/main.cc cli/commands.cc cli/manifest_commands.cc cli/explain_command.cc cli/progress.cc)
 target_link_libraries(r3dm-edit PRIVATE r3dm_core CLI11::CLI11)
 target_compile_options(r3dm-edit PRIVATE ${R3DM_WARNINGS})
 

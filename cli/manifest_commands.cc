@@ -198,9 +198,10 @@ int build(int argc, char** argv) {
   app.name("r3dm-edit build");
   std::string file, dataset, out;
   int jobs = int(std::max(1u, std::thread::hardware_concurrency()));
-  bool quiet = false, outside = false, no_wait = false;
+  bool quiet = false, outside = false, no_wait = false, clean = false;
   app.add_option("MANIFEST", file, "manifest file (.toml or .xml)")->required();
   app.add_option("--dataset", dataset, "source dataset (default: the manifest's 'dataset')");
+  app.add_flag("--clean", clean, "rebuild every file instead of keeping those whose inputs did not change since the previous build at --out");
   app.add_flag("--no-wait", no_wait, "if another build of --out is running, fail (exit 3) instead of waiting for it");
   app.add_option("--out", out, "output dataset folder (replaced if it is a previous build output)")->required();
   app.add_option("-j,--jobs", jobs, "worker threads (the output is identical for any value)")->check(CLI::Range(1, 256));
@@ -213,6 +214,7 @@ int build(int argc, char** argv) {
   o.out = out;
   o.jobs = jobs;
   o.wait = !no_wait;
+  o.clean = clean;
   o.note = [](const std::string& m) { std::fprintf(stderr, "r3dm-edit build: %s\n", m.c_str()); };
   ProgressPrinter progress(quiet);
   o.progress = progress.fn();
@@ -230,7 +232,7 @@ int build(int argc, char** argv) {
     return r.status().input() ? exit_code::kFailed : exit_code::kRuntime;
   }
   for (const std::string& m : r->recovered) std::fprintf(stderr, "r3dm-edit build: recovered: %s\n", m.c_str());
-  std::printf("build: %zu file(s) rewritten, %zu linked, %zu copied; tiles rewritten per level:", r->files_rewritten,
+  std::printf("build: %zu rebuilt, %zu kept; %zu linked, %zu copied; tiles rewritten per level:", r->files_rewritten, r->files_kept,
               r->files_linked, r->files_copied);
   for (const auto& [lv, n] : r->tiles_per_level) std::printf(" %d:%zu", lv, n);
   std::printf("; %zu vertices moved, %zu triangles added; %.2f s\nthe edited dataset is in %s\n", r->vertices_moved,

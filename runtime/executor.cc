@@ -8,6 +8,8 @@
 #include <thread>
 
 #include "runtime/exec/executor_state.h"
+#include "runtime/exec/explain.h"
+#include "runtime/exec/incremental.h"
 #include "runtime/exec/prepare.h"
 #include "runtime/fsutil.h"
 #include "runtime/lock_file.h"
@@ -31,6 +33,8 @@ struct Levels {
   BuildSummary& sum;
   LinkCounts& links;
   LockHashes& hashes;
+  const std::map<std::string, exec::FileInputs>& inputs;
+  std::map<std::string, exec::FileRecord>& records;
   double zlo, zhi;  // world z range of everything written so far
   size_t done;
 
@@ -54,6 +58,23 @@ struct Levels {
     return results;
   }
 
+  // A file whose inputs did not change since the previous build at OUT: its bytes and its
+  // recorded bounds, exactly as a rebuild would make them.
+  Status keep_previous(const PlanFile& f, exec::FileResult& r) {
+    const exec::FileRecord& rec = x.previous.files.at(f.path);
+    for (const std::string& rel : {f.path, x.plan.info.descriptor_path(f.key)}) {
+      auto from = x.inside_previous(rel);
+      if (!from.ok()) return from.status();
+      if (Status s = link_or_copy(*from, x.staging / rel, links); !s.ok()) return s;
+    }
+    r.kept = true;
+    r.sha_in = rec.inputs.source, r.sha_desc_in = rec.inputs.descriptor;
+    r.sha_out = rec.out, r.sha_desc_out = rec.descriptor_out;
+    r.zlo = rec.zlo, r.zhi = rec.zhi;
+    r.boxes = rec.boxes;
+    return {};
+  }
+
   // A file whose transforms and descriptor did not change keeps the source's bytes (linked).
   Status keep_source(const PlanFile& f, exec::FileResult& r) {
     for (const std::string& rel : {f.path, x.plan.info.descriptor_path(f.key)}) {
@@ -67,14 +88,22 @@ struct Levels {
   }
 
   Status run(int level) {
-    std::vector<const PlanFile*> jobs;
+    std::vector<const PlanFile*> all, jobs;
     for (const PlanFile& f : x.plan.files)
-      if (f.key.level == level) jobs.push_back(&f);
+      if (f.key.level == level) (x.kept.count(f.path) ? all : jobs).push_back(&f);
     std::vector<exec::FileResult> results = run_jobs(jobs);
-    for (size_t i = 0; i < jobs.size(); ++i) {
+    for (const PlanFile* f : all) {  // the kept ones, after the rebuilt ones: merged in plan order
+      jobs.push_back(f);
+      results.emplace_back();
+      if (Status s = keep_previous(*f, results.back()); !s.ok()) return s;
+    }
+    std::vector<size_t> order(jobs.size());
+    for (size_t i = 0; i < order.size(); ++i) order[i] = i;
+    std::sort(order.begin(), order.end(), [&](size_t a, size_t b) { return jobs[a]->path < jobs[b]->path; });
+    for (size_t i : order) {
       exec::FileResult& r = results[i];
       if (!r.status.ok()) return r.status;
-      if (r.unchanged)
+      if (r.unchanged && !r.kept)
         if (Status s = keep_source(*jobs[i], r); !s.ok()) return s;
       for (const auto& [k, b] : r.boxes) x.child_boxes[k] = b;
       x.child_z[jobs[i]->key] = {r.zlo, r.zhi};
@@ -84,6 +113,8 @@ struct Levels {
       zlo = std::min(zlo, r.zlo), zhi = std::max(zhi, r.zhi);
       hashes[jobs[i]->path] = {r.sha_in, r.sha_out};
       hashes[x.plan.info.descriptor_path(jobs[i]->key)] = {r.sha_desc_in, r.sha_desc_out};
+      records[jobs[i]->path] = {inputs.at(jobs[i]->path), r.sha_out, r.sha_desc_out, r.zlo, r.zhi, r.boxes};
+      sum.files_kept += r.kept ? 1 : 0;
     }
     return {};
   }
@@ -111,10 +142,21 @@ Result<BuildSummary> build(const Plan& plan, const BuildOptions& opt) {
   if (fs::exists(opt.out, ec) && !fs::exists(opt.out / "r3dm-edit.lock", ec))
     return Status::input_error(opt.out.string() + ": exists and is not an r3dm-edit build output (no r3dm-edit.lock); choose another --out");
   exec::Executor x(plan, opt, src, (*outdir)->staging());
+  // Incremental: what the previous build at OUT made, and what of it can be kept.
+  if (opt.clean) {
+    x.previous.absent_because = "--clean";
+  } else if (fs::exists(opt.out, ec)) {
+    x.previous_out = fs::canonical(opt.out, ec);
+    x.previous = exec::read_previous_build(opt.out);
+  } else {
+    x.previous.absent_because = "no previous build";
+  }
+  const auto inputs = exec::file_inputs(plan, src);
+  exec::decide_reuse(x, inputs);
   if (Status s = exec::prepare_edits(x); !s.ok()) return s;
   if (Status s = x.leaves_phase(); !s.ok()) return s;
 
-  std::set<std::string> rewritten{"dataset.xml", "r3dm-edit.lock"};
+  std::set<std::string> rewritten{"dataset.xml", "r3dm-edit.lock", "r3dm-edit.explain.json"};
   for (const PlanFile& f : plan.files) {
     rewritten.insert(f.path);
     rewritten.insert(plan.info.descriptor_path(f.key));
@@ -124,17 +166,20 @@ Result<BuildSummary> build(const Plan& plan, const BuildOptions& opt) {
   if (Status s = link_untouched(src, x.staging, rewritten, links); !s.ok()) return s;
   // Rewritten files, finest file level first (a descriptor lists its children's new boxes).
   LockHashes hashes;  // path -> source and output SHA-256
-  Levels levels{x, sum, links, hashes, plan.info.extent.min[2], plan.info.extent.max[2], 0};
+  std::map<std::string, exec::FileRecord> records;
+  Levels levels{x, sum, links, hashes, inputs, records, plan.info.extent.min[2], plan.info.extent.max[2], 0};
   for (int L = plan.info.grid.leaf_level - 1; L >= plan.info.root_level; --L)
     if (Status s = levels.run(L); !s.ok()) return s;
-  sum.files_rewritten = plan.files.size();
+  sum.files_rewritten = plan.files.size() - sum.files_kept;
   DatasetInfo info = plan.info;
   info.extent.min[2] = levels.zlo;
   info.extent.max[2] = levels.zhi;
   if (Status s = write_dataset_info(x.staging / "dataset.xml", info); !s.ok()) return s;
   sum.files_linked = links.linked, sum.files_copied = links.copied;
-  const std::string lock = lock_file_json(plan, src, x.staging, hashes);
+  const std::string lock = lock_file_json(plan, src, x.staging, hashes, records);
   if (Status s = write_file_atomic(x.staging / "r3dm-edit.lock", lock); !s.ok()) return s;
+  const std::string why = exec::explain_json(plan, inputs, x.previous, x.kept);
+  if (Status s = write_file_atomic(x.staging / "r3dm-edit.explain.json", why); !s.ok()) return s;
   if (Status s = (*outdir)->publish(true); !s.ok()) return s;
   sum.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return sum;

@@ -19,13 +19,14 @@ struct BuildOptions {
   ProgressFn progress;
   // Test hook: called after each rewritten file with the count so far (may abort the process).
   std::function<void(size_t)> after_file;
-  bool wait = true;  // another build holds OUT: wait (true) or fail at once
+  bool wait = true;   // another build holds OUT: wait (true) or fail at once
+  bool clean = false; // rebuild every file, even where the previous build at OUT could be kept
   std::function<void(const std::string&)> note;  // told once when waiting for that build
 };
 
 struct BuildSummary {
   std::map<int, size_t> tiles_per_level;  // rewritten transforms
-  size_t files_rewritten = 0, files_linked = 0, files_copied = 0;
+  size_t files_rewritten = 0, files_kept = 0, files_linked = 0, files_copied = 0;
   size_t vertices_moved = 0, triangles_added = 0;
   double seconds = 0;
   std::vector<std::string> recovered;  // what was found of an interrupted earlier build, and done
@@ -43,7 +44,10 @@ struct BuildSummary {
 //  - a corrupt source tile or descriptor the plan reads is an input error (Status::input()),
 //    and nothing is published;
 //  - same plan and dataset -> byte-identical output for any `jobs`;
-//  - `out/r3dm-edit.lock` lists the SHA-256 of every input read and every output written.
+//  - `out/r3dm-edit.lock` lists the SHA-256 of every input read and every output written, and
+//    what each rewritten file was made from: a later build keeps every file whose inputs are
+//    unchanged (incremental; `clean` turns it off). The result is the same bytes either way,
+//    but for `out/r3dm-edit.explain.json`, which says why each file was rebuilt or kept.
 Result<BuildSummary> build(const Plan& plan, const BuildOptions& options);
 
 }  // namespace r3dm

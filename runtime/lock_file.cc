@@ -8,7 +8,8 @@ namespace r3dm {
 
 namespace fs = std::filesystem;
 
-std::string lock_file_json(const Plan& plan, const fs::path& src, const fs::path& staging, const LockHashes& hashes) {
+std::string lock_file_json(const Plan& plan, const fs::path& src, const fs::path& staging, const LockHashes& hashes,
+                           const std::map<std::string, exec::FileRecord>& records) {
   JsonWriter j;
   j.begin_object();
   j.key("tool").value(std::string("r3dm-edit ") + version());
@@ -32,6 +33,9 @@ std::string lock_file_json(const Plan& plan, const fs::path& src, const fs::path
   j.key("dataset.xml").value(sha256_file(staging / "dataset.xml"));
   for (const auto& [path, h] : hashes) j.key(path).value(h.out);
   j.end_object();
+  std::map<std::string, std::string> edits;
+  for (const PlanEdit& e : plan.edits) edits[e.id] = plan_edit_text(e);
+  exec::write_records(j, records, edits);
   j.end_object();
   return j.str();
 }

@@ -6,6 +6,7 @@
 #include <map>
 #include <string>
 
+#include "runtime/exec/build_record.h"
 #include "runtime/plan.h"
 
 namespace r3dm {
@@ -17,7 +18,8 @@ using LockHashes = std::map<std::string, FileHashes>;  // by path relative to th
 
 // The lock file's JSON. `src` is the source dataset (for dataset.xml's hash), `staging` the
 // folder that holds the new dataset.xml.
+// `records`: what each rewritten file was made from, for the next (incremental) build.
 std::string lock_file_json(const Plan& plan, const std::filesystem::path& src, const std::filesystem::path& staging,
-                           const LockHashes& hashes);
+                           const LockHashes& hashes, const std::map<std::string, exec::FileRecord>& records);
 
 }  // namespace r3dm

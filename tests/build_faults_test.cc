@@ -49,7 +49,9 @@ std::string sha_tree(const fs::path& dir) {
   std::error_code ec;
   if (!fs::exists(dir, ec)) return "(absent)";
   std::string all;
-  for (const auto& [path, bytes] : test::read_tree(dir)) all += path + " " + sha256_hex(bytes) + "\n";
+  for (const auto& [path, bytes] : test::read_tree(dir))
+    if (path != "r3dm-edit.explain.json")  // says how it was built (kept or rebuilt), not what
+      all += path + " " + sha256_hex(bytes) + "\n";
   return sha256_hex(all);
 }
 

@@ -195,10 +195,13 @@ TEST_F(Build, KilledBuildLeavesThePreviousOutputAndRerunMatches) {
   // A previous output at --out, then a build killed after two files.
   ASSERT_EQ(test::run(cli + " --out " + (*dir_ / "killed").string(), &out), 0) << out;
   const auto previous = test::read_tree(*dir_ / "killed");
-  EXPECT_NE(test::run("R3DM_TEST_ABORT_AFTER_FILES=2 " + cli + " --out " + (*dir_ / "killed").string(), &out), 0);
+  // (--clean: an incremental build would keep every file, and reach no second file to be killed at)
+  EXPECT_NE(test::run("R3DM_TEST_ABORT_AFTER_FILES=2 " + cli + " --clean --out " + (*dir_ / "killed").string(), &out), 0);
   EXPECT_TRUE(test::read_tree(*dir_ / "killed") == previous) << "the killed build touched the previous output";
   ASSERT_EQ(test::run(cli + " --out " + (*dir_ / "killed").string(), &out), 0) << out;
-  EXPECT_TRUE(test::read_tree(*dir_ / "killed") == test::read_tree(*dir_ / "whole"));
+  auto killed = test::read_tree(*dir_ / "killed"), whole = test::read_tree(*dir_ / "whole");
+  killed.erase("r3dm-edit.explain.json"), whole.erase("r3dm-edit.explain.json");  // how, not what
+  EXPECT_TRUE(killed == whole);
 }
 
 TEST_F(Build, RefusesOutputsInsideTheSourceAndForeignFolders) {

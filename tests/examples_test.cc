@@ -24,6 +24,7 @@ const fs::path kEdits = fs::path(R3DM_SOURCE_DIR) / "edits";
 std::map<std::string, std::string> tiles_of(const fs::path& out) {
   auto t = test::read_tree(out);
   t.erase("r3dm-edit.lock");  // names the manifest file
+  t.erase("r3dm-edit.explain.json");
   return t;
 }
 

@@ -106,6 +106,8 @@ TEST_F(Sculpt, RoundTripOfAnUnmodifiedExtractIsIdentity) {
     ASSERT_TRUE(build(*p, o).ok());
     auto a = test::read_tree(*dir_ / "src"), b = test::read_tree(o.out);
     b.erase("r3dm-edit.lock");
+  b.erase("r3dm-edit.explain.json");
+    b.erase("r3dm-edit.explain.json");
     EXPECT_TRUE(a == b) << ext << ": the round trip changed the dataset";
   }
 }
@@ -332,6 +334,7 @@ TEST(SculptReal, IgnLidarRoundTripAndSculpt) {
   run("ign.flt", dir / "same");
   auto a = test::read_tree(so.out), b = test::read_tree(dir / "same");
   b.erase("r3dm-edit.lock");
+  b.erase("r3dm-edit.explain.json");
   EXPECT_TRUE(a == b) << "extract + patch of the unmodified .flt changed the dataset";
   sculpt(dir / "ign.flt", dir / "bowl.flt", 0, 0, 50, 3);
   run("bowl.flt", dir / "bowl");

@@ -8,10 +8,12 @@
 #include <filesystem>
 #include <map>
 #include <memory>
+#include <optional>
 #include <set>
 #include <string>
 #include <vector>
 
+#include "runtime/exec/build_record.h"
 #include "runtime/exec/tile_work.h"
 #include "runtime/executor.h"
 #include "runtime/kernels/propagate.h"
@@ -28,6 +30,7 @@ struct FileResult {
   double zlo = 1e300, zhi = -1e300;
   std::string sha_in, sha_out, sha_desc_in, sha_desc_out;
   bool unchanged = true;  // no transform of the file changed: the source file is kept as it is
+  bool kept = false;      // taken from the previous build at OUT (its inputs did not change)
 };
 
 struct Executor {
@@ -50,12 +53,20 @@ struct Executor {
   std::map<size_t, std::map<int, std::vector<ModelPiece>>> models;  // per model edit, per level
   std::map<size_t, std::map<TileKey, WorldMesh>> patches;           // per patch edit, per finest tile
   std::set<TileKey> patched;                                        // finest tiles a patch changed
+  // Incremental builds: the previous build at OUT, the files kept from it, and the finest tiles
+  // that must still be computed (all when unset).
+  std::filesystem::path previous_out;  // real path of OUT ("" when there is none)
+  PreviousBuild previous;
+  std::set<std::string> kept;
+  std::optional<std::set<TileKey>> needed_leaves;
 
   // A file of the source by its dataset-relative path; a symbolic link that leads out of the
   // source dataset is refused (a build must never read, and so never link, outside it).
   Result<std::filesystem::path> inside_source(const std::string& rel) const;
   Result<osg::ref_ptr<osg::Node>> read_source_node(const std::string& rel) const;
   Result<TileDescriptor> read_source_descriptor(const std::string& rel) const;
+  // A file of the previous build at OUT, refused unless it resolves inside OUT.
+  Result<std::filesystem::path> inside_previous(const std::string& rel) const;
 
   std::array<double, 4> tile_box(const TileKey& k, double margin) const {
     const TileGrid& g = plan.info.grid;

@@ -45,7 +45,8 @@ Status Executor::leaves_phase() {
   std::map<TileKey, std::string> leaf_file;
   for (const PlanFile& f : plan.files)
     for (const PlanTile& t : f.tiles)
-      if (t.key.level == plan.info.grid.leaf_level) leaf_edits[t.key] = t.edits, leaf_file[t.key] = f.path;
+      if (t.key.level == plan.info.grid.leaf_level && (!needed_leaves || needed_leaves->count(t.key)))
+        leaf_edits[t.key] = t.edits, leaf_file[t.key] = f.path;
   std::map<std::string, osg::ref_ptr<osg::Node>> files;
   for (const auto& [k, path] : leaf_file)
     if (!files.count(path)) {

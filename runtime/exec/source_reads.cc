@@ -15,6 +15,14 @@ Result<fs::path> Executor::inside_source(const std::string& rel) const {
   return real;
 }
 
+Result<fs::path> Executor::inside_previous(const std::string& rel) const {
+  std::error_code ec;
+  const fs::path real = fs::canonical(previous_out / rel, ec);
+  if (ec || !path_within(real, previous_out) || !fs::is_regular_file(real, ec))
+    return Status::input_error((previous_out / rel).string() + ": not a regular file inside the previous build");
+  return real;
+}
+
 Result<osg::ref_ptr<osg::Node>> Executor::read_source_node(const std::string& rel) const {
   auto p = inside_source(rel);
   if (!p.ok()) return p.status();

@@ -1,0 +1,50 @@
+#include "runtime/exec/incremental.h"
+
+#include "runtime/exec/executor_state.h"
+#include "runtime/sha256.h"
+
+namespace r3dm::exec {
+
+namespace {
+
+bool reusable(const Executor& x, const PlanFile& f, const FileInputs& in) {
+  auto rec = x.previous.files.find(f.path);
+  if (rec == x.previous.files.end() || rec->second.inputs.hash != in.hash) return false;
+  auto file = x.inside_previous(f.path), desc = x.inside_previous(x.plan.info.descriptor_path(f.key));
+  return file.ok() && desc.ok() && sha256_file(*file) == rec->second.out && sha256_file(*desc) == rec->second.descriptor_out;
+}
+
+bool reads_finest(const PlanEdit& e) { return e.propagate != "direct" || e.kind == "patch"; }
+
+}  // namespace
+
+void decide_reuse(Executor& x, const std::map<std::string, FileInputs>& inputs) {
+  x.kept.clear();
+  x.needed_leaves.reset();
+  if (!x.previous.present || x.previous_out.empty()) return;
+  for (const PlanFile& f : x.plan.files)
+    if (reusable(x, f, inputs.at(f.path))) x.kept.insert(f.path);
+  const int leaf = x.plan.info.grid.leaf_level;
+  std::set<TileKey> need;
+  std::set<size_t> finest_edits;
+  bool any_patch = false;
+  for (const PlanFile& f : x.plan.files) {
+    if (x.kept.count(f.path)) continue;
+    for (const PlanTile& t : f.tiles) {
+      if (t.key.level == leaf) need.insert(t.key);
+      for (size_t e : t.edits) {
+        if (reads_finest(x.plan.edits[e])) finest_edits.insert(e);
+        any_patch = any_patch || x.plan.edits[e].kind == "patch";
+      }
+    }
+  }
+  // Patch borders are checked against patched neighbours: all patches' tiles, then.
+  if (any_patch)
+    for (size_t e = 0; e < x.plan.edits.size(); ++e)
+      if (x.plan.edits[e].kind == "patch") finest_edits.insert(e);
+  for (size_t e : finest_edits)
+    for (const TileKey& k : x.plan.edits[e].tiles_per_level.back()) need.insert(k);
+  x.needed_leaves = std::move(need);
+}
+
+}  // namespace r3dm::exec
