@@ -128,29 +128,39 @@ Result<BuildSummary> build(const Plan& plan, const BuildOptions& opt) {
   // The real source folder: every read and every link is checked to stay inside it.
   const fs::path src = fs::canonical(plan.dataset, ec);
   if (ec) return Status::input_error(plan.dataset + ": cannot open the source dataset: " + ec.message());
-  if (opt.out.empty()) return Status::error("--out is required");
-  if (path_within(opt.out, src)) return Status::input_error(opt.out.string() + ": the output must not be inside the source dataset " + src.string());
-  if (path_within(src, opt.out)) return Status::input_error(opt.out.string() + ": the output must not contain the source dataset " + src.string());
+  // OUT as the operating system resolves it: the checks look at the folder that is replaced.
+  auto resolved = resolve_output_path(opt.out);
+  if (!resolved.ok()) return resolved.status();
+  const fs::path out = *resolved;
+  if (path_within(out, src)) return Status::input_error(out.string() + ": the output must not be inside the source dataset " + src.string());
+  if (path_within(src, out)) return Status::input_error(out.string() + ": the output must not contain the source dataset " + src.string());
   OutputDirOptions dir_options;
   dir_options.wait = opt.wait;
   dir_options.note = opt.note;
   dir_options.protect = {src};
-  auto outdir = OutputDir::open(opt.out, dir_options);
+  // The source read-locked (no build replaces it while this one reads it), OUT write-locked; in
+  // path order, so that two builds reading each other's output cannot deadlock.
+  Result<std::unique_ptr<ReadLock>> src_lock = Status::error("unlocked");
+  if (src < out) src_lock = ReadLock::acquire(src, dir_options);
+  auto outdir = OutputDir::open(out, dir_options);
   if (!outdir.ok()) return outdir.status();
+  if (!(src < out)) src_lock = ReadLock::acquire(src, dir_options);
+  if (!src_lock.ok()) return src_lock.status();
   BuildSummary sum;
   sum.recovered = (*outdir)->recovered();
-  if (fs::exists(opt.out, ec) && !fs::exists(opt.out / "r3dm-edit.lock", ec))
-    return Status::input_error(opt.out.string() + ": exists and is not an r3dm-edit build output (no r3dm-edit.lock); choose another --out");
+  if (fs::exists(out, ec) && !fs::exists(out / "r3dm-edit.lock", ec))
+    return Status::input_error(out.string() + ": exists and is not an r3dm-edit build output (no r3dm-edit.lock); choose another --out");
   exec::Executor x(plan, opt, src, (*outdir)->staging());
   // Incremental: what the previous build at OUT made, and what of it can be kept.
   if (opt.clean) {
     x.previous.absent_because = "--clean";
-  } else if (fs::exists(opt.out, ec)) {
-    x.previous_out = fs::canonical(opt.out, ec);
-    x.previous = exec::read_previous_build(opt.out);
+  } else if (fs::exists(out, ec)) {
+    x.previous_out = fs::canonical(out, ec);
+    x.previous = exec::read_previous_build(out);
   } else {
     x.previous.absent_because = "no previous build";
   }
+  if (Status s = x.check_source_files(); !s.ok()) return s;
   const auto inputs = exec::file_inputs(plan, src);
   exec::decide_reuse(x, inputs);
   if (Status s = exec::prepare_edits(x); !s.ok()) return s;

@@ -21,6 +21,11 @@
 
 namespace r3dm {
 
+// OUT as the operating system resolves it: its parent's real path (symbolic links and ".."
+// resolved in order, as open(2) would) and its own name, not followed. Input error for an empty
+// name, "." or "..".
+Result<std::filesystem::path> resolve_output_path(const std::filesystem::path& out);
+
 struct OutputDirOptions {
   bool wait = true;                              // false: fail at once if another build holds OUT
   std::vector<std::filesystem::path> protect;    // never deleted, never inside what is deleted
@@ -28,10 +33,27 @@ struct OutputDirOptions {
   std::function<void(const std::string&)> note;
 };
 
+// A shared lock on a dataset a build reads (its source): the same lock file a build of that
+// folder as OUT holds exclusively, so a build never reads a dataset that another build is
+// replacing. Where the lock file cannot be made (a read-only parent), no build can replace the
+// dataset either, and none is taken.
+class ReadLock {
+ public:
+  static Result<std::unique_ptr<ReadLock>> acquire(const std::filesystem::path& dataset, const OutputDirOptions& options);
+  ~ReadLock();
+  ReadLock(const ReadLock&) = delete;
+  ReadLock& operator=(const ReadLock&) = delete;
+
+ private:
+  ReadLock() = default;
+  int fd_ = -1;
+};
+
 class OutputDir {
  public:
   // Takes the lock (waiting or failing as asked), recovers an interrupted publish of OUT,
-  // removes our stale staging folders and creates a fresh one.
+  // removes our stale staging folders and creates a fresh one. `out` is resolved first
+  // (resolve_output_path); an OUT that is a symbolic link is refused.
   static Result<std::unique_ptr<OutputDir>> open(const std::filesystem::path& out, const OutputDirOptions& options);
   ~OutputDir();  // removes the staging folder unless published; releases the lock
   OutputDir(const OutputDir&) = delete;

@@ -1,5 +1,11 @@
 #include "runtime/sha256.h"
 
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <cerrno>
+
 #include <cstdio>
 #include <cstring>
 
@@ -67,13 +73,27 @@ std::string sha256_hex(std::string_view data) {
 }
 
 std::string sha256_file(const std::filesystem::path& file) {
-  FILE* f = std::fopen(file.c_str(), "rb");
-  if (!f) return "";
+  // O_NONBLOCK + fstat: a FIFO or device is not hashed (it would block or never end).
+  const int fd = ::open(file.c_str(), O_RDONLY | O_CLOEXEC | O_NONBLOCK);
+  if (fd < 0) return "";
+  struct stat st {};
+  if (::fstat(fd, &st) != 0 || !S_ISREG(st.st_mode)) {
+    ::close(fd);
+    return "";
+  }
   Sha256 s;
   char buf[1 << 16];
-  size_t n;
-  while ((n = std::fread(buf, 1, sizeof buf, f)) > 0) s.update(buf, n);
-  std::fclose(f);
+  for (;;) {
+    const ssize_t n = ::read(fd, buf, sizeof buf);
+    if (n < 0 && errno == EINTR) continue;
+    if (n < 0) {
+      ::close(fd);
+      return "";
+    }
+    if (n == 0) break;
+    s.update(buf, size_t(n));
+  }
+  ::close(fd);
   return s.hex();
 }
 

@@ -23,7 +23,7 @@ class Sha256 {
 };
 
 std::string sha256_hex(std::string_view data);
-// Empty string if the file cannot be read.
+// Empty string if the file cannot be read or is not a regular file (after symbolic links).
 std::string sha256_file(const std::filesystem::path& file);
 
 }  // namespace r3dm

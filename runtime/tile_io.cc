@@ -21,6 +21,7 @@
 #include <cmath>
 #include <limits>
 
+#include "runtime/alloc_guard.h"
 #include "runtime/bounded_read.h"
 #include "runtime/safe_write.h"
 
@@ -259,6 +260,9 @@ Result<osg::ref_ptr<osg::Node>> read_node(const fs::path& file) {
   opt->getDatabasePathList().push_front(file.parent_path().string());
   osgDB::ReaderWriter::ReadResult r;
   try {
+    // What a parse of this file may allocate in all: generous for any real tile (decoded arrays
+    // are a few times the file), far below what a corrupt count asks for.
+    AllocationBudget budget(64 * bytes->size() + (size_t(64) << 20));
     BoundedBuf buf(*bytes);
     std::istream in(&buf);
     in.exceptions(std::ios::badbit | std::ios::failbit);
@@ -271,7 +275,7 @@ Result<osg::ref_ptr<osg::Node>> read_node(const fs::path& file) {
   if (!r.validNode())
     return Status::input_error(file.string() + ": osgDB cannot read it" + (r.message().empty() ? std::string() : " (" + r.message() + ")"));
   osg::ref_ptr<osg::Node> node = r.getNode();
-  if (Status s = check_geometries(*node); !s.ok()) return Status::input_error(file.string() + ": " + s.message());
+  if (Status s = check_geometries(*node, bytes->size()); !s.ok()) return Status::input_error(file.string() + ": " + s.message());
   return node;
 }
 
@@ -391,13 +395,42 @@ std::string geometry_problem(const osg::Geometry& g) {
   }
   return "";
 }
+
+// The first inconsistency of the images of a state set: a size its data cannot hold.
+std::string image_problem(const osg::StateSet* ss, uint64_t file_bytes) {
+  if (!ss) return "";
+  for (unsigned u = 0; u < ss->getTextureAttributeList().size(); ++u) {
+    const auto* tex = dynamic_cast<const osg::Texture*>(ss->getTextureAttribute(u, osg::StateAttribute::TEXTURE));
+    if (!tex) continue;
+    for (unsigned i = 0; i < tex->getNumImages(); ++i) {
+      const osg::Image* img = tex->getImage(i);
+      if (!img) continue;
+      if (img->s() < 1 || img->t() < 1 || img->r() < 1 || img->s() > 65536 || img->t() > 65536 || img->r() > 65536 || !img->data())
+        return "has a texture image of impossible size";
+      // The pixels came from the file: an image larger than the file is a corrupt header.
+      if (uint64_t(img->getTotalSizeInBytesIncludingMipmaps()) > file_bytes) return "has a texture image larger than the file";
+    }
+  }
+  return "";
+}
 }  // namespace
 
-Status check_geometries(osg::Node& root) {
+Status check_geometries(osg::Node& root, uint64_t file_bytes) {
   struct V : osg::NodeVisitor {
     V() : osg::NodeVisitor(TRAVERSE_ALL_CHILDREN) {}
+    void apply(osg::Node& n) override {
+      if (problem.empty()) {
+        const std::string p = image_problem(n.getStateSet(), file_bytes);
+        if (!p.empty()) problem = "node '" + n.getName() + "' " + p;
+      }
+      traverse(n);
+    }
     void apply(osg::Geometry& g) override {
       if (!problem.empty()) return;
+      if (const std::string p = image_problem(g.getStateSet(), file_bytes); !p.empty()) {
+        problem = "geometry '" + g.getName() + "' " + p;
+        return;
+      }
       const std::string p = geometry_problem(g);
       if (p.empty()) return;
       std::string where = g.getName().empty() ? "a geometry" : "geometry '" + g.getName() + "'";
@@ -409,7 +442,9 @@ Status check_geometries(osg::Node& root) {
       problem = where + " " + p;
     }
     std::string problem;
+    uint64_t file_bytes = 0;
   } v;
+  v.file_bytes = file_bytes;
   root.accept(v);
   if (!v.problem.empty()) return Status::error("corrupt tile file: " + v.problem);
   return {};

@@ -71,8 +71,9 @@ Result<osg::ref_ptr<osg::Node>> read_node(const std::filesystem::path& file);
 
 // Every Geometry below `root` is consistent: a float Vec3Array of finite vertices, per-vertex
 // arrays (normals, colours, texture coordinates) as long as it, every primitive's indices in
-// range. The first problem found, naming the geometry's transform.
-Status check_geometries(osg::Node& root);
+// range; every texture image of a possible size that its `file_bytes`-long file can hold. The
+// first problem found, naming the geometry's transform.
+Status check_geometries(osg::Node& root, uint64_t file_bytes);
 
 // Every MatrixTransform below `root` by name (a name seen twice maps to the first; see
 // find_transforms_all for the full list).

@@ -65,6 +65,9 @@ struct Executor {
   Result<std::filesystem::path> inside_source(const std::string& rel) const;
   Result<osg::ref_ptr<osg::Node>> read_source_node(const std::string& rel) const;
   Result<TileDescriptor> read_source_descriptor(const std::string& rel) const;
+  // Every source file the plan reads (tiles, descriptors, dataset.xml): inside the source, a
+  // regular file, within its size limit; checked before anything reads or hashes them.
+  Status check_source_files() const;
   // A file of the previous build at OUT, refused unless it resolves inside OUT.
   Result<std::filesystem::path> inside_previous(const std::string& rel) const;
 

@@ -82,6 +82,7 @@ Status Executor::edit_transform(const PlanTile& t, osg::MatrixTransform& mt, Fil
   } else {
     auto mesh = read_tile_mesh(mt);
     if (!mesh.ok()) return Status::input_error(path + ": " + mesh.status().message());
+    if (Status s = check_anchor(plan.info.grid, t.key, mesh->anchor, path); !s.ok()) return s;
     local = load_work(*mesh);
     w = &local;
     const auto box = tile_box(t.key, 1e-9);
@@ -114,6 +115,15 @@ Result<TileDescriptor> Executor::update_descriptor(const PlanFile& f, FileResult
   auto desc = read_source_descriptor(plan.info.descriptor_path(f.key));
   if (!desc.ok()) return desc.status();
   r.sha_desc_in = sha256_file(src / plan.info.descriptor_path(f.key));
+  // The descriptor must describe this file: its name and anchor, its children's names and anchors.
+  const std::string where = plan.info.descriptor_path(f.key);
+  if (desc->name != f.key.name()) return Status::input_error(where + ": names " + desc->name + ", not " + f.key.name() + ": the descriptor is corrupt");
+  if (Status s = check_anchor(plan.info.grid, f.key, desc->translate, where); !s.ok()) return s;
+  for (const DescriptorLevel& c : desc->children) {
+    auto k = TileKey::parse(c.name);
+    if (!k || k->parent() != f.key) return Status::input_error(where + ": lists '" + c.name + "', not a child of " + f.key.name());
+    if (Status s = check_anchor(plan.info.grid, *k, c.translate, where); !s.ok()) return s;
+  }
   const TileDescriptor original = *desc;
   double zlo = desc->translate[2] + desc->bbox.min[2], zhi = desc->translate[2] + desc->bbox.max[2];
   if (auto b = r.boxes.find(f.key); b != r.boxes.end()) desc->bbox = b->second;

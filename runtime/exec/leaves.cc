@@ -63,6 +63,7 @@ Status Executor::leaves_phase() {
     if (it == ts.end()) return Status::error(leaf_file[k] + ": transform " + k.name() + " not found (the plan does not match the dataset)");
     auto mesh = read_tile_mesh(*it->second);
     if (!mesh.ok()) return Status::input_error(leaf_file[k] + ": " + mesh.status().message());
+    if (Status s = check_anchor(plan.info.grid, k, mesh->anchor, leaf_file[k]); !s.ok()) return s;
     TileWork w = load_work(*mesh);
     edit_leaf(k, edits, w);
     leaves.emplace(k, std::move(w));

@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 
 namespace r3dm::exec {
 
@@ -97,6 +98,17 @@ void store(TileWork& w, osg::MatrixTransform& t) {
   g->addPrimitiveSet(new osg::DrawElementsUInt(GL_TRIANGLES, w.mesh.tri.begin(), w.mesh.tri.end()));
   g->dirtyBound();
   w.added_triangles = w.mesh.tri.size() / 3 > o.indices.size() / 3 ? w.mesh.tri.size() / 3 - o.indices.size() / 3 : 0;
+}
+
+Status check_anchor(const TileGrid& g, const TileKey& k, const std::array<double, 3>& t, const std::string& where) {
+  const double x = g.center_x(k), y = g.center_y(k);
+  if (std::isfinite(t[0]) && std::isfinite(t[1]) && std::isfinite(t[2]) && std::fabs(t[0] - x) <= 1e-3 && std::fabs(t[1] - y) <= 1e-3 &&
+      std::fabs(t[2]) <= 1e-3)
+    return {};
+  char b[256];
+  std::snprintf(b, sizeof b, ": %s is at (%.3f, %.3f, %.3f), not at its anchor (%.3f, %.3f, 0): the file is corrupt", k.name().c_str(), t[0], t[1],
+                t[2], x, y);
+  return Status::input_error(where + b);
 }
 
 bool unchanged(const TileWork& w) {

@@ -37,6 +37,11 @@ std::vector<std::array<int64_t, 3>> border_set(const WorldMesh& m, const std::ar
 
 TileWork load_work(const TileMesh& m);
 
+// The tile's transform sits at its anchor (the centre of its square at z = 0, docs/dataset-
+// format.md) within 1 mm; else the file is corrupt (a flipped bit in the matrix) and an edit
+// would land in the wrong place. An input error naming `where`.
+Status check_anchor(const TileGrid& g, const TileKey& k, const std::array<double, 3>& t, const std::string& where);
+
 // True when the work is the tile as read: same vertices, heights and triangles.
 bool unchanged(const TileWork& w);
 

@@ -185,8 +185,14 @@ FileResult write_file(const Context& c, const std::vector<Level>& levels, const 
 
 }  // namespace
 
-Result<SynthSummary> synth(const SynthOptions& o) {
+Result<SynthSummary> synth(const SynthOptions& given) {
   const auto t0 = std::chrono::steady_clock::now();
+  // OUT as the operating system resolves it (a ".." after a symbolic link leaves the link's
+  // target): every check below looks at the folder that is replaced.
+  auto resolved = resolve_output_path(given.out);
+  if (!resolved.ok()) return resolved.status();
+  SynthOptions o = given;
+  o.out = *resolved;
   if (Status s = check_options(o); !s.ok()) return s;
   std::error_code ec;
   if (fs::exists(o.out, ec)) {
