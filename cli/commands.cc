@@ -133,7 +133,7 @@ int snapshot(int argc, char** argv) {
   if (!bbox.empty()) o.bbox = {bbox[0], bbox[1], bbox[2], bbox[3]};
   if (Status s = r3dm::snapshot(dir, o, out); !s.ok()) {
     std::fprintf(stderr, "r3dm-edit snapshot: error: %s\n", s.message().c_str());
-    return exit_code::kRuntime;
+    return s.input() ? exit_code::kFailed : exit_code::kRuntime;
   }
   return exit_code::kOk;
 }

@@ -17,6 +17,7 @@
 #include "compiler/select.h"
 #include "runtime/extract.h"
 #include "runtime/executor.h"
+#include "runtime/safe_write.h"
 #include "runtime/plan.h"
 #include "compiler/schema_gen.h"
 #include "compiler/validate.h"
@@ -110,19 +111,10 @@ int fmt(int argc, char** argv) {
       std::fprintf(stderr, "r3dm-edit fmt: %s exists; remove it first\n", out.string().c_str());
       return exit_code::kFailed;
     }
-    const fs::path tmp = out.string() + ".r3dm-tmp";
-    {
-      std::ofstream o(tmp, std::ios::binary);
-      o << text;
-      if (!o) {
-        std::fprintf(stderr, "r3dm-edit fmt: cannot write %s\n", tmp.string().c_str());
-        return exit_code::kRuntime;
-      }
-    }
-    std::error_code ec;
-    fs::rename(tmp, out, ec);
-    if (ec) {
-      std::fprintf(stderr, "r3dm-edit fmt: cannot replace %s: %s\n", out.string().c_str(), ec.message().c_str());
+    // A new file under a unique name, renamed over the manifest: never written into (it may be
+    // a hard link), never through a leftover temporary name.
+    if (Status s = write_file_atomic(out, text); !s.ok()) {
+      std::fprintf(stderr, "r3dm-edit fmt: %s\n", s.message().c_str());
       return exit_code::kRuntime;
     }
     return exit_code::kOk;
@@ -311,7 +303,7 @@ int extract(int argc, char** argv) {
   auto r = r3dm::extract(*ds, leaves, out);
   if (!r.ok()) {
     std::fprintf(stderr, "r3dm-edit extract: error: %s\n", r.status().message().c_str());
-    return exit_code::kRuntime;
+    return r.status().input() ? exit_code::kFailed : exit_code::kRuntime;
   }
   std::printf("extract: %zu tile(s), %zu triangles to %s\norigin = [%.3f, %.3f, %.3f]   (file coordinates + origin = dataset "
               "coordinates; give it to the patch edit as 'origin')\n",

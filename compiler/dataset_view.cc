@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <filesystem>
 
+#include "runtime/fsutil.h"
 #include "runtime/tile_io.h"
 
 namespace r3dm {
@@ -49,11 +50,24 @@ std::optional<double> DatasetView::terrain(double x, double y) {
   return leaf->locator->height(x, y);
 }
 
+// A file of the dataset by path; a symbolic link out of the dataset is an error (plan reads
+// exactly what build would, and build refuses those).
+Result<fs::path> DatasetView::inside(const fs::path& p) {
+  std::error_code ec;
+  if (root_.empty()) root_ = fs::canonical(ds_.root, ec);
+  const fs::path real = fs::weakly_canonical(p, ec);
+  if (!root_.empty() && !path_within(real, root_))
+    return Status::input_error(p.string() + ": a symbolic link to " + real.string() + ", outside the dataset");
+  return real;
+}
+
 const TileDescriptor* DatasetView::descriptor(const TileKey& f) {
   auto it = descriptors_.find(f);
   if (it == descriptors_.end()) {
     std::optional<TileDescriptor> d;
-    if (auto r = read_descriptor(ds_.descriptor(f)); r.ok()) d = std::move(*r);
+    auto path = inside(ds_.descriptor(f));
+    auto r = path.ok() ? read_descriptor(*path) : Result<TileDescriptor>(path.status());
+    if (r.ok()) d = std::move(*r);
     else errors_.push_back(r.status().message() + " (the descriptor of tile file " + ds_.info.file_path(f) + ", listed by the dataset)");
     it = descriptors_.emplace(f, std::move(d)).first;
   }
@@ -68,7 +82,8 @@ const DatasetView::Leaf* DatasetView::leaf_mesh(const TileKey& k) {
     const TileKey f = ds_.info.file_key(k);
     auto fit = files_.find(f);
     if (fit == files_.end()) {
-      auto n = read_node(ds_.file(f));
+      auto path = inside(ds_.file(f));
+      auto n = path.ok() ? read_node(*path) : Result<osg::ref_ptr<osg::Node>>(path.status());
       if (!n.ok()) errors_.push_back(n.status().message());
       fit = files_.emplace(f, n.ok() ? *n : osg::ref_ptr<osg::Node>()).first;
     }

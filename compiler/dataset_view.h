@@ -4,6 +4,7 @@
 #include <osg/Node>
 #include <osg/ref_ptr>
 
+#include <filesystem>
 #include <map>
 #include <memory>
 #include <optional>
@@ -31,6 +32,7 @@ class DatasetView {
  private:
   struct Leaf;
   bool file_exists(const TileKey& file_key);
+  Result<std::filesystem::path> inside(const std::filesystem::path& p);
   const TileDescriptor* descriptor(const TileKey& file_key);
   const Leaf* leaf_mesh(const TileKey& k);
 
@@ -40,6 +42,7 @@ class DatasetView {
   std::map<TileKey, std::unique_ptr<Leaf>> leaves_;
   std::map<TileKey, bool> file_exists_;
   std::vector<std::string> errors_;
+  std::filesystem::path root_;  // the dataset's real path
 };
 
 }  // namespace r3dm

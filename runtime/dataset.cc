@@ -1,6 +1,7 @@
 #include "runtime/dataset.h"
 
 #include "runtime/bounded_read.h"
+#include "runtime/fsutil.h"
 #include "runtime/safe_write.h"
 
 #include <tinyxml2.h>
@@ -147,6 +148,13 @@ Status write_dataset_info(const fs::path& file, const DatasetInfo& info) {
 }
 
 Result<DatasetInfo> read_dataset_info(const fs::path& file) {
+  // A dataset.xml that is a symbolic link out of its folder would describe another dataset.
+  std::error_code ec;
+  if (fs::is_symlink(file, ec)) {
+    const fs::path real = fs::canonical(file, ec), folder = fs::canonical(file.parent_path(), ec);
+    if (!ec && !path_within(real, folder))
+      return Status::input_error(file.string() + ": a symbolic link to " + real.string() + ", outside the dataset");
+  }
   XMLDocument doc;
   auto root = load(doc, file, "r3dm_dataset");
   if (!root.ok()) return root.status();

@@ -12,6 +12,7 @@
 
 #include <unistd.h>
 
+#include "runtime/fsutil.h"
 #include "runtime/safe_write.h"
 #include "runtime/tile_io.h"
 
@@ -20,16 +21,6 @@ namespace r3dm {
 namespace fs = std::filesystem;
 
 namespace {
-
-// The folder holding `p` that is an R3DM dataset (has dataset.xml), or "".
-fs::path dataset_around(const fs::path& p) {
-  std::error_code ec;
-  for (fs::path d = fs::weakly_canonical(fs::absolute(p), ec).parent_path(); !d.empty(); d = d.parent_path()) {
-    if (fs::exists(d / "dataset.xml", ec)) return d;
-    if (d == d.root_path()) break;
-  }
-  return {};
-}
 
 // Formats whose plugins write side files (OBJ's .mtl, OpenFlight's texture .attr, and the
 // textures themselves) are written into a fresh folder beside `out`, with that folder as the

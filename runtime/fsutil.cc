@@ -17,6 +17,15 @@ bool path_within(const fs::path& inner, const fs::path& outer) {
   return true;
 }
 
+fs::path dataset_around(const fs::path& p) {
+  std::error_code ec;
+  for (fs::path d = fs::weakly_canonical(fs::absolute(p), ec).parent_path(); !d.empty(); d = d.parent_path()) {
+    if (fs::exists(d / "dataset.xml", ec)) return d;
+    if (d == d.root_path()) break;
+  }
+  return {};
+}
+
 std::string lowercase_extension(const fs::path& file) {
   std::string ext = file.extension().string();
   for (char& c : ext) c = char(std::tolower(static_cast<unsigned char>(c)));

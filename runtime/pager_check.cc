@@ -14,6 +14,7 @@
 
 #include "runtime/dataset.h"
 #include "runtime/fsutil.h"
+#include "runtime/tile_io.h"
 
 namespace r3dm {
 
@@ -21,15 +22,33 @@ namespace fs = std::filesystem;
 
 namespace {
 
-// Sees every file osgDB is asked to read (in the pager's threads too) and passes it on.
+// Sees every file osgDB is asked to read (in the pager's threads too). Files inside the dataset
+// are read as r3dm-edit reads tiles (read_node: bounded, checked), so that a corrupt tile
+// cannot hang or exhaust the check; anything else is recorded and not opened.
 struct Recorder : osgDB::ReadFileCallback {
+  fs::path root;
   std::mutex mu;
   std::map<std::string, bool> read;  // requested name -> loaded
-  osgDB::ReaderWriter::ReadResult readNode(const std::string& f, const osgDB::Options* o) override { return note(f, ReadFileCallback::readNode(f, o)); }
-  osgDB::ReaderWriter::ReadResult readImage(const std::string& f, const osgDB::Options* o) override { return note(f, ReadFileCallback::readImage(f, o)); }
-  osgDB::ReaderWriter::ReadResult readObject(const std::string& f, const osgDB::Options* o) override { return note(f, ReadFileCallback::readObject(f, o)); }
-  osgDB::ReaderWriter::ReadResult note(const std::string& f, osgDB::ReaderWriter::ReadResult r) {
+  std::map<std::string, std::string> errors;
+  using RR = osgDB::ReaderWriter::ReadResult;
+  bool inside(const std::string& f) const { return fs::path(f).is_absolute() && path_within(f, root); }
+  RR readNode(const std::string& f, const osgDB::Options*) override {
+    if (!inside(f)) return note(f, RR(RR::FILE_NOT_FOUND));
+    auto n = read_node(f);
+    if (!n.ok()) {
+      std::lock_guard<std::mutex> l(mu);
+      errors[f] = n.status().message();
+      return note_locked(f, RR(RR::ERROR_IN_READING_FILE));
+    }
+    return note(f, RR(n->get()));
+  }
+  RR readImage(const std::string& f, const osgDB::Options* o) override { return note(f, inside(f) ? ReadFileCallback::readImage(f, o) : RR(RR::FILE_NOT_FOUND)); }
+  RR readObject(const std::string& f, const osgDB::Options* o) override { return note(f, inside(f) ? ReadFileCallback::readObject(f, o) : RR(RR::FILE_NOT_FOUND)); }
+  RR note(const std::string& f, RR r) {
     std::lock_guard<std::mutex> l(mu);
+    return note_locked(f, std::move(r));
+  }
+  RR note_locked(const std::string& f, RR r) {
     read[f] = read[f] || r.success();
     return r;
   }
@@ -64,6 +83,7 @@ Result<PagerReport> page_like_a_viewer(const fs::path& dataset) {
   auto ds = Dataset::open(root);
   if (!ds.ok()) return ds.status();
   osg::ref_ptr<Recorder> rec = new Recorder;
+  rec->root = root;
   osgDB::Registry* reg = osgDB::Registry::instance();
   osg::ref_ptr<osgDB::ReadFileCallback> before = reg->getReadFileCallback();
   reg->setReadFileCallback(rec.get());
@@ -120,7 +140,7 @@ Result<PagerReport> page_like_a_viewer(const fs::path& dataset) {
       continue;
     }
     if (!path_within(p, root)) rep.opened_outside.push_back(fs::weakly_canonical(p, ec).string());
-    if (!loaded) rep.problems.push_back(f + ": a PagedLOD child that does not load");
+    if (!loaded) rep.problems.push_back(rec->errors.count(f) ? rec->errors[f] : f + ": a PagedLOD child that does not load");
     else ++rep.files_paged;
   }
   Names names;

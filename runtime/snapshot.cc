@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "runtime/dataset.h"
+#include "runtime/fsutil.h"
 #include "runtime/safe_write.h"
 #include "runtime/tile_io.h"
 
@@ -15,6 +16,8 @@ namespace r3dm {
 namespace fs = std::filesystem;
 
 Status snapshot(const fs::path& dir, const SnapshotOptions& o, const fs::path& png) {
+  if (const fs::path d = dataset_around(png); !d.empty())
+    return Status::input_error(png.string() + ": inside the dataset " + d.string() + "; write pictures outside every dataset");
   auto ds = Dataset::open(dir);
   if (!ds.ok()) return ds.status();
   const DatasetInfo& info = ds->info;

@@ -1,0 +1,169 @@
+// Regressions from an adversarial pass over build, synth, fmt and inspect: each case once lost
+// data, crashed, hung or published a broken dataset.
+#include <gtest/gtest.h>
+#include <fcntl.h>
+#include <sys/file.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include "runtime/output_dir.h"
+#include "runtime/sha256.h"
+#include "tests/test_util.h"
+
+namespace r3dm {
+namespace {
+
+namespace fs = std::filesystem;
+
+const std::string kCli = R3DM_CLI;
+
+const char* kPad = R"(schema_version = 1
+crs = "EPSG:3006+5613"
+
+[[edit]]
+id = "pad"
+kind = "flatten"
+height = 70.0
+blend = 6.0
+
+[edit.footprint]
+polygon = [[536870.5, 6475040.5], [536930.5, 6475047.0], [536925.0, 6475101.5], [536880.0, 6475090.0]]
+)";
+
+class Attack : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    dir_ = new fs::path(test::temp_dir("attack"));
+    ASSERT_TRUE(synth(test::small_options(*dir_ / "src")).ok());
+    std::ofstream(*dir_ / "m.toml") << kPad;
+  }
+  static void TearDownTestSuite() { delete dir_; }
+  static int cli(const std::string& args, std::string* log) { return test::run("cd '" + dir_->string() + "' && timeout 30 " + kCli + " " + args, log); }
+  static fs::path copy_source(const std::string& name) {
+    fs::remove_all(*dir_ / name);
+    fs::copy(*dir_ / "src", *dir_ / name, fs::copy_options::recursive);
+    return *dir_ / name;
+  }
+  static fs::path* dir_;
+};
+fs::path* Attack::dir_ = nullptr;
+
+TEST_F(Attack, DotDotAfterASymlinkNeverReplacesTheTextualFolder) {
+  // L -> Q/sub, so L/../P is Q/P for the OS, and P must stay as it is.
+  fs::create_directories(*dir_ / "P"), fs::create_directories(*dir_ / "Q" / "sub");
+  std::ofstream(*dir_ / "P" / "notes.txt") << "precious";
+  fs::create_directory_symlink(*dir_ / "Q" / "sub", *dir_ / "L");
+  std::string log;
+  EXPECT_EQ(cli("build -q m.toml --dataset src --out L/../P", &log), 0) << log;
+  EXPECT_TRUE(fs::exists(*dir_ / "P" / "notes.txt"));
+  EXPECT_TRUE(fs::exists(*dir_ / "Q" / "P" / "r3dm-edit.lock"));
+  EXPECT_EQ(cli("synth -q --levels 2 --extent 536832 6475008 536960 6475136 --force --out L/../P2", &log), 0) << log;
+  EXPECT_TRUE(fs::exists(*dir_ / "Q" / "P2" / "dataset.xml"));
+  EXPECT_TRUE(fs::exists(*dir_ / "P" / "notes.txt"));
+}
+
+TEST_F(Attack, ASymlinkedOutIsRefusedBeforeAnyWork) {
+  std::string log;
+  ASSERT_EQ(cli("build -q m.toml --dataset src --out real", &log), 0) << log;
+  fs::create_directory_symlink(*dir_ / "real", *dir_ / "alias");
+  EXPECT_EQ(cli("build -q m.toml --dataset src --out alias", &log), 1) << log;
+  EXPECT_NE(log.find("is a symbolic link"), std::string::npos) << log;
+}
+
+TEST_F(Attack, TheSourceIsReadLocked) {
+  // A build of `mid` holds its lock: a build reading `mid` does not read it half replaced.
+  std::string log;
+  ASSERT_EQ(cli("build -q m.toml --dataset src --out mid", &log), 0) << log;
+  const int fd = ::open((*dir_ / ".mid.r3dm-lock").c_str(), O_RDWR);
+  ASSERT_GE(fd, 0);
+  ASSERT_EQ(::flock(fd, LOCK_EX), 0);
+  EXPECT_EQ(cli("build -q --no-wait m.toml --dataset mid --out chained", &log), 3) << log;
+  EXPECT_NE(log.find("is building it now"), std::string::npos) << log;
+  ::close(fd);
+  EXPECT_EQ(cli("build -q --no-wait m.toml --dataset mid --out chained", &log), 0) << log;
+}
+
+TEST_F(Attack, HostileSourceFilesFailFastAndPublishNothing) {
+  const std::string rel = "14/4194/map_14_4194_50586.osgb";
+  struct Case {
+    std::string what;
+    std::function<void(const fs::path&)> make;
+  };
+  const std::string original = test::read_tree(*dir_ / "src").at(rel);
+  std::vector<Case> cases = {
+      {"FIFO", [&](const fs::path& f) { fs::remove(f), ::mkfifo(f.c_str(), 0644); }},
+      {"3 GiB sparse file", [&](const fs::path& f) { fs::resize_file(f, uint64_t(3) << 30); }},
+      {"texture header", [&](const fs::path& f) {
+         // The 32 x 32 x 1 terrain texture's size, made 2^31 - 1 wide.
+         std::string b = original;
+         const std::string dims("\x20\0\0\0\x20\0\0\0\x01\0\0\0", 12);
+         const size_t at = b.find(dims);
+         ASSERT_NE(at, std::string::npos);
+         b.replace(at, 4, std::string("\xff\xff\xff\x7f", 4));
+         fs::remove(f);
+         std::ofstream(f, std::ios::binary) << b;
+       }},
+  };
+  for (const Case& c : cases) {
+    const fs::path ds = copy_source("hostile");
+    c.make(ds / rel);
+    std::string log;
+    fs::remove_all(*dir_ / "hostile-out");
+    EXPECT_EQ(cli("build -q m.toml --dataset hostile --out hostile-out", &log), 1) << c.what << ": " << log;
+    EXPECT_NE(log.find("map_14_4194_50586.osgb"), std::string::npos) << c.what << ": " << log;
+    EXPECT_FALSE(fs::exists(*dir_ / "hostile-out")) << c.what;
+    EXPECT_EQ(cli("inspect --check hostile", &log), 1) << c.what << ": " << log;
+  }
+}
+
+TEST_F(Attack, TransformsAndDescriptorsOffTheirAnchorAreCorrupt) {
+  const fs::path ds = copy_source("moved");
+  const fs::path d = ds / "14/4194/map_14_4194_50586.xml";
+  std::ifstream in(d);
+  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  in.close();
+  text.replace(text.find("<name>map_14_4194_50586<"), 24, "<name>map_14_9999_50586<");
+  fs::remove(d);
+  std::ofstream(d) << text;
+  std::string log;
+  EXPECT_EQ(cli("build -q m.toml --dataset moved --out moved-out", &log), 1) << log;
+  EXPECT_NE(log.find("the descriptor is corrupt"), std::string::npos) << log;
+}
+
+TEST_F(Attack, FmtInPlaceNeverWritesThroughALeftoverName) {
+  std::ofstream(*dir_ / "victim.txt") << "victim";
+  std::string messy = kPad;
+  messy.replace(messy.find("height = 70.0"), 13, "height =   70.0");
+  std::ofstream(*dir_ / "messy.toml") << messy;
+  fs::create_symlink(*dir_ / "victim.txt", *dir_ / "messy.toml.r3dm-tmp");
+  std::string log;
+  EXPECT_EQ(cli("fmt -i messy.toml", &log), 0) << log;
+  EXPECT_EQ(test::read_tree(*dir_).at("victim.txt"), "victim");
+  EXPECT_FALSE(fs::is_symlink(*dir_ / "messy.toml"));
+}
+
+TEST_F(Attack, RecoveryRemovesOnlyWhatIsProvablyOurs) {
+  std::string log;
+  ASSERT_EQ(cli("build -q m.toml --dataset src --out rec", &log), 0) << log;
+  fs::create_directories(*dir_ / ".rec.r3dm-old-1-abcdef12");
+  std::ofstream(*dir_ / ".rec.r3dm-old-1-abcdef12" / "f") << "a user's";
+  std::ofstream(*dir_ / ".rec.r3dm-journal") << "staging .rec.r3dm-staging-1-00000000\nold .rec.r3dm-old-1-abcdef12\n";
+  EXPECT_EQ(cli("build -q m.toml --dataset src --out rec", &log), 0) << log;
+  EXPECT_TRUE(fs::exists(*dir_ / ".rec.r3dm-old-1-abcdef12" / "f")) << "a folder without a build's files was deleted";
+  EXPECT_FALSE(fs::exists(*dir_ / ".rec.r3dm-journal"));
+}
+
+TEST_F(Attack, AnOutNamedLikeAnotherOutsStagingKeepsItsOwn) {
+  // OUT "a" must not take the staging folder of an OUT called "a.r3dm-staging-x" for its own.
+  const fs::path theirs = *dir_ / ".a.r3dm-staging-x.r3dm-staging-1-abcdef12";
+  fs::create_directories(theirs);
+  std::ofstream(theirs / ".r3dm-staging") << "";
+  auto d = OutputDir::open(*dir_ / "a", OutputDirOptions{});
+  ASSERT_TRUE(d.ok()) << d.status().message();
+  EXPECT_TRUE(fs::exists(theirs));
+}
+
+}  // namespace
+}  // namespace r3dm
