@@ -22,6 +22,7 @@ find_package(PROJ REQUIRED CONFIG)
 find_package(GDAL REQUIRED)
 find_package(meshoptimizer REQUIRED)
 find_package(CLI11 REQUIRED)
+find_package(TinyGLTF REQUIRED)
 find_package(GTest REQUIRED)
 find_package(Threads REQUIRED)
 
@@ -46,10 +47,11 @@ target_include_directories(r3dm_core PUBLIC ${CMAKE_SOURCE_DIR})
 target_include_directories(r3dm_core SYSTEM PUBLIC ${OPENSCENEGRAPH_INCLUDE_DIRS})
 target_link_libraries(r3dm_core PUBLIC
   ${OPENSCENEGRAPH_LIBRARIES} tinyxml2::tinyxml2 tomlplusplus::tomlplusplus Eigen3::Eigen
-  nanoflann::nanoflann PROJ::proj GDAL::GDAL meshoptimizer::meshoptimizer Threads::Threads)
+  nanoflann::nanoflann PROJ::proj GDAL::GDAL meshoptimizer::meshoptimizer TinyGLTF::TinyGLTF Threads::Threads)
 target_compile_options(r3dm_core PRIVATE ${R3DM_WARNINGS})
 
-add_executable(r3dm-edit cli/main.cc cli/commands.cc cli/manifest_commands.cc cli/progress.cc)
+file(GLOB R3DM_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/cli/*.cc)
+add_executable(r3dm-edit ${R3DM_CLI_SOURCES})
 target_link_libraries(r3dm-edit PRIVATE r3dm_core CLI11::CLI11)
 target_compile_options(r3dm-edit PRIVATE ${R3DM_WARNINGS})
 

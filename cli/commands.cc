@@ -2,13 +2,19 @@
 
 #include <CLI/CLI.hpp>
 
+#include <cerrno>
 #include <cstdio>
+#include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <iostream>
+#include <unistd.h>
 
 #include "cli/exit_codes.h"
+#include "cli/output.h"
 #include "cli/parse.h"
 #include "cli/progress.h"
+#include "runtime/crs_name.h"
 #include "runtime/dataset.h"
 #include "runtime/inspect.h"
 #include "runtime/snapshot.h"
@@ -18,32 +24,40 @@ namespace r3dm::cli {
 
 namespace fs = std::filesystem;
 
-int parse(CLI::App& app, int argc, char** argv) {
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::CallForHelp&) {
-    std::cout << app.help();
-    return exit_code::kOk;
-  } catch (const CLI::ParseError& e) {
-    std::cerr << app.get_name() << ": " << e.what() << "\n"
-              << "run '" << app.get_name() << " --help' for usage\n";
-    return exit_code::kUsage;
-  }
-  return -1;
-}
-
 namespace {
 
 void print_synth_summary(const SynthSummary& s, const fs::path& out) {
   size_t tiles = 0, files = 0, verts = 0, tris = 0;
   for (const auto& [L, lv] : s.levels) tiles += lv.tiles, files += lv.files, verts += lv.vertices, tris += lv.triangles;
-  std::printf(
-      "synth: wrote %zu tiles in %zu files over %zu levels (%d..%d) to %s: %zu vertices, %zu triangles, %.1f MiB, "
+  say("synth: wrote %zu tiles in %zu files over %zu levels (%d..%d) to %s: %zu vertices, %zu triangles, %.1f MiB, "
       "extent x %.1f..%.1f y %.1f..%.1f z %.1f..%.1f m; TIN vertical error <= %.3f m at the finest level "
       "(proportional to each level's sample spacing); %.1f s.\n",
       tiles, files, s.levels.size(), s.levels.begin()->first, s.levels.rbegin()->first, out.string().c_str(), verts,
       tris, double(s.bytes) / (1024.0 * 1024.0), s.extent[0], s.extent[3], s.extent[1], s.extent[4], s.extent[2],
       s.extent[5], s.max_tin_error, s.seconds);
+  if (s.nodata_filled > 0)
+    say("synth: filled %.1f %% nodata of the finest level's samples (GDALFillNodata, smooth interpolation)\n",
+        100.0 * s.nodata_filled);
+  if (!s.source_crs.empty())
+    say("synth: the raster's CRS %s is in %s; the dataset uses the same projection in metres: %s\n",
+        s.source_crs.c_str(), s.source_unit.c_str(), crs_display_name(s.hcs).c_str());
+  else
+    detail("synth: dataset CRS %s\n", crs_display_name(s.hcs).c_str());
+}
+
+// The program's path: `name` itself when it holds a '/', else the first executable on PATH.
+std::string find_program(const std::string& name) {
+  if (name.find('/') != std::string::npos) return access(name.c_str(), X_OK) == 0 ? name : "";
+  const char* path = std::getenv("PATH");
+  std::string p = path ? path : "";
+  for (size_t i = 0; i <= p.size();) {
+    size_t j = p.find(':', i);
+    if (j == std::string::npos) j = p.size();
+    const std::string d = p.substr(i, j - i), f = (d.empty() ? "." : d) + "/" + name;
+    if (access(f.c_str(), X_OK) == 0 && fs::is_regular_file(f)) return f;
+    i = j + 1;
+  }
+  return "";
 }
 
 void print_problems(const InspectReport& r) {
@@ -53,13 +67,19 @@ void print_problems(const InspectReport& r) {
 
 }  // namespace
 
+int check_dataset(const char* command, const std::string& dir) {
+  auto ds = Dataset::open(dir);
+  if (ds.ok()) return -1;
+  std::fprintf(stderr, "r3dm-edit %s: error: %s\n", command, ds.status().message().c_str());
+  return exit_code::kRuntime;
+}
+
 int synth(int argc, char** argv) {
   CLI::App app{"Make an R3DM dataset from an elevation raster, or from the procedural demo terrain without --dem."};
   app.name("r3dm-edit synth");
   SynthOptions o;
   std::string out;
   std::vector<double> extent;
-  bool quiet = false;
   app.add_option("--out", out, "dataset folder to create")->required();
   app.add_option("--dem", o.dem, "elevation raster (any GDAL format, projected CRS, any linear unit)");
   app.add_option("--ortho", o.ortho, "RGB orthophoto for the textures (default: hillshade + colour ramp)");
@@ -75,11 +95,10 @@ int synth(int argc, char** argv) {
   app.add_option("--date", o.date, "meta/date written into descriptors (ISO 8601)");
   app.add_option("-j,--jobs", o.jobs, "worker threads (output is identical for any value)");
   app.add_flag("--force", o.force, "replace an existing dataset at --out");
-  app.add_flag("-q,--quiet", quiet, "no progress output");
   if (int rc = parse(app, argc, argv); rc >= 0) return rc;
   o.out = out;
   if (!extent.empty()) o.extent = std::array<double, 4>{extent[0], extent[1], extent[2], extent[3]};
-  ProgressPrinter progress(quiet);
+  ProgressPrinter progress;
   o.progress = progress.fn();
   auto r = r3dm::synth(o);
   progress.finish();
@@ -95,13 +114,13 @@ int inspect(int argc, char** argv) {
   CLI::App app{"Describe an R3DM dataset: levels, tiles, files, vertices, triangles, extent, CRS, size."};
   app.name("r3dm-edit inspect");
   std::string dir;
-  bool json = false, check = false, quiet = false;
+  bool json = false, check = false;
   app.add_option("DATASET", dir, "dataset folder (holding dataset.xml)")->required();
   app.add_flag("--json", json, "machine-readable output");
   app.add_flag("--check", check, "verify links, names, structure, descriptors and cracks; exit 1 on any problem");
-  app.add_flag("-q,--quiet", quiet, "no progress output");
   if (int rc = parse(app, argc, argv); rc >= 0) return rc;
-  ProgressPrinter progress(quiet || json);
+  if (int rc = check_dataset("inspect", dir); rc >= 0) return rc;
+  ProgressPrinter progress(json);
   auto r = r3dm::inspect(dir, check, progress.fn());
   progress.finish();
   if (!r.ok()) {
@@ -113,7 +132,7 @@ int inspect(int argc, char** argv) {
   } else {
     std::fputs(format_report(*r, dir).c_str(), stdout);
     print_problems(*r);
-    if (check) std::printf("check: %s\n", r->problems.empty() ? "ok" : (std::to_string(r->problems.size()) + " problem(s)").c_str());
+    if (check && !(quiet() && r->problems.empty())) std::printf("check: %s\n", r->problems.empty() ? "ok" : (std::to_string(r->problems.size()) + " problem(s)").c_str());
   }
   return r->problems.empty() ? exit_code::kOk : exit_code::kFailed;
 }
@@ -131,11 +150,52 @@ int snapshot(int argc, char** argv) {
   app.add_option("--pixel", o.pixel, "metres per pixel");
   if (int rc = parse(app, argc, argv); rc >= 0) return rc;
   if (!bbox.empty()) o.bbox = {bbox[0], bbox[1], bbox[2], bbox[3]};
+  if (int rc = check_dataset("snapshot", dir); rc >= 0) return rc;
+  if (auto ds = Dataset::open(dir); ds.ok() && o.level >= 0 &&
+                                    (o.level < ds->info.root_level || o.level > ds->info.grid.leaf_level)) {
+    std::fprintf(stderr, "r3dm-edit snapshot: --level %d is outside the dataset's levels %d..%d\n", o.level,
+                 ds->info.root_level, ds->info.grid.leaf_level);
+    return exit_code::kUsage;
+  }
   if (Status s = r3dm::snapshot(dir, o, out); !s.ok()) {
     std::fprintf(stderr, "r3dm-edit snapshot: error: %s\n", s.message().c_str());
     return exit_code::kRuntime;
   }
+  say("snapshot: wrote %s\n", out.c_str());
   return exit_code::kOk;
+}
+
+int view(int argc, char** argv) {
+  CLI::App app{"Open a dataset in osgviewer through its root.osgb (one Group of the root tiles' PagedLODs)."};
+  app.name("r3dm-edit view");
+  std::string dir, viewer = "osgviewer";
+  app.add_option("DATASET", dir, "dataset folder")->required();
+  app.add_option("--viewer", viewer, "the viewer program, given root.osgb as its argument");
+  if (int rc = parse(app, argc, argv); rc >= 0) return rc;
+  if (int rc = check_dataset("view", dir); rc >= 0) return rc;
+  const fs::path root = fs::path(dir) / "root.osgb";
+  if (!fs::is_regular_file(root)) {
+    std::fprintf(stderr,
+                 "r3dm-edit view: %s has no root.osgb (made by an older r3dm-edit); rebuild it, or give osgviewer "
+                 "the root tiles listed by 'r3dm-edit inspect'\n",
+                 dir.c_str());
+    return exit_code::kRuntime;
+  }
+  const std::string program = find_program(viewer);
+  if (program.empty()) {
+    std::fprintf(stderr,
+                 "r3dm-edit view: %s is not installed (not on PATH); on Debian install it with: "
+                 "sudo apt-get install openscenegraph\n",
+                 viewer.c_str());
+    return exit_code::kRuntime;
+  }
+  detail("view: %s %s\n", program.c_str(), root.string().c_str());
+  std::fflush(stdout);
+  std::string arg0 = viewer, arg1 = root.string();
+  char* args[] = {arg0.data(), arg1.data(), nullptr};
+  execv(program.c_str(), args);
+  std::fprintf(stderr, "r3dm-edit view: cannot start %s: %s\n", program.c_str(), std::strerror(errno));
+  return exit_code::kRuntime;
 }
 
 int demo(int argc, char** argv) {
@@ -154,7 +214,7 @@ int demo(int argc, char** argv) {
   o.out = dataset;
   o.force = true;
   o.jobs = jobs;
-  ProgressPrinter progress(false);
+  ProgressPrinter progress;
   o.progress = progress.fn();
   auto s = r3dm::synth(o);
   progress.finish();
@@ -191,10 +251,9 @@ int demo(int argc, char** argv) {
   }
   print_problems(*e);
   std::printf("\n== 4. inspect --check of the edited dataset: %s\n", e->problems.empty() ? "ok" : "FAILED");
-  std::string roots;
-  for (const TileKey& k : e->info.roots) roots += " " + (fs::absolute(edited) / e->info.file_path(k)).string();
-  std::printf("\nThe sample dataset is in %s\nThe edited dataset is in %s\nView it with: osgviewer%s\n",
-              fs::absolute(dataset).string().c_str(), fs::absolute(edited).string().c_str(), roots.c_str());
+  std::printf("\nThe sample dataset is in %s\nThe edited dataset is in %s\nView it with: r3dm-edit view %s\n",
+              fs::absolute(dataset).string().c_str(), fs::absolute(edited).string().c_str(),
+              fs::absolute(edited).string().c_str());
   return e->problems.empty() ? exit_code::kOk : exit_code::kFailed;
 }
 

@@ -9,9 +9,9 @@
 
 #include "cli/commands.h"
 #include "cli/exit_codes.h"
+#include "cli/output.h"
 #include "cli/parse.h"
 #include "compiler/canonical.h"
-#include "compiler/coverage.h"
 #include "cli/progress.h"
 #include "compiler/resolve.h"
 #include "compiler/select.h"
@@ -28,6 +28,13 @@ namespace r3dm::cli {
 
 namespace fs = std::filesystem;
 
+// The dataset a manifest is planned against: --dataset, else the manifest's own 'dataset' key.
+std::string dataset_for(const Manifest& m, const std::string& given) {
+  if (!given.empty()) return given;
+  if (m.dataset.empty()) return "";
+  return (fs::path(m.path).parent_path() / m.dataset).lexically_normal().string();
+}
+
 int validate(int argc, char** argv) {
   CLI::App app{"Check manifests. Prints every problem as path:line:col: error: message, or 'ok'."};
   app.name("r3dm-edit validate");
@@ -35,30 +42,36 @@ int validate(int argc, char** argv) {
   std::string dataset;
   bool outside = false;
   app.add_option("MANIFEST", files, "manifest files (.toml or .xml)")->required();
-  app.add_option("--dataset", dataset, "also check that each edit touches this dataset");
+  app.add_option("--dataset", dataset,
+                 "also resolve each manifest against this dataset, as plan does (default: the manifest's 'dataset')");
   app.add_flag("--allow-outside-paths", outside, "allow model and GeoJSON files outside the manifest's folder");
   if (int rc = parse(app, argc, argv); rc >= 0) return rc;
-  std::optional<DatasetInfo> info;
-  if (!dataset.empty()) {
-    auto ds = Dataset::open(dataset);
-    if (!ds.ok()) {
-      std::fprintf(stderr, "r3dm-edit validate: error: %s\n", ds.status().message().c_str());
-      return exit_code::kRuntime;
-    }
-    info = ds->info;
-  }
+  if (!dataset.empty())
+    if (int rc = check_dataset("validate", dataset); rc >= 0) return rc;
   bool failed = false;
   for (const std::string& f : files) {
     Diagnostics d;
     Manifest m;
     const bool ok = load_manifest(f, ValidateOptions{outside}, d, m);
-    if (ok && info) check_coverage(m, *info, d);
+    // With a dataset (--dataset or the manifest's own key), the same resolve as plan: the same
+    // "wholly outside" errors and "partly outside" warnings.
+    if (const std::string ds = ok ? dataset_for(m, dataset) : ""; !ds.empty()) {
+      if (dataset.empty() && !Dataset::open(ds).ok()) {
+        // The manifest's own dataset may not be made yet: the manifest alone is still checked.
+        if (!quiet())
+          std::fprintf(stderr, "%s: warning: its dataset %s does not open (%s); checked without it\n", f.c_str(),
+                     ds.c_str(), Dataset::open(ds).status().message().c_str());
+      } else {
+        detail("validate: %s against %s\n", f.c_str(), ds.c_str());
+        resolve(m, ds, d);
+      }
+    }
     std::fputs(d.render().c_str(), stderr);
     if (d.has_errors()) {
       failed = true;
       std::fprintf(stderr, "%s: %zu error(s), %zu warning(s)\n", f.c_str(), d.error_count(), d.warning_count());
     } else {
-      std::printf("%s: ok (%zu edit(s)%s)\n", f.c_str(), m.edits.size(),
+      say("%s: ok (%zu edit(s)%s)\n", f.c_str(), m.edits.size(),
                   d.warning_count() ? (", " + std::to_string(d.warning_count()) + " warning(s)").c_str() : "");
     }
   }
@@ -148,13 +161,6 @@ int schema(int argc, char** argv) {
   return exit_code::kOk;
 }
 
-// The dataset a manifest is planned against: --dataset, else the manifest's own 'dataset' key.
-std::string dataset_for(const Manifest& m, const std::string& given) {
-  if (!given.empty()) return given;
-  if (m.dataset.empty()) return "";
-  return (fs::path(m.path).parent_path() / m.dataset).lexically_normal().string();
-}
-
 // Loads and validates a manifest and resolves it against its dataset, printing diagnostics;
 // -1 with the plan set, or the exit status.
 int load_and_resolve(const char* command, const std::string& file, const std::string& dataset, bool outside,
@@ -170,6 +176,8 @@ int load_and_resolve(const char* command, const std::string& file, const std::st
     std::fprintf(stderr, "r3dm-edit %s: no dataset: pass --dataset DIR or set 'dataset' in %s\n", command, file.c_str());
     return exit_code::kUsage;
   }
+  if (int rc = check_dataset(command, ds); rc >= 0) return rc;
+  detail("%s: %s against %s\n", command, file.c_str(), ds.c_str());
   plan = resolve(m, ds, d);
   std::fputs(d.render().c_str(), stderr);
   return plan ? -1 : exit_code::kFailed;
@@ -198,12 +206,11 @@ int build(int argc, char** argv) {
   app.name("r3dm-edit build");
   std::string file, dataset, out;
   int jobs = int(std::max(1u, std::thread::hardware_concurrency()));
-  bool quiet = false, outside = false;
+  bool outside = false;
   app.add_option("MANIFEST", file, "manifest file (.toml or .xml)")->required();
   app.add_option("--dataset", dataset, "source dataset (default: the manifest's 'dataset')");
   app.add_option("--out", out, "output dataset folder (replaced if it is a previous build output)")->required();
   app.add_option("-j,--jobs", jobs, "worker threads (the output is identical for any value)")->check(CLI::Range(1, 256));
-  app.add_flag("-q,--quiet", quiet, "no progress output");
   app.add_flag("--allow-outside-paths", outside, "as for validate");
   if (int rc = parse(app, argc, argv); rc >= 0) return rc;
   std::optional<Plan> p;
@@ -211,7 +218,7 @@ int build(int argc, char** argv) {
   BuildOptions o;
   o.out = out;
   o.jobs = jobs;
-  ProgressPrinter progress(quiet);
+  ProgressPrinter progress;
   o.progress = progress.fn();
   // Test hook: end the process abruptly after N rewritten files, as a kill would.
   if (const char* n = std::getenv("R3DM_TEST_ABORT_AFTER_FILES")) {
@@ -226,10 +233,10 @@ int build(int argc, char** argv) {
     std::fprintf(stderr, "r3dm-edit build: error: %s\n", r.status().message().c_str());
     return exit_code::kRuntime;
   }
-  std::printf("build: %zu file(s) rewritten, %zu linked, %zu copied; tiles rewritten per level:", r->files_rewritten,
+  say("build: %zu file(s) rewritten, %zu linked, %zu copied; tiles rewritten per level:", r->files_rewritten,
               r->files_linked, r->files_copied);
-  for (const auto& [lv, n] : r->tiles_per_level) std::printf(" %d:%zu", lv, n);
-  std::printf("; %zu vertices moved, %zu triangles added; %.2f s\nthe edited dataset is in %s\n", r->vertices_moved,
+  for (const auto& [lv, n] : r->tiles_per_level) say(" %d:%zu", lv, n);
+  say("; %zu vertices moved, %zu triangles added; %.2f s\nthe edited dataset is in %s\n", r->vertices_moved,
               r->triangles_added, r->seconds, fs::absolute(out).string().c_str());
   return exit_code::kOk;
 }
@@ -248,16 +255,14 @@ struct AreaArgs {
     app.add_option("--crs", crs, "CRS of --bbox or a WKT footprint (default: the dataset's)");
   }
   // -1 with the selected chains, or an exit status.
-  int run(std::optional<Dataset>& ds, std::vector<TileChain>& chains) {
+  int run(const char* command, std::optional<Dataset>& ds, std::vector<TileChain>& chains) {
     if (bbox.empty() && footprint.empty()) {
-      std::fprintf(stderr, "give --bbox or --footprint\n");
+      std::fprintf(stderr, "r3dm-edit %s: give --bbox or --footprint\n", command);
       return exit_code::kUsage;
     }
+    if (int rc = check_dataset(command, dataset); rc >= 0) return rc;
     auto d = Dataset::open(dataset);
-    if (!d.ok()) {
-      std::fprintf(stderr, "error: %s\n", d.status().message().c_str());
-      return exit_code::kRuntime;
-    }
+    if (!d.ok()) return exit_code::kRuntime;
     Diagnostics diags;
     std::vector<PlanPolygon> area;
     if (!selection_area(bbox, footprint, crs, d->info, area, diags)) {
@@ -283,7 +288,7 @@ int select(int argc, char** argv) {
   if (int rc = parse(app, argc, argv); rc >= 0) return rc;
   std::optional<Dataset> ds;
   std::vector<TileChain> chains;
-  if (int rc = a.run(ds, chains); rc >= 0) return rc;
+  if (int rc = a.run("select", ds, chains); rc >= 0) return rc;
   std::fputs((json ? chains_json(chains) : chains_text(chains)).c_str(), stdout);
   return exit_code::kOk;
 }
@@ -299,7 +304,7 @@ int extract(int argc, char** argv) {
   if (int rc = parse(app, argc, argv); rc >= 0) return rc;
   std::optional<Dataset> ds;
   std::vector<TileChain> chains;
-  if (int rc = a.run(ds, chains); rc >= 0) return rc;
+  if (int rc = a.run("extract", ds, chains); rc >= 0) return rc;
   std::vector<TileKey> leaves;
   for (const TileChain& c : chains) leaves.push_back(c.leaf);
   auto r = r3dm::extract(*ds, leaves, out);
@@ -307,7 +312,7 @@ int extract(int argc, char** argv) {
     std::fprintf(stderr, "r3dm-edit extract: error: %s\n", r.status().message().c_str());
     return exit_code::kRuntime;
   }
-  std::printf("extract: %zu tile(s), %zu triangles to %s\norigin = [%.3f, %.3f, %.3f]   (file coordinates + origin = dataset "
+  say("extract: %zu tile(s), %zu triangles to %s\norigin = [%.3f, %.3f, %.3f]   (file coordinates + origin = dataset "
               "coordinates; give it to the patch edit as 'origin')\n",
               r->tiles, r->triangles, out.c_str(), r->origin[0], r->origin[1], r->origin[2]);
   return exit_code::kOk;

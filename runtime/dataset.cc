@@ -280,6 +280,17 @@ Result<Dataset> Dataset::open(const fs::path& root) {
   std::error_code ec;
   if (!fs::is_directory(root, ec))
     return Status::error(root.string() + ": not a directory (expected an R3DM dataset folder)");
+  if (!fs::exists(root / "dataset.xml", ec)) {
+    // A folder inside a dataset (a level, a column), or one holding a dataset: name the dataset.
+    std::string guess;
+    for (fs::path p = fs::absolute(root, ec).lexically_normal(); guess.empty() && p.has_relative_path();
+         p = p.parent_path())
+      if (fs::exists(p / "dataset.xml", ec)) guess = p.string();
+    for (fs::directory_iterator it(root, ec), end; guess.empty() && !ec && it != end; it.increment(ec))
+      if (fs::exists(it->path() / "dataset.xml", ec)) guess = it->path().string();
+    return Status::error(root.string() + ": not an R3DM dataset (no dataset.xml)" +
+                         (guess.empty() ? std::string() : " \u2014 did you mean " + guess + "?"));
+  }
   auto info = read_dataset_info(root / "dataset.xml");
   if (!info.ok()) return info.status();
   return Dataset{root, std::move(*info)};

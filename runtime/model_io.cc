@@ -6,12 +6,14 @@
 #include <filesystem>
 
 #include "runtime/fsutil.h"
+#include "runtime/gltf_io.h"
 
 namespace r3dm {
 
 Result<osg::ref_ptr<osg::Node>> read_model(const std::string& path) {
   std::error_code ec;
   if (!std::filesystem::is_regular_file(path, ec)) return Status::error(path + ": model file not found");
+  if (is_gltf_path(path)) return read_gltf(path);  // tinygltf, not osgDB (runtime/gltf_io.h)
   // OSG's OBJ reader turns models from y-up to z-up by itself; r3dm-edit reads them as written
   // and applies the manifest's up_axis instead, so one rule holds for every format.
   const std::string ext = lowercase_extension(path);

@@ -8,6 +8,7 @@
 #include <fstream>
 
 #include "runtime/dataset.h"
+#include "runtime/crs_name.h"
 #include "runtime/inspect.h"
 #include "runtime/synth/height_source.h"
 #include "runtime/synth/synth.h"
@@ -223,7 +224,9 @@ TEST(SynthReal, AutzenFeetWithNodataAndOrtho) {
   synth_real(dem, test::shared_data("autzen/autzen_ortho_clip_1ft.tif"), "autzen", r);
   // EPSG:2994 is in international feet: the dataset is the same projection in metres.
   EXPECT_NE(r.info.hcs.find("LENGTHUNIT[\"metre\",1"), std::string::npos);
-  EXPECT_EQ(r.info.hcs.find("foot"), std::string::npos);
+  EXPECT_EQ(r.info.hcs.find("LENGTHUNIT[\"foot\""), std::string::npos);
+  // ... and its name says so, and where it came from.
+  EXPECT_EQ(crs_display_name(r.info.hcs), "NAD83(HARN) / Oregon GIC Lambert (metre, converted from EPSG:2994 in foot)");
   // 394 x 188 cells of 3 ft = 360 m x 172 m; coordinates are feet * 0.3048.
   EXPECT_NEAR(r.info.extent.min[0], std::floor(636000 * 0.3048 / 64) * 64, 64.0);
   EXPECT_GE(r.levels.at(15).tiles, 6u * 3u);

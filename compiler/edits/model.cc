@@ -11,7 +11,8 @@ namespace r3dm {
 namespace {
 
 // Model formats read through osgDB plugins packaged with Debian's OpenSceneGraph.
-const std::vector<std::string> kModelFormats = {".osgb", ".osgt", ".osg", ".ive", ".obj", ".3ds", ".flt", ".dae", ".ply", ".stl"};
+// glTF 2.0 (.gltf, .glb) is read with tinygltf (runtime/gltf_io.h).
+const std::vector<std::string> kModelFormats = {".osgb", ".osgt", ".osg", ".ive", ".obj", ".3ds", ".flt", ".dae", ".ply", ".stl", ".gltf", ".glb"};
 
 void lower(const SNode& t, ValidateContext& ctx, Edit& e) {
   ModelEdit& m = e.model;
@@ -44,7 +45,7 @@ void lower(const SNode& t, ValidateContext& ctx, Edit& e) {
     if (s->is_number()) m.scale = {s->number, s->number, s->number};
     else if (s->items.size() == 3) m.scale = {s->items[0].number, s->items[1].number, s->items[2].number};
   }
-  m.up_axis = ctx.string(t, "up_axis", "z");
+  m.up_axis = ctx.string(t, "up_axis", lowercase_extension(m.source_text).starts_with(".gl") ? "y" : "z");
   m.anchor = ctx.string(t, "anchor", "origin");
   if (const SNode* c = t.get("clear_footprint")) {
     if (c->type == SNode::Type::kBool && c->boolean) {
@@ -93,14 +94,14 @@ const EditKind& model_kind() {
   static const EditKind k = [] {
     EditKind kind{"model", "insert a 3-D model at a georeferenced position", {"edit (model)", common_edit_keys()}, lower};
     auto& keys = kind.table.keys;
-    keys.push_back({"source", KeyType::kPath, true, "model file: .osgb .osgt .osg .ive .obj .3ds .flt .dae .ply .stl"});
+    keys.push_back({"source", KeyType::kPath, true, "model file: .osgb .osgt .osg .ive .obj .3ds .flt .dae .ply .stl .gltf .glb"});
     keys.push_back({"position", KeyType::kPosition, true, "[x, y, z] in the manifest CRS; z may be \"terrain\""});
     keys.push_back({"z_offset", KeyType::kLength, false, "added to z (useful with z = \"terrain\")"});
     keys.push_back({"heading", KeyType::kNumber, false, "degrees clockwise from grid north"});
     keys.push_back({"pitch", KeyType::kNumber, false, "degrees, nose up positive (rotation about the model's x axis)", {}, -90.0, 90.0});
     keys.push_back({"roll", KeyType::kNumber, false, "degrees, right side down positive (rotation about the model's y axis)", {}, -180.0, 180.0});
     keys.push_back({"scale", KeyType::kScale, false, "a number or [sx, sy, sz] (default 1)"});
-    keys.push_back({"up_axis", KeyType::kChoice, false, "z (default) or y (OBJ/glTF-style models)", {"z", "y"}});
+    keys.push_back({"up_axis", KeyType::kChoice, false, "z or y (OBJ/glTF-style models); default z, y for .gltf and .glb", {"z", "y"}});
     keys.push_back({"anchor", KeyType::kChoice, false, "origin (default) or base-center of the model's bounding box", {"origin", "base-center"}});
     keys.push_back({"min_level", KeyType::kInteger, false, "coarsest level that still shows the model (default: automatic)", {}, 0.0, 30.0});
     keys.push_back({"clear_footprint", KeyType::kBoolOrTable, false, "flatten the terrain under the model first", {}, -INFINITY, INFINITY, &clear_footprint_decl()});

@@ -22,6 +22,11 @@ class HeightSource {
   // The dataset's horizontal and vertical CRS.
   virtual std::string hcs() const = 0;
   virtual std::string vcs() const = 0;
+  // The source's own horizontal unit: metres per unit and its name ("metre", "foot", ...), and
+  // the source CRS as "EPSG:2994 (name)" when synth converted it to metres ("" otherwise).
+  virtual double unit_to_metre() const { return 1.0; }
+  virtual std::string unit_name() const { return "metre"; }
+  virtual std::string source_crs() const { return ""; }
   // An albedo hint (RGB 0..1) for the generated texture, where the source has one.
   virtual bool albedo(double, double, std::array<double, 3>&) const { return false; }
 };

@@ -8,6 +8,7 @@
 #include <mutex>
 #include <vector>
 
+#include "runtime/crs_name.h"
 #include "runtime/synth/height_source.h"
 
 namespace r3dm {
@@ -67,6 +68,9 @@ class RasterSource final : public HeightSource {
   double resolution() const override { return std::fabs(g_.gt[1]) * g_.to_m; }
   std::string hcs() const override { return hcs_; }
   std::string vcs() const override { return vcs_; }
+  double unit_to_metre() const override { return g_.to_m; }
+  std::string unit_name() const override { return unit_; }
+  std::string source_crs() const override { return source_crs_; }
 
   float z(int x, int y) const { return data_[size_t(y) * size_t(g_.w) + size_t(x)]; }
 
@@ -74,24 +78,44 @@ class RasterSource final : public HeightSource {
   double zscale_ = 1;
   std::vector<float> data_;
   std::array<double, 4> extent_{};
-  std::string hcs_, vcs_;
+  std::string hcs_, vcs_, unit_ = "metre", source_crs_;
 };
 
 // The raster's CRS in metres: its EPSG code where it already is metric, else WKT of the same
-// CRS with the linear unit changed to metre (false easting/northing converted).
-Result<std::string> metric_crs(const OGRSpatialReference* srs, double& to_m, const std::string& path) {
+// CRS with the linear unit changed to metre (false easting/northing converted), renamed so that
+// its name says so: "NAD83(HARN) / Oregon GIC Lambert (metre, converted from EPSG:2994 in foot)".
+Result<std::string> metric_crs(const OGRSpatialReference* srs, double& to_m, std::string& unit, std::string& source,
+                               const std::string& path) {
   if (!srs || srs->IsEmpty()) return Status::error(path + ": raster has no CRS; assign one with gdal_edit.py -a_srs");
   if (!srs->IsProjected())
     return Status::error(path + ": raster CRS is not projected; reproject with gdalwarp -t_srs to a metric projected CRS");
   OGRSpatialReference s(*srs);
   s.SetAxisMappingStrategy(OAMS_TRADITIONAL_GIS_ORDER);
-  to_m = s.GetLinearUnits();
+  const char* unit_name = nullptr;
+  to_m = s.GetLinearUnits(&unit_name);
+  if (unit_name) unit = unit_name;
   const char* auth = s.GetAuthorityName(nullptr);
   const char* code = s.GetAuthorityCode(nullptr);
   if (to_m == 1.0 && auth && code && std::string(auth) == "EPSG") return std::string("EPSG:") + code;
-  if (to_m != 1.0 && s.SetLinearUnitsAndUpdateParameters(SRS_UL_METER, 1.0) != OGRERR_NONE)
-    return Status::error(path + ": cannot express the raster CRS in metres");
+  const std::string src_code = auth && code ? std::string(auth) + ":" + code : "";
   char* wkt = nullptr;
+  if (to_m != 1.0) {
+    const char* src_opts[] = {"FORMAT=WKT2_2019", "MULTILINE=NO", nullptr};
+    if (s.exportToWkt(&wkt, src_opts) == OGRERR_NONE) source = crs_display_name(wkt);
+    CPLFree(wkt);
+    wkt = nullptr;
+    if (s.SetLinearUnitsAndUpdateParameters(SRS_UL_METER, 1.0) != OGRERR_NONE)
+      return Status::error(path + ": cannot express the raster CRS in metres");
+    std::string name = s.GetName() ? s.GetName() : "";
+    // Drop the old unit from the name: "... Lambert (ft)" -> "... Lambert".
+    if (const size_t p = name.rfind(" ("); p != std::string::npos && name.back() == ')') {
+      std::string u = name.substr(p + 2, name.size() - p - 3);
+      std::transform(u.begin(), u.end(), u.begin(), [](unsigned char c) { return char(std::tolower(c)); });
+      if (u.find("ft") != std::string::npos || u.find("foot") != std::string::npos || u.find("feet") != std::string::npos)
+        name.erase(p);
+    }
+    s.SetProjCS((name + " (metre, converted from " + (src_code.empty() ? source : src_code) + " in " + unit + ")").c_str());
+  }
   const char* opts[] = {"FORMAT=WKT2_2019", "MULTILINE=NO", nullptr};
   if (s.exportToWkt(&wkt, opts) != OGRERR_NONE) return Status::error(path + ": cannot export CRS");
   std::string out = wkt;
@@ -111,7 +135,7 @@ Result<std::unique_ptr<HeightSource>> open_raster_source(const std::string& path
     return Status::error(path + ": raster has no geotransform");
   if (g.gt[2] != 0 || g.gt[4] != 0 || g.gt[1] <= 0 || g.gt[5] >= 0)
     return Status::error(path + ": raster must be north-up without rotation; fix with gdalwarp");
-  auto crs = metric_crs(ds->GetSpatialRef(), g.to_m, path);
+  auto crs = metric_crs(ds->GetSpatialRef(), g.to_m, src->unit_, src->source_crs_, path);
   if (!crs.ok()) return crs.status();
   src->hcs_ = *crs;
   g.w = ds->GetRasterXSize();

@@ -4,6 +4,7 @@
 #include <atomic>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <mutex>
 #include <set>
 #include <thread>
@@ -11,8 +12,10 @@
 
 #include "runtime/dataset.h"
 #include "runtime/fsutil.h"
+#include "runtime/root_file.h"
 #include "runtime/kernels/height_grid.h"
 #include "runtime/kernels/tin.h"
+#include "runtime/synth/fill_nodata.h"
 #include "runtime/synth/height_source.h"
 #include "runtime/synth/texture.h"
 #include "runtime/tile_io.h"
@@ -51,6 +54,19 @@ Status check_options(const SynthOptions& o) {
     if (!(e[2] > e[0] && e[3] > e[1])) return Status::error("--extent needs xmin < xmax and ymin < ymax");
   }
   return {};
+}
+
+// "x 1.0..2.0, y 3.0..4.0 m" and, for a source in another unit, the same in that unit.
+std::string describe_extent(const std::array<double, 4>& e, const HeightSource& src) {
+  char buf[256];
+  std::snprintf(buf, sizeof buf, "x %.1f..%.1f, y %.1f..%.1f m", e[0], e[2], e[1], e[3]);
+  std::string s = buf;
+  if (const double u = src.unit_to_metre(); u != 1.0) {
+    std::snprintf(buf, sizeof buf, " (x %.1f..%.1f, y %.1f..%.1f %s, the raster's own unit)", e[0] / u, e[2] / u, e[1] / u,
+                  e[3] / u, src.unit_name().c_str());
+    s += buf;
+  }
+  return s;
 }
 
 // The (n+1)^2 samples of one tile from its level's grid.
@@ -209,7 +225,9 @@ Result<SynthSummary> synth(const SynthOptions& o) {
     ext = {std::max(ext[0], (*o.extent)[0]), std::max(ext[1], (*o.extent)[1]),
            std::min(ext[2], (*o.extent)[2]), std::min(ext[3], (*o.extent)[3])};
     if (!(ext[2] > ext[0] && ext[3] > ext[1]))
-      return Status::error("--extent does not overlap the data of " + (o.dem.empty() ? std::string("the procedural terrain") : o.dem));
+      return Status::error("--extent (metres, in the dataset CRS) does not overlap the data of " +
+                           (o.dem.empty() ? std::string("the procedural terrain") : o.dem) + ", which covers " +
+                           describe_extent(source->extent(), *source));
   }
   std::unique_ptr<OrthoSource> ortho;
   if (!o.ortho.empty()) {
@@ -263,8 +281,12 @@ Result<SynthSummary> synth(const SynthOptions& o) {
         for (int i = 0; i <= n && !any; ++i) any = !std::isnan(leaf.grid.at(tx * n + i, ty * n + j));
       if (any) leaf.tiles.insert({o.leaf_level, tx, ty});
     }
-  if (leaf.tiles.empty() || !fill_nodata(leaf.grid))
-    return Status::error("no valid height inside the extent: nothing to synthesize");
+  if (leaf.tiles.empty()) return Status::error("no valid height inside the extent: nothing to synthesize");
+  size_t samples = 0, missing = 0;  // over the n x n own samples of each existing leaf tile
+  for (const TileKey& k : leaf.tiles)
+    for (int j = 0; j < n; ++j)
+      for (int i = 0; i < n; ++i) ++samples, missing += std::isnan(leaf.grid.at(k.x * n + i, k.y * n + j));
+  if (auto filled = gdal_fill_nodata(leaf.grid); !filled.ok()) return filled.status();
   c.zmin = *std::min_element(leaf.grid.z.begin(), leaf.grid.z.end());
   c.zmax = *std::max_element(leaf.grid.z.begin(), leaf.grid.z.end());
 
@@ -295,7 +317,7 @@ Result<SynthSummary> synth(const SynthOptions& o) {
     for (const TileKey& k : lv.tiles)
       x0 = std::min(x0, k.x), y0 = std::min(y0, k.y), x1 = std::max(x1, k.x), y1 = std::max(y1, k.y);
     lv.grid = downsample(fine.grid, x0 * n, y0 * n, int((x1 - x0 + 1) * n + 1), int((y1 - y0 + 1) * n + 1));
-    fill_nodata(lv.grid);
+    if (auto filled = gdal_fill_nodata(lv.grid); !filled.ok()) return filled.status();
     levels.push_back(std::move(lv));
   }
   info.roots.assign(levels.back().tiles.begin(), levels.back().tiles.end());
@@ -354,11 +376,15 @@ Result<SynthSummary> synth(const SynthOptions& o) {
   }
   info.extent = world;
   if (Status s = write_dataset_info(c.staging / "dataset.xml", info); !s.ok()) return s;
+  if (Status s = write_root_file(c.staging, info); !s.ok()) return s;
   sum.bytes = tree_size(c.staging);
   if (Status s = publish(c.staging, o.out, o.force); !s.ok()) return s;
   sum.max_tin_error = info.tin_error * d_leaf;
   sum.hcs = info.hcs;
   sum.vcs = info.vcs;
+  sum.source_crs = source->source_crs();
+  if (!sum.source_crs.empty()) sum.source_unit = source->unit_name();
+  sum.nodata_filled = samples ? double(missing) / double(samples) : 0;
   sum.extent = {world.min[0], world.min[1], world.min[2], world.max[0], world.max[1], world.max[2]};
   sum.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return sum;

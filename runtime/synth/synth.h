@@ -41,6 +41,8 @@ struct SynthSummary {
   double max_tin_error = 0;        // bound used at the leaf level, metres
   double seconds = 0;
   std::string hcs, vcs;
+  std::string source_crs, source_unit;  // the raster's CRS and unit where synth converted it to metres
+  double nodata_filled = 0;        // fraction of the finest level's samples filled (GDALFillNodata)
   std::array<double, 6> extent{};  // xmin ymin zmin xmax ymax zmax
 };
 
