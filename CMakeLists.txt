@@ -55,6 +55,8 @@ add_executable(r3dm-edit ${R3DM_CLI_SOURCES})
 target_link_libraries(r3dm-edit PRIVATE r3dm_core CLI11::CLI11)
 target_compile_options(r3dm-edit PRIVATE ${R3DM_WARNINGS})
 
+include(cmake/install.cmake)
+
 enable_testing()
 add_subdirectory(tests)
 add_subdirectory(bench)

@@ -48,7 +48,7 @@ int completion(int argc, char** argv) {
 
 void usage(FILE* f) {
   std::fprintf(f,
-               "usage: r3dm-edit [-q|-v] COMMAND [options]   (r3dm-edit COMMAND --help for its options)\n\n"
+               "Usage: r3dm-edit [-q|-v] COMMAND [options]   (r3dm-edit COMMAND --help for its options)\n\n"
                "commands:\n");
   for (const auto& c : kCommands) std::fprintf(f, "  %-10s %s\n", c.name, c.summary);
   std::fprintf(f,

@@ -7,9 +7,10 @@ target_link_libraries(r3dm_tests PRIVATE r3dm_core GTest::gtest GTest::gmock GTe
 target_compile_options(r3dm_tests PRIVATE ${R3DM_WARNINGS})
 target_compile_definitions(r3dm_tests PRIVATE
   R3DM_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
+  R3DM_BINARY_DIR="${CMAKE_BINARY_DIR}"
   R3DM_SHARED_DATA="${CMAKE_SOURCE_DIR}/../shared/data"
   R3DM_CLI="$<TARGET_FILE:r3dm-edit>")
-add_dependencies(r3dm_tests r3dm-edit)
+add_dependencies(r3dm_tests r3dm-edit r3dm_completion)
 include(GoogleTest)
 gtest_discover_tests(r3dm_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 
