@@ -66,7 +66,7 @@ int validate(int argc, char** argv) {
         resolve(m, ds, d);
       }
     }
-    std::fputs(d.render().c_str(), stderr);
+    std::fputs(rendered(d).c_str(), stderr);
     if (d.has_errors()) {
       failed = true;
       std::fprintf(stderr, "%s: %zu error(s), %zu warning(s)\n", f.c_str(), d.error_count(), d.warning_count());
@@ -94,7 +94,7 @@ int fmt(int argc, char** argv) {
   Manifest m;
   SyntaxTree tree;
   if (!load_manifest(file, ValidateOptions{outside}, d, m, &tree)) {
-    std::fputs(d.render().c_str(), stderr);
+    std::fputs(rendered(d).c_str(), stderr);
     std::fprintf(stderr, "r3dm-edit fmt: %s has errors; fix them first\n", file.c_str());
     return exit_code::kFailed;
   }
@@ -168,7 +168,7 @@ int load_and_resolve(const char* command, const std::string& file, const std::st
   Diagnostics d;
   Manifest m;
   if (!load_manifest(file, ValidateOptions{outside}, d, m)) {
-    std::fputs(d.render().c_str(), stderr);
+    std::fputs(rendered(d).c_str(), stderr);
     return exit_code::kFailed;
   }
   const std::string ds = dataset_for(m, dataset);
@@ -179,7 +179,7 @@ int load_and_resolve(const char* command, const std::string& file, const std::st
   if (int rc = check_dataset(command, ds); rc >= 0) return rc;
   detail("%s: %s against %s\n", command, file.c_str(), ds.c_str());
   plan = resolve(m, ds, d);
-  std::fputs(d.render().c_str(), stderr);
+  std::fputs(rendered(d).c_str(), stderr);
   return plan ? -1 : exit_code::kFailed;
 }
 
@@ -266,7 +266,7 @@ struct AreaArgs {
     Diagnostics diags;
     std::vector<PlanPolygon> area;
     if (!selection_area(bbox, footprint, crs, d->info, area, diags)) {
-      std::fputs(diags.render().c_str(), stderr);
+      std::fputs(rendered(diags).c_str(), stderr);
       return exit_code::kFailed;
     }
     chains = select_tiles(*d, area);

@@ -28,6 +28,21 @@ void detail(const char* format, ...) {
   va_end(ap);
 }
 
+std::string rendered(const Diagnostics& d) {
+  if (!quiet()) return d.render();
+  Diagnostics errors;
+  bool keep = false;
+  for (const Diagnostic& x : d.all()) {
+    if (x.severity != Severity::kNote) keep = x.severity == Severity::kError;
+    if (!keep) continue;
+    if (x.severity == Severity::kError)
+      errors.error(x.loc, x.message);
+    else
+      errors.note(x.loc, x.message);
+  }
+  return errors.render();
+}
+
 namespace {
 
 // OSG's plugins report on stdout and stderr at every level (e.g. osgdb_obj's "Obj unable to

@@ -3,6 +3,8 @@
 // whether progress is drawn as a bar (--progress, or a terminal on stderr).
 #include <string>
 
+#include "compiler/diagnostics.h"
+
 namespace r3dm::cli {
 
 struct Output {
@@ -19,6 +21,9 @@ inline bool verbose() { return output().verbosity >= 2; }
 void say(const char* format, ...) __attribute__((format(printf, 1, 2)));
 // printf to stderr with -v only.
 void detail(const char* format, ...) __attribute__((format(printf, 1, 2)));
+
+// The diagnostics to print: all of them, or with -q the errors only (with their notes).
+std::string rendered(const Diagnostics& d);
 
 // Routes OSG's notices (osg::notify) through detail(): shown with -v as "osg: ...", hidden
 // otherwise. Call once at start-up; OSG_NOTIFY_LEVEL still sets what OSG emits at all.

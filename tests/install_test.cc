@@ -24,8 +24,9 @@ std::string text_of(const fs::path& f) {
 
 // What bash completes for the words of `line` (the last word being completed).
 std::string complete(const fs::path& script, const std::string& line) {
-  const std::string cmd = "bash -c 'source \"" + script.string() + "\"; COMP_WORDS=(" + line +
-                          "); COMP_CWORD=$((${#COMP_WORDS[@]} - 1)); _r3dm_edit; echo \"${COMPREPLY[*]}\"'";
+  const std::string cmd =
+      "bash -c 'source \"" + script.string() + "\"; COMP_WORDS=(" + line +
+      "); COMP_CWORD=$((${#COMP_WORDS[@]} - 1)); _r3dm_edit; echo \"${COMPREPLY[*]}\"'";
   std::string out;
   EXPECT_EQ(test::run(cmd, &out), 0) << out;
   while (!out.empty() && out.back() == '\n') out.pop_back();
@@ -35,13 +36,19 @@ std::string complete(const fs::path& script, const std::string& line) {
 TEST(Install, IntoATemporaryPrefixAndRun) {
   const fs::path prefix = test::temp_dir("install") / "usr";
   std::string out;
-  ASSERT_EQ(test::run("cmake --install '" + kBuild + "' --prefix '" + prefix.string() + "'", &out), 0) << out;
+  ASSERT_EQ(test::run("cmake --install '" + kBuild + "' --prefix '" + prefix.string() + "'", &out),
+            0)
+      << out;
   const fs::path bin = prefix / "bin/r3dm-edit";
   ASSERT_TRUE(fs::is_regular_file(bin)) << out;
   ASSERT_EQ(test::run(bin.string() + " --version", &out), 0) << out;
   EXPECT_EQ(out.rfind("r3dm-edit 0.", 0), 0u) << out;
   const fs::path ds = prefix.parent_path() / "ds";
-  ASSERT_EQ(test::run(bin.string() + " -q synth --out '" + ds.string() + "' --levels 2 --extent 536832 6475008 536960 6475136", &out), 0) << out;
+  ASSERT_EQ(test::run(bin.string() + " -q synth --out '" + ds.string() +
+                          "' --levels 2 --extent 536832 6475008 536960 6475136",
+                      &out),
+            0)
+      << out;
   EXPECT_EQ(out, "");
   EXPECT_EQ(test::run(bin.string() + " -q inspect --check '" + ds.string() + "'", &out), 0) << out;
 
@@ -53,7 +60,8 @@ TEST(Install, IntoATemporaryPrefixAndRun) {
   EXPECT_EQ(complete(completion, "r3dm-edit view --vie"), "--viewer");
 
   const fs::path man = prefix / "share/man/man1/r3dm-edit.1";
-  ASSERT_TRUE(fs::is_regular_file(man)) << "no man page: is help2man installed? (./dev installs it)";
+  ASSERT_TRUE(fs::is_regular_file(man))
+      << "no man page: is help2man installed? (./dev installs it)";
   const std::string page = text_of(man);
   EXPECT_NE(page.find(".TH R3DM-EDIT \"1\""), std::string::npos) << page.substr(0, 300);
   EXPECT_NE(page.find("snapshot"), std::string::npos);
@@ -63,8 +71,8 @@ TEST(Install, IntoATemporaryPrefixAndRun) {
 TEST(Install, DebianPackageDeclaresItsRuntimeDependencies) {
   const fs::path dir = test::temp_dir("cpack");
   std::string out;
-  ASSERT_EQ(test::run("cd '" + dir.string() + "' && cpack -G DEB --config '" + kBuild + "/CPackConfig.cmake' -B '" +
-                          dir.string() + "'",
+  ASSERT_EQ(test::run("cd '" + dir.string() + "' && cpack -G DEB --config '" + kBuild +
+                          "/CPackConfig.cmake' -B '" + dir.string() + "'",
                       &out),
             0)
       << out;
