@@ -27,6 +27,10 @@ Status write_root_file(const std::filesystem::path& dataset_dir, const DatasetIn
     plod->setRange(0, 0.0f, FLT_MAX);
     root->addChild(plod.get());
   }
+  // A previous root.osgb may be a hard link into a source dataset (build links untouched files
+  // into its staging folder): unlink it rather than write through it.
+  std::error_code ec;
+  std::filesystem::remove(dataset_dir / kRootFileName, ec);
   return write_node(*root, dataset_dir / kRootFileName);
 }
 

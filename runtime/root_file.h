@@ -13,7 +13,8 @@ inline constexpr const char* kRootFileName = "root.osgb";
 // tile of `info` (in info.roots order), each loading that tile's file, named relative to the
 // dataset folder ("L/X/map_L_X_Y.ext") over the range [0, FLT_MAX), with the tile's bounding
 // sphere (its square, z from info.extent) as centre and radius. No database path is stored:
-// osgDB takes root.osgb's folder when it reads it, so the dataset can be moved.
+// osgDB takes root.osgb's folder when it reads it, so the dataset can be moved. An existing
+// root.osgb is unlinked first, never written through (it may be a hard link into another dataset).
 Status write_root_file(const std::filesystem::path& dataset_dir, const DatasetInfo& info);
 
 }  // namespace r3dm
