@@ -138,11 +138,12 @@ struct Reader {
     const size_t elem = size_t(csize) * size_t(n);
     stride = bv.byteStride ? bv.byteStride : elem;
     if (a.count == 0) return fail("empty accessor");
-    const size_t start = bv.byteOffset + a.byteOffset;
-    const size_t need = stride * (a.count - 1) + elem;
-    if (bv.byteOffset + bv.byteLength > data.size() || a.byteOffset > bv.byteLength ||
-        need > bv.byteLength - a.byteOffset || stride < elem || a.count > data.size())
+    // Every comparison without overflow: the sizes come from the file.
+    if (bv.byteOffset > data.size() || bv.byteLength > data.size() - bv.byteOffset ||
+        a.byteOffset > bv.byteLength || stride < elem || stride > data.size() ||
+        a.count > data.size() || stride * (a.count - 1) + elem > bv.byteLength - a.byteOffset)
       return fail("accessor data lies outside its buffer");
+    const size_t start = bv.byteOffset + a.byteOffset;
     base = data.data() + start;
     return true;
   }

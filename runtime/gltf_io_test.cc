@@ -224,6 +224,17 @@ TEST(Gltf, BadIndicesAndTruncatedFilesAreErrorsNamingTheFile) {
   EXPECT_NE(n.status().message().find("bad.glb: index 9 is out of range (4 vertices)"),
             std::string::npos)
       << n.status().message();
+  // Positions said to be 9 (the view holds 4): refused before any read past the view.
+  std::string longer = bytes_of(f);
+  const std::string from = R"("count":4,"type":"VEC3","min")";
+  ASSERT_NE(longer.find(from), std::string::npos);
+  longer.replace(longer.find(from), from.size(), R"("count":9,"type":"VEC3","min")");
+  std::ofstream(dir / "long.glb", std::ios::binary) << longer;
+  auto l = read_gltf((dir / "long.glb").string());
+  ASSERT_FALSE(l.ok());
+  EXPECT_NE(l.status().message().find("long.glb: accessor data lies outside its buffer"),
+            std::string::npos)
+      << l.status().message();
   std::ofstream(dir / "cut.glb", std::ios::binary) << bytes.substr(0, 40);
   auto c = read_gltf((dir / "cut.glb").string());
   ASSERT_FALSE(c.ok());
