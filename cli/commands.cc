@@ -209,7 +209,7 @@ int demo(int argc, char** argv) {
   app.add_option("-j,--jobs", jobs, "worker threads");
   if (int rc = parse(app, argc, argv); rc >= 0) return rc;
   const fs::path dataset = fs::path(work) / "dataset", edited = fs::path(work) / "edited";
-  std::printf("== 1. synth: the procedural sample dataset\n");
+  say("== 1. synth: the procedural sample dataset\n");
   SynthOptions o;
   o.out = dataset;
   o.force = true;
@@ -228,10 +228,10 @@ int demo(int argc, char** argv) {
     std::fprintf(stderr, "demo: the synthesized dataset fails inspect --check\n");
     return exit_code::kFailed;
   }
-  std::printf("\n== 2. inspect --check\n");
-  std::fputs(format_report(*r, dataset).c_str(), stdout);
-  std::printf("check: ok\n");
-  std::printf("\n== 3. validate, plan, build %s\n", manifest.c_str());
+  say("\n== 2. inspect --check\n");
+  say("%s", format_report(*r, dataset).c_str());
+  say("check: ok\n");
+  say("\n== 3. validate, plan, build %s\n", manifest.c_str());
   std::string jobs_text = std::to_string(jobs);
   std::vector<std::string> v_args = {"validate", manifest, "--dataset", dataset.string()};
   std::vector<std::string> p_args = {"plan", manifest, "--dataset", dataset.string()};
@@ -250,8 +250,8 @@ int demo(int argc, char** argv) {
     return exit_code::kRuntime;
   }
   print_problems(*e);
-  std::printf("\n== 4. inspect --check of the edited dataset: %s\n", e->problems.empty() ? "ok" : "FAILED");
-  std::printf("\nThe sample dataset is in %s\nThe edited dataset is in %s\nView it with: r3dm-edit view %s\n",
+  say("\n== 4. inspect --check of the edited dataset: %s\n", e->problems.empty() ? "ok" : "FAILED");
+  say("\nThe sample dataset is in %s\nThe edited dataset is in %s\nView it with: r3dm-edit view %s\n",
               fs::absolute(dataset).string().c_str(), fs::absolute(edited).string().c_str(),
               fs::absolute(edited).string().c_str());
   return e->problems.empty() ? exit_code::kOk : exit_code::kFailed;

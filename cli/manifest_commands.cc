@@ -56,11 +56,11 @@ int validate(int argc, char** argv) {
     // With a dataset (--dataset or the manifest's own key), the same resolve as plan: the same
     // "wholly outside" errors and "partly outside" warnings.
     if (const std::string ds = ok ? dataset_for(m, dataset) : ""; !ds.empty()) {
-      if (dataset.empty() && !Dataset::open(ds).ok()) {
+      if (auto opened = Dataset::open(ds); dataset.empty() && !opened.ok()) {
         // The manifest's own dataset may not be made yet: the manifest alone is still checked.
         if (!quiet())
-          std::fprintf(stderr, "%s: warning: its dataset %s does not open (%s); checked without it\n", f.c_str(),
-                     ds.c_str(), Dataset::open(ds).status().message().c_str());
+          std::fprintf(stderr, "%s: warning: its dataset does not open (%s); checked without it\n", f.c_str(),
+                       opened.status().message().c_str());
       } else {
         detail("validate: %s against %s\n", f.c_str(), ds.c_str());
         resolve(m, ds, d);
@@ -72,7 +72,7 @@ int validate(int argc, char** argv) {
       std::fprintf(stderr, "%s: %zu error(s), %zu warning(s)\n", f.c_str(), d.error_count(), d.warning_count());
     } else {
       say("%s: ok (%zu edit(s)%s)\n", f.c_str(), m.edits.size(),
-                  d.warning_count() ? (", " + std::to_string(d.warning_count()) + " warning(s)").c_str() : "");
+          d.warning_count() ? (", " + std::to_string(d.warning_count()) + " warning(s)").c_str() : "");
     }
   }
   return failed ? exit_code::kFailed : exit_code::kOk;

@@ -171,6 +171,13 @@ TEST_F(CliConventions, ValidateUsesTheManifestsDatasetAndWarnsAsPlanDoes) {
   EXPECT_NE(out.find("ok (1 edit(s), 1 warning(s))"), std::string::npos) << out;
   EXPECT_EQ(run2("validate " + q(dir() / "far.toml"), out, err, dir()), 1);
   EXPECT_NE(err.find("lies wholly outside the dataset"), std::string::npos) << err;
+  // A dataset named by the key that is not made yet: the manifest alone is checked, with a warning.
+  std::ofstream(dir() / "later.toml")
+      << "schema_version = 1\ncrs = \"EPSG:3006+5613\"\ndataset = \"not-yet\"\n\n[[edit]]\n"
+         "id = \"far\"\nkind = \"offset\"\ndz = 1.0\n\n[edit.footprint]\npolygon = "
+         "[[100.0, 100.0], [200.0, 100.0], [200.0, 200.0]]\n";
+  EXPECT_EQ(run2("validate " + q(dir() / "later.toml"), out, err, dir()), 0) << err;
+  EXPECT_NE(err.find("warning: its dataset does not open"), std::string::npos) << err;
   // --dataset still wins over the key.
   EXPECT_EQ(run2("validate " + q(dir() / "far.toml") + " --dataset " + q(dir() / "nowhere"), out,
                  err, dir()),
