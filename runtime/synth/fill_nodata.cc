@@ -10,7 +10,7 @@
 
 namespace r3dm {
 
-Result<size_t> gdal_fill_nodata(HeightGrid& g) {
+Result<size_t> gdal_fill_nodata(HeightGrid& g, double max_search) {
   const size_t n = size_t(g.width) * size_t(g.height);
   size_t missing = 0;
   for (float v : g.z) missing += std::isnan(v);
@@ -31,7 +31,7 @@ Result<size_t> gdal_fill_nodata(HeightGrid& g) {
       mb->RasterIO(GF_Write, 0, 0, g.width, g.height, mask.data(), g.width, g.height, GDT_Byte, 0,
                    0) != CE_None)
     return Status::error("GDAL cannot fill the nodata grid");
-  const double search = double(std::max(g.width, g.height));
+  const double search = std::min(max_search, double(std::max(g.width, g.height)));
   if (GDALFillNodata(zb, mb, search, 0, 2, nullptr, nullptr, nullptr) != CE_None)
     return Status::error(std::string("GDALFillNodata failed: ") + CPLGetLastErrorMsg());
   if (zb->RasterIO(GF_Read, 0, 0, g.width, g.height, g.z.data(), g.width, g.height, GDT_Float32, 0,

@@ -9,9 +9,10 @@
 
 namespace r3dm {
 
-// Replaces every NaN of `g` (search distance: the whole grid; anything GDAL leaves falls back
-// to the ring fill of kernels/height_grid.h). Returns how many samples were filled; an error
-// when the grid holds no valid sample or GDAL fails.
-Result<size_t> gdal_fill_nodata(HeightGrid& g);
+// Replaces every NaN of `g`: GDAL interpolates each one from the valid samples within
+// `max_search` samples (its cost grows with that distance); anything farther falls back to the
+// ring fill of kernels/height_grid.h. Returns how many samples were NaN; an error when the grid
+// holds no valid sample or GDAL fails.
+Result<size_t> gdal_fill_nodata(HeightGrid& g, double max_search);
 
 }  // namespace r3dm

@@ -35,7 +35,7 @@ double roughness(const HeightGrid& g, int hole0, int hole1) {
 
 TEST(FillNodata, GdalFillIsSmootherThanTheRingFillAndCountsTheHole) {
   HeightGrid gdal = holed(128, 40, 88), ring = gdal;
-  auto filled = gdal_fill_nodata(gdal);
+  auto filled = gdal_fill_nodata(gdal, 64);
   ASSERT_TRUE(filled.ok()) << filled.status().message();
   EXPECT_EQ(*filled, size_t(48 * 48));
   for (float v : gdal.z) ASSERT_FALSE(std::isnan(v));
@@ -54,13 +54,21 @@ TEST(FillNodata, GdalFillIsSmootherThanTheRingFillAndCountsTheHole) {
                                   << r_ring;
 }
 
+TEST(FillNodata, BeyondTheSearchDistanceTheRingFillFinishes) {
+  HeightGrid g = holed(128, 20, 108);  // the hole's centre is 44 samples from the data
+  auto filled = gdal_fill_nodata(g, 8);
+  ASSERT_TRUE(filled.ok());
+  EXPECT_EQ(*filled, size_t(88 * 88));
+  for (float v : g.z) ASSERT_FALSE(std::isnan(v));
+}
+
 TEST(FillNodata, NothingToFillAndNothingToFillFrom) {
   HeightGrid full = holed(16, 0, 0);
-  auto none = gdal_fill_nodata(full);
+  auto none = gdal_fill_nodata(full, 64);
   ASSERT_TRUE(none.ok());
   EXPECT_EQ(*none, 0u);
   HeightGrid empty = holed(16, 0, 16);
-  EXPECT_FALSE(gdal_fill_nodata(empty).ok());
+  EXPECT_FALSE(gdal_fill_nodata(empty, 64).ok());
 }
 
 }  // namespace

@@ -286,7 +286,9 @@ Result<SynthSummary> synth(const SynthOptions& o) {
   for (const TileKey& k : leaf.tiles)
     for (int j = 0; j < n; ++j)
       for (int i = 0; i < n; ++i) ++samples, missing += std::isnan(leaf.grid.at(k.x * n + i, k.y * n + j));
-  if (auto filled = gdal_fill_nodata(leaf.grid); !filled.ok()) return filled.status();
+  // Every nodata sample of an existing tile lies within n * sqrt(2) samples of a valid one of the
+  // same tile, so a search of 2n reaches them all; beyond it (outside the tiles) the ring fill.
+  if (auto filled = gdal_fill_nodata(leaf.grid, 2.0 * n); !filled.ok()) return filled.status();
   c.zmin = *std::min_element(leaf.grid.z.begin(), leaf.grid.z.end());
   c.zmax = *std::max_element(leaf.grid.z.begin(), leaf.grid.z.end());
 
@@ -317,7 +319,7 @@ Result<SynthSummary> synth(const SynthOptions& o) {
     for (const TileKey& k : lv.tiles)
       x0 = std::min(x0, k.x), y0 = std::min(y0, k.y), x1 = std::max(x1, k.x), y1 = std::max(y1, k.y);
     lv.grid = downsample(fine.grid, x0 * n, y0 * n, int((x1 - x0 + 1) * n + 1), int((y1 - y0 + 1) * n + 1));
-    if (auto filled = gdal_fill_nodata(lv.grid); !filled.ok()) return filled.status();
+    if (auto filled = gdal_fill_nodata(lv.grid, 2.0 * n); !filled.ok()) return filled.status();
     levels.push_back(std::move(lv));
   }
   info.roots.assign(levels.back().tiles.begin(), levels.back().tiles.end());
