@@ -173,13 +173,15 @@ int view(int argc, char** argv) {
   app.add_option("--viewer", viewer, "the viewer program, given root.osgb as its argument");
   if (int rc = parse(app, argc, argv); rc >= 0) return rc;
   if (int rc = check_dataset("view", dir); rc >= 0) return rc;
-  const fs::path root = fs::path(dir) / "root.osgb";
-  if (!fs::is_regular_file(root)) {
-    std::fprintf(stderr,
-                 "r3dm-edit view: %s has no root.osgb (made by an older r3dm-edit); rebuild it, or give osgviewer "
-                 "the root tiles listed by 'r3dm-edit inspect'\n",
-                 dir.c_str());
-    return exit_code::kRuntime;
+  // Datasets made before root.osgb existed: the root tiles themselves, as osgviewer takes them.
+  std::vector<std::string> files;
+  if (const fs::path root = fs::path(dir) / "root.osgb"; fs::is_regular_file(root)) {
+    files.push_back(root.string());
+  } else {
+    auto ds = Dataset::open(dir);
+    for (const TileKey& k : ds->info.roots) files.push_back(ds->file(k).string());
+    say("view: %s has no root.osgb (made by an older r3dm-edit): opening its %zu root tiles\n", dir.c_str(),
+        files.size());
   }
   const std::string program = find_program(viewer);
   if (program.empty()) {
@@ -189,11 +191,13 @@ int view(int argc, char** argv) {
                  viewer.c_str());
     return exit_code::kRuntime;
   }
-  detail("view: %s %s\n", program.c_str(), root.string().c_str());
+  std::string arg0 = viewer;
+  std::vector<char*> args = {arg0.data()};
+  for (std::string& f : files) args.push_back(f.data());
+  args.push_back(nullptr);
+  detail("view: %s %s\n", program.c_str(), files.front().c_str());
   std::fflush(stdout);
-  std::string arg0 = viewer, arg1 = root.string();
-  char* args[] = {arg0.data(), arg1.data(), nullptr};
-  execv(program.c_str(), args);
+  execv(program.c_str(), args.data());
   std::fprintf(stderr, "r3dm-edit view: cannot start %s: %s\n", program.c_str(), std::strerror(errno));
   return exit_code::kRuntime;
 }

@@ -196,6 +196,14 @@ TEST_F(CliConventions, ViewStartsOsgviewerOnRootOsgbOrSaysHowToInstallIt) {
   std::string args;
   std::getline(a, args);
   EXPECT_EQ(args, (ds() / "root.osgb").string());
+  // A dataset without root.osgb (an older one): the root tiles themselves.
+  fs::copy(ds(), dir() / "old", fs::copy_options::recursive);
+  fs::remove(dir() / "old/root.osgb");
+  ASSERT_EQ(test::run("PATH=" + q(bin) + " " + kCli + " view " + q(dir() / "old"), &out), 0) << out;
+  EXPECT_NE(out.find("has no root.osgb"), std::string::npos) << out;
+  std::ifstream b(dir() / "viewer-args.txt");
+  std::getline(b, args);
+  EXPECT_EQ(args, (dir() / "old/13/2097/map_13_2097_25293.osgb").string());
   EXPECT_EQ(test::run("PATH=" + q(dir() / "empty") + " " + kCli + " view " + q(ds()), &out), 3);
   EXPECT_NE(out.find("osgviewer is not installed"), std::string::npos) << out;
   EXPECT_NE(out.find("apt-get install openscenegraph"), std::string::npos) << out;
