@@ -371,24 +371,10 @@ osg::ref_ptr<osg::Node> Reader::node(int index, int depth) {
 
 }  // namespace
 
-Result<osg::ref_ptr<osg::Node>> read_gltf(const std::string& path) {
-  std::error_code ec;
-  if (!fs::is_regular_file(path, ec)) return Status::error(path + ": model file not found");
-  Confine confine{fs::weakly_canonical(fs::absolute(path), ec).parent_path()};
-  tinygltf::TinyGLTF loader;
-  tinygltf::FsCallbacks cb{&tinygltf::FileExists, &tinygltf::ExpandFilePath, &Confine::read,
-                           &tinygltf::WriteWholeFile, &confine};
-  loader.SetFsCallbacks(cb);
-  tinygltf::Model model;
-  std::string err, warn;
-  const bool ok = lowercase_extension(path) == ".glb"
-                      ? loader.LoadBinaryFromFile(&model, &err, &warn, path)
-                      : loader.LoadASCIIFromFile(&model, &err, &warn, path);
-  if (!ok) {
-    while (!err.empty() && err.back() == '\n') err.pop_back();
-    return Status::error(path + ": not a readable glTF 2.0 file" +
-                         (err.empty() ? std::string() : " (" + err + ")"));
-  }
+namespace {
+
+// The default scene (or every root node) of a loaded model as a Group; errors name `path`.
+Result<osg::ref_ptr<osg::Node>> scene_of(const tinygltf::Model& model, const std::string& path) {
   Reader r{model, path, {}, {}, {}, 0};
   std::vector<int> roots;
   if (!model.scenes.empty()) {
@@ -412,6 +398,47 @@ Result<osg::ref_ptr<osg::Node>> read_gltf(const std::string& path) {
   }
   if (root->getNumChildren() == 0) return Status::error(path + ": the glTF scene has no nodes");
   return osg::ref_ptr<osg::Node>(root.get());
+}
+
+}  // namespace
+
+Result<osg::ref_ptr<osg::Node>> read_gltf(const std::string& path) {
+  std::error_code ec;
+  if (!fs::is_regular_file(path, ec)) return Status::error(path + ": model file not found");
+  Confine confine{fs::weakly_canonical(fs::absolute(path), ec).parent_path()};
+  tinygltf::TinyGLTF loader;
+  tinygltf::FsCallbacks cb{&tinygltf::FileExists, &tinygltf::ExpandFilePath, &Confine::read,
+                           &tinygltf::WriteWholeFile, &confine};
+  loader.SetFsCallbacks(cb);
+  tinygltf::Model model;
+  std::string err, warn;
+  const bool ok = lowercase_extension(path) == ".glb"
+                      ? loader.LoadBinaryFromFile(&model, &err, &warn, path)
+                      : loader.LoadASCIIFromFile(&model, &err, &warn, path);
+  if (!ok) {
+    while (!err.empty() && err.back() == '\n') err.pop_back();
+    return Status::error(path + ": not a readable glTF 2.0 file" +
+                         (err.empty() ? std::string() : " (" + err + ")"));
+  }
+  return scene_of(model, path);
+}
+
+Result<osg::ref_ptr<osg::Node>> read_glb_memory(const std::string& bytes, const std::string& name) {
+  Confine nowhere{fs::path("/nonexistent-r3dm-gltf-root")};  // no file outside the bytes is read
+  tinygltf::TinyGLTF loader;
+  tinygltf::FsCallbacks cb{&tinygltf::FileExists, &tinygltf::ExpandFilePath, &Confine::read,
+                           &tinygltf::WriteWholeFile, &nowhere};
+  loader.SetFsCallbacks(cb);
+  tinygltf::Model model;
+  std::string err, warn;
+  if (!loader.LoadBinaryFromMemory(&model, &err, &warn,
+                                   reinterpret_cast<const unsigned char*>(bytes.data()),
+                                   unsigned(std::min<size_t>(bytes.size(), 0xffffffffu)), "")) {
+    while (!err.empty() && err.back() == '\n') err.pop_back();
+    return Status::error(name + ": not a readable glTF 2.0 file" +
+                         (err.empty() ? std::string() : " (" + err + ")"));
+  }
+  return scene_of(model, name);
 }
 
 }  // namespace r3dm

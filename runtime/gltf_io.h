@@ -27,4 +27,8 @@ bool is_gltf_path(const std::string& path);
 // Errors name the file.
 Result<osg::ref_ptr<osg::Node>> read_gltf(const std::string& path);
 
+// The same for GLB bytes in memory (fuzzing, tests); `name` names them in errors. Nothing
+// outside the bytes is read: a buffer or image given by a file URI is an error.
+Result<osg::ref_ptr<osg::Node>> read_glb_memory(const std::string& bytes, const std::string& name);
+
 }  // namespace r3dm

@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cstdlib>
 #include <cstring>
 #include <fstream>
 #include <osg/Geode>
@@ -240,6 +241,33 @@ TEST(Gltf, BadIndicesAndTruncatedFilesAreErrorsNamingTheFile) {
   ASSERT_FALSE(c.ok());
   EXPECT_NE(c.status().message().find("cut.glb: not a readable glTF 2.0 file"), std::string::npos)
       << c.status().message();
+}
+
+TEST(Gltf, GlbFromMemoryReadsNoFiles) {
+  const fs::path dir = test::temp_dir("gltf_memory");
+  const std::string bytes = bytes_of(textured_glb(dir));
+  auto n = read_glb_memory(bytes, "mem.glb");
+  ASSERT_TRUE(n.ok()) << n.status().message();
+  auto b = model_bounds(**n);
+  ASSERT_TRUE(b.ok());
+  EXPECT_NEAR(b->max[0], 12, 1e-6);
+  // The fuzz corpus holds this file: after changing the layout above, refresh it by running
+  // this test once with R3DM_UPDATE_CORPUS=1.
+  const fs::path corpus = fs::path(R3DM_SOURCE_DIR) / "tests/fuzz/corpus/gltf/house.glb";
+  if (std::getenv("R3DM_UPDATE_CORPUS")) std::ofstream(corpus, std::ios::binary) << bytes;
+  EXPECT_EQ(bytes_of(corpus), bytes) << "run this test with R3DM_UPDATE_CORPUS=1";
+  // A GLB whose buffer is an external file: refused, nothing read.
+  uint32_t json_length = 0;
+  std::memcpy(&json_length, bytes.data() + 12, 4);
+  std::string json = bytes.substr(20, json_length);
+  const std::string bin = bytes.substr(20 + json_length + 8);
+  const std::string from = R"("buffers":[{"byteLength":)";
+  json.replace(json.find(from), from.size(), R"("buffers":[{"uri":"/etc/hostname","byteLength":)");
+  auto e = read_glb_memory(glb(json, bin), "ext.glb");
+  ASSERT_FALSE(e.ok());
+  EXPECT_NE(e.status().message().find("not a regular file inside the model's folder"),
+            std::string::npos)
+      << e.status().message();
 }
 
 TEST(Gltf, ManifestAcceptsGlbAndDefaultsUpAxisToY) {
