@@ -14,6 +14,7 @@
 #include <osg/Texture2D>
 
 #include "runtime/fsutil.h"
+#include "runtime/gltf_image.h"
 
 namespace r3dm {
 
@@ -410,6 +411,7 @@ Result<osg::ref_ptr<osg::Node>> read_gltf(const std::string& path) {
   tinygltf::FsCallbacks cb{&tinygltf::FileExists, &tinygltf::ExpandFilePath, &Confine::read,
                            &tinygltf::WriteWholeFile, &confine};
   loader.SetFsCallbacks(cb);
+  loader.SetImageLoader(&gltf_load_image, nullptr);
   tinygltf::Model model;
   std::string err, warn;
   const bool ok = lowercase_extension(path) == ".glb"
@@ -420,6 +422,7 @@ Result<osg::ref_ptr<osg::Node>> read_gltf(const std::string& path) {
     return Status::error(path + ": not a readable glTF 2.0 file" +
                          (err.empty() ? std::string() : " (" + err + ")"));
   }
+  if (std::string e; !gltf_decode_buffer_images(model, e)) return Status::error(path + ": " + e);
   return scene_of(model, path);
 }
 
@@ -429,6 +432,7 @@ Result<osg::ref_ptr<osg::Node>> read_glb_memory(const std::string& bytes, const 
   tinygltf::FsCallbacks cb{&tinygltf::FileExists, &tinygltf::ExpandFilePath, &Confine::read,
                            &tinygltf::WriteWholeFile, &nowhere};
   loader.SetFsCallbacks(cb);
+  loader.SetImageLoader(&gltf_load_image, nullptr);
   tinygltf::Model model;
   std::string err, warn;
   if (!loader.LoadBinaryFromMemory(&model, &err, &warn,
@@ -438,6 +442,7 @@ Result<osg::ref_ptr<osg::Node>> read_glb_memory(const std::string& bytes, const 
     return Status::error(name + ": not a readable glTF 2.0 file" +
                          (err.empty() ? std::string() : " (" + err + ")"));
   }
+  if (std::string e; !gltf_decode_buffer_images(model, e)) return Status::error(name + ": " + e);
   return scene_of(model, name);
 }
 

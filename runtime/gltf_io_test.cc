@@ -270,6 +270,24 @@ TEST(Gltf, GlbFromMemoryReadsNoFiles) {
       << e.status().message();
 }
 
+TEST(Gltf, AnImageViewPastItsBufferIsAnErrorNotAnOverread) {
+  // tinygltf 2.7 would hand stb_image the bytes past the buffer (found by fuzzing).
+  const fs::path dir = test::temp_dir("gltf_image_view");
+  const std::string bytes = bytes_of(textured_glb(dir));
+  uint32_t json_length = 0;
+  std::memcpy(&json_length, bytes.data() + 12, 4);
+  std::string json = bytes.substr(20, json_length);
+  const std::string bin = bytes.substr(20 + json_length + 8);
+  const size_t at = json.rfind("\"byteLength\":", json.find("\"buffers\""));  // the image's view
+  ASSERT_NE(at, std::string::npos);
+  json.insert(at + 13, "9");  // its length times ten and more
+  auto n = read_glb_memory(glb(json, bin), "view.glb");
+  ASSERT_FALSE(n.ok());
+  EXPECT_NE(n.status().message().find("view.glb: image 0 lies outside its buffer"),
+            std::string::npos)
+      << n.status().message();
+}
+
 TEST(Gltf, ManifestAcceptsGlbAndDefaultsUpAxisToY) {
   const fs::path dir = test::temp_dir("gltf_manifest");
   textured_glb(dir);
