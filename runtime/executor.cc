@@ -14,6 +14,7 @@
 #include "runtime/fsutil.h"
 #include "runtime/lock_file.h"
 #include "runtime/output_dir.h"
+#include "runtime/root_file.h"
 #include "runtime/safe_write.h"
 #include "runtime/sha256.h"
 #include "runtime/source_tree.h"
@@ -166,7 +167,7 @@ Result<BuildSummary> build(const Plan& plan, const BuildOptions& opt) {
   if (Status s = exec::prepare_edits(x); !s.ok()) return s;
   if (Status s = x.leaves_phase(); !s.ok()) return s;
 
-  std::set<std::string> rewritten{"dataset.xml", "r3dm-edit.lock", "r3dm-edit.explain.json"};
+  std::set<std::string> rewritten{"dataset.xml", kRootFileName, "r3dm-edit.lock", "r3dm-edit.explain.json"};
   for (const PlanFile& f : plan.files) {
     rewritten.insert(f.path);
     rewritten.insert(plan.info.descriptor_path(f.key));
@@ -185,6 +186,7 @@ Result<BuildSummary> build(const Plan& plan, const BuildOptions& opt) {
   info.extent.min[2] = levels.zlo;
   info.extent.max[2] = levels.zhi;
   if (Status s = write_dataset_info(x.staging / "dataset.xml", info); !s.ok()) return s;
+  if (Status s = write_root_file(x.staging, info); !s.ok()) return s;  // one root for viewers
   sum.files_linked = links.linked, sum.files_copied = links.copied;
   const std::string lock = lock_file_json(plan, src, x.staging, hashes, records);
   if (Status s = write_file_atomic(x.staging / "r3dm-edit.lock", lock); !s.ok()) return s;

@@ -14,6 +14,7 @@
 
 #include "runtime/dataset.h"
 #include "runtime/fsutil.h"
+#include "runtime/root_file.h"
 #include "runtime/tile_io.h"
 
 namespace r3dm {
@@ -88,12 +89,20 @@ Result<PagerReport> page_like_a_viewer(const fs::path& dataset) {
   osg::ref_ptr<osgDB::ReadFileCallback> before = reg->getReadFileCallback();
   reg->setReadFileCallback(rec.get());
   PagerReport rep;
+  // What a viewer opens: root.osgb (docs/dataset-format.md), else each root tile's file.
   osg::ref_ptr<osg::Group> scene = new osg::Group;
-  for (const TileKey& k : ds->info.roots) {
-    const fs::path f = root / ds->info.file_path(k);
-    osg::ref_ptr<osg::Node> n = osgDB::readRefNodeFile(f.string());
+  std::error_code ec2;
+  if (fs::exists(root / kRootFileName, ec2)) {
+    osg::ref_ptr<osg::Node> n = osgDB::readRefNodeFile((root / kRootFileName).string());
     if (n) scene->addChild(n);
-    else rep.problems.push_back(f.string() + ": the root file does not load");
+    else rep.problems.push_back((root / kRootFileName).string() + ": does not load");
+  } else {
+    for (const TileKey& k : ds->info.roots) {
+      const fs::path f = root / ds->info.file_path(k);
+      osg::ref_ptr<osg::Node> n = osgDB::readRefNodeFile(f.string());
+      if (n) scene->addChild(n);
+      else rep.problems.push_back(f.string() + ": the root file does not load");
+    }
   }
   osg::ref_ptr<osgDB::DatabasePager> pager = osgDB::DatabasePager::create();
   pager->setDoPreCompile(false);  // no graphics context here

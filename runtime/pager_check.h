@@ -14,14 +14,15 @@
 namespace r3dm {
 
 struct PagerReport {
-  size_t files_paged = 0;                 // tile files loaded, roots included
+  size_t files_paged = 0;                 // files loaded: root.osgb and every tile file
   std::set<std::string> transforms;       // names of every MatrixTransform in the paged scene
   std::vector<std::string> opened_outside;  // files osgDB opened outside the dataset folder
   std::vector<std::string> problems;      // links that fail to load, leave or depend on the cwd
   bool ok() const { return opened_outside.empty() && problems.empty(); }
 };
 
-// Pages every root file of dataset.xml to the finest level. Opens the roots by their absolute
+// Pages the dataset from root.osgb (or, without one, every root file of dataset.xml) to the
+// finest level. Opens the roots by their absolute
 // real path, so every link that is written correctly (relative to its file) resolves to an
 // absolute path inside the dataset whatever the working folder; a relative request is a link
 // that would depend on the viewer's working folder. Not thread-safe with other osgDB reads in

@@ -7,9 +7,10 @@ target_link_libraries(r3dm_tests PRIVATE r3dm_core GTest::gtest GTest::gmock GTe
 target_compile_options(r3dm_tests PRIVATE ${R3DM_WARNINGS})
 target_compile_definitions(r3dm_tests PRIVATE
   R3DM_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
+  R3DM_BINARY_DIR="${CMAKE_BINARY_DIR}"
   R3DM_SHARED_DATA="${CMAKE_SOURCE_DIR}/../shared/data"
   R3DM_CLI="$<TARGET_FILE:r3dm-edit>")
-add_dependencies(r3dm_tests r3dm-edit)
+add_dependencies(r3dm_tests r3dm-edit r3dm_completion)
 include(GoogleTest)
 gtest_discover_tests(r3dm_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 
@@ -26,3 +27,15 @@ foreach(target toml xml wkt)
   target_link_libraries(${target}_fuzz_smoke PRIVATE r3dm_core)
   add_test(NAME fuzz_smoke_${target} COMMAND ${target}_fuzz_smoke ${CMAKE_SOURCE_DIR}/tests/fuzz/corpus/${target} 200)
 endforeach()
+
+# The glTF reader (runtime/gltf_io.h), fuzzed through GLB bytes in memory.
+if(R3DM_FUZZ)
+  add_executable(gltf_fuzz ${CMAKE_SOURCE_DIR}/tests/fuzz/gltf_fuzz.cc)
+  target_compile_options(gltf_fuzz PRIVATE -fsanitize=fuzzer,address,undefined)
+  target_link_options(gltf_fuzz PRIVATE -fsanitize=fuzzer,address,undefined)
+  target_link_libraries(gltf_fuzz PRIVATE r3dm_core)
+  set_target_properties(gltf_fuzz PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/fuzz)
+endif()
+add_executable(gltf_fuzz_smoke ${CMAKE_SOURCE_DIR}/tests/fuzz/gltf_fuzz.cc ${CMAKE_SOURCE_DIR}/tests/fuzz/smoke_main.cc)
+target_link_libraries(gltf_fuzz_smoke PRIVATE r3dm_core)
+add_test(NAME fuzz_smoke_gltf COMMAND gltf_fuzz_smoke ${CMAKE_SOURCE_DIR}/tests/fuzz/corpus/gltf 200)

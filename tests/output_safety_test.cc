@@ -66,7 +66,7 @@ TEST(Pager, BuiltOutputPagesOnlyItselfFromAnyFolder) {
   ASSERT_TRUE(r.ok()) << r.status().message();
   EXPECT_TRUE(r->opened_outside.empty()) << r->opened_outside.front();
   EXPECT_TRUE(r->problems.empty()) << r->problems.front();
-  EXPECT_EQ(r->files_paged, 5u);        // 1 root file + 4 level-14 files (leaves live in them)
+  EXPECT_EQ(r->files_paged, 6u);        // root.osgb, 1 root tile file, 4 level-14 files (with the leaves)
   EXPECT_EQ(r->transforms.size(), 21u);  // 1 + 4 + 16 tiles: every level reached
   // inspect --check pages the same way, from another working folder.
   EXPECT_EQ(test::run("cd / && " + kCli + " inspect --check " + (dir / "proj" / "out").string(), &log), 0) << log;
