@@ -2,6 +2,7 @@
 
 #include <cfloat>
 #include <cmath>
+#include <cstdlib>
 #include <osg/Group>
 #include <osg/PagedLOD>
 
@@ -14,8 +15,12 @@ Status write_root_file(const std::filesystem::path& dataset_dir, const DatasetIn
     return Status::error(dataset_dir.string() + ": the dataset has no root tiles");
   osg::ref_ptr<osg::Group> root = new osg::Group;
   root->setName("root");
-  const double zmid = 0.5 * (info.extent.min[2] + info.extent.max[2]);
-  const double dz = info.extent.max[2] - info.extent.min[2];
+  // The extent as dataset.xml holds it (six decimals): the same root.osgb whether the extent was
+  // computed (synth) or read back and recomputed (build), so an unchanged dataset keeps its bytes.
+  auto as_written = [](double v) { return std::strtod(format_fixed(v).c_str(), nullptr); };
+  const double zlo = as_written(info.extent.min[2]), zhi = as_written(info.extent.max[2]);
+  const double zmid = 0.5 * (zlo + zhi);
+  const double dz = zhi - zlo;
   for (const TileKey& k : info.roots) {
     const double s = info.grid.tile_size(k.level);
     osg::ref_ptr<osg::PagedLOD> plod = new osg::PagedLOD;
@@ -27,11 +32,7 @@ Status write_root_file(const std::filesystem::path& dataset_dir, const DatasetIn
     plod->setRange(0, 0.0f, FLT_MAX);
     root->addChild(plod.get());
   }
-  // A previous root.osgb may be a hard link into a source dataset (build links untouched files
-  // into its staging folder): unlink it rather than write through it.
-  std::error_code ec;
-  std::filesystem::remove(dataset_dir / kRootFileName, ec);
-  return write_node(*root, dataset_dir / kRootFileName);
+  return write_node(*root, dataset_dir / kRootFileName);  // a new file renamed into place
 }
 
 }  // namespace r3dm

@@ -142,7 +142,8 @@ TEST_F(Faults, RecoveryIsReported) {
     if (!fs::exists(*dir_ / "rec")) break;  // killed between the renames
   }
   ASSERT_FALSE(fs::exists(*dir_ / "rec")) << "never killed between the renames";
-  ASSERT_EQ(build("b.toml", "rec", &log), 0) << log;
+  // (not -q: recovery is reported unless the user asked for errors only)
+  ASSERT_EQ(test::run("cd '" + dir_->string() + "' && " + kCli + " build b.toml --dataset src --out rec", &log), 0) << log;
   EXPECT_NE(log.find("recovered: "), std::string::npos) << log;
   EXPECT_EQ(sha_tree(*dir_ / "rec"), sha_tree(*dir_ / "ref"));
 }

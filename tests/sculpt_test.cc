@@ -335,6 +335,9 @@ TEST(SculptReal, IgnLidarRoundTripAndSculpt) {
   auto a = test::read_tree(so.out), b = test::read_tree(dir / "same");
   b.erase("r3dm-edit.lock");
   b.erase("r3dm-edit.explain.json");
+  for (const auto& [path, bytes] : a)
+    EXPECT_TRUE(b.count(path) && b[path] == bytes) << path << " differs";
+  for (const auto& [path, bytes] : b) EXPECT_TRUE(a.count(path)) << path << " is new";
   EXPECT_TRUE(a == b) << "extract + patch of the unmodified .flt changed the dataset";
   sculpt(dir / "ign.flt", dir / "bowl.flt", 0, 0, 50, 3);
   run("bowl.flt", dir / "bowl");
