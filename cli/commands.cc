@@ -125,7 +125,7 @@ int inspect(int argc, char** argv) {
   progress.finish();
   if (!r.ok()) {
     std::fprintf(stderr, "r3dm-edit inspect: error: %s\n", r.status().message().c_str());
-    return exit_code::kRuntime;
+    return r.status().input() ? exit_code::kFailed : exit_code::kRuntime;
   }
   if (json) {
     std::fputs(report_json(*r).c_str(), stdout);

@@ -10,6 +10,7 @@
 #include <set>
 #include <sstream>
 
+#include "runtime/crs_name.h"
 #include "runtime/fsutil.h"
 #include "runtime/json.h"
 #include "runtime/pager_check.h"
@@ -252,7 +253,7 @@ Result<InspectReport> inspect(const fs::path& dir, bool check, const ProgressFn&
     w.file(k, entry.name.empty() ? nullptr : &entry, queue);
     ++done;
     if (progress) progress("inspect", done, done + queue.size());
-    if (!check && rep.problems.size() > before) return Status::error(rep.problems.back().file + ": " + rep.problems.back().message);
+    if (!check && rep.problems.size() > before) return Status::input_error(rep.problems.back().file + ": " + rep.problems.back().message);
   }
   if (check) {
     w.cracks();
@@ -266,7 +267,7 @@ std::string format_report(const InspectReport& r, const fs::path& dataset) {
   const DatasetInfo& i = r.info;
   o << "dataset   " << dataset.string() << "\n";
   o << "software  " << i.software << "\n";
-  o << "crs       " << (i.hcs.size() > 60 ? i.hcs.substr(0, 57) + "..." : i.hcs) << (i.vcs.empty() ? "" : " + " + i.vcs) << "\n";
+  o << "crs       " << crs_display_name(i.hcs) << (i.vcs.empty() ? "" : " + " + crs_display_name(i.vcs)) << "\n";
   o << "format    " << i.format << ", leaf level " << i.grid.leaf_level << " (" << format_fixed(i.grid.leaf_size, 1)
     << " m tiles), root level " << i.root_level << ", " << i.roots.size() << " root tile(s)\n";
   o << "extent    x " << format_fixed(i.extent.min[0], 2) << " .. " << format_fixed(i.extent.max[0], 2) << ", y "
