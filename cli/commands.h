@@ -13,6 +13,7 @@ int schema(int argc, char** argv);
 int plan(int argc, char** argv);
 int build(int argc, char** argv);
 int explain(int argc, char** argv);
+int merge(int argc, char** argv);
 int snapshot(int argc, char** argv);
 int select(int argc, char** argv);
 int extract(int argc, char** argv);

@@ -29,6 +29,7 @@ const r3dm::cli::Command kCommands[] = {
     {"plan", "resolve a manifest against a dataset: every edit's tiles, files and nodes at every level", r3dm::cli::plan},
     {"build", "bake a manifest's edits through every level of detail into a new dataset", r3dm::cli::build},
     {"explain", "why a build output's files were rebuilt or kept (incremental builds)", r3dm::cli::explain},
+    {"merge", "join the partial outputs of 'build --shard I/N' into one dataset", r3dm::cli::merge},
     {"select", "the finest tiles under an area, with the file and transform of every level", r3dm::cli::select},
     {"extract", "merge the finest tiles under an area into one file for a modelling tool", r3dm::cli::extract},
     {"snapshot", "a top-down hillshade PNG of one level of a dataset (for before/after reviews)", r3dm::cli::snapshot},

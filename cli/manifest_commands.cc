@@ -199,9 +199,12 @@ int build(int argc, char** argv) {
   std::string file, dataset, out;
   int jobs = int(std::max(1u, std::thread::hardware_concurrency()));
   bool outside = false, no_wait = false, clean = false;
+  std::string shard;
   app.add_option("MANIFEST", file, "manifest file (.toml or .xml)")->required();
   app.add_option("--dataset", dataset, "source dataset (default: the manifest's 'dataset')");
   app.add_flag("--clean", clean, "rebuild every file instead of keeping those whose inputs did not change since the previous build at --out");
+  app.add_option("--shard", shard, "I/N: build share I (1..N) of the output files only, into a partial OUT for 'r3dm-edit merge' "
+                 "(docs/workflows/scale.md)");
   app.add_flag("--no-wait", no_wait, "if another build of --out is running, fail (exit 3) instead of waiting for it");
   app.add_option("--out", out, "output dataset folder (replaced if it is a previous build output)")->required();
   app.add_option("-j,--jobs", jobs, "worker threads (the output is identical for any value)")->check(CLI::Range(1, 256));
@@ -214,6 +217,15 @@ int build(int argc, char** argv) {
   o.jobs = jobs;
   o.wait = !no_wait;
   o.clean = clean;
+  if (!shard.empty()) {
+    int i = 0, n = 0;
+    char tail = 0;
+    if (std::sscanf(shard.c_str(), "%d/%d%c", &i, &n, &tail) != 2 || n < 1 || i < 1 || i > n) {
+      std::fprintf(stderr, "r3dm-edit build: --shard must be I/N with 1 <= I <= N, not '%s'\n", shard.c_str());
+      return exit_code::kUsage;
+    }
+    o.shard_index = i - 1, o.shard_count = n;
+  }
   o.note = [](const std::string& m) {
     if (!quiet()) std::fprintf(stderr, "r3dm-edit build: %s\n", m.c_str());
   };

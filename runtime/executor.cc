@@ -10,6 +10,7 @@
 #include "runtime/exec/executor_state.h"
 #include "runtime/exec/explain.h"
 #include "runtime/exec/incremental.h"
+#include "runtime/exec/shards.h"
 #include "runtime/exec/prepare.h"
 #include "runtime/fsutil.h"
 #include "runtime/lock_file.h"
@@ -91,7 +92,7 @@ struct Levels {
   Status run(int level) {
     std::vector<const PlanFile*> all, jobs;
     for (const PlanFile& f : x.plan.files)
-      if (f.key.level == level) (x.kept.count(f.path) ? all : jobs).push_back(&f);
+      if (f.key.level == level && !x.elsewhere.count(f.path)) (x.kept.count(f.path) ? all : jobs).push_back(&f);
     std::vector<exec::FileResult> results = run_jobs(jobs);
     for (const PlanFile* f : all) {  // the kept ones, after the rebuilt ones: merged in plan order
       jobs.push_back(f);
@@ -161,6 +162,10 @@ Result<BuildSummary> build(const Plan& plan, const BuildOptions& opt) {
   } else {
     x.previous.absent_because = "no previous build";
   }
+  if (opt.shard_count > 0) {
+    for (const auto& [path, s] : exec::assign_shards(plan, opt.shard_count))
+      if (s != opt.shard_index) x.elsewhere.insert(path);
+  }
   if (Status s = x.check_source_files(); !s.ok()) return s;
   const auto inputs = exec::file_inputs(plan, src);
   exec::decide_reuse(x, inputs);
@@ -181,16 +186,20 @@ Result<BuildSummary> build(const Plan& plan, const BuildOptions& opt) {
   Levels levels{x, sum, links, hashes, inputs, records, plan.info.extent.min[2], plan.info.extent.max[2], 0};
   for (int L = plan.info.grid.leaf_level - 1; L >= plan.info.root_level; --L)
     if (Status s = levels.run(L); !s.ok()) return s;
-  sum.files_rewritten = plan.files.size() - sum.files_kept;
+  sum.files_rewritten = plan.files.size() - sum.files_kept - x.elsewhere.size();
   DatasetInfo info = plan.info;
   info.extent.min[2] = levels.zlo;
   info.extent.max[2] = levels.zhi;
   if (Status s = write_dataset_info(x.staging / "dataset.xml", info); !s.ok()) return s;
   if (Status s = write_root_file(x.staging, info); !s.ok()) return s;  // one root for viewers
   sum.files_linked = links.linked, sum.files_copied = links.copied;
-  const std::string lock = lock_file_json(plan, src, x.staging, hashes, records);
-  if (Status s = write_file_atomic(x.staging / "r3dm-edit.lock", lock); !s.ok()) return s;
-  const std::string why = exec::explain_json(plan, inputs, x.previous, x.kept);
+  LockContents lock = lock_contents(plan, src, x.staging, hashes, records);
+  if (opt.shard_count > 0) {
+    lock.shard = LockShard{opt.shard_index, opt.shard_count, {}};
+    for (const PlanFile& f : plan.files) lock.shard->plan_files.push_back(f.path);
+  }
+  if (Status s = write_file_atomic(x.staging / "r3dm-edit.lock", lock_json(lock)); !s.ok()) return s;
+  const std::string why = exec::explain_json(plan, inputs, x.previous, x.kept, x.elsewhere);
   if (Status s = write_file_atomic(x.staging / "r3dm-edit.explain.json", why); !s.ok()) return s;
   if (Status s = (*outdir)->publish(true); !s.ok()) return s;
   sum.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

@@ -32,6 +32,8 @@ std::vector<std::pair<std::string, std::string>> read_pairs(const JsonValue& v) 
   return out;
 }
 
+}  // namespace
+
 FileRecord read_record(const JsonValue& f) {
   FileRecord r;
   FileInputs& in = r.inputs;
@@ -49,8 +51,6 @@ FileRecord read_record(const JsonValue& f) {
   }
   return r;
 }
-
-}  // namespace
 
 void write_records(JsonWriter& j, const std::map<std::string, FileRecord>& files, const std::map<std::string, std::string>& edits) {
   j.key("edits").begin_object();

@@ -31,6 +31,9 @@ struct PreviousBuild {
 // The "files" and "edits" members of a lock file's JSON (written by lock_file_json).
 void write_records(JsonWriter& j, const std::map<std::string, FileRecord>& files, const std::map<std::string, std::string>& edits);
 
+// One file's record as write_records wrote it.
+FileRecord read_record(const JsonValue& f);
+
 // The previous build at `out`, from its lock file. Never an error: a missing, unreadable or
 // foreign lock file means there is no previous build to reuse (absent_because says why).
 PreviousBuild read_previous_build(const std::filesystem::path& out);

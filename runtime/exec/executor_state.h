@@ -58,6 +58,7 @@ struct Executor {
   std::filesystem::path previous_out;  // real path of OUT ("" when there is none)
   PreviousBuild previous;
   std::set<std::string> kept;
+  std::set<std::string> elsewhere;  // plan files another shard builds
   std::optional<std::set<TileKey>> needed_leaves;
 
   // A file of the source by its dataset-relative path; a symbolic link that leads out of the

@@ -91,10 +91,11 @@ std::string edit_change(const std::string& before, const std::string& after) {
 }
 
 std::string explain_json(const Plan& plan, const std::map<std::string, FileInputs>& inputs, const PreviousBuild& prev,
-                         const std::set<std::string>& kept) {
+                         const std::set<std::string>& kept, const std::set<std::string>& elsewhere) {
   JsonWriter j;
   j.begin_object().key("files").begin_object();
   for (const PlanFile& f : plan.files) {
+    if (elsewhere.count(f.path)) continue;
     const FileInputs& in = inputs.at(f.path);
     auto was = prev.files.find(f.path);
     const bool keep = kept.count(f.path) > 0;

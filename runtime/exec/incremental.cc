@@ -21,15 +21,16 @@ bool reads_finest(const PlanEdit& e) { return e.propagate != "direct" || e.kind 
 void decide_reuse(Executor& x, const std::map<std::string, FileInputs>& inputs) {
   x.kept.clear();
   x.needed_leaves.reset();
-  if (!x.previous.present || x.previous_out.empty()) return;
-  for (const PlanFile& f : x.plan.files)
-    if (reusable(x, f, inputs.at(f.path))) x.kept.insert(f.path);
+  if ((!x.previous.present || x.previous_out.empty()) && x.elsewhere.empty()) return;
+  if (x.previous.present && !x.previous_out.empty())
+    for (const PlanFile& f : x.plan.files)
+      if (!x.elsewhere.count(f.path) && reusable(x, f, inputs.at(f.path))) x.kept.insert(f.path);
   const int leaf = x.plan.info.grid.leaf_level;
   std::set<TileKey> need;
   std::set<size_t> finest_edits;
   bool any_patch = false;
   for (const PlanFile& f : x.plan.files) {
-    if (x.kept.count(f.path)) continue;
+    if (x.kept.count(f.path) || x.elsewhere.count(f.path)) continue;
     for (const PlanTile& t : f.tiles) {
       if (t.key.level == leaf) need.insert(t.key);
       for (size_t e : t.edits) {
