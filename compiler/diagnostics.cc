@@ -1,8 +1,9 @@
 #include "compiler/diagnostics.h"
 
 #include <algorithm>
-#include <fstream>
 #include <sstream>
+
+#include "runtime/input_file.h"
 
 namespace r3dm {
 
@@ -70,16 +71,14 @@ std::string Diagnostics::render() const {
 }
 
 std::shared_ptr<const SourceFile> read_source(const std::string& path, std::string* error) {
-  std::ifstream f(path, std::ios::binary);
-  if (!f) {
-    if (error) *error = path + ": cannot read file";
+  auto text = read_input_file(path, InputKind::kManifest);
+  if (!text.ok()) {
+    if (error) *error = text.status().message();
     return nullptr;
   }
-  std::ostringstream s;
-  s << f.rdbuf();
   auto sf = std::make_shared<SourceFile>();
   sf->path = path;
-  sf->text = s.str();
+  sf->text = std::move(*text);
   return sf;
 }
 

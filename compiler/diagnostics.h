@@ -48,7 +48,8 @@ class Diagnostics {
   size_t errors_ = 0, warnings_ = 0;
 };
 
-// Reads a file into a SourceFile; nullptr and an error message if it cannot be read.
+// Reads a manifest into a SourceFile (a regular file within the manifest size limit, see
+// runtime/input_file.h); nullptr and an error message naming the file otherwise.
 std::shared_ptr<const SourceFile> read_source(const std::string& path, std::string* error);
 
 }  // namespace r3dm

@@ -203,7 +203,12 @@ void register_ogr() {
 bool read_geojson(const SNode& t, const std::string& file, ValidateContext& ctx, Footprint& out, bool& geographic) {
   register_ogr();
   const SNode* key = t.get("geojson");
-  std::unique_ptr<GDALDataset> ds(GDALDataset::Open(file.c_str(), GDAL_OF_VECTOR | GDAL_OF_READONLY));
+  // Only the GeoJSON driver: a "GeoJSON" that is really a VRT, a shapefile or a /vsi path must
+  // not make GDAL open other files on the manifest's behalf.
+  static const char* const kDrivers[] = {"GeoJSON", nullptr};
+  CPLErrorReset();
+  std::unique_ptr<GDALDataset> ds(
+      GDALDataset::Open(file.c_str(), GDAL_OF_VECTOR | GDAL_OF_READONLY | GDAL_OF_VERBOSE_ERROR, kDrivers));
   if (!ds || ds->GetLayerCount() < 1) {
     const char* m = CPLGetLastErrorMsg();
     ctx.diags.error(key->loc, "cannot read GeoJSON '" + key->str + "'" + (m && *m ? std::string(": ") + m : std::string()));
@@ -362,7 +367,7 @@ bool read_footprint(const SNode& t, ValidateContext& ctx, Footprint& out) {
     }
     return ok;
   }
-  auto file = ctx.path(t, "geojson", "GeoJSON file");
+  auto file = ctx.path(t, "geojson", "GeoJSON file", InputKind::kGeoJson);
   if (!file) return false;
   out.origin = "geojson:" + gj->str;
   const std::string explicit_crs = out.crs;

@@ -30,12 +30,19 @@ enum class KeyType {
 
 struct TableDecl;
 
+// Bounds of what a map can hold, shared by the key declarations (docs/manifest.md, "Ranges").
+constexpr double kMaxHeight = 1e5;   // |height|, |z|, |dz|, |z_offset| in the manifest's unit
+constexpr double kMaxBand = 1e4;     // blend, margin, simplification error
+constexpr double kMinScale = 1e-4, kMaxScale = 1e4;
+
 struct KeyDecl {
   std::string name;
   KeyType type = KeyType::kString;
   bool required = false;
   std::string doc;                    // one line for the reference and the schemas
   std::vector<std::string> choices;   // kChoice, kHeight
+  // Valid range of numbers (kInteger, kNumber, kLength, the number of kHeight, the z of
+  // kPosition, each factor of kScale); the validator, the schemas and the reference use it.
   double min = -std::numeric_limits<double>::infinity();
   double max = std::numeric_limits<double>::infinity();
   const TableDecl* table = nullptr;   // kTable, kBoolOrTable

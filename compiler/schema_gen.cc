@@ -63,7 +63,9 @@ void key_schema(JsonWriter& j, const KeyDecl& k, const std::string& const_kind) 
       break;
     case KeyType::kHeight:
       j.key("oneOf").begin_array();
-      j.begin_object().key("type").value("number").end_object();
+      j.begin_object().key("type").value("number");
+      number_bounds(j, k);
+      j.end_object();
       j.begin_object();
       enum_of(j, k.choices);
       j.end_object();
@@ -74,16 +76,21 @@ void key_schema(JsonWriter& j, const KeyDecl& k, const std::string& const_kind) 
       j.begin_object().key("type").value("number").end_object();
       j.begin_object().key("type").value("number").end_object();
       j.begin_object().key("oneOf").begin_array();
-      j.begin_object().key("type").value("number").end_object();
+      j.begin_object().key("type").value("number");
+      number_bounds(j, k);
+      j.end_object();
       j.begin_object().key("const").value("terrain").end_object();
       j.end_array().end_object();
       j.end_array().key("minItems").value(3).key("maxItems").value(3);
       break;
     case KeyType::kScale:
       j.key("oneOf").begin_array();
-      j.begin_object().key("type").value("number").key("exclusiveMinimum").value(0).end_object();
+      j.begin_object().key("type").value("number");
+      number_bounds(j, k);
+      j.end_object();
       j.begin_object().key("type").value("array").key("items").begin_object().key("type").value("number");
-      j.key("exclusiveMinimum").value(0).end_object().key("minItems").value(3).key("maxItems").value(3).end_object();
+      number_bounds(j, k);
+      j.end_object().key("minItems").value(3).key("maxItems").value(3).end_object();
       j.end_array();
       break;
     case KeyType::kPoints:
@@ -179,6 +186,31 @@ struct Xsd {
     return name;
   }
 
+  // xs:double, or a named restriction of it when the key declares a range.
+  std::string double_type(const KeyDecl& k) {
+    if (!std::isfinite(k.min) && !std::isfinite(k.max)) return "xs:double";
+    auto num = [](double v) {
+      char b[32];
+      std::snprintf(b, sizeof b, "%g", v);
+      return std::string(b);
+    };
+    std::string name = "double";
+    for (double v : {k.min, k.max}) {
+      std::string t = std::isfinite(v) ? num(v) : "any";
+      for (char& c : t)
+        if (c == '-') c = 'm';
+        else if (c == '+' || c == '.') c = '_';
+      name += "_" + t;
+    }
+    if (types_done.insert(name).second) {
+      types += "  <xs:simpleType name=\"" + name + "\">\n    <xs:restriction base=\"xs:double\">\n";
+      if (std::isfinite(k.min)) types += "      <xs:minInclusive value=\"" + num(k.min) + "\"/>\n";
+      if (std::isfinite(k.max)) types += "      <xs:maxInclusive value=\"" + num(k.max) + "\"/>\n";
+      types += "    </xs:restriction>\n  </xs:simpleType>\n";
+    }
+    return name;
+  }
+
   std::string type_of(const KeyDecl& k) {
     switch (k.type) {
       case KeyType::kString:
@@ -187,16 +219,23 @@ struct Xsd {
       case KeyType::kChoice: return enum_type(k);
       case KeyType::kInteger: return "xs:integer";
       case KeyType::kNumber:
-      case KeyType::kLength: return "xs:double";
+      case KeyType::kLength: return double_type(k);
       case KeyType::kBool: return "xs:boolean";
       case KeyType::kHeight: {
-        const std::string e = enum_type(k), name = "height_" + k.name;
+        const std::string e = enum_type(k), d = double_type(k), name = "height_" + k.name;
         if (types_done.insert(name).second)
-          types += "  <xs:simpleType name=\"" + name + "\">\n    <xs:union memberTypes=\"xs:double " + e + "\"/>\n  </xs:simpleType>\n";
+          types += "  <xs:simpleType name=\"" + name + "\">\n    <xs:union memberTypes=\"" + d + " " + e + "\"/>\n  </xs:simpleType>\n";
         return name;
       }
       case KeyType::kPosition: return "position";
-      case KeyType::kScale: return "scale";
+      case KeyType::kScale: {
+        const std::string d = double_type(k);
+        if (types_done.insert("scale").second)
+          types += "  <xs:simpleType name=\"scale_factors\"><xs:list itemType=\"" + d + "\"/></xs:simpleType>\n"
+                   "  <xs:simpleType name=\"scale\"><xs:restriction base=\"scale_factors\"><xs:minLength value=\"1\"/>"
+                   "<xs:maxLength value=\"3\"/></xs:restriction></xs:simpleType>\n";
+        return "scale";
+      }
       case KeyType::kPoints:
       case KeyType::kRings: return "ring";
       default: return "";
@@ -260,7 +299,6 @@ std::string manifest_xsd() {
   x.out += "  </xs:element>\n";
   x.out += "  <xs:simpleType name=\"numbers\"><xs:list itemType=\"xs:double\"/></xs:simpleType>\n"
            "  <xs:simpleType name=\"pair\"><xs:restriction base=\"numbers\"><xs:length value=\"2\"/></xs:restriction></xs:simpleType>\n"
-           "  <xs:simpleType name=\"scale\"><xs:restriction base=\"numbers\"><xs:minLength value=\"1\"/><xs:maxLength value=\"3\"/></xs:restriction></xs:simpleType>\n"
            "  <xs:simpleType name=\"position\">\n"
            "    <xs:restriction base=\"xs:token\"><xs:pattern value=\"\\S+\\s+\\S+\\s+\\S+\"/></xs:restriction>\n"
            "  </xs:simpleType>\n"

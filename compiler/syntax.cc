@@ -16,6 +16,7 @@ const char* SNode::type_name() const {
     case Type::kInteger: return "an integer";
     case Type::kFloat: return "a number";
     case Type::kBool: return "a boolean";
+    case Type::kDateTime: return "a date-time";
   }
   return "a value";
 }

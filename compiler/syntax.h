@@ -12,7 +12,8 @@
 namespace r3dm {
 
 struct SNode {
-  enum class Type { kTable, kArray, kString, kInteger, kFloat, kBool };
+  // kDateTime: a TOML date or time (str holds its text); no manifest key takes one.
+  enum class Type { kTable, kArray, kString, kInteger, kFloat, kBool, kDateTime };
   Type type = Type::kTable;
   Loc loc;       // where the value starts
   Loc key_loc;   // where the key naming it starts (members of tables); else == loc

@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <sstream>
 
 namespace r3dm {
 
@@ -49,8 +50,12 @@ SNode convert(const toml::node& n, const std::shared_ptr<const SourceFile>& f) {
     s.boolean = *b;
   } else {
     // Dates and times: no manifest key takes them; keep the text so validation can say so.
-    s.type = SNode::Type::kString;
-    s.str = "<date-time>";
+    s.type = SNode::Type::kDateTime;
+    std::ostringstream o;
+    if (const auto* dv = n.as_date()) o << dv->get();
+    else if (const auto* tv = n.as_time()) o << tv->get();
+    else if (const auto* dt = n.as_date_time()) o << dt->get();
+    s.str = o.str();
   }
   return s;
 }
@@ -108,7 +113,15 @@ bool read_toml(std::shared_ptr<const SourceFile> source, SyntaxTree& out, Diagno
     out.root = convert(t, source);
     out.root.loc = out.root.key_loc = Loc{source, 1, 1};
   } catch (const toml::parse_error& e) {
-    diags.error(loc_of(source, e.source()), std::string("TOML syntax: ") + std::string(e.description()));
+    const Loc at = loc_of(source, e.source());
+    std::string what(e.description());
+    // toml++ reads an unclosed string up to the newline and then complains about the newline.
+    const std::string line = source->line_text(at.line);
+    if (what.find("unescaped control characters") != std::string::npos && at.col >= int(line.size()) &&
+        line.find_first_of("\"'") != std::string::npos)
+      what = "unclosed string: the closing quote is missing before the end of the line (a basic or literal "
+             "string must end on the line it starts; use \"\"\" for text over several lines)";
+    diags.error(at, "TOML syntax: " + what);
     return false;
   }
   out.comments = find_comments(source);

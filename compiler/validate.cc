@@ -21,7 +21,7 @@ const TableDecl& defaults_decl() {
   static const TableDecl d{
       "defaults",
       {
-          {"blend", KeyType::kLength, false, "default blend of flatten and offset edits", {}, 0.0},
+          {"blend", KeyType::kLength, false, "default blend of flatten and offset edits", {}, 0.0, kMaxBand},
           {"mode", KeyType::kChoice, false, "default mode of flatten edits", kModes},
           {"propagate", KeyType::kChoice, false, "default propagation of flatten and offset edits", kPropagations},
       }};
@@ -50,6 +50,20 @@ std::string choices_text(const std::vector<std::string>& c) {
   std::string s;
   for (size_t i = 0; i < c.size(); ++i) s += (i ? (i + 1 == c.size() ? " or " : ", ") : "") + ("'" + c[i] + "'");
   return s;
+}
+
+// Text without control characters (bytes below 0x20 and DEL); UTF-8 beyond ASCII is fine.
+bool printable(const std::string& s) {
+  return std::none_of(s.begin(), s.end(), [](char c) { return (unsigned char)c < 0x20 || c == 0x7f; });
+}
+std::string first_control(const std::string& s) {
+  for (char c : s)
+    if ((unsigned char)c < 0x20 || c == 0x7f) {
+      char b[16];
+      std::snprintf(b, sizeof b, "U+%04X", unsigned((unsigned char)c));
+      return b;
+    }
+  return "";
 }
 
 struct Checker {
@@ -119,6 +133,7 @@ struct Checker {
       case KeyType::kString:
       case KeyType::kPath:
         if (!v.is_string()) diags.error(v.loc, what + " must be a string, not " + v.type_name());
+        else if (v.str.find('\0') != std::string::npos) diags.error(v.loc, what + " must not contain a NUL character");
         break;
       case KeyType::kChoice:
         choice(v, k, what);
@@ -137,7 +152,7 @@ struct Checker {
       case KeyType::kHeight:
         if (v.is_string()) choice(v, k, what);
         else if (!v.is_number()) diags.error(v.loc, what + " must be a number or one of " + choices_text(k.choices) + ", not " + v.type_name());
-        else finite_number(v, what);
+        else if (finite_number(v, what)) range(v, k, what);
         break;
       case KeyType::kPosition:
         if (!v.is_array() || v.items.size() != 3) {
@@ -149,16 +164,16 @@ struct Checker {
         if (v.items[2].is_string()) {
           if (v.items[2].str != "terrain")
             diags.error(v.items[2].loc, what + " z must be a number or \"terrain\", not '" + v.items[2].str + "'");
-        } else {
-          finite_number(v.items[2], what + " z");
+        } else if (finite_number(v.items[2], what + " z")) {
+          range(v.items[2], k, what + " z");
         }
         break;
       case KeyType::kScale:
         if (v.is_number()) {
-          if (finite_number(v, what) && v.number <= 0) diags.error(v.loc, what + " must be positive");
+          if (finite_number(v, what)) range(v, k, what);
         } else if (v.is_array() && v.items.size() == 3) {
           for (const SNode& c : v.items)
-            if (finite_number(c, what) && c.number <= 0) diags.error(c.loc, what + " factors must be positive");
+            if (finite_number(c, what + " factors")) range(c, k, what + " factors");
         } else {
           diags.error(v.loc, what + " must be a number or [sx, sy, sz]");
         }
@@ -180,7 +195,10 @@ struct Checker {
         else if (v.type != SNode::Type::kBool) diags.error(v.loc, what + " must be true, false or a table, not " + v.type_name());
         break;
       case KeyType::kId:
-        if (!v.is_string() && v.type != SNode::Type::kInteger) diags.error(v.loc, what + " must be a string or an integer");
+        if (!v.is_string() && v.type != SNode::Type::kInteger)
+          diags.error(v.loc, what + " must be a string or an integer, not " + v.type_name());
+        else if (v.is_string() && !printable(v.str))
+          diags.error(v.loc, what + " must be printable text, without control characters (found " + first_control(v.str) + ")");
         break;
       case KeyType::kEdits:
         break;  // checked edit by edit
@@ -263,7 +281,11 @@ Manifest validate(const SyntaxTree& tree, const ValidateOptions& options, Diagno
     e.kind = ctx.string(t, "kind", "");
     const std::string label = "edit " + (e.id.empty() ? "#" + std::to_string(i + 1) : "'" + e.id + "'");
     if (const SNode* id = t.get("id"); id && id->is_string()) {
-      if (id->str.empty() || id->str.find_first_of(" \t\n/\\:") != std::string::npos)
+      if (id->str.find('\0') != std::string::npos) {
+        // reported with the key's type check
+      } else if (!printable(id->str))
+        diags.error(id->loc, "edit id must be printable text, without control characters (found " + first_control(id->str) + ")");
+      else if (id->str.empty() || id->str.find_first_of(" /\\:") != std::string::npos)
         diags.error(id->loc, "edit id '" + id->str + "' must be non-empty, without spaces, slashes or colons (it names nodes and files)");
       auto [it, fresh] = ids.emplace(id->str, id);
       if (!fresh) {

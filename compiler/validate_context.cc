@@ -3,6 +3,8 @@
 #include <cstdio>
 #include <filesystem>
 
+#include "runtime/input_file.h"
+
 namespace r3dm {
 
 namespace fs = std::filesystem;
@@ -33,11 +35,19 @@ bool ValidateContext::boolean(const SNode& t, const char* key, bool fallback) co
   return v && v->type == SNode::Type::kBool ? v->boolean : fallback;
 }
 
-std::optional<std::string> ValidateContext::path(const SNode& t, const char* key, const char* what) {
+std::filesystem::path ValidateContext::root() const {
+  return real_path(manifest_dir.empty() ? fs::path(".") : fs::path(manifest_dir));
+}
+
+std::optional<std::string> ValidateContext::path(const SNode& t, const char* key, const char* what, InputKind kind) {
   const SNode* v = t.get(key);
   if (!v || !v->is_string()) return std::nullopt;
   if (v->str.empty()) {
     diags.error(v->loc, std::string(what) + " path is empty");
+    return std::nullopt;
+  }
+  if (v->str.find('\0') != std::string::npos) {
+    diags.error(v->loc, std::string(what) + " path contains a NUL character");
     return std::nullopt;
   }
   const fs::path base = fs::absolute(manifest_dir.empty() ? fs::path(".") : fs::path(manifest_dir)).lexically_normal();
@@ -49,14 +59,28 @@ std::optional<std::string> ValidateContext::path(const SNode& t, const char* key
                             "versioned with it) or pass --allow-outside-paths");
     return std::nullopt;
   }
+  const std::string shown = (fs::path(manifest_dir) / v->str).lexically_normal().string();
   std::error_code ec;
   if (!fs::exists(p, ec)) {
-    diags.error(v->loc, std::string(what) + " '" + v->str + "' does not exist (looked for " +
-                            (fs::path(manifest_dir) / v->str).lexically_normal().string() + ")");
+    if (fs::is_symlink(fs::symlink_status(p, ec)))
+      diags.error(v->loc, std::string(what) + " '" + v->str + "' is a symlink to " + fs::read_symlink(p, ec).string() +
+                              ", which does not exist");
+    else
+      diags.error(v->loc, std::string(what) + " '" + v->str + "' does not exist (looked for " + shown + ")");
     return std::nullopt;
   }
-  if (fs::is_directory(p, ec)) {
-    diags.error(v->loc, std::string(what) + " '" + v->str + "' is a folder, not a file");
+  // Containment by real path: a symlink (or a symlinked folder) must not lead outside.
+  const fs::path real = real_path(p);
+  if (!allow_outside_paths && !is_inside(real, root())) {
+    diags.error(v->loc, "'" + std::string(key) + "': " + what + " '" + v->str + "' resolves to " + real.string() +
+                            ", outside the manifest's folder " + root().string() +
+                            " (through a symlink); copy it beside the manifest or pass --allow-outside-paths");
+    return std::nullopt;
+  }
+  if (Status s = check_input_file(p.string(), kind); !s.ok()) {
+    std::string m = s.message();
+    if (m.rfind(p.string() + ": ", 0) == 0) m = m.substr(p.string().size() + 2);
+    diags.error(v->loc, std::string(what) + " '" + v->str + "' " + m);
     return std::nullopt;
   }
   FILE* f = std::fopen(p.c_str(), "rb");

@@ -1,12 +1,14 @@
 #pragma once
 // What edit kinds see while they validate and lower one edit: diagnostics, the manifest's
 // folder, unit and CRS, the defaults table, and typed getters for already type-checked keys.
+#include <filesystem>
 #include <optional>
 #include <string>
 
 #include "compiler/diagnostics.h"
 #include "compiler/manifest.h"
 #include "compiler/syntax.h"
+#include "runtime/input_file.h"
 
 namespace r3dm {
 
@@ -28,9 +30,12 @@ struct ValidateContext {
   double length(const SNode& t, const char* key, double fallback, bool inherit = false) const;
   std::string string(const SNode& t, const char* key, const std::string& fallback, bool inherit = false) const;
   bool boolean(const SNode& t, const char* key, bool fallback) const;
-  // A file named by a kPath key: resolved against the manifest folder, refused when it leaves
-  // the folder (unless allowed), checked readable. nullopt (with an error) otherwise.
-  std::optional<std::string> path(const SNode& t, const char* key, const char* what);
+  // A file named by a kPath key: resolved against the manifest folder, refused when it or its
+  // real path (symlinks followed) leaves the folder (unless allowed), when it is not a regular
+  // file, or when it is over the size limit of `kind`. nullopt (with an error) otherwise.
+  std::optional<std::string> path(const SNode& t, const char* key, const char* what, InputKind kind);
+  // The real path of the manifest's folder: what inputs must stay inside.
+  std::filesystem::path root() const;
 };
 
 // Height keys: a number (metres after units) or a rule.

@@ -57,6 +57,7 @@ std::string toml_scalar(const SNode& v, bool as_float) {
       return s + "]";
     }
     case SNode::Type::kTable: return "{}";
+    case SNode::Type::kDateTime: return v.str;
   }
   return "";
 }
@@ -115,7 +116,8 @@ using tinyxml2::XMLElement;
 
 std::string xml_scalar(const SNode& v, bool as_float) {
   switch (v.type) {
-    case SNode::Type::kString: return v.str;
+    case SNode::Type::kString:
+    case SNode::Type::kDateTime: return v.str;
     case SNode::Type::kBool: return v.boolean ? "true" : "false";
     case SNode::Type::kArray: {
       std::string s;

@@ -25,9 +25,9 @@ const EditKind& flatten_kind() {
     auto& keys = kind.table.keys;
     keys.push_back({"height", KeyType::kHeight, true,
                     "target height in metres, or min/max/mean/median of the finest terrain inside, or plane (fit to the boundary)",
-                    kHeightRules});
+                    kHeightRules, -kMaxHeight, kMaxHeight});
     keys.push_back({"mode", KeyType::kChoice, false, "both (default), cut (only lower) or fill (only raise)", kModes});
-    keys.push_back({"blend", KeyType::kLength, false, "width of the smooth transition band outside the footprint (default 0)", {}, 0.0});
+    keys.push_back({"blend", KeyType::kLength, false, "width of the smooth transition band outside the footprint (default 0)", {}, 0.0, kMaxBand});
     keys.push_back({"propagate", KeyType::kChoice, false, "how coarser levels follow: direct (default), raycast, nearest, linear", kPropagations});
     keys.push_back({"footprint", KeyType::kTable, true, "the area to flatten", {}, -INFINITY, INFINITY, &footprint_decl()});
     return kind;

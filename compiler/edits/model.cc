@@ -22,7 +22,7 @@ void lower(const SNode& t, ValidateContext& ctx, Edit& e) {
       std::string list;
       for (const std::string& f : kModelFormats) list += (list.empty() ? "" : " ") + f;
       ctx.diags.error(s->loc, "model format '" + ext + "' is not read by r3dm-edit; use one of " + list);
-    } else if (auto p = ctx.path(t, "source", "model file")) {
+    } else if (auto p = ctx.path(t, "source", "model file", InputKind::kModel)) {
       m.source = *p;
     }
   }
@@ -71,10 +71,10 @@ const TableDecl& clear_footprint_decl() {
   static const TableDecl d{
       "clear_footprint",
       {
-          {"height", KeyType::kHeight, false, "height to flatten to (default min: the lowest terrain under the model)", kHeightRules},
+          {"height", KeyType::kHeight, false, "height to flatten to (default min: the lowest terrain under the model)", kHeightRules, -kMaxHeight, kMaxHeight},
           {"mode", KeyType::kChoice, false, "both (default), cut or fill", kModes},
-          {"blend", KeyType::kLength, false, "transition band width around the cleared area", {}, 0.0},
-          {"margin", KeyType::kLength, false, "grow the model's footprint by this much before clearing", {}, 0.0},
+          {"blend", KeyType::kLength, false, "transition band width around the cleared area", {}, 0.0, kMaxBand},
+          {"margin", KeyType::kLength, false, "grow the model's footprint by this much before clearing", {}, 0.0, kMaxBand},
       }};
   return d;
 }
@@ -84,7 +84,7 @@ const TableDecl& simplify_decl() {
       "simplify",
       {
           {"ratio", KeyType::kNumber, false, "triangle ratio kept per coarser level (default 0.5)", {}, 0.01, 1.0},
-          {"error", KeyType::kLength, false, "simplification error in metres (default: from each level's resolution)", {}, 0.0},
+          {"error", KeyType::kLength, false, "simplification error in metres (default: from each level's resolution)", {}, 0.0, kMaxBand},
       }};
   return d;
 }
@@ -94,12 +94,12 @@ const EditKind& model_kind() {
     EditKind kind{"model", "insert a 3-D model at a georeferenced position", {"edit (model)", common_edit_keys()}, lower};
     auto& keys = kind.table.keys;
     keys.push_back({"source", KeyType::kPath, true, "model file: .osgb .osgt .osg .ive .obj .3ds .flt .dae .ply .stl"});
-    keys.push_back({"position", KeyType::kPosition, true, "[x, y, z] in the manifest CRS; z may be \"terrain\""});
-    keys.push_back({"z_offset", KeyType::kLength, false, "added to z (useful with z = \"terrain\")"});
-    keys.push_back({"heading", KeyType::kNumber, false, "degrees clockwise from grid north"});
+    keys.push_back({"position", KeyType::kPosition, true, "[x, y, z] in the manifest CRS; z may be \"terrain\"", {}, -kMaxHeight, kMaxHeight});
+    keys.push_back({"z_offset", KeyType::kLength, false, "added to z (useful with z = \"terrain\")", {}, -kMaxHeight, kMaxHeight});
+    keys.push_back({"heading", KeyType::kNumber, false, "degrees clockwise from grid north", {}, -360.0, 360.0});
     keys.push_back({"pitch", KeyType::kNumber, false, "degrees, nose up positive (rotation about the model's x axis)", {}, -90.0, 90.0});
     keys.push_back({"roll", KeyType::kNumber, false, "degrees, right side down positive (rotation about the model's y axis)", {}, -180.0, 180.0});
-    keys.push_back({"scale", KeyType::kScale, false, "a number or [sx, sy, sz] (default 1)"});
+    keys.push_back({"scale", KeyType::kScale, false, "a number or [sx, sy, sz] (default 1)", {}, kMinScale, kMaxScale});
     keys.push_back({"up_axis", KeyType::kChoice, false, "z (default) or y (OBJ/glTF-style models)", {"z", "y"}});
     keys.push_back({"anchor", KeyType::kChoice, false, "origin (default) or base-center of the model's bounding box", {"origin", "base-center"}});
     keys.push_back({"min_level", KeyType::kInteger, false, "coarsest level that still shows the model (default: automatic)", {}, 0.0, 30.0});

@@ -24,8 +24,8 @@ const EditKind& offset_kind() {
   static const EditKind k = [] {
     EditKind kind{"offset", "raise or lower the terrain inside a footprint", {"edit (offset)", common_edit_keys()}, lower};
     auto& keys = kind.table.keys;
-    keys.push_back({"dz", KeyType::kLength, true, "height change in metres (negative lowers)"});
-    keys.push_back({"blend", KeyType::kLength, false, "width of the smooth transition band outside the footprint (default 0)", {}, 0.0});
+    keys.push_back({"dz", KeyType::kLength, true, "height change in metres (negative lowers)", {}, -kMaxHeight, kMaxHeight});
+    keys.push_back({"blend", KeyType::kLength, false, "width of the smooth transition band outside the footprint (default 0)", {}, 0.0, kMaxBand});
     keys.push_back({"propagate", KeyType::kChoice, false, "how coarser levels follow: direct (default), raycast, nearest, linear", kPropagations});
     keys.push_back({"footprint", KeyType::kTable, true, "the area to move", {}, -INFINITY, INFINITY, &footprint_decl()});
     return kind;

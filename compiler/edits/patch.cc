@@ -17,7 +17,7 @@ void lower(const SNode& t, ValidateContext& ctx, Edit& e) {
     const std::string ext = lowercase_extension(s->str);
     if (ext != ".osgt" && ext != ".osgb" && ext != ".flt" && ext != ".obj" && ext != ".ive" && ext != ".osg")
       ctx.diags.error(s->loc, "a patch source is an edited extract: .osgt .osgb .flt .obj .ive or .osg, not '" + ext + "'");
-    else if (auto f = ctx.path(t, "source", "patch file"))
+    else if (auto f = ctx.path(t, "source", "patch file", InputKind::kModel))
       p.source = *f;
   }
   p.propagate = ctx.string(t, "propagate", "raycast");
@@ -35,7 +35,7 @@ const EditKind& patch_kind() {
     EditKind kind{"patch", "a sculpted extract of finest tiles, split back and propagated", {"edit (patch)", common_edit_keys()}, lower};
     auto& keys = kind.table.keys;
     keys.push_back({"source", KeyType::kPath, true, "the edited file made by r3dm-edit extract (.osgt .osgb .flt .obj)"});
-    keys.push_back({"origin", KeyType::kPosition, false, "[x, y, z] that extract printed (default: read from the file)"});
+    keys.push_back({"origin", KeyType::kPosition, false, "[x, y, z] that extract printed (default: read from the file)", {}, -kMaxHeight, kMaxHeight});
     keys.push_back({"propagate", KeyType::kChoice, false, "how coarser levels follow: raycast (default), nearest, linear",
                     {"raycast", "nearest", "linear"}});
     return kind;
