@@ -210,8 +210,12 @@ bool read_geojson(const SNode& t, const std::string& file, ValidateContext& ctx,
   std::unique_ptr<GDALDataset> ds(
       GDALDataset::Open(file.c_str(), GDAL_OF_VECTOR | GDAL_OF_READONLY | GDAL_OF_VERBOSE_ERROR, kDrivers));
   if (!ds || ds->GetLayerCount() < 1) {
-    const char* m = CPLGetLastErrorMsg();
-    ctx.diags.error(key->loc, "cannot read GeoJSON '" + key->str + "'" + (m && *m ? std::string(": ") + m : std::string()));
+    std::string m = CPLGetLastErrorMsg();
+    // GDAL names the file by its absolute path; the manifest's own spelling reads better.
+    for (size_t at; (at = m.find(file)) != std::string::npos;) m.replace(at, file.size(), key->str);
+    if (m.find("not recognized as a supported file format") != std::string::npos)
+      m = "it is not GeoJSON (only GDAL's GeoJSON driver is used for footprints)";
+    ctx.diags.error(key->loc, "cannot read GeoJSON '" + key->str + "'" + (m.empty() ? std::string() : ": " + m));
     return false;
   }
   OGRLayer* layer = ds->GetLayer(0);

@@ -96,6 +96,7 @@ struct Manifest {
   std::string dataset;      // as written, resolved against the manifest folder
   std::string crs;
   std::string units = "m";
+  bool allow_outside_paths = false;  // inputs may resolve outside the manifest's folder
   std::vector<Edit> edits;  // in application order (order, then file position)
 };
 

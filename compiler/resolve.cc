@@ -17,6 +17,7 @@
 #include "compiler/dataset_view.h"
 #include "compiler/region.h"
 #include "runtime/dataset.h"
+#include "runtime/input_file.h"
 #include "runtime/kernels/tin_locator.h"
 #include "runtime/model_io.h"
 #include "runtime/sha256.h"
@@ -38,6 +39,12 @@ std::string loc_text(const Loc& l) {
 
 struct Resolver {
   const Manifest& m;
+  // Files osgDB opens for a model or patch stay in the manifest's folder unless allowed.
+  ModelReadOptions model_options() const {
+    if (m.allow_outside_paths) return {};
+    const fs::path dir = fs::path(m.path).parent_path();
+    return {real_path(dir.empty() ? fs::path(".") : dir)};
+  }
   const Dataset& ds;
   Diagnostics& diags;
   DatasetView view;
@@ -268,7 +275,7 @@ struct Resolver {
     e.kind = "model";
     e.source = loc_text(ed.loc);
     e.model_file = mo.source;
-    auto node = read_model(mo.source);
+    auto node = read_model(mo.source, model_options());
     if (!node.ok()) {
       diags.error(ed.loc, node.status().message());
       return false;
@@ -387,7 +394,7 @@ struct Resolver {
   // finest tiles; every ancestor follows by propagation.
   bool patch_edit(const Edit& ed, std::vector<PlanEdit>& out) {
     const PatchEdit& pa = ed.patch;
-    auto node = read_model(pa.source);
+    auto node = read_model(pa.source, model_options());
     if (!node.ok()) {
       diags.error(ed.loc, node.status().message());
       return false;

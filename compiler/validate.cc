@@ -236,6 +236,7 @@ struct Checker {
 Manifest validate(const SyntaxTree& tree, const ValidateOptions& options, Diagnostics& diags) {
   Manifest m;
   m.path = tree.source ? tree.source->path : "";
+  m.allow_outside_paths = options.allow_outside_paths;
   Checker ck{diags};
   const SNode& root = tree.root;
   ck.table(root, manifest_decl(), "the manifest");

@@ -4,6 +4,7 @@
 #include <filesystem>
 
 #include "runtime/input_file.h"
+#include "runtime/obj_check.h"
 
 namespace r3dm {
 
@@ -90,6 +91,24 @@ std::optional<std::string> ValidateContext::path(const SNode& t, const char* key
   }
   std::fclose(f);
   return p.string();
+}
+
+bool ValidateContext::obj_file(const SNode& key, const std::string& file) {
+  ObjProblem where;
+  const Status s = check_obj_file(file, ObjCheckOptions{allow_outside_paths ? fs::path() : root()}, &where);
+  if (s.ok()) return true;
+  if (where.line == 0) {
+    diags.error(key.loc, s.message());
+    return false;
+  }
+  // Quote the offending line: show the OBJ (or MTL) file by the path the manifest gives it.
+  auto src = std::make_shared<SourceFile>();
+  const fs::path base = fs::absolute(manifest_dir.empty() ? fs::path(".") : fs::path(manifest_dir)).lexically_normal();
+  src->path = (fs::path(manifest_dir) / fs::path(where.file).lexically_relative(base)).lexically_normal().string();
+  if (auto text = read_input_file(where.file, InputKind::kModel); text.ok()) src->text = std::move(*text);
+  diags.error(Loc{src, where.line, where.col}, where.message);
+  diags.note(key.loc, "in '" + key.str + "', named here");
+  return false;
 }
 
 HeightRule height_rule(const SNode& v, double length_factor, double& value) {

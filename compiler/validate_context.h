@@ -34,6 +34,10 @@ struct ValidateContext {
   // real path (symlinks followed) leaves the folder (unless allowed), when it is not a regular
   // file, or when it is over the size limit of `kind`. nullopt (with an error) otherwise.
   std::optional<std::string> path(const SNode& t, const char* key, const char* what, InputKind kind);
+  // For an .obj file named by `key`: its faces, material libraries and textures
+  // (runtime/obj_check.h), each problem reported at its line in the OBJ or MTL file with a note
+  // at the key. False on a problem.
+  bool obj_file(const SNode& key, const std::string& file);
   // The real path of the manifest's folder: what inputs must stay inside.
   std::filesystem::path root() const;
 };

@@ -24,6 +24,7 @@ void lower(const SNode& t, ValidateContext& ctx, Edit& e) {
       ctx.diags.error(s->loc, "model format '" + ext + "' is not read by r3dm-edit; use one of " + list);
     } else if (auto p = ctx.path(t, "source", "model file", InputKind::kModel)) {
       m.source = *p;
+      if (ext == ".obj") ctx.obj_file(*s, *p);
     }
   }
   if (const SNode* p = t.get("position"); p && p->items.size() == 3) {

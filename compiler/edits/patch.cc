@@ -17,8 +17,10 @@ void lower(const SNode& t, ValidateContext& ctx, Edit& e) {
     const std::string ext = lowercase_extension(s->str);
     if (ext != ".osgt" && ext != ".osgb" && ext != ".flt" && ext != ".obj" && ext != ".ive" && ext != ".osg")
       ctx.diags.error(s->loc, "a patch source is an edited extract: .osgt .osgb .flt .obj .ive or .osg, not '" + ext + "'");
-    else if (auto f = ctx.path(t, "source", "patch file", InputKind::kModel))
+    else if (auto f = ctx.path(t, "source", "patch file", InputKind::kModel)) {
       p.source = *f;
+      if (ext == ".obj") ctx.obj_file(*s, *f);
+    }
   }
   p.propagate = ctx.string(t, "propagate", "raycast");
   if (const SNode* o = t.get("origin"); o && o->items.size() == 3) {
