@@ -20,6 +20,7 @@ find_package(Eigen3 REQUIRED NO_MODULE)
 find_package(nanoflann REQUIRED)
 find_package(PROJ REQUIRED CONFIG)
 find_package(GDAL REQUIRED)
+find_package(GEOS 3.8 REQUIRED CONFIG)
 find_package(meshoptimizer REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(GTest REQUIRED)
@@ -46,7 +47,7 @@ target_include_directories(r3dm_core PUBLIC ${CMAKE_SOURCE_DIR})
 target_include_directories(r3dm_core SYSTEM PUBLIC ${OPENSCENEGRAPH_INCLUDE_DIRS})
 target_link_libraries(r3dm_core PUBLIC
   ${OPENSCENEGRAPH_LIBRARIES} tinyxml2::tinyxml2 tomlplusplus::tomlplusplus Eigen3::Eigen
-  nanoflann::nanoflann PROJ::proj GDAL::GDAL meshoptimizer::meshoptimizer Threads::Threads)
+  nanoflann::nanoflann PROJ::proj GDAL::GDAL GEOS::geos_c meshoptimizer::meshoptimizer Threads::Threads)
 target_compile_options(r3dm_core PRIVATE ${R3DM_WARNINGS})
 
 add_executable(r3dm-edit cli/main.cc cli/commands.cc cli/manifest_commands.cc cli/progress.cc)

@@ -7,6 +7,7 @@
 #include <mutex>
 
 #include "compiler/crs.h"
+#include "compiler/ring_check.h"
 #include "compiler/wkt.h"
 
 namespace r3dm {
@@ -59,19 +60,6 @@ struct RawRing {
   const Loc& at(size_t i) const { return i < locs.size() ? locs[i] : where; }
 };
 
-double cross(const Point2& o, const Point2& a, const Point2& b) {
-  return (a[0] - o[0]) * (b[1] - o[1]) - (a[1] - o[1]) * (b[0] - o[0]);
-}
-bool segments_intersect(const Point2& a, const Point2& b, const Point2& c, const Point2& d) {
-  const double d1 = cross(c, d, a), d2 = cross(c, d, b), d3 = cross(a, b, c), d4 = cross(a, b, d);
-  if (((d1 > 0 && d2 < 0) || (d1 < 0 && d2 > 0)) && ((d3 > 0 && d4 < 0) || (d3 < 0 && d4 > 0))) return true;
-  auto on = [](const Point2& p, const Point2& q, const Point2& r) {
-    return std::min(p[0], q[0]) <= r[0] && r[0] <= std::max(p[0], q[0]) && std::min(p[1], q[1]) <= r[1] &&
-           r[1] <= std::max(p[1], q[1]);
-  };
-  return (d1 == 0 && on(c, d, a)) || (d2 == 0 && on(c, d, b)) || (d3 == 0 && on(a, b, c)) || (d4 == 0 && on(a, b, d));
-}
-
 std::string pt(const Point2& p) {
   char b[96];
   std::snprintf(b, sizeof b, "(%.10g %.10g)", p[0], p[1]);
@@ -111,31 +99,24 @@ bool clean_ring(const RawRing& raw, ValidateContext& ctx, bool geographic, Ring&
     return false;
   }
   const size_t n = d.size();
-  for (size_t i = 0; i < n; ++i)
-    for (size_t j = i + 1; j < n; ++j) {
-      if (j == i + 1 || (i == 0 && j == n - 1)) continue;  // adjacent edges share a vertex
-      if (segments_intersect(d[i], d[(i + 1) % n], d[j], d[(j + 1) % n])) {
-        ctx.diags.error(raw.where, raw.label + " crosses itself: edge " + pt(d[i]) + "-" + pt(d[(i + 1) % n]) +
-                                       " intersects edge " + pt(d[j]) + "-" + pt(d[(j + 1) % n]));
-        return false;
-      }
-    }
   double minx = d[0][0], maxx = minx, miny = d[0][1], maxy = miny;
   for (const Point2& p : d) minx = std::min(minx, p[0]), maxx = std::max(maxx, p[0]), miny = std::min(miny, p[1]), maxy = std::max(maxy, p[1]);
   const double scale = std::max(maxx - minx, maxy - miny);
-  if (std::fabs(signed_area(d)) <= 1e-12 * scale * scale || scale == 0) {
+  const bool zero_area = std::fabs(signed_area(d)) <= 1e-12 * scale * scale || scale == 0;
+  if (const RingCrossing c = ring_crossing(d); c.found && (c.has_edges || !zero_area)) {
+    if (c.has_edges)
+      ctx.diags.error(raw.where, raw.label + " crosses itself: edge " + pt(d[c.a]) + "-" + pt(d[(c.a + 1) % n]) +
+                                     " intersects edge " + pt(d[c.b]) + "-" + pt(d[(c.b + 1) % n]));
+    else
+      ctx.diags.error(raw.where, raw.label + " crosses itself near " + pt(c.at) + " (" + c.reason + ")");
+    return false;
+  }
+  if (zero_area) {
     ctx.diags.error(raw.where, raw.label + " has zero area (its points are collinear)");
     return false;
   }
   out = std::move(d);
   return true;
-}
-
-bool rings_cross(const Ring& a, const Ring& b) {
-  for (size_t i = 0; i < a.size(); ++i)
-    for (size_t j = 0; j < b.size(); ++j)
-      if (segments_intersect(a[i], a[(i + 1) % a.size()], b[j], b[(j + 1) % b.size()])) return true;
-  return false;
 }
 
 // Builds one polygon from its raw rings (first = outer); false on error.
@@ -149,7 +130,7 @@ bool make_polygon(const std::vector<RawRing>& rings, ValidateContext& ctx, bool 
   if (signed_area(out.outer) < 0) std::reverse(out.outer.begin(), out.outer.end());
   for (size_t i = 1; i < clean.size(); ++i) {
     Ring h = clean[i];
-    const bool inside = !rings_cross(out.outer, h) && point_in_ring(h[0], out.outer);
+    const bool inside = !rings_meet(out.outer, h) && point_in_ring(h[0], out.outer);
     if (!inside) {
       if (ordered_rings && point_in_ring(out.outer[0], h))
         ctx.diags.error(rings[i].where, rings[0].label + " lies inside " + rings[i].label +
@@ -160,7 +141,7 @@ bool make_polygon(const std::vector<RawRing>& rings, ValidateContext& ctx, bool 
       continue;
     }
     for (size_t j = 1; j < i; ++j)
-      if (rings_cross(h, clean[j]) || point_in_ring(h[0], clean[j]) || point_in_ring(clean[j][0], h)) {
+      if (rings_meet(h, clean[j]) || point_in_ring(h[0], clean[j]) || point_in_ring(clean[j][0], h)) {
         ctx.diags.error(rings[i].where, rings[i].label + " overlaps " + rings[j].label);
         ok = false;
       }

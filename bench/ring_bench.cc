@@ -1,0 +1,91 @@
+// Footprint validity at scale: one ring of N vertices (default 1e6) checked by GEOS
+// (ring_crossing), and the same polygon validated end to end from a GeoJSON file and from an
+// inline TOML polygon (parse + checks). The target is under 5 s for 1e6 vertices.
+//
+//   build/bench/ring_bench [VERTICES]
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+
+#include "compiler/ring_check.h"
+#include "compiler/validate.h"
+
+using namespace r3dm;
+namespace fs = std::filesystem;
+
+namespace {
+
+double seconds_since(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+Ring wavy_ring(size_t n) {
+  Ring r;
+  for (size_t i = 0; i < n; ++i) {
+    const double t = 2 * M_PI * double(i) / double(n);
+    const double radius = 1000 * (1 + 0.2 * std::sin(37 * t));
+    r.push_back({536000 + radius * std::cos(t), 6474000 + radius * std::sin(t)});
+  }
+  return r;
+}
+
+void validate_file(const fs::path& manifest, const char* what) {
+  const auto t0 = std::chrono::steady_clock::now();
+  Diagnostics d;
+  Manifest m;
+  const bool ok = load_manifest(manifest.string(), ValidateOptions{}, d, m);
+  std::printf("%-34s %8.2f s  %s\n", what, seconds_since(t0),
+              ok ? "ok" : d.render().substr(0, 200).c_str());
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  const size_t n = argc > 1 ? size_t(std::atoll(argv[1])) : 1000000;
+  const Ring r = wavy_ring(n);
+  auto t0 = std::chrono::steady_clock::now();
+  const RingCrossing c = ring_crossing(r);
+  std::printf("ring_crossing, %zu vertices        %8.2f s  %s\n", n, seconds_since(t0),
+              c.found ? "crossing" : "simple");
+  Ring bad = r;
+  bad[n / 2] = {536000 + 1500, 6474000};
+  t0 = std::chrono::steady_clock::now();
+  const RingCrossing cb = ring_crossing(bad);
+  std::printf("ring_crossing, one crossing       %8.2f s  %s\n", seconds_since(t0),
+              cb.has_edges ? "edges found" : "?");
+
+  const fs::path dir = fs::temp_directory_path() / "r3dm-ring-bench";
+  fs::create_directories(dir);
+  {
+    std::ofstream g(dir / "big.geojson");
+    g << "{\"type\":\"FeatureCollection\",\"crs\":{\"type\":\"name\",\"properties\":{\"name\":"
+         "\"urn:ogc:def:crs:EPSG::3006\"}},"
+         "\"features\":[{\"type\":\"Feature\",\"properties\":{},\"geometry\":{\"type\":\"Polygon\","
+         "\"coordinates\":[[";
+    char b[64];
+    for (size_t i = 0; i <= n; ++i) {
+      std::snprintf(b, sizeof b, "%s[%.3f,%.3f]", i ? "," : "", r[i % n][0], r[i % n][1]);
+      g << b;
+    }
+    g << "]]}}]}\n";
+    std::ofstream(dir / "geojson.toml")
+        << "schema_version = 1\ncrs = \"EPSG:3006\"\n\n[[edit]]\nid = \"a\"\nkind = "
+           "\"offset\"\ndz = 1.0\n\n[edit.footprint]\ngeojson = \"big.geojson\"\n";
+    std::ofstream t(dir / "inline.toml");
+    t << "schema_version = 1\ncrs = \"EPSG:3006\"\n\n[[edit]]\nid = \"a\"\nkind = \"offset\"\ndz = "
+         "1.0\n\n"
+         "[edit.footprint]\npolygon = [\n";
+    for (size_t i = 0; i < n; ++i) {
+      std::snprintf(b, sizeof b, "[%.3f, %.3f],\n", r[i][0], r[i][1]);
+      t << b;
+    }
+    t << "]\n";
+  }
+  validate_file(dir / "geojson.toml", "validate, GeoJSON footprint");
+  validate_file(dir / "inline.toml", "validate, inline TOML polygon");
+  fs::remove_all(dir);
+  return 0;
+}

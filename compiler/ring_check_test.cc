@@ -1,0 +1,55 @@
+#include "compiler/ring_check.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+namespace r3dm {
+namespace {
+
+// A star-shaped ring of n vertices: simple, far from convex.
+Ring wavy_ring(size_t n) {
+  Ring r;
+  for (size_t i = 0; i < n; ++i) {
+    const double t = 2 * M_PI * double(i) / double(n);
+    const double radius = 1000 * (1 + 0.2 * std::sin(37 * t));
+    r.push_back({536000 + radius * std::cos(t), 6474000 + radius * std::sin(t)});
+  }
+  return r;
+}
+
+TEST(RingCheck, SimpleRingOfAHundredThousandVerticesHasNoCrossing) {
+  EXPECT_FALSE(ring_crossing(wavy_ring(100000)).found);
+}
+
+TEST(RingCheck, FindsTheCrossingEdgesInAHundredThousandVertices) {
+  Ring r = wavy_ring(100000);
+  // Vertex 50000 thrown across the ring: its two edges cross the far side.
+  r[50000] = {536000 + 1500, 6474000};
+  const RingCrossing c = ring_crossing(r);
+  ASSERT_TRUE(c.found);
+  ASSERT_TRUE(c.has_edges);
+  EXPECT_TRUE(c.a == 49999 || c.a == 50000 || c.b == 49999 || c.b == 50000) << c.a << " " << c.b;
+  const size_t n = r.size();
+  EXPECT_TRUE(segments_intersect(r[c.a], r[(c.a + 1) % n], r[c.b], r[(c.b + 1) % n]));
+}
+
+TEST(RingCheck, BowTieAndTouchingVertex) {
+  const RingCrossing bow = ring_crossing({{0, 0}, {2, 2}, {2, 0}, {0, 2}});
+  ASSERT_TRUE(bow.found && bow.has_edges);
+  EXPECT_EQ(bow.a, 0u);
+  EXPECT_EQ(bow.b, 2u);
+  // A ring that comes back to touch one of its own vertices.
+  EXPECT_TRUE(ring_crossing({{0, 0}, {4, 0}, {4, 4}, {2, 0}, {0, 4}}).found);
+  EXPECT_FALSE(ring_crossing({{0, 0}, {4, 0}, {4, 4}, {0, 4}}).found);
+}
+
+TEST(RingCheck, RingsMeet) {
+  const Ring outer = {{0, 0}, {10, 0}, {10, 10}, {0, 10}};
+  EXPECT_FALSE(rings_meet(outer, {{2, 2}, {4, 2}, {4, 4}}));
+  EXPECT_TRUE(rings_meet(outer, {{8, 2}, {12, 2}, {12, 4}}));
+  EXPECT_TRUE(rings_meet(outer, {{10, 2}, {8, 2}, {8, 4}}));  // touching counts
+}
+
+}  // namespace
+}  // namespace r3dm
