@@ -1,6 +1,8 @@
 #include "compiler/coverage.h"
 
 #include <algorithm>
+#include <map>
+#include <memory>
 
 #include "compiler/crs.h"
 
@@ -17,7 +19,32 @@ std::string dataset_crs(const DatasetInfo& d) { return d.vcs.empty() ? d.hcs : d
 
 }  // namespace
 
+std::string swapped_axes_hint(const std::vector<std::array<double, 3>>& points, const CrsTransform& t, const Box3& extent) {
+  std::vector<std::array<double, 3>> swapped = points;
+  for (auto& p : swapped) std::swap(p[0], p[1]);
+  std::string err;
+  if (swapped.empty() || !t.apply(swapped, &err)) return "";
+  for (const auto& p : swapped)
+    if (p[0] < extent.min[0] || p[0] > extent.max[0] || p[1] < extent.min[1] || p[1] > extent.max[1]) return "";
+  return "; with x and y swapped it would lie inside: are the coordinates in latitude, longitude order? GeoJSON "
+         "and the manifest take x (easting, longitude) first";
+}
+
 void check_coverage(const Manifest& m, const DatasetInfo& ds, Diagnostics& diags) {
+  // One PROJ transformation per source CRS, not per edit: creating one costs milliseconds, so
+  // this keeps validate --dataset proportional to the edits with a small constant.
+  std::map<std::string, std::unique_ptr<CrsTransform>> transforms;
+  std::map<std::string, std::string> errors;
+  auto transform = [&](const std::string& crs, std::string* err) -> const CrsTransform* {
+    auto it = transforms.find(crs);
+    if (it == transforms.end()) {
+      std::string e;
+      it = transforms.emplace(crs, CrsTransform::create(crs, ds.hcs, &e)).first;
+      errors[crs] = e;
+    }
+    if (!it->second) *err = errors[crs];
+    return it->second.get();
+  };
   for (const Edit& e : m.edits) {
     if (!e.enabled) continue;
     std::vector<std::array<double, 3>> pts;
@@ -33,7 +60,8 @@ void check_coverage(const Manifest& m, const DatasetInfo& ds, Diagnostics& diags
     if (pts.empty() || crs.empty()) continue;
     std::string err;
     // Horizontal only here: the dataset's hcs alone avoids vertical-grid requirements.
-    auto t = CrsTransform::create(crs, ds.hcs, &err);
+    const CrsTransform* t = transform(crs, &err);
+    const std::vector<std::array<double, 3>> original = pts;
     if (!t || !t->apply(pts, &err)) {
       diags.error(e.loc, "edit '" + e.id + "': " + err);
       continue;
@@ -51,7 +79,7 @@ void check_coverage(const Manifest& m, const DatasetInfo& ds, Diagnostics& diags
     std::snprintf(ext, sizeof ext, "x %.2f..%.2f, y %.2f..%.2f", ds.extent.min[0], ds.extent.max[0], ds.extent.min[1], ds.extent.max[1]);
     if (!overlaps)
       diags.error(e.loc, "edit '" + e.id + "' lies wholly outside the dataset (" + where + " in " + dataset_crs(ds) +
-                             "; the dataset covers " + ext + ")");
+                             "; the dataset covers " + ext + ")" + swapped_axes_hint(original, *t, ds.extent));
     else if (inside < pts.size())
       diags.warning(e.loc, "edit '" + e.id + "' lies partly outside the dataset (" + where + "; the dataset covers " + ext + ")");
   }

@@ -181,6 +181,8 @@ void register_ogr() {
   });
 }
 
+// Reads the polygons of a GeoJSON file. out.crs: the footprint's crs key when set (it wins
+// over the file's, for the checks too), else the file's crs member, else OGC:CRS84.
 bool read_geojson(const SNode& t, const std::string& file, ValidateContext& ctx, Footprint& out, bool& geographic) {
   register_ogr();
   const SNode* key = t.get("geojson");
@@ -200,7 +202,10 @@ bool read_geojson(const SNode& t, const std::string& file, ValidateContext& ctx,
     return false;
   }
   OGRLayer* layer = ds->GetLayer(0);
-  if (const OGRSpatialReference* srs = layer->GetSpatialRef()) {
+  const bool crs_given = !out.crs.empty();
+  if (crs_given) {
+    // geographic already follows the footprint's crs
+  } else if (const OGRSpatialReference* srs = layer->GetSpatialRef()) {
     const char* auth = srs->GetAuthorityName(nullptr);
     const char* code = srs->GetAuthorityCode(nullptr);
     if (auth && code) {
@@ -215,7 +220,7 @@ bool read_geojson(const SNode& t, const std::string& file, ValidateContext& ctx,
   } else {
     out.crs = "OGC:CRS84";  // RFC 7946
   }
-  geographic = describe_crs(out.crs).geographic;
+  if (!crs_given) geographic = describe_crs(out.crs).geographic;
   const SNode* fid = t.get("feature_id");
   const SNode* prop = t.get("property");
   const SNode* val = t.get("value");
@@ -224,6 +229,7 @@ bool read_geojson(const SNode& t, const std::string& file, ValidateContext& ctx,
     return false;
   }
   size_t matched = 0, feature_no = 0;
+  std::vector<std::string> seen_ids;  // the first few, for "no feature with id ..."
   bool ok = true;
   layer->ResetReading();
   for (auto& f : *layer) {
@@ -232,6 +238,7 @@ bool read_geojson(const SNode& t, const std::string& file, ValidateContext& ctx,
       const std::string want = fid->is_string() ? fid->str : std::to_string(fid->integer);
       const int idx = f->GetFieldIndex("id");
       const std::string have = idx >= 0 ? f->GetFieldAsString(idx) : std::to_string(f->GetFID());
+      if (seen_ids.size() < 5) seen_ids.push_back(have);
       if (have != want && std::to_string(f->GetFID()) != want) continue;
     }
     if (prop) {
@@ -267,6 +274,15 @@ bool read_geojson(const SNode& t, const std::string& file, ValidateContext& ctx,
       if (make_polygon(rings, ctx, geographic, true, p)) out.polygons.push_back(std::move(p));
       else ok = false;
     }
+  }
+  if (matched == 0 && fid && !prop) {
+    std::string list;
+    for (const std::string& id : seen_ids) list += (list.empty() ? "'" : ", '") + id + "'";
+    if (feature_no > seen_ids.size()) list += ", ...";
+    ctx.diags.error(fid->loc, "GeoJSON '" + key->str + "' has no feature with id '" + (fid->is_string() ? fid->str : std::to_string(fid->integer)) +
+                                  "'" + (list.empty() ? std::string(" (it has no features)") : "; its " + std::to_string(feature_no) +
+                                  " feature(s) have ids " + list));
+    return false;
   }
   if (matched == 0) {
     ctx.diags.error(key->loc, "GeoJSON '" + key->str + "' has no " + (fid || prop ? "feature matching the filter" : "feature"));
@@ -355,10 +371,7 @@ bool read_footprint(const SNode& t, ValidateContext& ctx, Footprint& out) {
   auto file = ctx.path(t, "geojson", "GeoJSON file", InputKind::kGeoJson);
   if (!file) return false;
   out.origin = "geojson:" + gj->str;
-  const std::string explicit_crs = out.crs;
-  const bool ok = read_geojson(t, *file, ctx, out, geographic);
-  if (!explicit_crs.empty()) out.crs = explicit_crs;  // the manifest's word wins over the file's
-  return ok;
+  return read_geojson(t, *file, ctx, out, geographic);
 }
 
 }  // namespace r3dm

@@ -12,6 +12,7 @@
 #include <set>
 #include <sstream>
 
+#include "compiler/coverage.h"
 #include "compiler/crs.h"
 #include "compiler/footprint.h"
 #include "compiler/dataset_view.h"
@@ -129,7 +130,19 @@ struct Resolver {
   }
 
   // Affected existing tiles per level, from the finest up to `coarsest`; reports outside.
-  bool tiles(PlanEdit& e, int coarsest, const Loc& at) {
+  // "; with x and y swapped ..." when the footprint of `ed` would fall inside swapped.
+  std::string outside_hint(const Edit* ed) {
+    const Footprint* fp = !ed ? nullptr : ed->kind == "flatten" ? &ed->flatten.footprint : ed->kind == "offset" ? &ed->offset.footprint : nullptr;
+    if (!fp) return "";
+    const auto it = to_dataset.find(fp->crs.empty() ? m.crs : fp->crs);
+    if (it == to_dataset.end() || !it->second) return "";
+    std::vector<std::array<double, 3>> pts;
+    for (const Polygon& p : fp->polygons)
+      for (const Point2& q : p.outer) pts.push_back({q[0], q[1], 0});
+    return swapped_axes_hint(pts, *it->second, ds.info.extent);
+  }
+
+  bool tiles(PlanEdit& e, int coarsest, const Loc& at, const Edit* ed = nullptr) {
     const TileGrid& g = ds.info.grid;
     e.tiles_per_level.assign(size_t(g.leaf_level - ds.info.root_level + 1), {});
     size_t candidates_leaf = 0, existing_leaf = 0;
@@ -157,7 +170,7 @@ struct Resolver {
     std::snprintf(ext, sizeof ext, "x %.2f..%.2f, y %.2f..%.2f", ds.info.extent.min[0], ds.info.extent.max[0],
                   ds.info.extent.min[1], ds.info.extent.max[1]);
     if (existing_leaf == 0) {
-      diags.error(at, what + " '" + e.id + "' lies wholly outside the dataset (no finest-level tile under it; the dataset covers " + ext + " in " + ds.info.hcs.substr(0, 40) + ")");
+      diags.error(at, what + " '" + e.id + "' lies wholly outside the dataset (no finest-level tile under it; the dataset covers " + ext + " in " + ds.info.hcs.substr(0, 40) + ")" + outside_hint(ed));
       return false;
     }
     if (existing_leaf < candidates_leaf)
@@ -262,7 +275,7 @@ struct Resolver {
       e.dz = ed.offset.dz;
     }
     influence(e);
-    if (!tiles(e, ds.info.root_level, ed.loc)) return false;
+    if (!tiles(e, ds.info.root_level, ed.loc, &ed)) return false;
     if (ed.kind == "flatten" && !target(e, ed.flatten.rule, ed.flatten.height, ed.loc)) return false;
     add(std::move(e), ed.loc, out);
     return true;
