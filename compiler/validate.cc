@@ -66,6 +66,33 @@ std::string first_control(const std::string& s) {
   return "";
 }
 
+// Text as a message may quote it: control characters as \uXXXX (a NUL would end the line).
+std::string shown(const std::string& s) {
+  std::string o;
+  for (char c : s) {
+    if ((unsigned char)c < 0x20 || c == 0x7f) {
+      char b[8];
+      std::snprintf(b, sizeof b, "\\u%04X", unsigned((unsigned char)c));
+      o += b;
+    } else {
+      o += c;
+    }
+  }
+  return o;
+}
+
+bool valid_utf8(const std::string& s) {
+  for (size_t i = 0; i < s.size();) {
+    const unsigned char c = (unsigned char)s[i];
+    const size_t n = c < 0x80 ? 1 : (c >> 5) == 6 ? 2 : (c >> 4) == 14 ? 3 : (c >> 3) == 30 ? 4 : 0;
+    if (n == 0 || i + n > s.size()) return false;
+    for (size_t k = 1; k < n; ++k)
+      if (((unsigned char)s[i + k] >> 6) != 2) return false;
+    i += n;
+  }
+  return true;
+}
+
 struct Checker {
   Diagnostics& diags;
 
@@ -105,7 +132,7 @@ struct Checker {
     }
     if (std::find(k.choices.begin(), k.choices.end(), v.str) != k.choices.end()) return;
     const std::string guess = suggest(v.str, k.choices);
-    diags.error(v.loc, what + " must be one of " + choices_text(k.choices) + ", not '" + v.str + "'" +
+    diags.error(v.loc, what + " must be one of " + choices_text(k.choices) + ", not '" + shown(v.str) + "'" +
                            (guess.empty() ? "" : "; did you mean '" + guess + "'?"));
   }
 
@@ -134,6 +161,7 @@ struct Checker {
       case KeyType::kPath:
         if (!v.is_string()) diags.error(v.loc, what + " must be a string, not " + v.type_name());
         else if (v.str.find('\0') != std::string::npos) diags.error(v.loc, what + " must not contain a NUL character");
+        else if (!valid_utf8(v.str)) diags.error(v.loc, what + " must be UTF-8 text (it holds bytes that are not)");
         break;
       case KeyType::kChoice:
         choice(v, k, what);

@@ -2,7 +2,9 @@
 
 #include <tinyxml2.h>
 
+#include <cctype>
 #include <cerrno>
+#include <cstdio>
 #include <cstdlib>
 #include <sstream>
 
@@ -51,7 +53,8 @@ struct Reader {
     s.loc = s.key_loc = at;
     const char* b = word.c_str();
     char* end = nullptr;
-    if (!word.empty()) {
+    // Decimal only: strtod would also read hexadecimal ("0x10") and hex floats.
+    if (!word.empty() && word.find_first_of("xX") == std::string::npos) {
       errno = 0;
       const long long i = std::strtoll(b, &end, 10);
       if (end == b + word.size() && errno == 0) {
@@ -230,9 +233,41 @@ struct Reader {
 
 }  // namespace
 
+namespace {
+
+// XML 1.0 allows no control characters other than tab, newline and carriage return, not even
+// as character references; tinyxml2 would decode "&#0;" and cut the text there.
+bool control_references(const std::shared_ptr<const SourceFile>& source, Diagnostics& diags) {
+  const std::string& t = source->text;
+  int line = 1;
+  size_t line_start = 0;
+  for (size_t i = 0; i < t.size(); ++i) {
+    if (t[i] == '\n') ++line, line_start = i + 1;
+    if (t[i] != '&' || i + 2 >= t.size() || t[i + 1] != '#') continue;
+    const bool hex = t[i + 2] == 'x' || t[i + 2] == 'X';
+    size_t j = i + (hex ? 3 : 2);
+    unsigned long v = 0;
+    const size_t digits = j;
+    while (j < t.size() && (hex ? std::isxdigit((unsigned char)t[j]) : std::isdigit((unsigned char)t[j])) && v < 0x110000)
+      v = v * (hex ? 16 : 10) + unsigned(std::isdigit((unsigned char)t[j]) ? t[j] - '0' : (std::tolower((unsigned char)t[j]) - 'a' + 10)), ++j;
+    if (j == digits || j >= t.size() || t[j] != ';') continue;
+    if ((v < 0x20 && v != 9 && v != 10 && v != 13) || v == 0x7f) {
+      char code[16];
+      std::snprintf(code, sizeof code, "U+%04lX", v);
+      diags.error(Loc{source, line, int(i - line_start) + 1}, "XML character reference '" + t.substr(i, j + 1 - i) + "' names the control character " + code +
+                                                            ", which XML 1.0 does not allow");
+      return true;
+    }
+  }
+  return false;
+}
+
+}  // namespace
+
 bool read_xml(std::shared_ptr<const SourceFile> source, SyntaxTree& out, Diagnostics& diags) {
   out.source = source;
   out.syntax = "xml";
+  if (control_references(source, diags)) return false;
   tinyxml2::XMLDocument doc(true, tinyxml2::PRESERVE_WHITESPACE);
   if (doc.Parse(source->text.c_str(), source->text.size()) != tinyxml2::XML_SUCCESS) {
     std::string what;

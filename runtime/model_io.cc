@@ -11,6 +11,7 @@
 #include "runtime/fsutil.h"
 #include "runtime/input_file.h"
 #include "runtime/obj_check.h"
+#include "runtime/ply_check.h"
 
 namespace r3dm {
 
@@ -133,6 +134,8 @@ Result<osg::ref_ptr<osg::Node>> read_model(const std::string& path,
   const fs::path root = options.root.empty() ? fs::path() : real_path(options.root);
   if (ext == ".obj")
     if (Status s = check_obj_file(path, ObjCheckOptions{root}); !s.ok()) return s;
+  if (ext == ".ply")
+    if (Status s = check_ply_file(path); !s.ok()) return s;
   // OSG's OBJ reader turns models from y-up to z-up by itself; r3dm-edit reads them as written
   // and applies the manifest's up_axis instead, so one rule holds for every format.
   osg::ref_ptr<osgDB::Options> opt = new osgDB::Options(ext == ".obj" ? "noRotation" : "");

@@ -1,0 +1,2 @@
+<?xml version="1.0"?>
+<manifest schema_version="1"/>
