@@ -309,4 +309,36 @@ std::string manifest_xsd() {
   return x.out;
 }
 
+namespace {
+
+void ranges_rows(const TableDecl& d, const std::string& where, std::set<std::string>& seen, std::string& out) {
+  auto num = [](double v) {
+    char b[32];
+    std::snprintf(b, sizeof b, "%g", v);
+    return std::string(b);
+  };
+  for (const KeyDecl& k : d.keys) {
+    if (k.table) ranges_rows(*k.table, where + (where.empty() ? "" : ".") + k.name, seen, out);
+    if (!std::isfinite(k.min) && !std::isfinite(k.max)) continue;
+    const std::string what = k.type == KeyType::kPosition ? "z of `" + k.name + "`"
+                             : k.type == KeyType::kScale  ? "`" + k.name + "` (each factor)"
+                                                          : "`" + k.name + "`";
+    const std::string range = !std::isfinite(k.max)   ? ">= " + num(k.min)
+                              : !std::isfinite(k.min) ? "<= " + num(k.max)
+                                                      : num(k.min) + " .. " + num(k.max);
+    const std::string row = "| " + what + " | " + (where.empty() ? "top level" : where) + " | " + range + " |\n";
+    if (seen.insert(row).second) out += row;
+  }
+}
+
+}  // namespace
+
+std::string ranges_markdown() {
+  std::string out = "| key | in | valid range |\n|---|---|---|\n";
+  std::set<std::string> seen;
+  ranges_rows(manifest_decl(), "", seen, out);
+  for (const EditKind* kind : edit_kinds()) ranges_rows(kind->table, kind->name, seen, out);
+  return out;
+}
+
 }  // namespace r3dm

@@ -8,5 +8,7 @@ namespace r3dm {
 
 std::string manifest_json_schema();
 std::string manifest_xsd();
+// The "Ranges" table of docs/manifest.md: every key with declared bounds, its table and range.
+std::string ranges_markdown();
 
 }  // namespace r3dm
