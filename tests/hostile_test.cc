@@ -8,10 +8,12 @@
 #include <gtest/gtest.h>
 #include <sys/stat.h>
 
+#include <atomic>
 #include <cstdlib>
 #include <fstream>
 #include <set>
 #include <sstream>
+#include <thread>
 
 #include "runtime/synth/synth.h"
 #include "tests/test_util.h"
@@ -55,11 +57,13 @@ std::set<std::string> listing(const fs::path& dir) {
 
 struct Case {
   std::string command, manifest;
-  std::vector<std::string> env;
+  std::vector<std::string> env;    // NAME=VALUE
+  std::vector<std::string> flags;  // --allow-outside-paths ...
   std::string golden() const {
     std::string n = manifest;
     for (char& c : n)
       if (c == '/') c = '_';
+    for (const std::string& f : flags) n += "_" + f.substr(2);
     return n + "." + command;
   }
 };
@@ -86,21 +90,41 @@ TEST(HostileCorpus, EveryCaseFailsCleanlyWithItsGoldenMessage) {
       continue;
     }
     ASSERT_GE(words.size(), 2u) << line;
-    cases.push_back({words[0], words[1], {words.begin() + 2, words.end()}});
+    Case c{words[0], words[1], {}, {}};
+    for (size_t i = 2; i < words.size(); ++i)
+      (words[i].rfind("--", 0) == 0 ? c.flags : c.env).push_back(words[i]);
+    cases.push_back(c);
   }
   const std::set<std::string> outside_before = listing(tmp / "outside");
+  // Run the cases four at a time (each with its own output files), then compare in order.
+  fs::create_directories(tmp / "logs");
+  std::vector<int> status(cases.size(), -1);
+  std::atomic<size_t> next{0};
+  auto worker = [&] {
+    for (size_t i; (i = next++) < cases.size();) {
+      const Case& c = cases[i];
+      std::string cmd = "cd '" + (tmp / "cases").string() + "' && env";
+      for (const std::string& e : c.env) cmd += " " + e;
+      cmd += " timeout 120 " + std::string(R3DM_CLI) + " " + c.command + " '" + c.manifest + "'";
+      for (const std::string& f : c.flags) cmd += " " + f;
+      if (c.command == "plan" || c.command == "build") cmd += " --dataset ../ds";
+      if (c.command == "build") cmd += " --out '" + (tmp / "out" / c.golden()).string() + "'";
+      const fs::path log = tmp / "logs" / c.golden();
+      cmd += " >'" + log.string() + ".out' 2>'" + log.string() + ".err'";
+      status[i] = std::system(cmd.c_str());
+    }
+  };
+  std::vector<std::thread> pool;
+  for (int t = 0; t < 4; ++t) pool.emplace_back(worker);
+  for (std::thread& t : pool) t.join();
   size_t checked = 0;
-  for (const Case& c : cases) {
-    std::string cmd = "cd '" + (tmp / "cases").string() + "' && env";
-    for (const std::string& e : c.env) cmd += " " + e;
-    cmd += " timeout 60 " + std::string(R3DM_CLI) + " " + c.command + " '" + c.manifest + "'";
+  for (size_t i = 0; i < cases.size(); ++i) {
+    const Case& c = cases[i];
     const fs::path out = tmp / "out" / c.golden();
-    if (c.command == "plan" || c.command == "build") cmd += " --dataset ../ds";
-    if (c.command == "build") cmd += " --out '" + out.string() + "'";
-    cmd += " >'" + (tmp / "stdout").string() + "' 2>'" + (tmp / "stderr").string() + "'";
-    const int st = std::system(cmd.c_str());
+    const fs::path log = tmp / "logs" / c.golden();
+    const int st = status[i];
     const int rc = WIFEXITED(st) ? WEXITSTATUS(st) : 128 + WTERMSIG(st);
-    const std::string msg_all = slurp(tmp / "stderr") + slurp(tmp / "stdout");
+    const std::string msg_all = slurp(log.string() + ".err") + slurp(log.string() + ".out");
     std::string msg = first_message(msg_all);
     replace_all(msg, tmp.string(), "$TMP");
     const std::string got = "exit " + std::to_string(rc) + "\n" + msg + "\n";
