@@ -1,6 +1,7 @@
 // Footprint validity at scale: one ring of N vertices (default 1e6) checked by GEOS
-// (ring_crossing), and the same polygon validated end to end from a GeoJSON file and from an
-// inline TOML polygon (parse + checks). The target is under 5 s for 1e6 vertices.
+// (ring_crossing), and the same polygon validated end to end (parse + checks) from an XML
+// polygon, a WKT string, a GeoJSON file and an inline TOML polygon. The target is under 5 s
+// for 1e6 vertices.
 //
 //   build/bench/ring_bench [VERTICES]
 #include <chrono>
@@ -84,6 +85,29 @@ int main(int argc, char** argv) {
     }
     t << "]\n";
   }
+  {
+    std::ofstream x(dir / "polygon.xml");
+    x << "<?xml version=\"1.0\"?>\n<r3dm_edit schema_version=\"1\">\n  <crs>EPSG:3006</crs>\n  "
+         "<edit id=\"a\" "
+         "kind=\"offset\">\n    <dz>1</dz>\n    <footprint><polygon>\n";
+    char b[96];
+    for (size_t i = 0; i < n; ++i) {
+      std::snprintf(b, sizeof b, "      <point>%.3f %.3f</point>\n", r[i][0], r[i][1]);
+      x << b;
+    }
+    x << "    </polygon></footprint>\n  </edit>\n</r3dm_edit>\n";
+    std::ofstream w(dir / "wkt.toml");
+    w << "schema_version = 1\ncrs = \"EPSG:3006\"\n\n[[edit]]\nid = \"a\"\nkind = \"offset\"\ndz = "
+         "1.0\n\n"
+         "[edit.footprint]\nwkt = \"POLYGON ((";
+    for (size_t i = 0; i <= n; ++i) {
+      std::snprintf(b, sizeof b, "%s%.3f %.3f", i ? ", " : "", r[i % n][0], r[i % n][1]);
+      w << b;
+    }
+    w << "))\"\n";
+  }
+  validate_file(dir / "polygon.xml", "validate, XML polygon");
+  validate_file(dir / "wkt.toml", "validate, WKT footprint");
   validate_file(dir / "geojson.toml", "validate, GeoJSON footprint");
   validate_file(dir / "inline.toml", "validate, inline TOML polygon");
   fs::remove_all(dir);

@@ -10,11 +10,17 @@ namespace r3dm {
 std::string SourceFile::line_text(int line) const {
   if (line < 1) return "";
   size_t pos = 0;
-  for (int l = 1; l < line; ++l) {
-    pos = text.find('\n', pos);
-    if (pos == std::string::npos) return "";
-    ++pos;
+  {
+    std::lock_guard<std::mutex> lock(index_.mutex);
+    if (index_.starts.empty()) {
+      index_.starts.push_back(0);
+      for (size_t i = 0; i < text.size(); ++i)
+        if (text[i] == '\n') index_.starts.push_back(i + 1);
+    }
+    if (size_t(line) > index_.starts.size()) return "";
+    pos = index_.starts[size_t(line) - 1];
   }
+  if (pos > text.size()) return "";
   size_t end = text.find('\n', pos);
   std::string s = text.substr(pos, end == std::string::npos ? std::string::npos : end - pos);
   if (!s.empty() && s.back() == '\r') s.pop_back();

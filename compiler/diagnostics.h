@@ -2,6 +2,7 @@
 // Diagnostics of the manifest front end: every problem with its source position, rendered
 // like a compiler's ("path:line:col: error: message", the source line, a caret).
 #include <memory>
+#include <mutex>
 #include <string>
 #include <vector>
 
@@ -11,8 +12,19 @@ namespace r3dm {
 struct SourceFile {
   std::string path;  // as given by the user (printed in diagnostics)
   std::string text;
-  // The 1-based line `line` without its newline; "" when out of range.
+  // The 1-based line `line` without its newline; "" when out of range. O(log lines): the
+  // line starts are indexed on first use (set `text` before asking).
   std::string line_text(int line) const;
+
+ private:
+  // Line start offsets, built once; copies start without one.
+  struct LineIndex {
+    LineIndex() = default;
+    LineIndex(const LineIndex&) {}
+    LineIndex& operator=(const LineIndex&) { return *this; }
+    mutable std::mutex mutex;
+    mutable std::vector<size_t> starts;
+  } index_;
 };
 
 // A position in a source: 1-based line and column (column counts bytes); 0 = unknown.

@@ -163,15 +163,23 @@ bool ring_from_points(const SNode& arr, const std::string& label, RawRing& r) {
   return arr.is_array();
 }
 
-// The location of byte `offset` inside a string value (best effort: TOML and XML quote it).
-Loc loc_in_string(const SNode& s, size_t offset) {
-  Loc l = s.loc;
-  const std::string line = l.file ? l.file->line_text(l.line) : "";
-  const size_t start = size_t(std::max(l.col, 1) - 1);
-  const bool quoted = start < line.size() && (line[start] == '"' || line[start] == '\'');
-  if (s.str.find('\n') == std::string::npos) l.col += int(offset) + (quoted ? 1 : 0);
-  return l;
-}
+// Locations of bytes inside a string value (best effort: TOML and XML quote it). The quoting
+// is looked at once, so a WKT string of n vertices costs O(n), not O(n x its length).
+struct StringLocs {
+  explicit StringLocs(const SNode& s) : base(s.loc) {
+    const std::string line = base.file ? base.file->line_text(base.line) : "";
+    const size_t start = size_t(std::max(base.col, 1) - 1);
+    quoted = start < line.size() && (line[start] == '"' || line[start] == '\'');
+    single_line = s.str.find('\n') == std::string::npos;
+  }
+  Loc at(size_t offset) const {
+    Loc l = base;
+    if (single_line) l.col += int(offset) + (quoted ? 1 : 0);
+    return l;
+  }
+  Loc base;
+  bool quoted = false, single_line = true;
+};
 
 void register_ogr() {
   static std::once_flag once;
@@ -346,16 +354,17 @@ bool read_footprint(const SNode& t, ValidateContext& ctx, Footprint& out) {
     std::string err;
     size_t at = 0;
     if (!parse_wkt(wkt->str, polys, err, at)) {
-      ctx.diags.error(loc_in_string(*wkt, at), "WKT: " + err);
+      ctx.diags.error(StringLocs(*wkt).at(at), "WKT: " + err);
       return false;
     }
     bool ok = true;
+    const StringLocs locs(*wkt);
     for (size_t pi = 0; pi < polys.size(); ++pi) {
       std::vector<RawRing> rings;
       for (size_t ri = 0; ri < polys[pi].rings.size(); ++ri) {
         RawRing r;
         r.points = polys[pi].rings[ri].points;
-        for (size_t off : polys[pi].rings[ri].offsets) r.locs.push_back(loc_in_string(*wkt, off));
+        for (size_t off : polys[pi].rings[ri].offsets) r.locs.push_back(locs.at(off));
         r.where = r.locs.empty() ? wkt->loc : r.locs[0];
         r.must_close = true;
         r.label = std::string("WKT ") + (polys.size() > 1 ? "polygon " + std::to_string(pi + 1) + " " : "") +

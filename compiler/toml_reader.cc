@@ -117,7 +117,7 @@ bool read_toml(std::shared_ptr<const SourceFile> source, SyntaxTree& out, Diagno
     std::string what(e.description());
     // toml++ reads an unclosed string up to the newline and then complains about the newline.
     const std::string line = source->line_text(at.line);
-    if (what.find("unescaped control characters") != std::string::npos && at.col >= int(line.size()) &&
+    if (what.find("control characters") != std::string::npos && at.col >= int(line.size()) &&
         line.find_first_of("\"'") != std::string::npos)
       what = "unclosed string: the closing quote is missing before the end of the line (a basic or literal "
              "string must end on the line it starts; use \"\"\" for text over several lines)";
