@@ -74,6 +74,8 @@ class ContainedReads : public osgDB::ReadFileCallback {
       else if (found != top_ && lowercase_extension(found) == ".obj") {
         ObjCheckOptions oo{root_};
         if (Status c = check_obj_file(found, oo); !c.ok()) why = c.message();
+      } else if (found != top_ && lowercase_extension(found) == ".ply") {
+        if (Status c = check_ply_file(found); !c.ok()) why = c.message();
       }
     }
     if (why.empty()) return true;
