@@ -51,6 +51,20 @@ int main(int argc, char** argv) {
   const RingCrossing c = ring_crossing(r);
   std::printf("ring_crossing, %zu vertices        %8.2f s  %s\n", n, seconds_since(t0),
               c.found ? "crossing" : "simple");
+  // A comb: one short monotone chain per tooth, GEOS's hardest simple case of this size.
+  Ring comb;
+  for (size_t k = 0; comb.size() + 4 <= n - 2; ++k) {
+    const double x = 536000 + 2.0 * double(k);
+    for (const Point2& p :
+         {Point2{x, 6474000}, Point2{x, 6474010}, Point2{x + 1, 6474010}, Point2{x + 1, 6474000}})
+      comb.push_back(p);
+  }
+  comb.push_back({comb.back()[0], 6473995});
+  comb.push_back({536000, 6473995});
+  t0 = std::chrono::steady_clock::now();
+  const RingCrossing cc = ring_crossing(comb);
+  std::printf("ring_crossing, comb of %zu         %8.2f s  %s\n", comb.size(), seconds_since(t0),
+              cc.found ? "crossing" : "simple");
   Ring bad = r;
   bad[n / 2] = {536000 + 1500, 6474000};
   t0 = std::chrono::steady_clock::now();

@@ -22,6 +22,23 @@ TEST(RingCheck, SimpleRingOfAHundredThousandVerticesHasNoCrossing) {
   EXPECT_FALSE(ring_crossing(wavy_ring(100000)).found);
 }
 
+TEST(RingCheck, CombOfAHundredThousandVerticesIsSimpleUntilAToothPokesOut) {
+  Ring comb;
+  for (int k = 0; k < 25000; ++k)
+    for (const Point2& p :
+         {Point2{2.0 * k, 0}, Point2{2.0 * k, 10}, Point2{2.0 * k + 1, 10}, Point2{2.0 * k + 1, 0}})
+      comb.push_back(p);
+  comb.push_back({comb.back()[0], -5});
+  comb.push_back({0, -5});
+  EXPECT_FALSE(ring_crossing(comb).found);
+  comb[4 * 12345 + 2][0] += 1.5;  // the top right corner of one tooth pokes into the next
+  const RingCrossing c = ring_crossing(comb);
+  ASSERT_TRUE(c.found);
+  ASSERT_TRUE(c.has_edges);
+  const size_t n = comb.size();
+  EXPECT_TRUE(segments_intersect(comb[c.a], comb[(c.a + 1) % n], comb[c.b], comb[(c.b + 1) % n]));
+}
+
 TEST(RingCheck, FindsTheCrossingEdgesInAHundredThousandVertices) {
   Ring r = wavy_ring(100000);
   // Vertex 50000 thrown across the ring: its two edges cross the far side.
