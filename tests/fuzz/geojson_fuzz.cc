@@ -1,13 +1,13 @@
 // libFuzzer target: the GeoJSON footprint path (GDAL's GeoJSON driver, ring checks, feature
 // filters) must never crash or hang; every failure is a diagnostic.
+#include <unistd.h>
+
 #include <cstddef>
 #include <cstdint>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <string>
-
-#include <unistd.h>
 
 #include "compiler/validate.h"
 
