@@ -26,6 +26,12 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
                "height = 3.0\n\n[edit.footprint]\ngeojson = \"f.geojson\"\nfeature_id = \"x\"\n";
         return d;
       }();
+  static const struct Cleanup {
+    ~Cleanup() {
+      std::error_code ec;
+      std::filesystem::remove_all(dir, ec);
+    }
+  } cleanup;
   {
     std::ofstream f(dir / "f.geojson", std::ios::binary | std::ios::trunc);
     f.write(reinterpret_cast<const char*>(data), std::streamsize(size));
