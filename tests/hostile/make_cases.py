@@ -192,6 +192,8 @@ def main():
     case("validate", "xml/wrong_root.xml", '<?xml version="1.0"?>\n<manifest schema_version="1"/>\n')
     case("validate", "xml/duplicate_attribute.xml", xml_edit(eid='"a" id="b"'))
     case("validate", "xml/not_xml.xml", "this is not xml\n")
+    case("validate", "xml/bad_utf8.xml", "")
+    write("xml_bad_utf8.xml", (xml_head + "  <name>").encode() + b"\xff\xfe" + b"</name>\n</r3dm_edit>\n", "wb")
     case("validate", "xml/external_entity.xml",
          '<?xml version="1.0"?>\n<!DOCTYPE r3dm_edit [<!ENTITY x SYSTEM "file:///etc/passwd">]>\n'
          '<r3dm_edit schema_version="1"><name>&x;</name></r3dm_edit>\n')
@@ -209,7 +211,8 @@ def main():
     case("validate", "toml/bad_escape.toml", HEAD + 'name = "\\q"\n')
     case("validate", "toml/deep_arrays.toml", HEAD + "name = " + "[" * 5000 + "]" * 5000 + "\n")
     case("validate", "toml/deep_tables.toml", HEAD + "name = " + "{a=" * 5000 + "1" + "}" * 5000 + "\n")
-    case("validate", "toml/bad_utf8.toml", HEAD + 'name = "\xff\xfe"\n')
+    case("validate", "toml/bad_utf8.toml", "")
+    write("toml_bad_utf8.toml", (HEAD + 'name = "').encode() + b"\xff\xfe" + b'"\n', "wb")
     case("validate", "toml/key_without_value.toml", HEAD + "name =\n")
     case("validate", "toml/long_line.toml", HEAD + 'name = "' + "x" * 200000 + '"\ndz = \n')
     case("validate", "toml/edit_not_table.toml", HEAD + "edit = 5\n")
