@@ -7,6 +7,7 @@
 #include <mutex>
 
 #include "compiler/crs.h"
+#include "compiler/ring_check.h"
 #include "compiler/wkt.h"
 
 namespace r3dm {
@@ -59,19 +60,6 @@ struct RawRing {
   const Loc& at(size_t i) const { return i < locs.size() ? locs[i] : where; }
 };
 
-double cross(const Point2& o, const Point2& a, const Point2& b) {
-  return (a[0] - o[0]) * (b[1] - o[1]) - (a[1] - o[1]) * (b[0] - o[0]);
-}
-bool segments_intersect(const Point2& a, const Point2& b, const Point2& c, const Point2& d) {
-  const double d1 = cross(c, d, a), d2 = cross(c, d, b), d3 = cross(a, b, c), d4 = cross(a, b, d);
-  if (((d1 > 0 && d2 < 0) || (d1 < 0 && d2 > 0)) && ((d3 > 0 && d4 < 0) || (d3 < 0 && d4 > 0))) return true;
-  auto on = [](const Point2& p, const Point2& q, const Point2& r) {
-    return std::min(p[0], q[0]) <= r[0] && r[0] <= std::max(p[0], q[0]) && std::min(p[1], q[1]) <= r[1] &&
-           r[1] <= std::max(p[1], q[1]);
-  };
-  return (d1 == 0 && on(c, d, a)) || (d2 == 0 && on(c, d, b)) || (d3 == 0 && on(a, b, c)) || (d4 == 0 && on(a, b, d));
-}
-
 std::string pt(const Point2& p) {
   char b[96];
   std::snprintf(b, sizeof b, "(%.10g %.10g)", p[0], p[1]);
@@ -111,31 +99,24 @@ bool clean_ring(const RawRing& raw, ValidateContext& ctx, bool geographic, Ring&
     return false;
   }
   const size_t n = d.size();
-  for (size_t i = 0; i < n; ++i)
-    for (size_t j = i + 1; j < n; ++j) {
-      if (j == i + 1 || (i == 0 && j == n - 1)) continue;  // adjacent edges share a vertex
-      if (segments_intersect(d[i], d[(i + 1) % n], d[j], d[(j + 1) % n])) {
-        ctx.diags.error(raw.where, raw.label + " crosses itself: edge " + pt(d[i]) + "-" + pt(d[(i + 1) % n]) +
-                                       " intersects edge " + pt(d[j]) + "-" + pt(d[(j + 1) % n]));
-        return false;
-      }
-    }
   double minx = d[0][0], maxx = minx, miny = d[0][1], maxy = miny;
   for (const Point2& p : d) minx = std::min(minx, p[0]), maxx = std::max(maxx, p[0]), miny = std::min(miny, p[1]), maxy = std::max(maxy, p[1]);
   const double scale = std::max(maxx - minx, maxy - miny);
-  if (std::fabs(signed_area(d)) <= 1e-12 * scale * scale || scale == 0) {
+  const bool zero_area = std::fabs(signed_area(d)) <= 1e-12 * scale * scale || scale == 0;
+  if (const RingCrossing c = ring_crossing(d); c.found && (c.has_edges || !zero_area)) {
+    if (c.has_edges)
+      ctx.diags.error(raw.where, raw.label + " crosses itself: edge " + pt(d[c.a]) + "-" + pt(d[(c.a + 1) % n]) +
+                                     " intersects edge " + pt(d[c.b]) + "-" + pt(d[(c.b + 1) % n]));
+    else
+      ctx.diags.error(raw.where, raw.label + " crosses itself near " + pt(c.at) + " (" + c.reason + ")");
+    return false;
+  }
+  if (zero_area) {
     ctx.diags.error(raw.where, raw.label + " has zero area (its points are collinear)");
     return false;
   }
   out = std::move(d);
   return true;
-}
-
-bool rings_cross(const Ring& a, const Ring& b) {
-  for (size_t i = 0; i < a.size(); ++i)
-    for (size_t j = 0; j < b.size(); ++j)
-      if (segments_intersect(a[i], a[(i + 1) % a.size()], b[j], b[(j + 1) % b.size()])) return true;
-  return false;
 }
 
 // Builds one polygon from its raw rings (first = outer); false on error.
@@ -149,7 +130,7 @@ bool make_polygon(const std::vector<RawRing>& rings, ValidateContext& ctx, bool 
   if (signed_area(out.outer) < 0) std::reverse(out.outer.begin(), out.outer.end());
   for (size_t i = 1; i < clean.size(); ++i) {
     Ring h = clean[i];
-    const bool inside = !rings_cross(out.outer, h) && point_in_ring(h[0], out.outer);
+    const bool inside = !rings_meet(out.outer, h) && point_in_ring(h[0], out.outer);
     if (!inside) {
       if (ordered_rings && point_in_ring(out.outer[0], h))
         ctx.diags.error(rings[i].where, rings[0].label + " lies inside " + rings[i].label +
@@ -160,7 +141,7 @@ bool make_polygon(const std::vector<RawRing>& rings, ValidateContext& ctx, bool 
       continue;
     }
     for (size_t j = 1; j < i; ++j)
-      if (rings_cross(h, clean[j]) || point_in_ring(h[0], clean[j]) || point_in_ring(clean[j][0], h)) {
+      if (rings_meet(h, clean[j]) || point_in_ring(h[0], clean[j]) || point_in_ring(clean[j][0], h)) {
         ctx.diags.error(rings[i].where, rings[i].label + " overlaps " + rings[j].label);
         ok = false;
       }
@@ -182,15 +163,23 @@ bool ring_from_points(const SNode& arr, const std::string& label, RawRing& r) {
   return arr.is_array();
 }
 
-// The location of byte `offset` inside a string value (best effort: TOML and XML quote it).
-Loc loc_in_string(const SNode& s, size_t offset) {
-  Loc l = s.loc;
-  const std::string line = l.file ? l.file->line_text(l.line) : "";
-  const size_t start = size_t(std::max(l.col, 1) - 1);
-  const bool quoted = start < line.size() && (line[start] == '"' || line[start] == '\'');
-  if (s.str.find('\n') == std::string::npos) l.col += int(offset) + (quoted ? 1 : 0);
-  return l;
-}
+// Locations of bytes inside a string value (best effort: TOML and XML quote it). The quoting
+// is looked at once, so a WKT string of n vertices costs O(n), not O(n x its length).
+struct StringLocs {
+  explicit StringLocs(const SNode& s) : base(s.loc) {
+    const std::string line = base.file ? base.file->line_text(base.line) : "";
+    const size_t start = size_t(std::max(base.col, 1) - 1);
+    quoted = start < line.size() && (line[start] == '"' || line[start] == '\'');
+    single_line = s.str.find('\n') == std::string::npos;
+  }
+  Loc at(size_t offset) const {
+    Loc l = base;
+    if (single_line) l.col += int(offset) + (quoted ? 1 : 0);
+    return l;
+  }
+  Loc base;
+  bool quoted = false, single_line = true;
+};
 
 void register_ogr() {
   static std::once_flag once;
@@ -200,17 +189,31 @@ void register_ogr() {
   });
 }
 
+// Reads the polygons of a GeoJSON file. out.crs: the footprint's crs key when set (it wins
+// over the file's, for the checks too), else the file's crs member, else OGC:CRS84.
 bool read_geojson(const SNode& t, const std::string& file, ValidateContext& ctx, Footprint& out, bool& geographic) {
   register_ogr();
   const SNode* key = t.get("geojson");
-  std::unique_ptr<GDALDataset> ds(GDALDataset::Open(file.c_str(), GDAL_OF_VECTOR | GDAL_OF_READONLY));
+  // Only the GeoJSON driver: a "GeoJSON" that is really a VRT, a shapefile or a /vsi path must
+  // not make GDAL open other files on the manifest's behalf.
+  static const char* const kDrivers[] = {"GeoJSON", nullptr};
+  CPLErrorReset();
+  std::unique_ptr<GDALDataset> ds(
+      GDALDataset::Open(file.c_str(), GDAL_OF_VECTOR | GDAL_OF_READONLY | GDAL_OF_VERBOSE_ERROR, kDrivers));
   if (!ds || ds->GetLayerCount() < 1) {
-    const char* m = CPLGetLastErrorMsg();
-    ctx.diags.error(key->loc, "cannot read GeoJSON '" + key->str + "'" + (m && *m ? std::string(": ") + m : std::string()));
+    std::string m = CPLGetLastErrorMsg();
+    // GDAL names the file by its absolute path; the manifest's own spelling reads better.
+    for (size_t at; (at = m.find(file)) != std::string::npos;) m.replace(at, file.size(), key->str);
+    if (m.find("not recognized as a supported file format") != std::string::npos)
+      m = "it is not GeoJSON (only GDAL's GeoJSON driver is used for footprints)";
+    ctx.diags.error(key->loc, "cannot read GeoJSON '" + key->str + "'" + (m.empty() ? std::string() : ": " + m));
     return false;
   }
   OGRLayer* layer = ds->GetLayer(0);
-  if (const OGRSpatialReference* srs = layer->GetSpatialRef()) {
+  const bool crs_given = !out.crs.empty();
+  if (crs_given) {
+    // geographic already follows the footprint's crs
+  } else if (const OGRSpatialReference* srs = layer->GetSpatialRef()) {
     const char* auth = srs->GetAuthorityName(nullptr);
     const char* code = srs->GetAuthorityCode(nullptr);
     if (auth && code) {
@@ -225,7 +228,7 @@ bool read_geojson(const SNode& t, const std::string& file, ValidateContext& ctx,
   } else {
     out.crs = "OGC:CRS84";  // RFC 7946
   }
-  geographic = describe_crs(out.crs).geographic;
+  if (!crs_given) geographic = describe_crs(out.crs).geographic;
   const SNode* fid = t.get("feature_id");
   const SNode* prop = t.get("property");
   const SNode* val = t.get("value");
@@ -234,6 +237,7 @@ bool read_geojson(const SNode& t, const std::string& file, ValidateContext& ctx,
     return false;
   }
   size_t matched = 0, feature_no = 0;
+  std::vector<std::string> seen_ids;  // the first few, for "no feature with id ..."
   bool ok = true;
   layer->ResetReading();
   for (auto& f : *layer) {
@@ -242,6 +246,7 @@ bool read_geojson(const SNode& t, const std::string& file, ValidateContext& ctx,
       const std::string want = fid->is_string() ? fid->str : std::to_string(fid->integer);
       const int idx = f->GetFieldIndex("id");
       const std::string have = idx >= 0 ? f->GetFieldAsString(idx) : std::to_string(f->GetFID());
+      if (seen_ids.size() < 5) seen_ids.push_back(have);
       if (have != want && std::to_string(f->GetFID()) != want) continue;
     }
     if (prop) {
@@ -277,6 +282,15 @@ bool read_geojson(const SNode& t, const std::string& file, ValidateContext& ctx,
       if (make_polygon(rings, ctx, geographic, true, p)) out.polygons.push_back(std::move(p));
       else ok = false;
     }
+  }
+  if (matched == 0 && fid && !prop) {
+    std::string list;
+    for (const std::string& id : seen_ids) list += (list.empty() ? "'" : ", '") + id + "'";
+    if (feature_no > seen_ids.size()) list += ", ...";
+    ctx.diags.error(fid->loc, "GeoJSON '" + key->str + "' has no feature with id '" + (fid->is_string() ? fid->str : std::to_string(fid->integer)) +
+                                  "'" + (list.empty() ? std::string(" (it has no features)") : "; its " + std::to_string(feature_no) +
+                                  " feature(s) have ids " + list));
+    return false;
   }
   if (matched == 0) {
     ctx.diags.error(key->loc, "GeoJSON '" + key->str + "' has no " + (fid || prop ? "feature matching the filter" : "feature"));
@@ -340,16 +354,17 @@ bool read_footprint(const SNode& t, ValidateContext& ctx, Footprint& out) {
     std::string err;
     size_t at = 0;
     if (!parse_wkt(wkt->str, polys, err, at)) {
-      ctx.diags.error(loc_in_string(*wkt, at), "WKT: " + err);
+      ctx.diags.error(StringLocs(*wkt).at(at), "WKT: " + err);
       return false;
     }
     bool ok = true;
+    const StringLocs locs(*wkt);
     for (size_t pi = 0; pi < polys.size(); ++pi) {
       std::vector<RawRing> rings;
       for (size_t ri = 0; ri < polys[pi].rings.size(); ++ri) {
         RawRing r;
         r.points = polys[pi].rings[ri].points;
-        for (size_t off : polys[pi].rings[ri].offsets) r.locs.push_back(loc_in_string(*wkt, off));
+        for (size_t off : polys[pi].rings[ri].offsets) r.locs.push_back(locs.at(off));
         r.where = r.locs.empty() ? wkt->loc : r.locs[0];
         r.must_close = true;
         r.label = std::string("WKT ") + (polys.size() > 1 ? "polygon " + std::to_string(pi + 1) + " " : "") +
@@ -362,13 +377,10 @@ bool read_footprint(const SNode& t, ValidateContext& ctx, Footprint& out) {
     }
     return ok;
   }
-  auto file = ctx.path(t, "geojson", "GeoJSON file");
+  auto file = ctx.path(t, "geojson", "GeoJSON file", InputKind::kGeoJson);
   if (!file) return false;
   out.origin = "geojson:" + gj->str;
-  const std::string explicit_crs = out.crs;
-  const bool ok = read_geojson(t, *file, ctx, out, geographic);
-  if (!explicit_crs.empty()) out.crs = explicit_crs;  // the manifest's word wins over the file's
-  return ok;
+  return read_geojson(t, *file, ctx, out, geographic);
 }
 
 }  // namespace r3dm

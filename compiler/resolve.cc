@@ -12,11 +12,13 @@
 #include <set>
 #include <sstream>
 
+#include "compiler/coverage.h"
 #include "compiler/crs.h"
 #include "compiler/footprint.h"
 #include "compiler/dataset_view.h"
 #include "compiler/region.h"
 #include "runtime/dataset.h"
+#include "runtime/input_file.h"
 #include "runtime/kernels/tin_locator.h"
 #include "runtime/model_io.h"
 #include "runtime/sha256.h"
@@ -38,6 +40,12 @@ std::string loc_text(const Loc& l) {
 
 struct Resolver {
   const Manifest& m;
+  // Files osgDB opens for a model or patch stay in the manifest's folder unless allowed.
+  ModelReadOptions model_options() const {
+    if (m.allow_outside_paths) return {};
+    const fs::path dir = fs::path(m.path).parent_path();
+    return {real_path(dir.empty() ? fs::path(".") : dir)};
+  }
   const Dataset& ds;
   Diagnostics& diags;
   DatasetView view;
@@ -122,7 +130,19 @@ struct Resolver {
   }
 
   // Affected existing tiles per level, from the finest up to `coarsest`; reports outside.
-  bool tiles(PlanEdit& e, int coarsest, const Loc& at) {
+  // "; with x and y swapped ..." when the footprint of `ed` would fall inside swapped.
+  std::string outside_hint(const Edit* ed) {
+    const Footprint* fp = !ed ? nullptr : ed->kind == "flatten" ? &ed->flatten.footprint : ed->kind == "offset" ? &ed->offset.footprint : nullptr;
+    if (!fp) return "";
+    const auto it = to_dataset.find(fp->crs.empty() ? m.crs : fp->crs);
+    if (it == to_dataset.end() || !it->second) return "";
+    std::vector<std::array<double, 3>> pts;
+    for (const Polygon& p : fp->polygons)
+      for (const Point2& q : p.outer) pts.push_back({q[0], q[1], 0});
+    return swapped_axes_hint(pts, *it->second, ds.info.extent);
+  }
+
+  bool tiles(PlanEdit& e, int coarsest, const Loc& at, const Edit* ed = nullptr) {
     const TileGrid& g = ds.info.grid;
     e.tiles_per_level.assign(size_t(g.leaf_level - ds.info.root_level + 1), {});
     size_t candidates_leaf = 0, existing_leaf = 0;
@@ -150,7 +170,7 @@ struct Resolver {
     std::snprintf(ext, sizeof ext, "x %.2f..%.2f, y %.2f..%.2f", ds.info.extent.min[0], ds.info.extent.max[0],
                   ds.info.extent.min[1], ds.info.extent.max[1]);
     if (existing_leaf == 0) {
-      diags.error(at, what + " '" + e.id + "' lies wholly outside the dataset (no finest-level tile under it; the dataset covers " + ext + " in " + ds.info.hcs.substr(0, 40) + ")");
+      diags.error(at, what + " '" + e.id + "' lies wholly outside the dataset (no finest-level tile under it; the dataset covers " + ext + " in " + ds.info.hcs.substr(0, 40) + ")" + outside_hint(ed));
       return false;
     }
     if (existing_leaf < candidates_leaf)
@@ -255,7 +275,7 @@ struct Resolver {
       e.dz = ed.offset.dz;
     }
     influence(e);
-    if (!tiles(e, ds.info.root_level, ed.loc)) return false;
+    if (!tiles(e, ds.info.root_level, ed.loc, &ed)) return false;
     if (ed.kind == "flatten" && !target(e, ed.flatten.rule, ed.flatten.height, ed.loc)) return false;
     add(std::move(e), ed.loc, out);
     return true;
@@ -268,7 +288,7 @@ struct Resolver {
     e.kind = "model";
     e.source = loc_text(ed.loc);
     e.model_file = mo.source;
-    auto node = read_model(mo.source);
+    auto node = read_model(mo.source, model_options());
     if (!node.ok()) {
       diags.error(ed.loc, node.status().message());
       return false;
@@ -387,7 +407,7 @@ struct Resolver {
   // finest tiles; every ancestor follows by propagation.
   bool patch_edit(const Edit& ed, std::vector<PlanEdit>& out) {
     const PatchEdit& pa = ed.patch;
-    auto node = read_model(pa.source);
+    auto node = read_model(pa.source, model_options());
     if (!node.ok()) {
       diags.error(ed.loc, node.status().message());
       return false;
