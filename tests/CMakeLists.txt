@@ -17,8 +17,9 @@ gtest_discover_tests(r3dm_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 # Fuzz targets: a deterministic smoke run in every test build; libFuzzer builds with R3DM_FUZZ.
 # Sources compiled into a target itself get libFuzzer's coverage instrumentation.
 set(R3DM_FUZZ_SOURCES_obj_check ${CMAKE_SOURCE_DIR}/runtime/obj_check.cc ${CMAKE_SOURCE_DIR}/runtime/input_file.cc)
+set(R3DM_FUZZ_SOURCES_json ${CMAKE_SOURCE_DIR}/runtime/json_read.cc)
 set(R3DM_FUZZ_SOURCES_geojson ${CMAKE_SOURCE_DIR}/compiler/footprint.cc ${CMAKE_SOURCE_DIR}/compiler/ring_check.cc)
-foreach(target toml xml wkt obj_check geojson)
+foreach(target toml xml wkt obj_check geojson json)
   if(R3DM_FUZZ)
     add_executable(${target}_fuzz ${CMAKE_SOURCE_DIR}/tests/fuzz/${target}_fuzz.cc ${R3DM_FUZZ_SOURCES_${target}})
     target_compile_options(${target}_fuzz PRIVATE -fsanitize=fuzzer,address,undefined)
