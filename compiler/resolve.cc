@@ -21,6 +21,7 @@
 #include "runtime/input_file.h"
 #include "runtime/kernels/tin_locator.h"
 #include "runtime/model_io.h"
+#include "runtime/crs_name.h"
 #include "runtime/sha256.h"
 #include "runtime/tile_io.h"
 
@@ -170,7 +171,7 @@ struct Resolver {
     std::snprintf(ext, sizeof ext, "x %.2f..%.2f, y %.2f..%.2f", ds.info.extent.min[0], ds.info.extent.max[0],
                   ds.info.extent.min[1], ds.info.extent.max[1]);
     if (existing_leaf == 0) {
-      diags.error(at, what + " '" + e.id + "' lies wholly outside the dataset (no finest-level tile under it; the dataset covers " + ext + " in " + ds.info.hcs.substr(0, 40) + ")" + outside_hint(ed));
+      diags.error(at, what + " '" + e.id + "' lies wholly outside the dataset (no finest-level tile under it; the dataset covers " + ext + " in " + crs_display_name(ds.info.hcs) + ")" + outside_hint(ed));
       return false;
     }
     if (existing_leaf < candidates_leaf)
