@@ -23,7 +23,9 @@ bool selected(const std::string& path, const JsonValue& f, const std::vector<std
   return yes;
 }
 
-void file_json(JsonWriter& j, const std::string& path, const JsonValue& f) {
+}  // namespace
+
+void explain_entry_json(JsonWriter& j, const std::string& path, const JsonValue& f) {
   j.key(path).begin_object().key("status").value(f["status"].str());
   for (const char* list : {"reasons", "edits", "tiles"}) {
     j.key(list).begin_array();
@@ -32,8 +34,6 @@ void file_json(JsonWriter& j, const std::string& path, const JsonValue& f) {
   }
   j.end_object();
 }
-
-}  // namespace
 
 Result<std::string> explain_report(const fs::path& out, const std::vector<std::string>& select, bool json) {
   auto text = read_file_bounded(out / "r3dm-edit.explain.json", uint64_t(1) << 30);
@@ -49,7 +49,7 @@ Result<std::string> explain_report(const fs::path& out, const std::vector<std::s
   for (const auto& [path, f] : (*doc)["files"].members) {
     if (!selected(path, f, select, used)) continue;
     (f["status"].str() == "kept" ? kept : rebuilt) += 1;
-    file_json(j, path, f);
+    explain_entry_json(j, path, f);
     s += path + ": " + f["status"].str();
     std::string edits;
     for (const JsonValue& e : f["edits"].items) edits += (edits.empty() ? "" : ", ") + e.str();

@@ -9,6 +9,12 @@
 
 namespace r3dm {
 
+struct JsonValue;
+class JsonWriter;
+
+// One file's entry of r3dm-edit.explain.json written again as read (explain --json, merge).
+void explain_entry_json(JsonWriter& j, const std::string& path, const JsonValue& f);
+
 // Text (one line per file, its reasons indented below) or JSON (the file's own form, filtered).
 // `select`: file paths relative to OUT or tile names (map_L_X_Y); empty = every file. A
 // selector that names nothing in the build is an input error listing a few that exist.

@@ -4,6 +4,7 @@
 
 #include "runtime/bounded_read.h"
 #include "runtime/dataset.h"
+#include "runtime/explain_report.h"
 #include "runtime/fsutil.h"
 #include "runtime/json.h"
 #include "runtime/json_read.h"
@@ -64,15 +65,7 @@ std::string merged_explain(const std::vector<fs::path>& shards) {
   }
   JsonWriter j;
   j.begin_object().key("files").begin_object();
-  for (const auto& [path, f] : files) {
-    j.key(path).begin_object().key("status").value(f["status"].str());
-    for (const char* list : {"reasons", "edits", "tiles"}) {
-      j.key(list).begin_array();
-      for (const JsonValue& x : f[list].items) j.value(x.str());
-      j.end_array();
-    }
-    j.end_object();
-  }
+  for (const auto& [path, f] : files) explain_entry_json(j, path, f);
   j.end_object().key("dropped").begin_array();
   for (const JsonValue& d : dropped.items) j.value(d.str());
   j.end_array().end_object();

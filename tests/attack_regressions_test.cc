@@ -19,18 +19,7 @@ namespace fs = std::filesystem;
 
 const std::string kCli = R3DM_CLI;
 
-const char* kPad = R"(schema_version = 1
-crs = "EPSG:3006+5613"
-
-[[edit]]
-id = "pad"
-kind = "flatten"
-height = 70.0
-blend = 6.0
-
-[edit.footprint]
-polygon = [[536870.5, 6475040.5], [536930.5, 6475047.0], [536925.0, 6475101.5], [536880.0, 6475090.0]]
-)";
+const char* kPad = test::kPadManifest;
 
 class Attack : public ::testing::Test {
  protected:

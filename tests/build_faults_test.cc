@@ -22,38 +22,11 @@ namespace fs = std::filesystem;
 
 const std::string kCli = R3DM_CLI;
 
-const char* kPad = R"(schema_version = 1
-crs = "EPSG:3006+5613"
+const char* kPad = test::kPadManifest;
+const char* kDyke = test::kDykeEdit;
 
-[[edit]]
-id = "pad"
-kind = "flatten"
-height = 70.0
-blend = 6.0
-
-[edit.footprint]
-polygon = [[536870.5, 6475040.5], [536930.5, 6475047.0], [536925.0, 6475101.5], [536880.0, 6475090.0]]
-)";
-
-const char* kDyke = R"(
-[[edit]]
-id = "dyke"
-kind = "offset"
-dz = 2.5
-
-[edit.footprint]
-polygon = [[536990.0, 6475150.0], [537060.0, 6475150.0], [537060.0, 6475170.0], [536990.0, 6475170.0]]
-)";
-
-std::string sha_tree(const fs::path& dir) {
-  std::error_code ec;
-  if (!fs::exists(dir, ec)) return "(absent)";
-  std::string all;
-  for (const auto& [path, bytes] : test::read_tree(dir))
-    if (path != "r3dm-edit.explain.json")  // says how it was built (kept or rebuilt), not what
-      all += path + " " + sha256_hex(bytes) + "\n";
-  return sha256_hex(all);
-}
+// (r3dm-edit.explain.json says how OUT was built, kept or rebuilt, not what it holds)
+std::string sha_tree(const fs::path& dir) { return test::sha_tree(dir, {"r3dm-edit.explain.json"}); }
 
 // Leftovers of ours beside OUT: staging, backup, journal (the lock file itself stays).
 std::vector<std::string> leftovers(const fs::path& parent) {

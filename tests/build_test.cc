@@ -21,26 +21,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-const char* kManifest = R"(schema_version = 1
-crs = "EPSG:3006+5613"
-
-[[edit]]
-id = "pad"
-kind = "flatten"
-height = 70.0
-blend = 6.0
-
-[edit.footprint]
-polygon = [[536870.5, 6475040.5], [536930.5, 6475047.0], [536925.0, 6475101.5], [536880.0, 6475090.0]]
-
-[[edit]]
-id = "dyke"
-kind = "offset"
-dz = 2.5
-
-[edit.footprint]
-polygon = [[536990.0, 6475150.0], [537060.0, 6475150.0], [537060.0, 6475170.0], [536990.0, 6475170.0]]
-)";
+const std::string kManifest = std::string(test::kPadManifest) + test::kDykeEdit;
 
 class Build : public ::testing::Test {
  protected:

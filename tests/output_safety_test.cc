@@ -19,26 +19,7 @@ namespace fs = std::filesystem;
 const std::string kCli = R3DM_CLI;
 
 // Two edits that touch every level of the small dataset, one with a blend.
-const char* kManifest = R"(schema_version = 1
-crs = "EPSG:3006+5613"
-
-[[edit]]
-id = "pad"
-kind = "flatten"
-height = 70.0
-blend = 6.0
-
-[edit.footprint]
-polygon = [[536870.5, 6475040.5], [536930.5, 6475047.0], [536925.0, 6475101.5], [536880.0, 6475090.0]]
-
-[[edit]]
-id = "dyke"
-kind = "offset"
-dz = 2.5
-
-[edit.footprint]
-polygon = [[536990.0, 6475150.0], [537060.0, 6475150.0], [537060.0, 6475170.0], [536990.0, 6475170.0]]
-)";
+const std::string kManifest = std::string(test::kPadManifest) + test::kDykeEdit;
 
 // A project folder: proj/src (the dataset) and proj/m.toml.
 fs::path make_project(const std::string& name) {
@@ -48,11 +29,7 @@ fs::path make_project(const std::string& name) {
   return dir;
 }
 
-std::string sha_tree(const fs::path& dir) {
-  std::string all;
-  for (const auto& [path, bytes] : test::read_tree(dir)) all += path + " " + sha256_hex(bytes) + "\n";
-  return sha256_hex(all);
-}
+using test::sha_tree;
 
 int build_in(const fs::path& cwd, const std::string& args, std::string* out = nullptr) {
   return test::run("cd '" + cwd.string() + "' && " + kCli + " build -q " + args, out);

@@ -1,5 +1,7 @@
 #include "tests/test_util.h"
 
+#include "runtime/sha256.h"
+
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -56,6 +58,38 @@ std::optional<Plan> plan_manifest(const fs::path& file, const std::string& text,
   Manifest m;
   if (!load_manifest(file.string(), {}, diags, m)) return std::nullopt;
   return resolve(m, dataset.string(), diags);
+}
+
+const char* const kPadManifest = R"(schema_version = 1
+crs = "EPSG:3006+5613"
+
+[[edit]]
+id = "pad"
+kind = "flatten"
+height = 70.0
+blend = 6.0
+
+[edit.footprint]
+polygon = [[536870.5, 6475040.5], [536930.5, 6475047.0], [536925.0, 6475101.5], [536880.0, 6475090.0]]
+)";
+
+const char* const kDykeEdit = R"(
+[[edit]]
+id = "dyke"
+kind = "offset"
+dz = 2.5
+
+[edit.footprint]
+polygon = [[536990.0, 6475150.0], [537060.0, 6475150.0], [537060.0, 6475170.0], [536990.0, 6475170.0]]
+)";
+
+std::string sha_tree(const fs::path& dir, const std::set<std::string>& except) {
+  std::error_code ec;
+  if (!fs::exists(dir, ec)) return "(absent)";
+  std::string all;
+  for (const auto& [path, bytes] : read_tree(dir))
+    if (!except.count(path)) all += path + " " + sha256_hex(bytes) + "\n";
+  return sha256_hex(all);
 }
 
 std::string shared_data(const std::string& rel) {

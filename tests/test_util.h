@@ -5,6 +5,7 @@
 #include <string>
 
 #include <optional>
+#include <set>
 
 #include "compiler/diagnostics.h"
 #include "runtime/plan.h"
@@ -28,6 +29,16 @@ std::optional<Plan> plan_manifest(const std::filesystem::path& file, const std::
 
 // Path of ../shared/data/<rel>; "" when the shared data is not present.
 std::string shared_data(const std::string& rel);
+
+// Manifests for the small dataset (small_options): a flatten with a blend ("pad", in the file
+// 14/4194/map_14_4194_50586) and an offset ("dyke", in 14/4195/map_14_4195_50587). kPadManifest
+// is a whole manifest; kDykeEdit is one more [[edit]] to append to it.
+extern const char* const kPadManifest;
+extern const char* const kDykeEdit;
+
+// SHA-256 over every file below `dir` (path and content) but those named in `except`;
+// "(absent)" when `dir` does not exist.
+std::string sha_tree(const std::filesystem::path& dir, const std::set<std::string>& except = {});
 
 // Runs a shell command, returns its exit status and captures stdout+stderr into `output`.
 int run(const std::string& command, std::string* output = nullptr);
