@@ -30,14 +30,16 @@ std::string manifest(size_t n, double blend_of_first) {
   o << "schema_version = 1\ncrs = \"EPSG:3006+5613\"\n";
   for (size_t i = 0; i < n; ++i) {
     const double x0 = x(rng), y0 = y(rng), w = s(rng);
-    o << "\n[[edit]]\nid = \"e" << i << "\"\nkind = \"flatten\"\nheight = \"min\"\nblend = " << (i == 0 ? blend_of_first : 2.0)
-      << "\n\n[edit.footprint]\npolygon = [[" << x0 << ", " << y0 << "], [" << x0 + w << ", " << y0 << "], [" << x0 + w << ", "
-      << y0 + w * 0.8 << "], [" << x0 << ", " << y0 + w << "]]\n";
+    o << "\n[[edit]]\nid = \"e" << i
+      << "\"\nkind = \"flatten\"\nheight = \"min\"\nblend = " << (i == 0 ? blend_of_first : 2.0)
+      << "\n\n[edit.footprint]\npolygon = [[" << x0 << ", " << y0 << "], [" << x0 + w << ", " << y0
+      << "], [" << x0 + w << ", " << y0 + w * 0.8 << "], [" << x0 << ", " << y0 + w << "]]\n";
   }
   return o.str();
 }
 
-std::optional<Plan> plan_of(const fs::path& file, const std::string& text, const fs::path& dataset) {
+std::optional<Plan> plan_of(const fs::path& file, const std::string& text,
+                            const fs::path& dataset) {
   std::ofstream(file) << text;
   Diagnostics d;
   Manifest m;
@@ -47,7 +49,8 @@ std::optional<Plan> plan_of(const fs::path& file, const std::string& text, const
   return p;
 }
 
-double timed_build(const Plan& p, const fs::path& out, int jobs, bool clean, size_t* rebuilt = nullptr) {
+double timed_build(const Plan& p, const fs::path& out, int jobs, bool clean,
+                   size_t* rebuilt = nullptr) {
   BuildOptions o;
   o.out = out;
   o.jobs = jobs;
@@ -70,10 +73,13 @@ int main(int argc, char** argv) {
   SynthOptions so;
   so.out = dir / "src";
   so.jobs = jobs;
-  if (auto s = synth(so); !s.ok()) return std::fprintf(stderr, "synth: %s\n", s.status().message().c_str()), 1;
-  std::printf("%6s %10s %12s %10s %12s %8s %10s\n", "edits", "clean s", "incremental s", "alone s", "inc/clean", "inc/alone", "rebuilt");
+  if (auto s = synth(so); !s.ok())
+    return std::fprintf(stderr, "synth: %s\n", s.status().message().c_str()), 1;
+  std::printf("%6s %10s %12s %10s %12s %8s %10s\n", "edits", "clean s", "incremental s", "alone s",
+              "inc/clean", "inc/alone", "rebuilt");
   for (size_t n : {size_t(100), size_t(1000)}) {
-    auto before = plan_of(dir / "a.toml", manifest(n, 2.0), so.out), after = plan_of(dir / "b.toml", manifest(n, 5.0), so.out);
+    auto before = plan_of(dir / "a.toml", manifest(n, 2.0), so.out),
+         after = plan_of(dir / "b.toml", manifest(n, 5.0), so.out);
     auto alone = plan_of(dir / "c.toml", manifest(1, 5.0), so.out);
     if (!before || !after || !alone) return std::fprintf(stderr, "manifest does not plan\n"), 1;
     const fs::path out = dir / ("out" + std::to_string(n));
@@ -82,7 +88,8 @@ int main(int argc, char** argv) {
     const double inc = timed_build(*after, out, jobs, false, &rebuilt);
     const double clean = timed_build(*after, dir / ("clean" + std::to_string(n)), jobs, true);
     const double one = timed_build(*alone, dir / ("alone" + std::to_string(n)), jobs, true);
-    std::printf("%6zu %10.2f %12.2f %10.2f %12.3f %8.2f %7zu/%zu\n", n, clean, inc, one, inc / clean, inc / one, rebuilt, after->files.size());
+    std::printf("%6zu %10.2f %12.2f %10.2f %12.3f %8.2f %7zu/%zu\n", n, clean, inc, one,
+                inc / clean, inc / one, rebuilt, after->files.size());
   }
   fs::remove_all(dir);
   return 0;

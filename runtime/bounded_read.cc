@@ -13,7 +13,8 @@ Result<std::string> read_file_bounded(const std::filesystem::path& file, uint64_
   // O_NONBLOCK: opening a FIFO must not wait for a writer; fstat then refuses it.
   const int fd = ::open(file.c_str(), O_RDONLY | O_CLOEXEC | O_NONBLOCK);
   if (fd < 0) {
-    if (errno == ENOENT || errno == ENOTDIR) return Status::input_error(file.string() + ": no such file");
+    if (errno == ENOENT || errno == ENOTDIR)
+      return Status::input_error(file.string() + ": no such file");
     return Status::error(file.string() + ": cannot open: " + std::strerror(errno));
   }
   struct stat st {};
@@ -26,7 +27,8 @@ Result<std::string> read_file_bounded(const std::filesystem::path& file, uint64_
   } else if (!S_ISREG(st.st_mode)) {
     status = Status::input_error(file.string() + ": not a regular file");
   } else if (uint64_t(st.st_size) > max_bytes) {
-    status = Status::input_error(file.string() + ": larger than " + std::to_string(max_bytes) + " bytes");
+    status = Status::input_error(file.string() + ": larger than " + std::to_string(max_bytes) +
+                                 " bytes");
   } else {
     out.resize(size_t(st.st_size));
     size_t done = 0;

@@ -10,8 +10,8 @@
 #include "runtime/exec/executor_state.h"
 #include "runtime/exec/explain.h"
 #include "runtime/exec/incremental.h"
-#include "runtime/exec/shards.h"
 #include "runtime/exec/prepare.h"
+#include "runtime/exec/shards.h"
 #include "runtime/fsutil.h"
 #include "runtime/lock_file.h"
 #include "runtime/output_dir.h"
@@ -92,7 +92,8 @@ struct Levels {
   Status run(int level) {
     std::vector<const PlanFile*> all, jobs;
     for (const PlanFile& f : x.plan.files)
-      if (f.key.level == level && !x.elsewhere.count(f.path)) (x.kept.count(f.path) ? all : jobs).push_back(&f);
+      if (f.key.level == level && !x.elsewhere.count(f.path))
+        (x.kept.count(f.path) ? all : jobs).push_back(&f);
     std::vector<exec::FileResult> results = run_jobs(jobs);
     for (const PlanFile* f : all) {  // the kept ones, after the rebuilt ones: merged in plan order
       jobs.push_back(f);
@@ -101,7 +102,8 @@ struct Levels {
     }
     std::vector<size_t> order(jobs.size());
     for (size_t i = 0; i < order.size(); ++i) order[i] = i;
-    std::sort(order.begin(), order.end(), [&](size_t a, size_t b) { return jobs[a]->path < jobs[b]->path; });
+    std::sort(order.begin(), order.end(),
+              [&](size_t a, size_t b) { return jobs[a]->path < jobs[b]->path; });
     for (size_t i : order) {
       exec::FileResult& r = results[i];
       if (!r.status.ok()) return r.status;
@@ -115,7 +117,8 @@ struct Levels {
       zlo = std::min(zlo, r.zlo), zhi = std::max(zhi, r.zhi);
       hashes[jobs[i]->path] = {r.sha_in, r.sha_out};
       hashes[x.plan.info.descriptor_path(jobs[i]->key)] = {r.sha_desc_in, r.sha_desc_out};
-      records[jobs[i]->path] = {inputs.at(jobs[i]->path), r.sha_out, r.sha_desc_out, r.zlo, r.zhi, r.boxes};
+      records[jobs[i]->path] = {
+          inputs.at(jobs[i]->path), r.sha_out, r.sha_desc_out, r.zlo, r.zhi, r.boxes};
       sum.files_kept += r.kept ? 1 : 0;
     }
     return {};
@@ -129,13 +132,18 @@ Result<BuildSummary> build(const Plan& plan, const BuildOptions& opt) {
   std::error_code ec;
   // The real source folder: every read and every link is checked to stay inside it.
   const fs::path src = fs::canonical(plan.dataset, ec);
-  if (ec) return Status::input_error(plan.dataset + ": cannot open the source dataset: " + ec.message());
+  if (ec)
+    return Status::input_error(plan.dataset + ": cannot open the source dataset: " + ec.message());
   // OUT as the operating system resolves it: the checks look at the folder that is replaced.
   auto resolved = resolve_output_path(opt.out);
   if (!resolved.ok()) return resolved.status();
   const fs::path out = *resolved;
-  if (path_within(out, src)) return Status::input_error(out.string() + ": the output must not be inside the source dataset " + src.string());
-  if (path_within(src, out)) return Status::input_error(out.string() + ": the output must not contain the source dataset " + src.string());
+  if (path_within(out, src))
+    return Status::input_error(
+        out.string() + ": the output must not be inside the source dataset " + src.string());
+  if (path_within(src, out))
+    return Status::input_error(out.string() + ": the output must not contain the source dataset " +
+                               src.string());
   OutputDirOptions dir_options;
   dir_options.wait = opt.wait;
   dir_options.note = opt.note;
@@ -151,7 +159,9 @@ Result<BuildSummary> build(const Plan& plan, const BuildOptions& opt) {
   BuildSummary sum;
   sum.recovered = (*outdir)->recovered();
   if (fs::exists(out, ec) && !fs::exists(out / "r3dm-edit.lock", ec))
-    return Status::input_error(out.string() + ": exists and is not an r3dm-edit build output (no r3dm-edit.lock); choose another --out");
+    return Status::input_error(
+        out.string() +
+        ": exists and is not an r3dm-edit build output (no r3dm-edit.lock); choose another --out");
   exec::Executor x(plan, opt, src, (*outdir)->staging());
   // Incremental: what the previous build at OUT made, and what of it can be kept.
   if (opt.clean) {
@@ -172,7 +182,8 @@ Result<BuildSummary> build(const Plan& plan, const BuildOptions& opt) {
   if (Status s = exec::prepare_edits(x); !s.ok()) return s;
   if (Status s = x.leaves_phase(); !s.ok()) return s;
 
-  std::set<std::string> rewritten{"dataset.xml", kRootFileName, "r3dm-edit.lock", "r3dm-edit.explain.json"};
+  std::set<std::string> rewritten{"dataset.xml", kRootFileName, "r3dm-edit.lock",
+                                  "r3dm-edit.explain.json"};
   for (const PlanFile& f : plan.files) {
     rewritten.insert(f.path);
     rewritten.insert(plan.info.descriptor_path(f.key));
@@ -183,7 +194,8 @@ Result<BuildSummary> build(const Plan& plan, const BuildOptions& opt) {
   // Rewritten files, finest file level first (a descriptor lists its children's new boxes).
   LockHashes hashes;  // path -> source and output SHA-256
   std::map<std::string, exec::FileRecord> records;
-  Levels levels{x, sum, links, hashes, inputs, records, plan.info.extent.min[2], plan.info.extent.max[2], 0};
+  Levels levels{
+      x, sum, links, hashes, inputs, records, plan.info.extent.min[2], plan.info.extent.max[2], 0};
   for (int L = plan.info.grid.leaf_level - 1; L >= plan.info.root_level; --L)
     if (Status s = levels.run(L); !s.ok()) return s;
   sum.files_rewritten = plan.files.size() - sum.files_kept - x.elsewhere.size();
@@ -198,7 +210,8 @@ Result<BuildSummary> build(const Plan& plan, const BuildOptions& opt) {
     lock.shard = LockShard{opt.shard_index, opt.shard_count, {}};
     for (const PlanFile& f : plan.files) lock.shard->plan_files.push_back(f.path);
   }
-  if (Status s = write_file_atomic(x.staging / "r3dm-edit.lock", lock_json(lock)); !s.ok()) return s;
+  if (Status s = write_file_atomic(x.staging / "r3dm-edit.lock", lock_json(lock)); !s.ok())
+    return s;
   const std::string why = exec::explain_json(plan, inputs, x.previous, x.kept, x.elsewhere);
   if (Status s = write_file_atomic(x.staging / "r3dm-edit.explain.json", why); !s.ok()) return s;
   if (Status s = (*outdir)->publish(true); !s.ok()) return s;

@@ -19,8 +19,8 @@ struct BuildOptions {
   ProgressFn progress;
   // Test hook: called after each rewritten file with the count so far (may abort the process).
   std::function<void(size_t)> after_file;
-  bool wait = true;   // another build holds OUT: wait (true) or fail at once
-  bool clean = false; // rebuild every file, even where the previous build at OUT could be kept
+  bool wait = true;    // another build holds OUT: wait (true) or fail at once
+  bool clean = false;  // rebuild every file, even where the previous build at OUT could be kept
   // Sharded: build only share `shard_index` (0-based) of `shard_count` (0: everything), into a
   // partial OUT that `merge_shards` (runtime/merge.h) joins with the others.
   int shard_index = 0, shard_count = 0;

@@ -12,7 +12,8 @@ namespace fs = std::filesystem;
 
 namespace {
 
-bool selected(const std::string& path, const JsonValue& f, const std::vector<std::string>& select, std::set<std::string>& used) {
+bool selected(const std::string& path, const JsonValue& f, const std::vector<std::string>& select,
+              std::set<std::string>& used) {
   if (select.empty()) return true;
   bool yes = false;
   for (const std::string& s : select) {
@@ -35,12 +36,16 @@ void explain_entry_json(JsonWriter& j, const std::string& path, const JsonValue&
   j.end_object();
 }
 
-Result<std::string> explain_report(const fs::path& out, const std::vector<std::string>& select, bool json) {
+Result<std::string> explain_report(const fs::path& out, const std::vector<std::string>& select,
+                                   bool json) {
   auto text = read_file_bounded(out / "r3dm-edit.explain.json", uint64_t(1) << 30);
   if (!text.ok())
-    return Status::input_error(out.string() + ": no build explanation here (" + text.status().message() + "); is it an r3dm-edit build output?");
+    return Status::input_error(out.string() + ": no build explanation here (" +
+                               text.status().message() + "); is it an r3dm-edit build output?");
   auto doc = parse_json(*text);
-  if (!doc.ok()) return Status::input_error((out / "r3dm-edit.explain.json").string() + ": " + doc.status().message());
+  if (!doc.ok())
+    return Status::input_error((out / "r3dm-edit.explain.json").string() + ": " +
+                               doc.status().message());
   std::set<std::string> used;
   std::string s;
   JsonWriter j;
@@ -67,7 +72,8 @@ Result<std::string> explain_report(const fs::path& out, const std::vector<std::s
       std::string some;
       for (const auto& [path, f] : (*doc)["files"].members)
         if (some.size() < 200) some += (some.empty() ? "" : ", ") + path;
-      return Status::input_error("'" + sel + "' is neither a file nor a tile this build rewrote or kept; files: " + some);
+      return Status::input_error(
+          "'" + sel + "' is neither a file nor a tile this build rewrote or kept; files: " + some);
     }
   if (json) return j.str() + "\n";
   return s + std::to_string(rebuilt) + " rebuilt, " + std::to_string(kept) + " kept\n";

@@ -18,6 +18,7 @@ void explain_entry_json(JsonWriter& j, const std::string& path, const JsonValue&
 // Text (one line per file, its reasons indented below) or JSON (the file's own form, filtered).
 // `select`: file paths relative to OUT or tile names (map_L_X_Y); empty = every file. A
 // selector that names nothing in the build is an input error listing a few that exist.
-Result<std::string> explain_report(const std::filesystem::path& out, const std::vector<std::string>& select, bool json);
+Result<std::string> explain_report(const std::filesystem::path& out,
+                                   const std::vector<std::string>& select, bool json);
 
 }  // namespace r3dm

@@ -31,9 +31,11 @@ struct Parser {
     } else if (c < 0x800) {
       out += char(0xC0 | (c >> 6)), out += char(0x80 | (c & 0x3F));
     } else if (c < 0x10000) {
-      out += char(0xE0 | (c >> 12)), out += char(0x80 | ((c >> 6) & 0x3F)), out += char(0x80 | (c & 0x3F));
+      out += char(0xE0 | (c >> 12)), out += char(0x80 | ((c >> 6) & 0x3F)),
+          out += char(0x80 | (c & 0x3F));
     } else {
-      out += char(0xF0 | (c >> 18)), out += char(0x80 | ((c >> 12) & 0x3F)), out += char(0x80 | ((c >> 6) & 0x3F)), out += char(0x80 | (c & 0x3F));
+      out += char(0xF0 | (c >> 18)), out += char(0x80 | ((c >> 12) & 0x3F)),
+          out += char(0x80 | ((c >> 6) & 0x3F)), out += char(0x80 | (c & 0x3F));
     }
   }
   bool hex4(uint32_t& c) {
@@ -41,7 +43,10 @@ struct Parser {
     c = 0;
     for (int k = 0; k < 4; ++k) {
       const char h = s[i++];
-      c = c * 16 + uint32_t(h >= '0' && h <= '9' ? h - '0' : h >= 'a' && h <= 'f' ? h - 'a' + 10 : h >= 'A' && h <= 'F' ? h - 'A' + 10 : 99);
+      c = c * 16 + uint32_t(h >= '0' && h <= '9'   ? h - '0'
+                            : h >= 'a' && h <= 'f' ? h - 'a' + 10
+                            : h >= 'A' && h <= 'F' ? h - 'A' + 10
+                                                   : 99);
       if (c > 0xFFFF) return fail("bad \\u escape");
     }
     return true;
@@ -84,7 +89,9 @@ struct Parser {
     const size_t start = i;
     if (i < s.size() && s[i] == '-') ++i;
     size_t digits = 0;
-    while (i < s.size() && ((s[i] >= '0' && s[i] <= '9') || s[i] == '.' || s[i] == 'e' || s[i] == 'E' || s[i] == '+' || s[i] == '-')) ++i, ++digits;
+    while (i < s.size() && ((s[i] >= '0' && s[i] <= '9') || s[i] == '.' || s[i] == 'e' ||
+                            s[i] == 'E' || s[i] == '+' || s[i] == '-'))
+      ++i, ++digits;
     if (!digits) return fail("expected a value");
     v.type = JsonValue::Type::kNumber;
     v.text = std::string(s.substr(start, i - start));
@@ -159,7 +166,8 @@ Result<JsonValue> parse_json(std::string_view text) {
   JsonValue v;
   if (!p.value(v, 0)) return Status::input_error(p.error);
   p.ws();
-  if (p.i != text.size()) return Status::input_error("offset " + std::to_string(p.i) + ": text after the value");
+  if (p.i != text.size())
+    return Status::input_error("offset " + std::to_string(p.i) + ": text after the value");
   return v;
 }
 

@@ -10,7 +10,8 @@ namespace r3dm {
 
 namespace fs = std::filesystem;
 
-LockContents lock_contents(const Plan& plan, const fs::path& src, const fs::path& staging, const LockHashes& hashes,
+LockContents lock_contents(const Plan& plan, const fs::path& src, const fs::path& staging,
+                           const LockHashes& hashes,
                            const std::map<std::string, exec::FileRecord>& records) {
   LockContents c;
   c.tool = std::string("r3dm-edit ") + version();
@@ -26,7 +27,8 @@ LockContents lock_contents(const Plan& plan, const fs::path& src, const fs::path
   const fs::path base = fs::weakly_canonical(fs::absolute(plan.manifest).parent_path(), ec);
   for (const PlanEdit& e : plan.edits)
     if (!e.model_file.empty())
-      c.models[fs::weakly_canonical(e.model_file, ec).lexically_relative(base).generic_string()] = sha256_file(e.model_file);
+      c.models[fs::weakly_canonical(e.model_file, ec).lexically_relative(base).generic_string()] =
+          sha256_file(e.model_file);
   for (const PlanEdit& e : plan.edits) c.edits[e.id] = plan_edit_text(e);
   c.records = records;
   return c;
@@ -50,7 +52,14 @@ std::string lock_json(const LockContents& c) {
   j.end_object();
   exec::write_records(j, c.records, c.edits);
   if (c.shard) {
-    j.key("shard").begin_object().key("index").value(c.shard->index).key("count").value(c.shard->count).key("plan_files").begin_array();
+    j.key("shard")
+        .begin_object()
+        .key("index")
+        .value(c.shard->index)
+        .key("count")
+        .value(c.shard->count)
+        .key("plan_files")
+        .begin_array();
     for (const std::string& f : c.shard->plan_files) j.value(f);
     j.end_array().end_object();
   }
@@ -65,9 +74,11 @@ Result<LockContents> read_lock(const fs::path& file) {
   if (!v.ok()) return Status::input_error(file.string() + ": " + v.status().message());
   const JsonValue& j = *v;
   LockContents c;
-  c.tool = j["tool"].str(), c.manifest = j["manifest"].str(), c.manifest_sha256 = j["manifest_sha256"].str();
+  c.tool = j["tool"].str(), c.manifest = j["manifest"].str(),
+  c.manifest_sha256 = j["manifest_sha256"].str();
   c.plan_sha256 = j["plan_sha256"].str();
-  c.dataset_in = j["inputs"]["dataset.xml"].str(), c.dataset_out = j["outputs"]["dataset.xml"].str();
+  c.dataset_in = j["inputs"]["dataset.xml"].str(),
+  c.dataset_out = j["outputs"]["dataset.xml"].str();
   for (const auto& [path, h] : j["outputs"].members)
     if (path != "dataset.xml") c.files[path] = {j["inputs"][path].str(), h.str()};
   for (const auto& [path, h] : j["inputs"].members)
@@ -81,7 +92,8 @@ Result<LockContents> read_lock(const fs::path& file) {
     for (const JsonValue& f : j["shard"]["plan_files"].items) s.plan_files.push_back(f.str());
     c.shard = s;
   }
-  if (c.plan_sha256.empty()) return Status::input_error(file.string() + ": not an r3dm-edit lock file");
+  if (c.plan_sha256.empty())
+    return Status::input_error(file.string() + ": not an r3dm-edit lock file");
   return c;
 }
 

@@ -27,8 +27,8 @@ struct LockShard {
 
 struct LockContents {
   std::string tool, manifest, manifest_sha256, plan_sha256;
-  std::string dataset_in, dataset_out;        // SHA-256 of the source's and the output's dataset.xml
-  LockHashes files;                           // tile files and descriptors
+  std::string dataset_in, dataset_out;  // SHA-256 of the source's and the output's dataset.xml
+  LockHashes files;                     // tile files and descriptors
   std::map<std::string, std::string> models;  // model and patch files, relative to the manifest
   std::map<std::string, std::string> edits;   // edit id -> content text
   std::map<std::string, exec::FileRecord> records;
@@ -36,8 +36,9 @@ struct LockContents {
 };
 
 // What a build records. `src`: the source dataset; `staging`: the folder with the new dataset.xml.
-LockContents lock_contents(const Plan& plan, const std::filesystem::path& src, const std::filesystem::path& staging,
-                           const LockHashes& hashes, const std::map<std::string, exec::FileRecord>& records);
+LockContents lock_contents(const Plan& plan, const std::filesystem::path& src,
+                           const std::filesystem::path& staging, const LockHashes& hashes,
+                           const std::map<std::string, exec::FileRecord>& records);
 // The lock file's text (one fixed layout: the same contents give the same bytes).
 std::string lock_json(const LockContents& c);
 // A lock file read back (for merge). Input errors name the file.

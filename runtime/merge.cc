@@ -21,34 +21,46 @@ namespace fs = std::filesystem;
 
 namespace {
 
-const std::set<std::string> kBookkeeping = {"dataset.xml", "root.osgb", "r3dm-edit.lock", "r3dm-edit.explain.json"};
+const std::set<std::string> kBookkeeping = {"dataset.xml", "root.osgb", "r3dm-edit.lock",
+                                            "r3dm-edit.explain.json"};
 
-std::string descriptor_of(const std::string& tile_file) { return fs::path(tile_file).replace_extension(".xml").generic_string(); }
+std::string descriptor_of(const std::string& tile_file) {
+  return fs::path(tile_file).replace_extension(".xml").generic_string();
+}
 
 // The shards are one plan's, all of them, each file built once.
 Status check_cover(const std::vector<fs::path>& shards, const std::vector<LockContents>& locks) {
   const LockShard* first = locks[0].shard ? &*locks[0].shard : nullptr;
-  if (!first) return Status::input_error(shards[0].string() + ": not a shard (built without --shard)");
+  if (!first)
+    return Status::input_error(shards[0].string() + ": not a shard (built without --shard)");
   std::set<int> seen;
   std::map<std::string, size_t> owner;
   for (size_t i = 0; i < locks.size(); ++i) {
     const std::string name = shards[i].string();
     if (!locks[i].shard) return Status::input_error(name + ": not a shard (built without --shard)");
     if (locks[i].plan_sha256 != locks[0].plan_sha256)
-      return Status::input_error(name + ": built from another plan than " + shards[0].string() + " (plan " + locks[i].plan_sha256.substr(0, 12) +
-                                 " vs " + locks[0].plan_sha256.substr(0, 12) + ")");
+      return Status::input_error(name + ": built from another plan than " + shards[0].string() +
+                                 " (plan " + locks[i].plan_sha256.substr(0, 12) + " vs " +
+                                 locks[0].plan_sha256.substr(0, 12) + ")");
     if (locks[i].shard->count != first->count || locks[i].shard->plan_files != first->plan_files)
-      return Status::input_error(name + ": a shard of another split (" + std::to_string(locks[i].shard->count) + " shards)");
+      return Status::input_error(name + ": a shard of another split (" +
+                                 std::to_string(locks[i].shard->count) + " shards)");
     if (!seen.insert(locks[i].shard->index).second)
-      return Status::input_error(name + ": shard " + std::to_string(locks[i].shard->index + 1) + " given twice");
+      return Status::input_error(name + ": shard " + std::to_string(locks[i].shard->index + 1) +
+                                 " given twice");
     for (const auto& [path, r] : locks[i].records)
-      if (!owner.emplace(path, i).second) return Status::input_error(path + ": built by two shards (" + shards[owner[path]].string() + ", " + name + ")");
+      if (!owner.emplace(path, i).second)
+        return Status::input_error(path + ": built by two shards (" + shards[owner[path]].string() +
+                                   ", " + name + ")");
   }
   for (int s = 0; s < first->count; ++s)
-    if (!seen.count(s)) return Status::input_error("shard " + std::to_string(s + 1) + "/" + std::to_string(first->count) + " is missing");
+    if (!seen.count(s))
+      return Status::input_error("shard " + std::to_string(s + 1) + "/" +
+                                 std::to_string(first->count) + " is missing");
   for (const std::string& f : first->plan_files)
     if (!owner.count(f)) return Status::input_error(f + ": no shard built it");
-  if (owner.size() != first->plan_files.size()) return Status::input_error("the shards built files the plan does not have");
+  if (owner.size() != first->plan_files.size())
+    return Status::input_error("the shards built files the plan does not have");
   return {};
 }
 
@@ -73,11 +85,13 @@ std::string merged_explain(const std::vector<fs::path>& shards) {
 }
 
 // Shard 0's tree (the untouched files and its own), then every other shard's own files.
-Status stage_files(const std::vector<fs::path>& shards, const std::vector<LockContents>& locks, const fs::path& staging) {
+Status stage_files(const std::vector<fs::path>& shards, const std::vector<LockContents>& locks,
+                   const fs::path& staging) {
   LinkCounts counts;
   std::set<std::string> not_from_first(kBookkeeping);
   for (size_t i = 1; i < locks.size(); ++i)
-    for (const auto& [path, r] : locks[i].records) not_from_first.insert(path), not_from_first.insert(descriptor_of(path));
+    for (const auto& [path, r] : locks[i].records)
+      not_from_first.insert(path), not_from_first.insert(descriptor_of(path));
   const fs::path first = fs::canonical(shards[0]);
   if (Status s = link_untouched(first, staging, not_from_first, counts); !s.ok()) return s;
   for (size_t i = 1; i < locks.size(); ++i) {
@@ -86,7 +100,8 @@ Status stage_files(const std::vector<fs::path>& shards, const std::vector<LockCo
       for (const std::string& rel : {path, descriptor_of(path)}) {
         std::error_code ec;
         const fs::path real = fs::canonical(root / rel, ec);
-        if (ec || !path_within(real, root)) return Status::input_error((root / rel).string() + ": missing from its shard");
+        if (ec || !path_within(real, root))
+          return Status::input_error((root / rel).string() + ": missing from its shard");
         if (Status s = link_or_copy(real, staging / rel, counts); !s.ok()) return s;
       }
   }
@@ -110,7 +125,9 @@ Result<MergeSummary> merge_shards(const std::vector<fs::path>& shards, const fs:
   if (!dir.ok()) return dir.status();
   std::error_code ec;
   if (fs::exists(out, ec) && !fs::exists(out / "r3dm-edit.lock", ec))
-    return Status::input_error(out.string() + ": exists and is not an r3dm-edit build output (no r3dm-edit.lock); choose another --out");
+    return Status::input_error(
+        out.string() +
+        ": exists and is not an r3dm-edit build output (no r3dm-edit.lock); choose another --out");
   const fs::path staging = (*dir)->staging();
   if (Status s = stage_files(shards, locks, staging); !s.ok()) return s;
   // dataset.xml: each shard's extent covers the source and its own files; together, all of them.
@@ -131,8 +148,11 @@ Result<MergeSummary> merge_shards(const std::vector<fs::path>& shards, const fs:
     for (const auto& [path, h] : locks[i].files) merged.files[path] = h;
     for (const auto& [path, r] : locks[i].records) merged.records[path] = r;
   }
-  if (Status s = write_file_atomic(staging / "r3dm-edit.lock", lock_json(merged)); !s.ok()) return s;
-  if (Status s = write_file_atomic(staging / "r3dm-edit.explain.json", merged_explain(shards)); !s.ok()) return s;
+  if (Status s = write_file_atomic(staging / "r3dm-edit.lock", lock_json(merged)); !s.ok())
+    return s;
+  if (Status s = write_file_atomic(staging / "r3dm-edit.explain.json", merged_explain(shards));
+      !s.ok())
+    return s;
   if (Status s = (*dir)->publish(true); !s.ok()) return s;
   return MergeSummary{shards.size(), merged.records.size()};
 }

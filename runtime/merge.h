@@ -16,6 +16,7 @@ struct MergeSummary {
 // and cover its files exactly (no file missing, none built twice); then stages OUT from them
 // (hard links), writes dataset.xml (the extent over all shards), root.osgb, the lock file and
 // the explanation as a single build would, and publishes OUT atomically (output_dir.h).
-Result<MergeSummary> merge_shards(const std::vector<std::filesystem::path>& shards, const std::filesystem::path& out);
+Result<MergeSummary> merge_shards(const std::vector<std::filesystem::path>& shards,
+                                  const std::filesystem::path& out);
 
 }  // namespace r3dm

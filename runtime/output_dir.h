@@ -27,8 +27,8 @@ namespace r3dm {
 Result<std::filesystem::path> resolve_output_path(const std::filesystem::path& out);
 
 struct OutputDirOptions {
-  bool wait = true;                              // false: fail at once if another build holds OUT
-  std::vector<std::filesystem::path> protect;    // never deleted, never inside what is deleted
+  bool wait = true;                            // false: fail at once if another build holds OUT
+  std::vector<std::filesystem::path> protect;  // never deleted, never inside what is deleted
   // Told once when waiting for another build's lock (e.g. printed by the CLI).
   std::function<void(const std::string&)> note;
 };
@@ -39,7 +39,8 @@ struct OutputDirOptions {
 // dataset either, and none is taken.
 class ReadLock {
  public:
-  static Result<std::unique_ptr<ReadLock>> acquire(const std::filesystem::path& dataset, const OutputDirOptions& options);
+  static Result<std::unique_ptr<ReadLock>> acquire(const std::filesystem::path& dataset,
+                                                   const OutputDirOptions& options);
   ~ReadLock();
   ReadLock(const ReadLock&) = delete;
   ReadLock& operator=(const ReadLock&) = delete;
@@ -54,7 +55,8 @@ class OutputDir {
   // Takes the lock (waiting or failing as asked), recovers an interrupted publish of OUT,
   // removes our stale staging folders and creates a fresh one. `out` is resolved first
   // (resolve_output_path); an OUT that is a symbolic link is refused.
-  static Result<std::unique_ptr<OutputDir>> open(const std::filesystem::path& out, const OutputDirOptions& options);
+  static Result<std::unique_ptr<OutputDir>> open(const std::filesystem::path& out,
+                                                 const OutputDirOptions& options);
   ~OutputDir();  // removes the staging folder unless published; releases the lock
   OutputDir(const OutputDir&) = delete;
   OutputDir& operator=(const OutputDir&) = delete;

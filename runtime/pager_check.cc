@@ -1,15 +1,14 @@
 #include "runtime/pager_check.h"
 
+#include <chrono>
+#include <map>
+#include <mutex>
 #include <osg/FrameStamp>
 #include <osg/MatrixTransform>
 #include <osg/NodeVisitor>
 #include <osgDB/DatabasePager>
 #include <osgDB/ReadFile>
 #include <osgDB/Registry>
-
-#include <chrono>
-#include <map>
-#include <mutex>
 #include <thread>
 
 #include "runtime/dataset.h"
@@ -32,7 +31,9 @@ struct Recorder : osgDB::ReadFileCallback {
   std::map<std::string, bool> read;  // requested name -> loaded
   std::map<std::string, std::string> errors;
   using RR = osgDB::ReaderWriter::ReadResult;
-  bool inside(const std::string& f) const { return fs::path(f).is_absolute() && path_within(f, root); }
+  bool inside(const std::string& f) const {
+    return fs::path(f).is_absolute() && path_within(f, root);
+  }
   RR readNode(const std::string& f, const osgDB::Options*) override {
     if (!inside(f)) return note(f, RR(RR::FILE_NOT_FOUND));
     auto n = read_node(f);
@@ -43,8 +44,12 @@ struct Recorder : osgDB::ReadFileCallback {
     }
     return note(f, RR(n->get()));
   }
-  RR readImage(const std::string& f, const osgDB::Options* o) override { return note(f, inside(f) ? ReadFileCallback::readImage(f, o) : RR(RR::FILE_NOT_FOUND)); }
-  RR readObject(const std::string& f, const osgDB::Options* o) override { return note(f, inside(f) ? ReadFileCallback::readObject(f, o) : RR(RR::FILE_NOT_FOUND)); }
+  RR readImage(const std::string& f, const osgDB::Options* o) override {
+    return note(f, inside(f) ? ReadFileCallback::readImage(f, o) : RR(RR::FILE_NOT_FOUND));
+  }
+  RR readObject(const std::string& f, const osgDB::Options* o) override {
+    return note(f, inside(f) ? ReadFileCallback::readObject(f, o) : RR(RR::FILE_NOT_FOUND));
+  }
   RR note(const std::string& f, RR r) {
     std::lock_guard<std::mutex> l(mu);
     return note_locked(f, std::move(r));
@@ -59,8 +64,9 @@ struct Recorder : osgDB::ReadFileCallback {
 struct Requests : osg::NodeVisitor::DatabaseRequestHandler {
   osgDB::DatabasePager* pager = nullptr;
   std::set<std::string> asked;
-  void requestNodeFile(const std::string& file, osg::NodePath& path, float priority, const osg::FrameStamp* fs,
-                       osg::ref_ptr<osg::Referenced>& req, const osg::Referenced* options) override {
+  void requestNodeFile(const std::string& file, osg::NodePath& path, float priority,
+                       const osg::FrameStamp* fs, osg::ref_ptr<osg::Referenced>& req,
+                       const osg::Referenced* options) override {
     asked.insert(file);
     pager->requestNodeFile(file, path, priority, fs, req, options);
   }
@@ -94,20 +100,24 @@ Result<PagerReport> page_like_a_viewer(const fs::path& dataset) {
   std::error_code ec2;
   if (fs::exists(root / kRootFileName, ec2)) {
     osg::ref_ptr<osg::Node> n = osgDB::readRefNodeFile((root / kRootFileName).string());
-    if (n) scene->addChild(n);
-    else rep.problems.push_back((root / kRootFileName).string() + ": does not load");
+    if (n)
+      scene->addChild(n);
+    else
+      rep.problems.push_back((root / kRootFileName).string() + ": does not load");
   } else {
     for (const TileKey& k : ds->info.roots) {
       const fs::path f = root / ds->info.file_path(k);
       osg::ref_ptr<osg::Node> n = osgDB::readRefNodeFile(f.string());
-      if (n) scene->addChild(n);
-      else rep.problems.push_back(f.string() + ": the root file does not load");
+      if (n)
+        scene->addChild(n);
+      else
+        rep.problems.push_back(f.string() + ": the root file does not load");
     }
   }
   osg::ref_ptr<osgDB::DatabasePager> pager = osgDB::DatabasePager::create();
-  pager->setDoPreCompile(false);  // no graphics context here
+  pager->setDoPreCompile(false);                     // no graphics context here
   pager->setTargetMaximumNumberOfPageLOD(1u << 30);  // keep everything: we page the whole tree
-  osg::ref_ptr<Requests> requests = new Requests;  // (Referenced: the visitor holds a ref_ptr)
+  osg::ref_ptr<Requests> requests = new Requests;    // (Referenced: the visitor holds a ref_ptr)
   Requests& handler = *requests;
   handler.pager = pager.get();
   osg::ref_ptr<osg::FrameStamp> stamp = new osg::FrameStamp;
@@ -130,7 +140,8 @@ Result<PagerReport> page_like_a_viewer(const fs::path& dataset) {
     {
       std::lock_guard<std::mutex> l(rec->mu);
       for (const std::string& f : handler.asked)
-        if (!rec->read.count(f) || rec->read[f]) waiting = true;  // not tried yet, or loaded and not merged
+        if (!rec->read.count(f) || rec->read[f])
+          waiting = true;  // not tried yet, or loaded and not merged
     }
     if (!waiting) break;
     if (std::chrono::steady_clock::now() - t0 > std::chrono::minutes(10)) {
@@ -145,12 +156,17 @@ Result<PagerReport> page_like_a_viewer(const fs::path& dataset) {
   for (const auto& [f, loaded] : rec->read) {
     const fs::path p(f);
     if (p.is_relative()) {
-      rep.problems.push_back(f + ": a link that resolves against the working folder (a DatabasePath written into the file)");
+      rep.problems.push_back(f +
+                             ": a link that resolves against the working folder (a DatabasePath "
+                             "written into the file)");
       continue;
     }
     if (!path_within(p, root)) rep.opened_outside.push_back(fs::weakly_canonical(p, ec).string());
-    if (!loaded) rep.problems.push_back(rec->errors.count(f) ? rec->errors[f] : f + ": a PagedLOD child that does not load");
-    else ++rep.files_paged;
+    if (!loaded)
+      rep.problems.push_back(rec->errors.count(f) ? rec->errors[f]
+                                                  : f + ": a PagedLOD child that does not load");
+    else
+      ++rep.files_paged;
   }
   Names names;
   scene->accept(names);

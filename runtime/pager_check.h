@@ -14,10 +14,10 @@
 namespace r3dm {
 
 struct PagerReport {
-  size_t files_paged = 0;                 // files loaded: root.osgb and every tile file
-  std::set<std::string> transforms;       // names of every MatrixTransform in the paged scene
+  size_t files_paged = 0;                   // files loaded: root.osgb and every tile file
+  std::set<std::string> transforms;         // names of every MatrixTransform in the paged scene
   std::vector<std::string> opened_outside;  // files osgDB opened outside the dataset folder
-  std::vector<std::string> problems;      // links that fail to load, leave or depend on the cwd
+  std::vector<std::string> problems;        // links that fail to load, leave or depend on the cwd
   bool ok() const { return opened_outside.empty() && problems.empty(); }
 };
 

@@ -57,7 +57,8 @@ Status fault_point(const char* what, const fs::path& file) {
   const long n = g_steps.fetch_add(1) + 1;
   if (n != c.at) return {};
   if (c.kill) std::_Exit(137);
-  return Status::error(write_error(ENOSPC, file) + " (injected fault at step " + std::to_string(n) + ", " + what + ")");
+  return Status::error(write_error(ENOSPC, file) + " (injected fault at step " + std::to_string(n) +
+                       ", " + what + ")");
 }
 
 Status write_file_atomic(const fs::path& file, std::string_view bytes) {
@@ -97,7 +98,8 @@ Status write_file_atomic(const fs::path& file, std::string_view bytes) {
 Status rename_path(const fs::path& from, const fs::path& to) {
   if (Status s = fault_point("rename", to); !s.ok()) return s;
   if (::rename(from.c_str(), to.c_str()) != 0)
-    return Status::error("cannot rename " + from.string() + " to " + to.string() + ": " + std::strerror(errno));
+    return Status::error("cannot rename " + from.string() + " to " + to.string() + ": " +
+                         std::strerror(errno));
   return {};
 }
 

@@ -23,6 +23,7 @@ Status link_untouched(const std::filesystem::path& src, const std::filesystem::p
                       const std::set<std::string>& skip, LinkCounts& counts);
 
 // One file, `from` (a regular file) to the new path `to`: a hard link, else a copy.
-Status link_or_copy(const std::filesystem::path& from, const std::filesystem::path& to, LinkCounts& counts);
+Status link_or_copy(const std::filesystem::path& from, const std::filesystem::path& to,
+                    LinkCounts& counts);
 
 }  // namespace r3dm

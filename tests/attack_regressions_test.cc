@@ -1,7 +1,7 @@
 // Regressions from an adversarial pass over build, synth, fmt and inspect: each case once lost
 // data, crashed, hung or published a broken dataset.
-#include <gtest/gtest.h>
 #include <fcntl.h>
+#include <gtest/gtest.h>
 #include <sys/file.h>
 #include <unistd.h>
 
@@ -29,7 +29,9 @@ class Attack : public ::testing::Test {
     std::ofstream(*dir_ / "m.toml") << kPad;
   }
   static void TearDownTestSuite() { delete dir_; }
-  static int cli(const std::string& args, std::string* log) { return test::run("cd '" + dir_->string() + "' && timeout 30 " + kCli + " " + args, log); }
+  static int cli(const std::string& args, std::string* log) {
+    return test::run("cd '" + dir_->string() + "' && timeout 30 " + kCli + " " + args, log);
+  }
   static fs::path copy_source(const std::string& name) {
     fs::remove_all(*dir_ / name);
     fs::copy(*dir_ / "src", *dir_ / name, fs::copy_options::recursive);
@@ -48,7 +50,10 @@ TEST_F(Attack, DotDotAfterASymlinkNeverReplacesTheTextualFolder) {
   EXPECT_EQ(cli("build -q m.toml --dataset src --out L/../P", &log), 0) << log;
   EXPECT_TRUE(fs::exists(*dir_ / "P" / "notes.txt"));
   EXPECT_TRUE(fs::exists(*dir_ / "Q" / "P" / "r3dm-edit.lock"));
-  EXPECT_EQ(cli("synth -q --levels 2 --extent 536832 6475008 536960 6475136 --force --out L/../P2", &log), 0) << log;
+  EXPECT_EQ(
+      cli("synth -q --levels 2 --extent 536832 6475008 536960 6475136 --force --out L/../P2", &log),
+      0)
+      << log;
   EXPECT_TRUE(fs::exists(*dir_ / "Q" / "P2" / "dataset.xml"));
   EXPECT_TRUE(fs::exists(*dir_ / "P" / "notes.txt"));
 }
@@ -84,7 +89,8 @@ TEST_F(Attack, HostileSourceFilesFailFastAndPublishNothing) {
   std::vector<Case> cases = {
       {"FIFO", [&](const fs::path& f) { fs::remove(f), ::mkfifo(f.c_str(), 0644); }},
       {"3 GiB sparse file", [&](const fs::path& f) { fs::resize_file(f, uint64_t(3) << 30); }},
-      {"texture header", [&](const fs::path& f) {
+      {"texture header",
+       [&](const fs::path& f) {
          // The 32 x 32 x 1 terrain texture's size, made 2^31 - 1 wide.
          std::string b = original;
          const std::string dims("\x20\0\0\0\x20\0\0\0\x01\0\0\0", 12);
@@ -100,7 +106,8 @@ TEST_F(Attack, HostileSourceFilesFailFastAndPublishNothing) {
     c.make(ds / rel);
     std::string log;
     fs::remove_all(*dir_ / "hostile-out");
-    EXPECT_EQ(cli("build -q m.toml --dataset hostile --out hostile-out", &log), 1) << c.what << ": " << log;
+    EXPECT_EQ(cli("build -q m.toml --dataset hostile --out hostile-out", &log), 1)
+        << c.what << ": " << log;
     EXPECT_NE(log.find("map_14_4194_50586.osgb"), std::string::npos) << c.what << ": " << log;
     EXPECT_FALSE(fs::exists(*dir_ / "hostile-out")) << c.what;
     EXPECT_EQ(cli("inspect --check hostile", &log), 1) << c.what << ": " << log;
@@ -138,9 +145,11 @@ TEST_F(Attack, RecoveryRemovesOnlyWhatIsProvablyOurs) {
   ASSERT_EQ(cli("build -q m.toml --dataset src --out rec", &log), 0) << log;
   fs::create_directories(*dir_ / ".rec.r3dm-old-1-abcdef12");
   std::ofstream(*dir_ / ".rec.r3dm-old-1-abcdef12" / "f") << "a user's";
-  std::ofstream(*dir_ / ".rec.r3dm-journal") << "staging .rec.r3dm-staging-1-00000000\nold .rec.r3dm-old-1-abcdef12\n";
+  std::ofstream(*dir_ / ".rec.r3dm-journal")
+      << "staging .rec.r3dm-staging-1-00000000\nold .rec.r3dm-old-1-abcdef12\n";
   EXPECT_EQ(cli("build -q m.toml --dataset src --out rec", &log), 0) << log;
-  EXPECT_TRUE(fs::exists(*dir_ / ".rec.r3dm-old-1-abcdef12" / "f")) << "a folder without a build's files was deleted";
+  EXPECT_TRUE(fs::exists(*dir_ / ".rec.r3dm-old-1-abcdef12" / "f"))
+      << "a folder without a build's files was deleted";
   EXPECT_FALSE(fs::exists(*dir_ / ".rec.r3dm-journal"));
 }
 

@@ -1,15 +1,15 @@
 // A build under stress: faults injected at every write, fsync and rename; kills there; several
 // builds to one OUT at once; a full disk; corrupt source tiles. Always the previous OUT or the
 // complete new one, never a mix, and the source untouched.
-#include <gtest/gtest.h>
-#include <osgDB/ReadFile>
-#include <osgDB/WriteFile>
-#include <sys/file.h>
 #include <fcntl.h>
+#include <gtest/gtest.h>
+#include <sys/file.h>
 #include <unistd.h>
 
 #include <filesystem>
 #include <fstream>
+#include <osgDB/ReadFile>
+#include <osgDB/WriteFile>
 
 #include "runtime/sha256.h"
 #include "runtime/tile_io.h"
@@ -26,14 +26,17 @@ const char* kPad = test::kPadManifest;
 const char* kDyke = test::kDykeEdit;
 
 // (r3dm-edit.explain.json says how OUT was built, kept or rebuilt, not what it holds)
-std::string sha_tree(const fs::path& dir) { return test::sha_tree(dir, {"r3dm-edit.explain.json"}); }
+std::string sha_tree(const fs::path& dir) {
+  return test::sha_tree(dir, {"r3dm-edit.explain.json"});
+}
 
 // Leftovers of ours beside OUT: staging, backup, journal (the lock file itself stays).
 std::vector<std::string> leftovers(const fs::path& parent) {
   std::vector<std::string> v;
   for (const auto& e : fs::directory_iterator(parent)) {
     const std::string n = e.path().filename().string();
-    if (n.find(".r3dm-staging") != std::string::npos || n.find(".r3dm-old") != std::string::npos || n.find(".r3dm-journal") != std::string::npos)
+    if (n.find(".r3dm-staging") != std::string::npos || n.find(".r3dm-old") != std::string::npos ||
+        n.find(".r3dm-journal") != std::string::npos)
       v.push_back(n);
   }
   return v;
@@ -59,8 +62,11 @@ class Faults : public ::testing::Test {
     delete dir_;
     delete src_sha_;
   }
-  static int build(const std::string& manifest, const std::string& out, std::string* log, const std::string& env = "") {
-    return test::run("cd '" + dir_->string() + "' && " + env + " " + kCli + " build -q " + manifest + " --dataset src --out " + out, log);
+  static int build(const std::string& manifest, const std::string& out, std::string* log,
+                   const std::string& env = "") {
+    return test::run("cd '" + dir_->string() + "' && " + env + " " + kCli + " build -q " +
+                         manifest + " --dataset src --out " + out,
+                     log);
   }
   static fs::path* dir_;
   static std::string* src_sha_;
@@ -98,7 +104,8 @@ TEST_F(Faults, EveryWriteFsyncAndRenameStep) {
       EXPECT_EQ(sha_tree(*dir_ / "out"), ref) << "step " << n << mode << ": the rebuild differs";
       const auto left = leftovers(*dir_);
       EXPECT_TRUE(left.empty()) << "step " << n << mode << ": left " << left.front();
-      EXPECT_EQ(sha_tree(*dir_ / "src"), *src_sha_) << "step " << n << mode << ": the source changed";
+      EXPECT_EQ(sha_tree(*dir_ / "src"), *src_sha_)
+          << "step " << n << mode << ": the source changed";
     }
     EXPECT_GT(n, 30) << "fewer steps than a build has: the hook is not reached";
   }
@@ -116,7 +123,11 @@ TEST_F(Faults, RecoveryIsReported) {
   }
   ASSERT_FALSE(fs::exists(*dir_ / "rec")) << "never killed between the renames";
   // (not -q: recovery is reported unless the user asked for errors only)
-  ASSERT_EQ(test::run("cd '" + dir_->string() + "' && " + kCli + " build b.toml --dataset src --out rec", &log), 0) << log;
+  ASSERT_EQ(
+      test::run("cd '" + dir_->string() + "' && " + kCli + " build b.toml --dataset src --out rec",
+                &log),
+      0)
+      << log;
   EXPECT_NE(log.find("recovered: "), std::string::npos) << log;
   EXPECT_EQ(sha_tree(*dir_ / "rec"), sha_tree(*dir_ / "ref"));
 }
@@ -126,12 +137,15 @@ TEST_F(Faults, ConcurrentBuildsToOneOut) {
   for (int round = 0; round < 6; ++round) {
     const int n = round % 2 ? 4 : 2;
     std::string cmd = "cd '" + dir_->string() + "' && rc=0; ";
-    for (int i = 0; i < n; ++i) cmd += "( " + kCli + " build -q b.toml --dataset src --out shared >/dev/null 2>&1 || echo FAIL ) & ";
+    for (int i = 0; i < n; ++i)
+      cmd += "( " + kCli +
+             " build -q b.toml --dataset src --out shared >/dev/null 2>&1 || echo FAIL ) & ";
     cmd += "wait";
     std::string log;
     test::run(cmd, &log);
     EXPECT_EQ(log.find("FAIL"), std::string::npos) << "round " << round << ": a build failed";
-    EXPECT_EQ(sha_tree(*dir_ / "shared"), ref) << "round " << round << ": OUT is not one complete build";
+    EXPECT_EQ(sha_tree(*dir_ / "shared"), ref)
+        << "round " << round << ": OUT is not one complete build";
     EXPECT_EQ(sha_tree(*dir_ / "src"), *src_sha_) << "round " << round << ": the source changed";
     EXPECT_TRUE(leftovers(*dir_).empty()) << "round " << round;
   }
@@ -145,7 +159,10 @@ TEST_F(Faults, NoWaitSaysWhoHoldsTheLock) {
   const int fd = ::open((*dir_ / ".held.r3dm-lock").c_str(), O_RDWR);
   ASSERT_GE(fd, 0);
   ASSERT_EQ(::flock(fd, LOCK_EX), 0);
-  EXPECT_EQ(test::run("cd '" + dir_->string() + "' && " + kCli + " build -q --no-wait b.toml --dataset src --out held", &log), 3);
+  EXPECT_EQ(test::run("cd '" + dir_->string() + "' && " + kCli +
+                          " build -q --no-wait b.toml --dataset src --out held",
+                      &log),
+            3);
   EXPECT_NE(log.find("is building it now"), std::string::npos) << log;
   ::close(fd);
 }
@@ -154,7 +171,8 @@ TEST_F(Faults, FullDisk) {
   const fs::path mnt = *dir_ / "small_disk";
   fs::create_directories(mnt);
   std::string log;
-  if (test::run("mount -t tmpfs -o size=160k tmpfs '" + mnt.string() + "'", &log) != 0) GTEST_SKIP() << "cannot mount a tmpfs here: " << log;
+  if (test::run("mount -t tmpfs -o size=160k tmpfs '" + mnt.string() + "'", &log) != 0)
+    GTEST_SKIP() << "cannot mount a tmpfs here: " << log;
   // Across filesystems every file is copied: the disk fills while the build writes.
   const int rc = build("b.toml", mnt.string() + "/out", &log);
   test::run("umount '" + mnt.string() + "'");
@@ -198,7 +216,8 @@ TEST_F(Faults, CorruptSourceTilesAreErrors) {
     EXPECT_EQ(test::run(cmd + " plan c.toml --dataset bad", &log), 1) << what << ": " << log;
     EXPECT_NE(log.find("map_14_4194_50586.osgb"), std::string::npos) << what << ": " << log;
     fs::remove_all(*dir_ / "badout");
-    EXPECT_EQ(test::run(cmd + " build -q b.toml --dataset bad --out badout", &log), 1) << what << ": " << log;
+    EXPECT_EQ(test::run(cmd + " build -q b.toml --dataset bad --out badout", &log), 1)
+        << what << ": " << log;
     EXPECT_FALSE(fs::exists(*dir_ / "badout")) << what;
   }
   // A descriptor of an edited tile gone: an error naming it, not "partly outside".
@@ -206,7 +225,9 @@ TEST_F(Faults, CorruptSourceTilesAreErrors) {
   std::ofstream(bad / rel, std::ios::binary) << original;
   fs::remove(bad / "14/4194/map_14_4194_50586.xml");
   std::string log;
-  EXPECT_EQ(test::run("cd '" + dir_->string() + "' && " + kCli + " plan c.toml --dataset bad", &log), 1) << log;
+  EXPECT_EQ(
+      test::run("cd '" + dir_->string() + "' && " + kCli + " plan c.toml --dataset bad", &log), 1)
+      << log;
   EXPECT_NE(log.find("map_14_4194_50586.xml"), std::string::npos) << log;
   EXPECT_EQ(log.find("partly outside"), std::string::npos) << log;
 }

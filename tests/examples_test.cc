@@ -40,22 +40,29 @@ TEST(ExampleBuilds, EveryExamplePagesAtEveryLevel) {
     const std::string name = e.path().filename().string();
     const fs::path out = dir / ("out-" + name);
     // From the root folder: nothing may depend on the working folder.
-    ASSERT_EQ(test::run("cd / && " + kCli + " build " + e.path().string() + " --dataset " + (dir / "dataset").string() + " --out " + out.string(),
+    ASSERT_EQ(test::run("cd / && " + kCli + " build " + e.path().string() + " --dataset " +
+                            (dir / "dataset").string() + " --out " + out.string(),
                         &log),
               0)
         << name << ": " << log;
     std::smatch m;
-    ASSERT_TRUE(std::regex_search(log, m, std::regex("tiles rewritten per level: ([0-9: ]+);"))) << log;
+    ASSERT_TRUE(std::regex_search(log, m, std::regex("tiles rewritten per level: ([0-9: ]+);")))
+        << log;
     for (int level = 12; level <= 15; ++level)
-      EXPECT_NE(m[1].str().find(std::to_string(level) + ":"), std::string::npos) << name << ": nothing rewritten at level " << level;
+      EXPECT_NE(m[1].str().find(std::to_string(level) + ":"), std::string::npos)
+          << name << ": nothing rewritten at level " << level;
     auto r = page_like_a_viewer(out);
     ASSERT_TRUE(r.ok()) << r.status().message();
-    EXPECT_TRUE(r->ok()) << name << ": " << (r->problems.empty() ? r->opened_outside.front() : r->problems.front());
+    EXPECT_TRUE(r->ok()) << name << ": "
+                         << (r->problems.empty() ? r->opened_outside.front() : r->problems.front());
     EXPECT_EQ(r->transforms.size(), 340u) << name;
-    EXPECT_EQ(test::run("cd / && " + kCli + " inspect --check " + out.string(), &log), 0) << name << ": " << log;
+    EXPECT_EQ(test::run("cd / && " + kCli + " inspect --check " + out.string(), &log), 0)
+        << name << ": " << log;
     for (const auto& [path, bytes] : test::read_tree(out)) {
-      EXPECT_EQ(bytes.find(R3DM_SOURCE_DIR), std::string::npos) << name << ": " << path << " names the checkout";
-      EXPECT_EQ(bytes.find(dir.string()), std::string::npos) << name << ": " << path << " names the build folder";
+      EXPECT_EQ(bytes.find(R3DM_SOURCE_DIR), std::string::npos)
+          << name << ": " << path << " names the checkout";
+      EXPECT_EQ(bytes.find(dir.string()), std::string::npos)
+          << name << ": " << path << " names the build folder";
     }
     built[name] = tiles_of(out);
   }
@@ -82,7 +89,8 @@ TEST(ExampleBuilds, EveryExamplePagesAtEveryLevel) {
     std::ofstream(golden, std::ios::binary) << digests;
   }
   std::string recorded;
-  ASSERT_EQ(test::run("cat " + golden.string(), &recorded), 0) << "missing " << golden << " (run with R3DM_UPDATE_GOLDEN=1)";
+  ASSERT_EQ(test::run("cat " + golden.string(), &recorded), 0)
+      << "missing " << golden << " (run with R3DM_UPDATE_GOLDEN=1)";
   EXPECT_EQ(digests, recorded) << "example outputs changed";
 }
 

@@ -2,13 +2,13 @@
 // disable, a model file's content), each built into the same OUT, equals a clean build after
 // every step; and explain says why.
 #include <gtest/gtest.h>
-#include <osg/Geode>
-#include <osg/Geometry>
 
-#include <cstdio>
 #include <algorithm>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <osg/Geode>
+#include <osg/Geometry>
 #include <random>
 #include <regex>
 #include <set>
@@ -40,13 +40,18 @@ std::string toml(const std::vector<EditSpec>& edits) {
     if (!e.enabled) o << "enabled = false\n";
     if (e.order) o << "order = " << e.order << "\n";
     if (e.kind == "model") {
-      o << "source = \"tower.obj\"\nposition = [" << e.x << ", " << e.y << ", \"terrain\"]\nheading = " << e.value * 10 << "\n";
+      o << "source = \"tower.obj\"\nposition = [" << e.x << ", " << e.y
+        << ", \"terrain\"]\nheading = " << e.value * 10 << "\n";
       continue;
     }
-    if (e.kind == "flatten") o << "height = " << (e.value > 2 ? "\"min\"" : std::to_string(60 + e.value)) << "\n";
-    else o << "dz = " << e.value << "\n";
-    o << "blend = " << e.blend << "\npropagate = \"" << e.propagate << "\"\n\n[edit.footprint]\npolygon = [[" << e.x << ", " << e.y << "], ["
-      << e.x + e.size << ", " << e.y << "], [" << e.x + e.size << ", " << e.y + e.size * 0.7 << "], [" << e.x << ", " << e.y + e.size << "]]\n";
+    if (e.kind == "flatten")
+      o << "height = " << (e.value > 2 ? "\"min\"" : std::to_string(60 + e.value)) << "\n";
+    else
+      o << "dz = " << e.value << "\n";
+    o << "blend = " << e.blend << "\npropagate = \"" << e.propagate
+      << "\"\n\n[edit.footprint]\npolygon = [[" << e.x << ", " << e.y << "], [" << e.x + e.size
+      << ", " << e.y << "], [" << e.x + e.size << ", " << e.y + e.size * 0.7 << "], [" << e.x
+      << ", " << e.y + e.size << "]]\n";
   }
   return o.str();
 }
@@ -66,7 +71,9 @@ void raise_source_tile(const fs::path& src, const fs::path& last_out, unsigned p
   test::run("cat " + (last_out / "r3dm-edit.lock").string(), &lock);
   std::set<std::string> edited;
   const std::regex file("\"(14/[0-9]+/map_14_[0-9]+_[0-9]+\\.osgb)\": \\{");
-  for (auto it = std::sregex_iterator(lock.begin(), lock.end(), file); it != std::sregex_iterator(); ++it) edited.insert((*it)[1]);
+  for (auto it = std::sregex_iterator(lock.begin(), lock.end(), file); it != std::sregex_iterator();
+       ++it)
+    edited.insert((*it)[1]);
   if (edited.empty()) return;
   auto at = edited.begin();
   std::advance(at, long(pick % edited.size()));
@@ -99,31 +106,41 @@ TEST(Incremental, FiftyRandomChangesEachEqualACleanBuild) {
     e.id = "e" + std::to_string(next_id++);
     const int k = int(rng() % 6);
     e.kind = k == 0 ? "model" : k < 3 ? "offset" : "flatten";
-    e.x = uni(536850, 537300), e.y = uni(6475030, 6475470), e.size = uni(8, 40), e.value = uni(0.5, 3.0), e.blend = uni(0, 6);
+    e.x = uni(536850, 537300), e.y = uni(6475030, 6475470), e.size = uni(8, 40),
+    e.value = uni(0.5, 3.0), e.blend = uni(0, 6);
     const char* modes[] = {"direct", "direct", "linear", "nearest", "raycast"};
     if (e.kind != "model") e.propagate = modes[rng() % 5];
     return e;
   };
   for (int i = 0; i < 4; ++i) edits.push_back(fresh());
-  const std::string build = "cd '" + dir.string() + "' && " + kCli + " build -q m.toml --dataset src ";
+  const std::string build =
+      "cd '" + dir.string() + "' && " + kCli + " build -q m.toml --dataset src ";
   size_t kept_total = 0;
   std::string log;
   for (int step = 0; step < 50; ++step) {
     const int op = int(rng() % 8);
     std::string what;
-    if (op == 0 || edits.size() < 2) edits.push_back(fresh()), what = "add";
-    else if (op == 1) edits.erase(edits.begin() + long(rng() % edits.size())), what = "remove";
-    else if (op == 2) edits[rng() % edits.size()].value += 0.25, what = "modify value";
-    else if (op == 3) edits[rng() % edits.size()].blend += 1.5, what = "modify blend";
-    else if (op == 4) std::swap(edits[rng() % edits.size()], edits[rng() % edits.size()]), what = "reorder";
-    else if (op == 5) edits[rng() % edits.size()].enabled ^= true, what = "disable/enable";
-    else if (op == 6) raise_source_tile(dir / "src", dir / "inc", unsigned(rng() % 1000)), what = "source tile";
+    if (op == 0 || edits.size() < 2)
+      edits.push_back(fresh()), what = "add";
+    else if (op == 1)
+      edits.erase(edits.begin() + long(rng() % edits.size())), what = "remove";
+    else if (op == 2)
+      edits[rng() % edits.size()].value += 0.25, what = "modify value";
+    else if (op == 3)
+      edits[rng() % edits.size()].blend += 1.5, what = "modify blend";
+    else if (op == 4)
+      std::swap(edits[rng() % edits.size()], edits[rng() % edits.size()]), what = "reorder";
+    else if (op == 5)
+      edits[rng() % edits.size()].enabled ^= true, what = "disable/enable";
+    else if (op == 6)
+      raise_source_tile(dir / "src", dir / "inc", unsigned(rng() % 1000)), what = "source tile";
     else {  // a model file's content: the tower grows
       std::ifstream in(dir / "tower.obj");
       std::ostringstream text;
       for (std::string line; std::getline(in, line);) {
         double x, y, z;
-        if (line.rfind("v ", 0) == 0 && std::sscanf(line.c_str(), "v %lf %lf %lf", &x, &y, &z) == 3) {
+        if (line.rfind("v ", 0) == 0 &&
+            std::sscanf(line.c_str(), "v %lf %lf %lf", &x, &y, &z) == 3) {
           char b[128];
           std::snprintf(b, sizeof b, "v %.6f %.6f %.6f", x, y, z * 1.1);
           line = b;
@@ -137,15 +154,18 @@ TEST(Incremental, FiftyRandomChangesEachEqualACleanBuild) {
     }
     fs::remove(dir / "m.toml");
     std::ofstream(dir / "m.toml") << toml(edits);
-    ASSERT_EQ(test::run(build + "--out inc", &log), 0) << "step " << step << " (" << what << "): " << log;
+    ASSERT_EQ(test::run(build + "--out inc", &log), 0)
+        << "step " << step << " (" << what << "): " << log;
     ASSERT_EQ(test::run(build + "--clean --out clean", &log), 0) << "step " << step << ": " << log;
-    ASSERT_TRUE(result_of(dir / "inc") == result_of(dir / "clean")) << "step " << step << " (" << what << "): incremental differs from clean";
+    ASSERT_TRUE(result_of(dir / "inc") == result_of(dir / "clean"))
+        << "step " << step << " (" << what << "): incremental differs from clean";
     std::string why;
     test::run(kCli + " explain " + (dir / "inc").string(), &why);
     std::smatch m;
     ASSERT_TRUE(std::regex_search(why, m, std::regex("([0-9]+) rebuilt, ([0-9]+) kept"))) << why;
     kept_total += std::stoul(m[2].str());
-    if (std::getenv("R3DM_TEST_VERBOSE")) std::fprintf(stderr, "step %d %s: %s\n", step, what.c_str(), m[0].str().c_str());
+    if (std::getenv("R3DM_TEST_VERBOSE"))
+      std::fprintf(stderr, "step %d %s: %s\n", step, what.c_str(), m[0].str().c_str());
   }
   EXPECT_GT(kept_total, 50u) << "incremental builds kept almost nothing";
 }
@@ -157,7 +177,8 @@ TEST(Incremental, AChildsSourceChangeRebuildsItsParent) {
   ASSERT_TRUE(synth(test::small_options(dir / "src")).ok());
   EditSpec a{"pad", "flatten", 536870, 6475040, 40, 1.0, 6.0};
   std::ofstream(dir / "m.toml") << toml({a});
-  const std::string build = "cd '" + dir.string() + "' && " + kCli + " build -q m.toml --dataset src ";
+  const std::string build =
+      "cd '" + dir.string() + "' && " + kCli + " build -q m.toml --dataset src ";
   std::string log;
   ASSERT_EQ(test::run(build + "--out inc", &log), 0) << log;
   raise_source_tile(dir / "src", dir / "inc", 0);
@@ -166,16 +187,19 @@ TEST(Incremental, AChildsSourceChangeRebuildsItsParent) {
   EXPECT_TRUE(result_of(dir / "inc") == result_of(dir / "clean"));
   ASSERT_EQ(test::run(kCli + " explain " + (dir / "inc").string(), &log), 0) << log;
   EXPECT_NE(log.find("13/2097/map_13_2097_25293.osgb: rebuilt"), std::string::npos) << log;
-  EXPECT_NE(log.find("child file 14/4194/map_14_4194_50586.osgb changed"), std::string::npos) << log;
+  EXPECT_NE(log.find("child file 14/4194/map_14_4194_50586.osgb changed"), std::string::npos)
+      << log;
   EXPECT_NE(log.find("the source tile file changed"), std::string::npos) << log;
 }
 
 TEST(Incremental, ExplainSaysWhatChanged) {
   const fs::path dir = test::temp_dir("explain");
   ASSERT_TRUE(synth(test::small_options(dir / "src")).ok());
-  EditSpec a{"pad", "flatten", 536870, 6475040, 40, 1.0, 6.0}, b{"dyke", "offset", 536990, 6475150, 30, 2.5, 0.0};
+  EditSpec a{"pad", "flatten", 536870, 6475040, 40, 1.0, 6.0},
+      b{"dyke", "offset", 536990, 6475150, 30, 2.5, 0.0};
   std::ofstream(dir / "m.toml") << toml({a, b});
-  const std::string build = "cd '" + dir.string() + "' && " + kCli + " build -q m.toml --dataset src --out out";
+  const std::string build =
+      "cd '" + dir.string() + "' && " + kCli + " build -q m.toml --dataset src --out out";
   std::string log;
   ASSERT_EQ(test::run(build, &log), 0) << log;
   a.blend = 12.0;
@@ -184,8 +208,12 @@ TEST(Incremental, ExplainSaysWhatChanged) {
   ASSERT_EQ(test::run(build, &log), 0) << log;
   ASSERT_EQ(test::run(kCli + " explain " + (dir / "out").string(), &log), 0) << log;
   EXPECT_NE(log.find("edit 'pad' modified: blend 6.0000 -> 12.0000"), std::string::npos) << log;
-  EXPECT_NE(log.find("14/4195/map_14_4195_50587.osgb: kept"), std::string::npos) << log;  // only the dyke there
-  ASSERT_EQ(test::run(kCli + " explain --json " + (dir / "out").string() + " map_15_8390_101174", &log), 0) << log;
+  EXPECT_NE(log.find("14/4195/map_14_4195_50587.osgb: kept"), std::string::npos)
+      << log;  // only the dyke there
+  ASSERT_EQ(
+      test::run(kCli + " explain --json " + (dir / "out").string() + " map_15_8390_101174", &log),
+      0)
+      << log;
   EXPECT_NE(log.find("\"status\": \"kept\""), std::string::npos) << log;
   EXPECT_EQ(log.find("map_13_"), std::string::npos) << "a tile selects only its file: " << log;
   EXPECT_EQ(test::run(kCli + " explain " + (dir / "out").string() + " map_99_1_1", &log), 1) << log;

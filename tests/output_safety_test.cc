@@ -1,11 +1,11 @@
 // The edited dataset is what a viewer sees, and the source is never touched: paging through
 // OSG's own pager, path spelling and relocation, symbolic links, staging names, corrupt input.
 #include <gtest/gtest.h>
-#include <osgDB/ReadFile>
-#include <osgDB/WriteFile>
 
 #include <filesystem>
 #include <fstream>
+#include <osgDB/ReadFile>
+#include <osgDB/WriteFile>
 
 #include "runtime/pager_check.h"
 #include "runtime/sha256.h"
@@ -43,10 +43,12 @@ TEST(Pager, BuiltOutputPagesOnlyItselfFromAnyFolder) {
   ASSERT_TRUE(r.ok()) << r.status().message();
   EXPECT_TRUE(r->opened_outside.empty()) << r->opened_outside.front();
   EXPECT_TRUE(r->problems.empty()) << r->problems.front();
-  EXPECT_EQ(r->files_paged, 6u);        // root.osgb, 1 root tile file, 4 level-14 files (with the leaves)
+  EXPECT_EQ(r->files_paged, 6u);  // root.osgb, 1 root tile file, 4 level-14 files (with the leaves)
   EXPECT_EQ(r->transforms.size(), 21u);  // 1 + 4 + 16 tiles: every level reached
   // inspect --check pages the same way, from another working folder.
-  EXPECT_EQ(test::run("cd / && " + kCli + " inspect --check " + (dir / "proj" / "out").string(), &log), 0) << log;
+  EXPECT_EQ(
+      test::run("cd / && " + kCli + " inspect --check " + (dir / "proj" / "out").string(), &log), 0)
+      << log;
 }
 
 TEST(Pager, AFileThatKeepsItsSourceDatabasePathIsCaught) {
@@ -64,8 +66,10 @@ TEST(Pager, AFileThatKeepsItsSourceDatabasePathIsCaught) {
   auto r = page_like_a_viewer(dir / "proj" / "out");
   ASSERT_TRUE(r.ok());
   ASSERT_FALSE(r->opened_outside.empty());
-  EXPECT_NE(r->opened_outside.front().find("/proj/src/"), std::string::npos) << r->opened_outside.front();
-  EXPECT_NE(test::run(kCli + " inspect --check " + (dir / "proj" / "out").string(), &log), 0) << log;
+  EXPECT_NE(r->opened_outside.front().find("/proj/src/"), std::string::npos)
+      << r->opened_outside.front();
+  EXPECT_NE(test::run(kCli + " inspect --check " + (dir / "proj" / "out").string(), &log), 0)
+      << log;
   EXPECT_NE(log.find("outside the dataset"), std::string::npos) << log;
 }
 
@@ -75,7 +79,11 @@ TEST(Reproducible, PathSpellingAndRelocationGiveTheSameBytes) {
   std::string log;
   ASSERT_EQ(build_in(proj, "m.toml --dataset src --out a", &log), 0) << log;
   ASSERT_EQ(build_in(proj, "./m.toml --dataset ./src/ --out b", &log), 0) << log;
-  ASSERT_EQ(build_in("/", (proj / "m.toml").string() + " --dataset " + (proj / "src").string() + " --out " + (dir / "c").string(), &log), 0)
+  ASSERT_EQ(build_in("/",
+                     (proj / "m.toml").string() + " --dataset " + (proj / "src").string() +
+                         " --out " + (dir / "c").string(),
+                     &log),
+            0)
       << log;
   // The whole project moved elsewhere (and built through a symbolic link to it).
   fs::copy(proj, dir / "moved", fs::copy_options::recursive);
@@ -124,13 +132,16 @@ TEST(SourceSafety, SymlinkedTileOutsideTheSourceIsRefused) {
 TEST(SourceSafety, SourceNamedLikeStagingIsNeverDeleted) {
   const fs::path dir = make_project("staging_names");
   const fs::path proj = dir / "proj";
-  for (const std::string name : {".out.r3dm-staging", ".out.r3dm-staging.old", ".out.r3dm-staging-1-abc", ".out.r3dm-old-1-abc"}) {
+  for (const std::string name : {".out.r3dm-staging", ".out.r3dm-staging.old",
+                                 ".out.r3dm-staging-1-abc", ".out.r3dm-old-1-abc"}) {
     fs::remove_all(proj / "out");
     fs::copy(proj / "src", proj / name, fs::copy_options::recursive);
     const std::string before = sha_tree(proj / name);
     std::string log;
-    EXPECT_EQ(build_in(proj, "m.toml --dataset " + name + " --out out", &log), 0) << name << ": " << log;
-    EXPECT_EQ(build_in(proj, "m.toml --dataset " + name + " --out out", &log), 0) << name << ": " << log;
+    EXPECT_EQ(build_in(proj, "m.toml --dataset " + name + " --out out", &log), 0)
+        << name << ": " << log;
+    EXPECT_EQ(build_in(proj, "m.toml --dataset " + name + " --out out", &log), 0)
+        << name << ": " << log;
     ASSERT_TRUE(fs::exists(proj / name)) << name << " was deleted";
     EXPECT_EQ(sha_tree(proj / name), before) << name;
   }
@@ -143,7 +154,10 @@ TEST(SourceSafety, ExtractRefusesAnOutputInsideADataset) {
   ASSERT_EQ(build_in(proj, "m.toml --dataset src --out out", &log), 0) << log;
   const std::string src_sha = sha_tree(proj / "src");
   const std::string target = (proj / "out" / "14" / "4194" / "map_14_4194_50587.osgb").string();
-  EXPECT_NE(test::run(kCli + " extract " + (proj / "src").string() + " --bbox 536900 6475050 536910 6475060 --out " + target, &log), 0);
+  EXPECT_NE(test::run(kCli + " extract " + (proj / "src").string() +
+                          " --bbox 536900 6475050 536910 6475060 --out " + target,
+                      &log),
+            0);
   EXPECT_NE(log.find("inside the dataset"), std::string::npos) << log;
   EXPECT_EQ(sha_tree(proj / "src"), src_sha);
 }
@@ -155,7 +169,11 @@ TEST(SourceSafety, SnapshotReplacesAHardLinkedPathInsteadOfWritingThroughIt) {
   std::ofstream(dir / "precious.png") << "user bytes";
   fs::create_hard_link(dir / "precious.png", dir / "snap.png");
   std::string log;
-  ASSERT_EQ(test::run(kCli + " snapshot " + (dir / "proj" / "src").string() + " --out " + (dir / "snap.png").string(), &log), 0) << log;
+  ASSERT_EQ(test::run(kCli + " snapshot " + (dir / "proj" / "src").string() + " --out " +
+                          (dir / "snap.png").string(),
+                      &log),
+            0)
+      << log;
   EXPECT_EQ(test::read_tree(dir).at("precious.png"), "user bytes");
   EXPECT_EQ(test::read_tree(dir).at("snap.png").substr(1, 3), "PNG");
 }

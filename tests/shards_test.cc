@@ -24,13 +24,17 @@ class Shards : public ::testing::Test {
     ASSERT_EQ(run("build -q " + kAirfield + " --dataset src --out single", &log), 0) << log;
   }
   static void TearDownTestSuite() { delete dir_; }
-  static int run(const std::string& args, std::string* log) { return test::run("cd '" + dir_->string() + "' && " + kCli + " " + args, log); }
+  static int run(const std::string& args, std::string* log) {
+    return test::run("cd '" + dir_->string() + "' && " + kCli + " " + args, log);
+  }
   // All N shards at once, as a job array would run them.
-  static void build_shards(int n, const std::string& prefix, const std::string& manifest = kAirfield) {
+  static void build_shards(int n, const std::string& prefix,
+                           const std::string& manifest = kAirfield) {
     std::string cmd = "cd '" + dir_->string() + "' && { ";
     for (int i = 1; i <= n; ++i)
-      cmd += "( " + kCli + " build -q " + manifest + " --dataset src --out " + prefix + std::to_string(i) + " --shard " + std::to_string(i) + "/" +
-             std::to_string(n) + " || echo FAIL ) & ";
+      cmd += "( " + kCli + " build -q " + manifest + " --dataset src --out " + prefix +
+             std::to_string(i) + " --shard " + std::to_string(i) + "/" + std::to_string(n) +
+             " || echo FAIL ) & ";
     std::string log;
     test::run(cmd + "wait; }", &log);
     ASSERT_EQ(log.find("FAIL"), std::string::npos) << log;
@@ -51,7 +55,8 @@ TEST_F(Shards, MergedShardsEqualOneBuild) {
     build_shards(n, prefix);
     std::string log;
     ASSERT_EQ(run("merge" + list(n, prefix) + " --out merged" + std::to_string(n), &log), 0) << log;
-    EXPECT_TRUE(test::read_tree(*dir_ / ("merged" + std::to_string(n))) == single) << n << " shards differ from one build";
+    EXPECT_TRUE(test::read_tree(*dir_ / ("merged" + std::to_string(n))) == single)
+        << n << " shards differ from one build";
     EXPECT_EQ(run("inspect --check merged" + std::to_string(n), &log), 0) << log;
   }
 }

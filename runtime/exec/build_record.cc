@@ -39,20 +39,23 @@ FileRecord read_record(const JsonValue& f) {
   FileInputs& in = r.inputs;
   in.hash = f["inputs"].str(), in.tool = f["tool"].str(), in.dataset = f["dataset"].str();
   in.source = f["source"].str(), in.descriptor = f["descriptor"].str();
-  in.ops = read_pairs(f["ops"]), in.propagation = read_pairs(f["propagation"]), in.children = read_pairs(f["children"]);
+  in.ops = read_pairs(f["ops"]), in.propagation = read_pairs(f["propagation"]),
+  in.children = read_pairs(f["children"]);
   r.out = f["out"].str(), r.descriptor_out = f["descriptor_out"].str();
   if (f["z"].items.size() == 2) r.zlo = unhex(f["z"].items[0]), r.zhi = unhex(f["z"].items[1]);
   for (const auto& [name, b] : f["boxes"].members) {
     auto k = TileKey::parse(name);
     if (!k || b.items.size() != 6) continue;
     Box3 box;
-    for (size_t i = 0; i < 3; ++i) box.min[i] = unhex(b.items[i]), box.max[i] = unhex(b.items[3 + i]);
+    for (size_t i = 0; i < 3; ++i)
+      box.min[i] = unhex(b.items[i]), box.max[i] = unhex(b.items[3 + i]);
     r.boxes[*k] = box;
   }
   return r;
 }
 
-void write_records(JsonWriter& j, const std::map<std::string, FileRecord>& files, const std::map<std::string, std::string>& edits) {
+void write_records(JsonWriter& j, const std::map<std::string, FileRecord>& files,
+                   const std::map<std::string, std::string>& edits) {
   j.key("edits").begin_object();
   for (const auto& [id, text] : edits) j.key(id).value(text);
   j.end_object();
@@ -60,8 +63,20 @@ void write_records(JsonWriter& j, const std::map<std::string, FileRecord>& files
   for (const auto& [path, r] : files) {
     const FileInputs& in = r.inputs;
     j.key(path).begin_object();
-    j.key("inputs").value(in.hash).key("out").value(r.out).key("descriptor_out").value(r.descriptor_out);
-    j.key("tool").value(in.tool).key("dataset").value(in.dataset).key("source").value(in.source).key("descriptor").value(in.descriptor);
+    j.key("inputs")
+        .value(in.hash)
+        .key("out")
+        .value(r.out)
+        .key("descriptor_out")
+        .value(r.descriptor_out);
+    j.key("tool")
+        .value(in.tool)
+        .key("dataset")
+        .value(in.dataset)
+        .key("source")
+        .value(in.source)
+        .key("descriptor")
+        .value(in.descriptor);
     j.key("ops");
     pairs(j, in.ops);
     j.key("propagation");
@@ -90,7 +105,9 @@ PreviousBuild read_previous_build(const fs::path& out) {
   auto text = read_file_bounded(out / "r3dm-edit.lock", uint64_t(1) << 30);
   auto json = text.ok() ? parse_json(*text) : Result<JsonValue>(text.status());
   if (!json.ok() || !json->is_object() || !json->members.count("files")) {
-    p.absent_because = "the previous lock file cannot be used (" + (json.ok() ? std::string("written by an older r3dm-edit") : json.status().message()) + ")";
+    p.absent_because =
+        "the previous lock file cannot be used (" +
+        (json.ok() ? std::string("written by an older r3dm-edit") : json.status().message()) + ")";
     return p;
   }
   p.present = true;

@@ -23,13 +23,14 @@ struct FileRecord {
 
 struct PreviousBuild {
   bool present = false;
-  std::string absent_because;                  // when not present: why (for explain)
-  std::map<std::string, FileRecord> files;     // by path
-  std::map<std::string, std::string> edits;    // edit id -> content text (plan_edit_text)
+  std::string absent_because;                // when not present: why (for explain)
+  std::map<std::string, FileRecord> files;   // by path
+  std::map<std::string, std::string> edits;  // edit id -> content text (plan_edit_text)
 };
 
 // The "files" and "edits" members of a lock file's JSON (written by lock_file_json).
-void write_records(JsonWriter& j, const std::map<std::string, FileRecord>& files, const std::map<std::string, std::string>& edits);
+void write_records(JsonWriter& j, const std::map<std::string, FileRecord>& files,
+                   const std::map<std::string, std::string>& edits);
 
 // One file's record as write_records wrote it.
 FileRecord read_record(const JsonValue& f);

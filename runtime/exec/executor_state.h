@@ -2,13 +2,12 @@
 // The build executor's working state, shared by its phases (leaves.cc: the finest level;
 // file_job.cc: one output file; executor.cc: the order of things and publishing). Internal to
 // runtime/: the public contract is runtime/executor.h.
-#include <osg/Node>
-#include <osg/ref_ptr>
-
 #include <filesystem>
 #include <map>
 #include <memory>
 #include <optional>
+#include <osg/Node>
+#include <osg/ref_ptr>
 #include <set>
 #include <string>
 #include <vector>
@@ -34,7 +33,8 @@ struct FileResult {
 };
 
 struct Executor {
-  Executor(const Plan& p, const BuildOptions& o, std::filesystem::path source, std::filesystem::path staging_dir)
+  Executor(const Plan& p, const BuildOptions& o, std::filesystem::path source,
+           std::filesystem::path staging_dir)
       : plan(p), opt(o), src(std::move(source)), staging(std::move(staging_dir)) {}
 
   const Plan& plan;
@@ -49,10 +49,10 @@ struct Executor {
   // blend band's outer edge; coarser TINs follow only the footprint's own edge, which keeps their
   // triangle counts (and draw cost) close to the original. None for patches.
   std::vector<Segments> finest_segments, coarse_segments;
-  std::set<size_t> skip;                                            // edits that are not height operators
+  std::set<size_t> skip;  // edits that are not height operators
   std::map<size_t, std::map<int, std::vector<ModelPiece>>> models;  // per model edit, per level
-  std::map<size_t, std::map<TileKey, WorldMesh>> patches;           // per patch edit, per finest tile
-  std::set<TileKey> patched;                                        // finest tiles a patch changed
+  std::map<size_t, std::map<TileKey, WorldMesh>> patches;  // per patch edit, per finest tile
+  std::set<TileKey> patched;                               // finest tiles a patch changed
   // Incremental builds: the previous build at OUT, the files kept from it, and the finest tiles
   // that must still be computed (all when unset).
   std::filesystem::path previous_out;  // real path of OUT ("" when there is none)
@@ -88,7 +88,8 @@ struct Executor {
   void edit_leaf(const TileKey& k, const std::vector<size_t>& edits, TileWork& w);
   void apply_patch(const TileKey& k, size_t e, TileWork& w);
   Status check_patched_borders() const;
-  Status edit_transform(const PlanTile& t, osg::MatrixTransform& mt, FileResult& r, const std::string& path);
+  Status edit_transform(const PlanTile& t, osg::MatrixTransform& mt, FileResult& r,
+                        const std::string& path);
   void insert_models(const PlanTile& t, osg::MatrixTransform& mt, const TileWork& w, FileResult& r);
   Result<TileDescriptor> update_descriptor(const PlanFile& f, FileResult& r);
 };

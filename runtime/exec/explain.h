@@ -14,8 +14,9 @@ namespace r3dm::exec {
 // For each plan file: "rebuilt" or "kept", the reasons (one sentence each), the edits that touch
 // it and its tiles; and the files of the previous build that no edit touches any more.
 // `elsewhere`: files another shard builds (left out).
-std::string explain_json(const Plan& plan, const std::map<std::string, FileInputs>& inputs, const PreviousBuild& previous,
-                         const std::set<std::string>& kept, const std::set<std::string>& elsewhere = {});
+std::string explain_json(const Plan& plan, const std::map<std::string, FileInputs>& inputs,
+                         const PreviousBuild& previous, const std::set<std::string>& kept,
+                         const std::set<std::string>& elsewhere = {});
 
 // What changed between two edit content texts (plan_edit_text), key by key: "blend 6.0000 ->
 // 12.0000", "polygons changed".

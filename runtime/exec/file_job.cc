@@ -1,12 +1,11 @@
 // One output file of a build: its transforms edited, models inserted, its descriptor and its
 // PagedLOD's bounding sphere updated, written into staging (or kept as the source's bytes).
-#include <osg/Geode>
-#include <osg/Geometry>
-#include <osg/PagedLOD>
-
 #include <algorithm>
 #include <cfloat>
 #include <cmath>
+#include <osg/Geode>
+#include <osg/Geometry>
+#include <osg/PagedLOD>
 
 #include "runtime/exec/executor_state.h"
 #include "runtime/sha256.h"
@@ -21,13 +20,15 @@ namespace {
 // Descriptors print six decimals: boxes are compared at that precision.
 bool same_box(const Box3& a, const Box3& b) {
   for (size_t k = 0; k < 3; ++k)
-    if (std::fabs(a.min[k] - b.min[k]) > 1e-5 || std::fabs(a.max[k] - b.max[k]) > 1e-5) return false;
+    if (std::fabs(a.min[k] - b.min[k]) > 1e-5 || std::fabs(a.max[k] - b.max[k]) > 1e-5)
+      return false;
   return true;
 }
 
 // The PagedLOD's bounding sphere follows the new geometry: the tile square, widened by anything
 // (an inserted model's triangles) that reaches past it, over the new height range [zlo, zhi].
-void update_sphere(osg::PagedLOD& plod, const TileGrid& g, const TileKey& key, const TileDescriptor& desc, double zlo, double zhi) {
+void update_sphere(osg::PagedLOD& plod, const TileGrid& g, const TileKey& key,
+                   const TileDescriptor& desc, double zlo, double zhi) {
   double x0 = g.min_x(key), y0 = g.min_y(key), x1 = g.max_x(key), y1 = g.max_y(key);
   auto widen = [&](const std::array<double, 3>& t, const Box3& b) {
     x0 = std::min(x0, t[0] + b.min[0]), x1 = std::max(x1, t[0] + b.max[0]);
@@ -35,23 +36,29 @@ void update_sphere(osg::PagedLOD& plod, const TileGrid& g, const TileKey& key, c
   };
   widen(desc.translate, desc.bbox);
   for (const DescriptorLevel& c : desc.children) widen(c.translate, c.bbox);
-  const double radius = 0.5 * std::sqrt((x1 - x0) * (x1 - x0) + (y1 - y0) * (y1 - y0) + (zhi - zlo) * (zhi - zlo));
+  const double radius =
+      0.5 * std::sqrt((x1 - x0) * (x1 - x0) + (y1 - y0) * (y1 - y0) + (zhi - zlo) * (zhi - zlo));
   const osg::Vec3d c = plod.getCenter();
-  const bool square = x0 == g.min_x(key) && y0 == g.min_y(key) && x1 == g.max_x(key) && y1 == g.max_y(key);
+  const bool square =
+      x0 == g.min_x(key) && y0 == g.min_y(key) && x1 == g.max_x(key) && y1 == g.max_y(key);
   // (unwidened: keep synth's centre in x, y exactly)
-  plod.setCenter(square ? osg::Vec3d(c.x(), c.y(), 0.5 * (zlo + zhi)) : osg::Vec3d(0.5 * (x0 + x1), 0.5 * (y0 + y1), 0.5 * (zlo + zhi)));
+  plod.setCenter(square ? osg::Vec3d(c.x(), c.y(), 0.5 * (zlo + zhi))
+                        : osg::Vec3d(0.5 * (x0 + x1), 0.5 * (y0 + y1), 0.5 * (zlo + zhi)));
   plod.setRadius(float(radius));
   const float range = float(kLodRangeFactor * radius);
   for (unsigned i = 0; i < plod.getNumRanges(); ++i) {
-    if (plod.getMaxRange(i) >= FLT_MAX) plod.setRange(i, range, FLT_MAX);
-    else plod.setRange(i, 0.0f, range);
+    if (plod.getMaxRange(i) >= FLT_MAX)
+      plod.setRange(i, range, FLT_MAX);
+    else
+      plod.setRange(i, 0.0f, range);
   }
 }
 
 }  // namespace
 
 // Inserted models go into the tile's single Geode, one named Geometry per piece.
-void Executor::insert_models(const PlanTile& t, osg::MatrixTransform& mt, const TileWork& w, FileResult& r) {
+void Executor::insert_models(const PlanTile& t, osg::MatrixTransform& mt, const TileWork& w,
+                             FileResult& r) {
   osg::Geode* geode = mt.getChild(0)->asGeode();
   const TileGrid& g = plan.info.grid;
   std::vector<osg::ref_ptr<osg::Geometry>> added;
@@ -60,8 +67,9 @@ void Executor::insert_models(const PlanTile& t, osg::MatrixTransform& mt, const 
     if (m == models.end()) continue;
     auto lv = m->second.find(t.key.level);
     if (lv == m->second.end()) continue;  // coarser than min_level: bounds only
-    for (auto& geom : pieces_in_tile(lv->second, t.key, g.min_x(t.key), g.min_y(t.key), g.max_x(t.key), g.max_y(t.key), w.original.anchor,
-                                     "r3dm-edit:" + plan.edits[e].id))
+    for (auto& geom :
+         pieces_in_tile(lv->second, t.key, g.min_x(t.key), g.min_y(t.key), g.max_x(t.key),
+                        g.max_y(t.key), w.original.anchor, "r3dm-edit:" + plan.edits[e].id))
       added.push_back(geom);
   }
   pack_texture_atlas(added);
@@ -74,7 +82,8 @@ void Executor::insert_models(const PlanTile& t, osg::MatrixTransform& mt, const 
 
 // One transform: a leaf from phase 1, or a coarse tile edited here (directly, or by the
 // propagated change of the finest level).
-Status Executor::edit_transform(const PlanTile& t, osg::MatrixTransform& mt, FileResult& r, const std::string& path) {
+Status Executor::edit_transform(const PlanTile& t, osg::MatrixTransform& mt, FileResult& r,
+                                const std::string& path) {
   TileWork local;
   const TileWork* w = nullptr;
   if (t.key.level == plan.info.grid.leaf_level) {
@@ -90,9 +99,12 @@ Status Executor::edit_transform(const PlanTile& t, osg::MatrixTransform& mt, Fil
       if (skip.count(e)) continue;
       const PlanEdit& pe = plan.edits[e];
       if (pe.propagate == "direct" || !deltas.count(e))
-        edit_tile(local, coarse_segments[e], ops[e], box, [&](double x, double y, double z) { return ops[e].apply(x, y, z); });
+        edit_tile(local, coarse_segments[e], ops[e], box,
+                  [&](double x, double y, double z) { return ops[e].apply(x, y, z); });
       else
-        edit_tile(local, coarse_segments[e], ops[e], box, [&](double x, double y, double z) { return z + deltas.at(e)->sample(pe.propagate, x, y); });
+        edit_tile(local, coarse_segments[e], ops[e], box, [&](double x, double y, double z) {
+          return z + deltas.at(e)->sample(pe.propagate, x, y);
+        });
     }
   }
   TileWork copy = *w;  // leaves are shared read-only between jobs
@@ -117,11 +129,15 @@ Result<TileDescriptor> Executor::update_descriptor(const PlanFile& f, FileResult
   r.sha_desc_in = sha256_file(src / plan.info.descriptor_path(f.key));
   // The descriptor must describe this file: its name and anchor, its children's names and anchors.
   const std::string where = plan.info.descriptor_path(f.key);
-  if (desc->name != f.key.name()) return Status::input_error(where + ": names " + desc->name + ", not " + f.key.name() + ": the descriptor is corrupt");
+  if (desc->name != f.key.name())
+    return Status::input_error(where + ": names " + desc->name + ", not " + f.key.name() +
+                               ": the descriptor is corrupt");
   if (Status s = check_anchor(plan.info.grid, f.key, desc->translate, where); !s.ok()) return s;
   for (const DescriptorLevel& c : desc->children) {
     auto k = TileKey::parse(c.name);
-    if (!k || k->parent() != f.key) return Status::input_error(where + ": lists '" + c.name + "', not a child of " + f.key.name());
+    if (!k || k->parent() != f.key)
+      return Status::input_error(where + ": lists '" + c.name + "', not a child of " +
+                                 f.key.name());
     if (Status s = check_anchor(plan.info.grid, *k, c.translate, where); !s.ok()) return s;
   }
   const TileDescriptor original = *desc;
@@ -132,11 +148,14 @@ Result<TileDescriptor> Executor::update_descriptor(const PlanFile& f, FileResult
   for (DescriptorLevel& c : desc->children) {
     auto k = TileKey::parse(c.name);
     if (!k) continue;
-    if (auto b = r.boxes.find(*k); b != r.boxes.end()) c.bbox = b->second;
-    else if (auto cb = child_boxes.find(*k); cb != child_boxes.end()) c.bbox = cb->second;
+    if (auto b = r.boxes.find(*k); b != r.boxes.end())
+      c.bbox = b->second;
+    else if (auto cb = child_boxes.find(*k); cb != child_boxes.end())
+      c.bbox = cb->second;
     zlo = std::min(zlo, c.translate[2] + c.bbox.min[2]);
     zhi = std::max(zhi, c.translate[2] + c.bbox.max[2]);
-    if (auto cz = child_z.find(*k); cz != child_z.end()) zlo = std::min(zlo, cz->second.first), zhi = std::max(zhi, cz->second.second);
+    if (auto cz = child_z.find(*k); cz != child_z.end())
+      zlo = std::min(zlo, cz->second.first), zhi = std::max(zhi, cz->second.second);
   }
   r.zlo = zlo, r.zhi = zhi;
   if (!same_box(desc->bbox, original.bbox)) r.unchanged = false;
@@ -154,12 +173,15 @@ FileResult Executor::file_job(const PlanFile& f) {
   for (const PlanTile& t : f.tiles) {
     auto it = ts.find(t.node);
     if (it == ts.end())
-      return r.status = Status::input_error(f.path + ": transform " + t.node + " not found (the plan does not match the dataset)"), r;
+      return r.status = Status::input_error(f.path + ": transform " + t.node +
+                                            " not found (the plan does not match the dataset)"),
+             r;
     if (Status s = edit_transform(t, *it->second, r, f.path); !s.ok()) return r.status = s, r;
   }
   auto desc = update_descriptor(f, r);
   if (!desc.ok()) return r.status = desc.status(), r;
-  if (auto* plod = dynamic_cast<osg::PagedLOD*>(node->get())) update_sphere(*plod, plan.info.grid, f.key, *desc, r.zlo, r.zhi);
+  if (auto* plod = dynamic_cast<osg::PagedLOD*>(node->get()))
+    update_sphere(*plod, plan.info.grid, f.key, *desc, r.zlo, r.zhi);
   if (r.unchanged) return r;  // e.g. a patch that changed nothing: keep the source bytes
   const fs::path out = staging / f.path, dout = staging / plan.info.descriptor_path(f.key);
   std::error_code ec;

@@ -10,8 +10,10 @@ namespace {
 bool reusable(const Executor& x, const PlanFile& f, const FileInputs& in) {
   auto rec = x.previous.files.find(f.path);
   if (rec == x.previous.files.end() || rec->second.inputs.hash != in.hash) return false;
-  auto file = x.inside_previous(f.path), desc = x.inside_previous(x.plan.info.descriptor_path(f.key));
-  return file.ok() && desc.ok() && sha256_file(*file) == rec->second.out && sha256_file(*desc) == rec->second.descriptor_out;
+  auto file = x.inside_previous(f.path),
+       desc = x.inside_previous(x.plan.info.descriptor_path(f.key));
+  return file.ok() && desc.ok() && sha256_file(*file) == rec->second.out &&
+         sha256_file(*desc) == rec->second.descriptor_out;
 }
 
 bool reads_finest(const PlanEdit& e) { return e.propagate != "direct" || e.kind == "patch"; }

@@ -18,10 +18,10 @@ namespace {
 struct Hasher {
   const Plan& plan;
   const fs::path& src;
-  std::map<std::string, std::string> file_sha;           // source file -> SHA-256 (cached)
+  std::map<std::string, std::string> file_sha;  // source file -> SHA-256 (cached)
   std::map<TileKey, std::pair<const PlanFile*, const PlanTile*>> tile_of;
   std::vector<std::string> edit_hashes;
-  std::map<size_t, std::string> propagation_hash;        // per edit that reads finest tiles
+  std::map<size_t, std::string> propagation_hash;  // per edit that reads finest tiles
 
   const std::string& sha(const std::string& rel) {
     auto it = file_sha.find(rel);
@@ -38,11 +38,14 @@ struct Hasher {
     h.update(edit_hashes[e]);
     const auto& leaves = plan.edits[e].tiles_per_level.back();
     for (const TileKey& k : leaves)
-      if (auto t = tile_of.find(k); t != tile_of.end()) h.update(t->second.second->hash + sha(t->second.first->path));
+      if (auto t = tile_of.find(k); t != tile_of.end())
+        h.update(t->second.second->hash + sha(t->second.first->path));
     return propagation_hash[e] = h.hex();
   }
 
-  static bool reads_finest(const PlanEdit& e) { return e.propagate != "direct" || e.kind == "patch"; }
+  static bool reads_finest(const PlanEdit& e) {
+    return e.propagate != "direct" || e.kind == "patch";
+  }
 };
 
 }  // namespace
@@ -54,7 +57,9 @@ std::map<std::string, FileInputs> file_inputs(const Plan& plan, const fs::path& 
     for (const PlanTile& t : f.tiles) h.tile_of[t.key] = {&f, &t};
   std::vector<const PlanFile*> order;
   for (const PlanFile& f : plan.files) order.push_back(&f);
-  std::stable_sort(order.begin(), order.end(), [](const PlanFile* a, const PlanFile* b) { return a->key.level > b->key.level; });
+  std::stable_sort(order.begin(), order.end(), [](const PlanFile* a, const PlanFile* b) {
+    return a->key.level > b->key.level;
+  });
   std::map<TileKey, std::string> by_key;  // inputs hash of each plan file, by its tile
   std::map<std::string, FileInputs> out;
   const int leaf = plan.info.grid.leaf_level;
@@ -69,14 +74,18 @@ std::map<std::string, FileInputs> file_inputs(const Plan& plan, const fs::path& 
       for (size_t e : t.edits)
         if (seen.insert(e).second) {
           in.ops.push_back({plan.edits[e].id, h.edit_hashes[e]});
-          if (Hasher::reads_finest(plan.edits[e])) in.propagation.push_back({plan.edits[e].id, h.propagation(e)});
+          if (Hasher::reads_finest(plan.edits[e]))
+            in.propagation.push_back({plan.edits[e].id, h.propagation(e)});
         }
     if (f->key.level + 1 < leaf)
       for (int c = 0; c < 4; ++c) {
         const TileKey ck = f->key.child(c);
         const std::string path = plan.info.file_path(ck);
-        if (auto it = by_key.find(ck); it != by_key.end()) in.children.push_back({path, it->second});
-        else if (fs::exists(src / path)) in.children.push_back({path, "source:" + h.sha(path) + h.sha(plan.info.descriptor_path(ck))});
+        if (auto it = by_key.find(ck); it != by_key.end())
+          in.children.push_back({path, it->second});
+        else if (fs::exists(src / path))
+          in.children.push_back(
+              {path, "source:" + h.sha(path) + h.sha(plan.info.descriptor_path(ck))});
       }
     Sha256 all;
     all.update(in.tool + "\n" + in.dataset + "\n" + in.source + "\n" + in.descriptor + "\n");

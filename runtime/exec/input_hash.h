@@ -19,11 +19,14 @@
 namespace r3dm::exec {
 
 struct FileInputs {
-  std::string hash;        // SHA-256 over everything below
+  std::string hash;  // SHA-256 over everything below
   std::string tool, dataset, source, descriptor;
-  std::vector<std::pair<std::string, std::string>> ops;          // (edit id, edit content hash), first use order
-  std::vector<std::pair<std::string, std::string>> propagation;  // (edit id, hash of its finest tiles' inputs)
-  std::vector<std::pair<std::string, std::string>> children;     // (child file, its inputs hash or "source:" sha)
+  std::vector<std::pair<std::string, std::string>>
+      ops;  // (edit id, edit content hash), first use order
+  std::vector<std::pair<std::string, std::string>>
+      propagation;  // (edit id, hash of its finest tiles' inputs)
+  std::vector<std::pair<std::string, std::string>>
+      children;  // (child file, its inputs hash or "source:" sha)
 };
 
 // SHA-256 of one edit's content (plan_edit_text).

@@ -10,7 +10,8 @@ namespace r3dm::exec {
 void Executor::apply_patch(const TileKey& k, size_t e, TileWork& w) {
   WorldMesh before = w.mesh;
   const WorldMesh& sculpt = patches.at(e).at(k);
-  const std::array<double, 3> o{plan.edits[e].position[0], plan.edits[e].position[1], plan.edits[e].position[2]};
+  const std::array<double, 3> o{plan.edits[e].position[0], plan.edits[e].position[1],
+                                plan.edits[e].position[2]};
   if (triangle_set(sculpt, o) != triangle_set(w.mesh, o)) {
     w.mesh = sculpt;
     const double s = plan.info.grid.tile_size(k.level);
@@ -35,7 +36,8 @@ void Executor::edit_leaf(const TileKey& k, const std::vector<size_t>& edits, Til
     const bool snap = deltas.count(e) > 0;
     WorldMesh before;
     if (snap) before = w.mesh;
-    edit_tile(w, finest_segments[e], ops[e], box, [&](double x, double y, double z) { return ops[e].apply(x, y, z); });
+    edit_tile(w, finest_segments[e], ops[e], box,
+              [&](double x, double y, double z) { return ops[e].apply(x, y, z); });
     if (snap) deltas[e]->add_tile(k.x, k.y, before, w.mesh);
   }
 }
@@ -45,7 +47,8 @@ Status Executor::leaves_phase() {
   std::map<TileKey, std::string> leaf_file;
   for (const PlanFile& f : plan.files)
     for (const PlanTile& t : f.tiles)
-      if (t.key.level == plan.info.grid.leaf_level && (!needed_leaves || needed_leaves->count(t.key)))
+      if (t.key.level == plan.info.grid.leaf_level &&
+          (!needed_leaves || needed_leaves->count(t.key)))
         leaf_edits[t.key] = t.edits, leaf_file[t.key] = f.path;
   std::map<std::string, osg::ref_ptr<osg::Node>> files;
   for (const auto& [k, path] : leaf_file)
@@ -60,7 +63,9 @@ Status Executor::leaves_phase() {
   for (const auto& [k, edits] : leaf_edits) {
     auto ts = find_transforms(files[leaf_file[k]].get());
     auto it = ts.find(k.name());
-    if (it == ts.end()) return Status::error(leaf_file[k] + ": transform " + k.name() + " not found (the plan does not match the dataset)");
+    if (it == ts.end())
+      return Status::error(leaf_file[k] + ": transform " + k.name() +
+                           " not found (the plan does not match the dataset)");
     auto mesh = read_tile_mesh(*it->second);
     if (!mesh.ok()) return Status::input_error(leaf_file[k] + ": " + mesh.status().message());
     if (Status s = check_anchor(plan.info.grid, k, mesh->anchor, leaf_file[k]); !s.ok()) return s;
@@ -76,9 +81,14 @@ Status Executor::leaves_phase() {
 // Tile borders: a patch may move border vertices only where the neighbour across is patched the
 // same way; otherwise the neighbours would crack apart.
 Status Executor::check_patched_borders() const {
-  auto side = [](const std::vector<std::array<int64_t, 3>>& pts, int which, const std::array<double, 4>& box) {
+  auto side = [](const std::vector<std::array<int64_t, 3>>& pts, int which,
+                 const std::array<double, 4>& box) {
     std::vector<std::array<int64_t, 3>> s;
-    const int64_t edge = std::llround((which == 0 ? box[0] : which == 1 ? box[2] : which == 2 ? box[1] : box[3]) * 1e4);
+    const int64_t edge = std::llround((which == 0   ? box[0]
+                                       : which == 1 ? box[2]
+                                       : which == 2 ? box[1]
+                                                    : box[3]) *
+                                      1e4);
     for (const auto& p : pts)
       if ((which < 2 ? p[0] : p[1]) == edge) s.push_back(p);
     return s;
@@ -87,15 +97,21 @@ Status Executor::check_patched_borders() const {
     const TileWork& w = leaves.at(k);
     const auto sq = tile_box(k, 0);
     const auto now = border_set(w.mesh, sq), was = border_set(load_work(w.original).mesh, sq);
-    const TileKey nb[4] = {{k.level, k.x - 1, k.y}, {k.level, k.x + 1, k.y}, {k.level, k.x, k.y - 1}, {k.level, k.x, k.y + 1}};
+    const TileKey nb[4] = {{k.level, k.x - 1, k.y},
+                           {k.level, k.x + 1, k.y},
+                           {k.level, k.x, k.y - 1},
+                           {k.level, k.x, k.y + 1}};
     for (int sd = 0; sd < 4; ++sd) {
       if (side(now, sd, sq) == side(was, sd, sq)) continue;
       auto it = leaves.find(nb[sd]);
       const auto nsq = tile_box(nb[sd], 0);
-      if (it != leaves.end() && patched.count(nb[sd]) && side(border_set(it->second.mesh, nsq), sd ^ 1, nsq) == side(now, sd, sq))
+      if (it != leaves.end() && patched.count(nb[sd]) &&
+          side(border_set(it->second.mesh, nsq), sd ^ 1, nsq) == side(now, sd, sq))
         continue;
-      return Status::error("patch moves border vertices of " + k.name() + " towards " + nb[sd].name() +
-                           " without the same change there; keep tile borders fixed in the modelling tool, or extract and sculpt the neighbour too");
+      return Status::error("patch moves border vertices of " + k.name() + " towards " +
+                           nb[sd].name() +
+                           " without the same change there; keep tile borders fixed in the "
+                           "modelling tool, or extract and sculpt the neighbour too");
     }
   }
   return {};

@@ -1,12 +1,11 @@
 #include "runtime/exec/patch_input.h"
 
+#include <cmath>
+#include <optional>
 #include <osg/Geode>
 #include <osg/Geometry>
 #include <osg/NodeVisitor>
 #include <osg/Transform>
-
-#include <cmath>
-#include <optional>
 #include <set>
 
 #include "runtime/model_io.h"
@@ -32,7 +31,8 @@ std::vector<ModelPiece> split_new_geometry(WorldMesh& w, const std::array<double
   const double eps = 1e-6 * (sq[2] - sq[0]);
   std::set<uint32_t> terrain;
   for (size_t v = 0; v < n; ++v)
-    if (std::fabs(w.x[v] - sq[0]) < eps || std::fabs(w.x[v] - sq[2]) < eps || std::fabs(w.y[v] - sq[1]) < eps || std::fabs(w.y[v] - sq[3]) < eps)
+    if (std::fabs(w.x[v] - sq[0]) < eps || std::fabs(w.x[v] - sq[2]) < eps ||
+        std::fabs(w.y[v] - sq[1]) < eps || std::fabs(w.y[v] - sq[3]) < eps)
       terrain.insert(find(uint32_t(v)));
   std::map<uint32_t, ModelPiece> pieces;
   std::vector<uint32_t> keep;
@@ -71,7 +71,8 @@ Status load_patch(const Plan& plan, size_t index, std::map<TileKey, WorldMesh>& 
     void take(osg::Geometry& geom, osg::Geode& g) {
       std::optional<TileKey> k = TileKey::find_in(geom.getName(), leaf);
       if (!k) k = TileKey::find_in(g.getName(), leaf);
-      for (auto it = getNodePath().rbegin(); !k && it != getNodePath().rend(); ++it) k = TileKey::find_in((*it)->getName(), leaf);
+      for (auto it = getNodePath().rbegin(); !k && it != getNodePath().rend(); ++it)
+        k = TileKey::find_in((*it)->getName(), leaf);
       if (!k) return;
       const auto* v = dynamic_cast<const osg::Vec3Array*>(geom.getVertexArray());
       if (!v) return;
@@ -89,7 +90,8 @@ Status load_patch(const Plan& plan, size_t index, std::map<TileKey, WorldMesh>& 
       const std::vector<uint32_t> tris = triangle_indices(geom);
       for (size_t t = 0; t + 2 < tris.size(); t += 3) {
         const uint32_t a = map[tris[t]], b = map[tris[t + 1]], c = map[tris[t + 2]];
-        if (a != b && b != c && a != c) w.tri.insert(w.tri.end(), {a, b, c});  // welding may collapse some
+        if (a != b && b != c && a != c)
+          w.tri.insert(w.tri.end(), {a, b, c});  // welding may collapse some
       }
     }
     int leaf = 0;
@@ -107,7 +109,8 @@ Status load_patch(const Plan& plan, size_t index, std::map<TileKey, WorldMesh>& 
   for (auto& [k, w] : out)
     for (size_t t = 0; t + 2 < w.tri.size(); t += 3) {
       const uint32_t a = w.tri[t], b = w.tri[t + 1], c = w.tri[t + 2];
-      if ((w.x[b] - w.x[a]) * (w.y[c] - w.y[a]) - (w.y[b] - w.y[a]) * (w.x[c] - w.x[a]) < 0) std::swap(w.tri[t + 1], w.tri[t + 2]);
+      if ((w.x[b] - w.x[a]) * (w.y[c] - w.y[a]) - (w.y[b] - w.y[a]) * (w.x[c] - w.x[a]) < 0)
+        std::swap(w.tri[t + 1], w.tri[t + 2]);
     }
   return {};
 }

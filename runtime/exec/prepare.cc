@@ -1,11 +1,12 @@
 // Before any tile is read: each edit's height operator and boundaries, each model placed and
 // simplified per level, each patch split back into tiles.
+#include "runtime/exec/prepare.h"
+
 #include <algorithm>
 #include <cmath>
 
 #include "runtime/exec/executor_state.h"
 #include "runtime/exec/patch_input.h"
-#include "runtime/exec/prepare.h"
 #include "runtime/model_io.h"
 
 namespace r3dm::exec {
@@ -29,11 +30,14 @@ Status prepare_models(Executor& x) {
     if (e.kind != "model") continue;
     x.skip.insert(i);  // not a height operator
     auto pieces = load_model_pieces(e.model_file, e.placement);
-    if (!pieces.ok()) return Status::input_error("model '" + e.id + "': " + pieces.status().message());
+    if (!pieces.ok())
+      return Status::input_error("model '" + e.id + "': " + pieces.status().message());
     auto& levels = x.models[i];
     levels[plan.info.grid.leaf_level] = std::move(*pieces);
     for (int L = plan.info.grid.leaf_level - 1; L >= e.min_level; --L) {
-      const double err = e.simplify_error > 0 ? e.simplify_error * std::ldexp(1.0, plan.info.grid.leaf_level - L) : plan.info.resolution(L);
+      const double err = e.simplify_error > 0
+                             ? e.simplify_error * std::ldexp(1.0, plan.info.grid.leaf_level - L)
+                             : plan.info.resolution(L);
       levels[L] = simplify_pieces(levels[L + 1], e.simplify_ratio, err);
     }
   }
@@ -49,7 +53,8 @@ std::vector<ModelPiece> patch_pieces(Executor& x, size_t i) {
     for (ModelPiece& p : split_new_geometry(w, x.tile_box(k, 0))) {
       for (size_t t = 0; t + 2 < p.tri.size(); t += 3) {
         double cx = 0, cy = 0;
-        for (size_t c = 0; c < 3; ++c) cx += p.xyz[3 * p.tri[t + c]] / 3, cy += p.xyz[3 * p.tri[t + c] + 1] / 3;
+        for (size_t c = 0; c < 3; ++c)
+          cx += p.xyz[3 * p.tri[t + c]] / 3, cy += p.xyz[3 * p.tri[t + c] + 1] / 3;
         const TileKey under = grid.key_at(grid.leaf_level, cx, cy);
         p.owner.push_back(x.patches[i].count(under) ? under : k);
       }
@@ -70,7 +75,8 @@ Status prepare_patches(Executor& x) {
     double lo[3] = {1e300, 1e300, 1e300}, hi[3] = {-1e300, -1e300, -1e300};
     for (const ModelPiece& p : fresh)
       for (size_t v = 0; v < p.xyz.size(); v += 3)
-        for (size_t k = 0; k < 3; ++k) lo[k] = std::min(lo[k], p.xyz[v + k]), hi[k] = std::max(hi[k], p.xyz[v + k]);
+        for (size_t k = 0; k < 3; ++k)
+          lo[k] = std::min(lo[k], p.xyz[v + k]), hi[k] = std::max(hi[k], p.xyz[v + k]);
     const double size = std::max({hi[0] - lo[0], hi[1] - lo[1], hi[2] - lo[2]});
     auto& levels = x.models[i];
     const int leaf = plan.info.grid.leaf_level;

@@ -14,7 +14,8 @@ std::map<std::string, int> assign_shards(const Plan& plan, int count) {
   }
   std::vector<std::pair<TileKey, size_t>> order;
   for (const auto& [k, fs] : subtree) order.push_back({k, fs.size()});
-  std::stable_sort(order.begin(), order.end(), [](const auto& a, const auto& b) { return a.second > b.second; });
+  std::stable_sort(order.begin(), order.end(),
+                   [](const auto& a, const auto& b) { return a.second > b.second; });
   std::vector<size_t> load(size_t(std::max(1, count)), 0);
   std::map<std::string, int> out;
   for (const auto& [k, n] : order) {

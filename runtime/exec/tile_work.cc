@@ -1,11 +1,10 @@
 #include "runtime/exec/tile_work.h"
 
-#include <osg/Geode>
-#include <osg/Geometry>
-
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <osg/Geode>
+#include <osg/Geometry>
 
 namespace r3dm::exec {
 
@@ -19,7 +18,9 @@ HeightOp make_op(const PlanEdit& e) {
   op.blend = e.blend;
   op.a = e.plane_a, op.b = e.plane_b, op.c = e.plane_c;
   op.dz = e.dz;
-  op.mode = e.mode == "cut" ? HeightOp::Mode::kCut : e.mode == "fill" ? HeightOp::Mode::kFill : HeightOp::Mode::kBoth;
+  op.mode = e.mode == "cut"    ? HeightOp::Mode::kCut
+            : e.mode == "fill" ? HeightOp::Mode::kFill
+                               : HeightOp::Mode::kBoth;
   return op;
 }
 
@@ -32,7 +33,8 @@ std::vector<std::vector<std::array<double, 2>>> rings_of(const PlanEdit& e) {
   return r;
 }
 
-std::vector<std::array<int64_t, 9>> triangle_set(const WorldMesh& m, const std::array<double, 3>& origin) {
+std::vector<std::array<int64_t, 9>> triangle_set(const WorldMesh& m,
+                                                 const std::array<double, 3>& origin) {
   std::vector<std::array<int64_t, 9>> out;
   auto q = [](double v) { return int64_t(std::llround(v * 1e4)); };
   for (size_t t = 0; t + 2 < m.tri.size(); t += 3) {
@@ -51,12 +53,15 @@ std::vector<std::array<int64_t, 9>> triangle_set(const WorldMesh& m, const std::
   return out;
 }
 
-std::vector<std::array<int64_t, 3>> border_set(const WorldMesh& m, const std::array<double, 4>& sq) {
+std::vector<std::array<int64_t, 3>> border_set(const WorldMesh& m,
+                                               const std::array<double, 4>& sq) {
   std::vector<std::array<int64_t, 3>> out;
   const double eps = 1e-6 * (sq[2] - sq[0]);
   for (size_t v = 0; v < m.size(); ++v)
-    if (std::fabs(m.x[v] - sq[0]) < eps || std::fabs(m.x[v] - sq[2]) < eps || std::fabs(m.y[v] - sq[1]) < eps || std::fabs(m.y[v] - sq[3]) < eps)
-      out.push_back({std::llround(m.x[v] * 1e4), std::llround(m.y[v] * 1e4), std::llround(m.z[v] * 1e3)});
+    if (std::fabs(m.x[v] - sq[0]) < eps || std::fabs(m.x[v] - sq[2]) < eps ||
+        std::fabs(m.y[v] - sq[1]) < eps || std::fabs(m.y[v] - sq[3]) < eps)
+      out.push_back(
+          {std::llround(m.x[v] * 1e4), std::llround(m.y[v] * 1e4), std::llround(m.z[v] * 1e3)});
   std::sort(out.begin(), out.end());
   out.erase(std::unique(out.begin(), out.end()), out.end());
   return out;
@@ -66,8 +71,9 @@ TileWork load_work(const TileMesh& m) {
   TileWork w;
   w.original = m;
   for (size_t v = 0; v < m.vertex_count(); ++v)
-    w.mesh.add(m.anchor[0] + double(m.xyz[3 * v]), m.anchor[1] + double(m.xyz[3 * v + 1]), m.anchor[2] + double(m.xyz[3 * v + 2]),
-               m.uv.empty() ? 0.f : m.uv[2 * v], m.uv.empty() ? 0.f : m.uv[2 * v + 1]);
+    w.mesh.add(m.anchor[0] + double(m.xyz[3 * v]), m.anchor[1] + double(m.xyz[3 * v + 1]),
+               m.anchor[2] + double(m.xyz[3 * v + 2]), m.uv.empty() ? 0.f : m.uv[2 * v],
+               m.uv.empty() ? 0.f : m.uv[2 * v + 1]);
   w.mesh.tri = m.indices;
   return w;
 }
@@ -77,7 +83,8 @@ void store(TileWork& w, osg::MatrixTransform& t) {
   osg::Geometry* g = nullptr;
   osg::Geode* geode = t.getChild(0)->asGeode();
   for (unsigned i = 0; i < geode->getNumDrawables() && !g; ++i)
-    if (geode->getDrawable(i)->getName() == kTerrainGeometryName) g = geode->getDrawable(i)->asGeometry();
+    if (geode->getDrawable(i)->getName() == kTerrainGeometryName)
+      g = geode->getDrawable(i)->asGeometry();
   if (!g) g = geode->getDrawable(0)->asGeometry();
   const size_t n = w.mesh.size(), n0 = w.replaced ? 0 : o.vertex_count();
   auto* v = new osg::Vec3Array(unsigned(n));
@@ -85,10 +92,12 @@ void store(TileWork& w, osg::MatrixTransform& t) {
   for (size_t i = 0; i < n; ++i) {
     if (i < n0) {
       const float z = float(w.mesh.z[i] - o.anchor[2]);
-      (*v)[i].set(o.xyz[3 * i], o.xyz[3 * i + 1], w.mesh.z[i] == o.anchor[2] + double(o.xyz[3 * i + 2]) ? o.xyz[3 * i + 2] : z);
+      (*v)[i].set(o.xyz[3 * i], o.xyz[3 * i + 1],
+                  w.mesh.z[i] == o.anchor[2] + double(o.xyz[3 * i + 2]) ? o.xyz[3 * i + 2] : z);
       if ((*v)[i].z() != o.xyz[3 * i + 2]) ++w.moved;
     } else {
-      (*v)[i].set(float(w.mesh.x[i] - o.anchor[0]), float(w.mesh.y[i] - o.anchor[1]), float(w.mesh.z[i] - o.anchor[2]));
+      (*v)[i].set(float(w.mesh.x[i] - o.anchor[0]), float(w.mesh.y[i] - o.anchor[1]),
+                  float(w.mesh.z[i] - o.anchor[2]));
     }
     (*uv)[i].set(w.mesh.u[i], w.mesh.v[i]);
   }
@@ -97,22 +106,28 @@ void store(TileWork& w, osg::MatrixTransform& t) {
   g->removePrimitiveSet(0, g->getNumPrimitiveSets());
   g->addPrimitiveSet(new osg::DrawElementsUInt(GL_TRIANGLES, w.mesh.tri.begin(), w.mesh.tri.end()));
   g->dirtyBound();
-  w.added_triangles = w.mesh.tri.size() / 3 > o.indices.size() / 3 ? w.mesh.tri.size() / 3 - o.indices.size() / 3 : 0;
+  w.added_triangles = w.mesh.tri.size() / 3 > o.indices.size() / 3
+                          ? w.mesh.tri.size() / 3 - o.indices.size() / 3
+                          : 0;
 }
 
-Status check_anchor(const TileGrid& g, const TileKey& k, const std::array<double, 3>& t, const std::string& where) {
+Status check_anchor(const TileGrid& g, const TileKey& k, const std::array<double, 3>& t,
+                    const std::string& where) {
   const double x = g.center_x(k), y = g.center_y(k);
-  if (std::isfinite(t[0]) && std::isfinite(t[1]) && std::isfinite(t[2]) && std::fabs(t[0] - x) <= 1e-3 && std::fabs(t[1] - y) <= 1e-3 &&
-      std::fabs(t[2]) <= 1e-3)
+  if (std::isfinite(t[0]) && std::isfinite(t[1]) && std::isfinite(t[2]) &&
+      std::fabs(t[0] - x) <= 1e-3 && std::fabs(t[1] - y) <= 1e-3 && std::fabs(t[2]) <= 1e-3)
     return {};
   char b[256];
-  std::snprintf(b, sizeof b, ": %s is at (%.3f, %.3f, %.3f), not at its anchor (%.3f, %.3f, 0): the file is corrupt", k.name().c_str(), t[0], t[1],
-                t[2], x, y);
+  std::snprintf(
+      b, sizeof b,
+      ": %s is at (%.3f, %.3f, %.3f), not at its anchor (%.3f, %.3f, 0): the file is corrupt",
+      k.name().c_str(), t[0], t[1], t[2], x, y);
   return Status::input_error(where + b);
 }
 
 bool unchanged(const TileWork& w) {
-  if (w.replaced || w.mesh.size() != w.original.vertex_count() || w.mesh.tri != w.original.indices) return false;
+  if (w.replaced || w.mesh.size() != w.original.vertex_count() || w.mesh.tri != w.original.indices)
+    return false;
   for (size_t v = 0; v < w.mesh.size(); ++v)
     if (w.mesh.z[v] != w.original.anchor[2] + double(w.original.xyz[3 * v + 2])) return false;
   return true;
