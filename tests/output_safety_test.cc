@@ -162,6 +162,32 @@ TEST(SourceSafety, ExtractRefusesAnOutputInsideADataset) {
   EXPECT_EQ(sha_tree(proj / "src"), src_sha);
 }
 
+// extract writes every file it makes (the .flt's textures and their .attr files, the .obj's
+// .mtl) beside --out, nothing into the working folder.
+TEST(SourceSafety, ExtractWritesItsSideFilesBesideTheOutput) {
+  const fs::path dir = make_project("extract_litter");
+  fs::create_directories(dir / "cwd");
+  std::string log;
+  for (const std::string ext : {".flt", ".obj"}) {
+    ASSERT_EQ(test::run("cd '" + (dir / "cwd").string() + "' && " + kCli + " extract " +
+                            (dir / "proj" / "src").string() +
+                            " --bbox 536900 6475050 536910 6475060 --out " +
+                            (dir / "x" / ("sculpt" + ext)).string(),
+                        &log),
+              0)
+        << log;
+    EXPECT_TRUE(fs::is_empty(dir / "cwd")) << ext << ": files in the working folder";
+  }
+  const auto out = test::read_tree(dir / "x");
+  EXPECT_TRUE(out.count("sculpt.flt") && out.count("sculpt.obj") && out.count("sculpt.mtl"));
+  size_t attr = 0, png = 0;
+  for (const auto& [path, bytes] : out)
+    attr += path.size() > 5 && path.substr(path.size() - 5) == ".attr",
+        png += path.size() > 4 && path.substr(path.size() - 4) == ".png";
+  EXPECT_GT(png, 0u);
+  EXPECT_GT(attr, 0u);
+}
+
 // Any file r3dm-edit writes replaces its path instead of writing into it: a hard link to it
 // elsewhere (a source file linked into an output) keeps its bytes.
 TEST(SourceSafety, SnapshotReplacesAHardLinkedPathInsteadOfWritingThroughIt) {

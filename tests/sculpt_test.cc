@@ -331,14 +331,19 @@ TEST(SculptReal, IgnLidarRoundTripAndSculpt) {
     auto r = build(*p, o);
     EXPECT_TRUE(r.ok()) << r.status().message();
   };
-  run("ign.flt", dir / "same");
-  auto a = test::read_tree(so.out), b = test::read_tree(dir / "same");
-  b.erase("r3dm-edit.lock");
-  b.erase("r3dm-edit.explain.json");
-  for (const auto& [path, bytes] : a)
-    EXPECT_TRUE(b.count(path) && b[path] == bytes) << path << " differs";
-  for (const auto& [path, bytes] : b) EXPECT_TRUE(a.count(path)) << path << " is new";
-  EXPECT_TRUE(a == b) << "extract + patch of the unmodified .flt changed the dataset";
+  // The identity round trip on real data, through every extract format (.osgt once failed
+  // here: it was written with 6 significant digits).
+  for (const std::string ext : {".flt", ".osgt", ".osgb", ".obj"}) {
+    if (ext != ".flt") {
+      ASSERT_TRUE(extract(*ds, leaves, dir / ("ign" + ext)).ok()) << ext;
+    }
+    run("ign" + ext, dir / ("same" + ext));
+    auto a = test::read_tree(so.out), b = test::read_tree(dir / ("same" + ext));
+    b.erase("r3dm-edit.lock");
+    b.erase("r3dm-edit.explain.json");
+    for (const auto& [path, bytes] : a) EXPECT_TRUE(b.count(path) && b[path] == bytes) << ext << ": " << path << " differs";
+    for (const auto& [path, bytes] : b) EXPECT_TRUE(a.count(path)) << ext << ": " << path << " is new";
+  }
   sculpt(dir / "ign.flt", dir / "bowl.flt", 0, 0, 50, 3);
   run("bowl.flt", dir / "bowl");
   auto rep = inspect(dir / "bowl", true);
