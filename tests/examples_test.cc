@@ -7,7 +7,6 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
-#include <regex>
 
 #include "runtime/pager_check.h"
 #include "runtime/sha256.h"
@@ -45,11 +44,12 @@ TEST(ExampleBuilds, EveryExamplePagesAtEveryLevel) {
                         &log),
               0)
         << name << ": " << log;
-    std::smatch m;
-    ASSERT_TRUE(std::regex_search(log, m, std::regex("tiles rewritten per level: ([0-9: ]+);")))
-        << log;
+    // (no std::regex: GCC 12 warns inside it under -O2 with sanitizers, and -Werror is on)
+    const size_t at = log.find("tiles rewritten per level:");
+    ASSERT_NE(at, std::string::npos) << log;
+    const std::string levels = log.substr(at, log.find(';', at) - at);
     for (int level = 12; level <= 15; ++level)
-      EXPECT_NE(m[1].str().find(std::to_string(level) + ":"), std::string::npos)
+      EXPECT_NE(levels.find(" " + std::to_string(level) + ":"), std::string::npos)
           << name << ": nothing rewritten at level " << level;
     auto r = page_like_a_viewer(out);
     ASSERT_TRUE(r.ok()) << r.status().message();

@@ -10,7 +10,6 @@
 #include <osg/Geode>
 #include <osg/Geometry>
 #include <random>
-#include <regex>
 #include <set>
 #include <sstream>
 
@@ -70,10 +69,13 @@ void raise_source_tile(const fs::path& src, const fs::path& last_out, unsigned p
   std::string lock;
   test::run("cat " + (last_out / "r3dm-edit.lock").string(), &lock);
   std::set<std::string> edited;
-  const std::regex file("\"(14/[0-9]+/map_14_[0-9]+_[0-9]+\\.osgb)\": \\{");
-  for (auto it = std::sregex_iterator(lock.begin(), lock.end(), file); it != std::sregex_iterator();
-       ++it)
-    edited.insert((*it)[1]);
+  // The "files" records: lines  "14/X/map_14_X_Y.osgb": {
+  std::istringstream lines(lock);
+  for (std::string line; std::getline(lines, line);) {
+    const size_t q = line.find("\"14/");
+    if (q == std::string::npos || line.find(".osgb\": {") == std::string::npos) continue;
+    edited.insert(line.substr(q + 1, line.find('"', q + 1) - q - 1));
+  }
   if (edited.empty()) return;
   auto at = edited.begin();
   std::advance(at, long(pick % edited.size()));
@@ -161,11 +163,16 @@ TEST(Incremental, FiftyRandomChangesEachEqualACleanBuild) {
         << "step " << step << " (" << what << "): incremental differs from clean";
     std::string why;
     test::run(kCli + " explain " + (dir / "inc").string(), &why);
-    std::smatch m;
-    ASSERT_TRUE(std::regex_search(why, m, std::regex("([0-9]+) rebuilt, ([0-9]+) kept"))) << why;
-    kept_total += std::stoul(m[2].str());
+    size_t rebuilt = 0, kept = 0;
+    const size_t tail = why.rfind('\n', why.size() - 2);
+    ASSERT_EQ(std::sscanf(why.c_str() + (tail == std::string::npos ? 0 : tail + 1),
+                          "%zu rebuilt, %zu kept", &rebuilt, &kept),
+              2)
+        << why;
+    kept_total += kept;
     if (std::getenv("R3DM_TEST_VERBOSE"))
-      std::fprintf(stderr, "step %d %s: %s\n", step, what.c_str(), m[0].str().c_str());
+      std::fprintf(stderr, "step %d %s: %zu rebuilt, %zu kept\n", step, what.c_str(), rebuilt,
+                   kept);
   }
   EXPECT_GT(kept_total, 50u) << "incremental builds kept almost nothing";
 }
