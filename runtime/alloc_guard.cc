@@ -24,7 +24,7 @@ AllocationBudget::~AllocationBudget() {
 bool AllocationBudget::exceeded() const { return t_exceeded; }
 
 namespace {
-void* allocate(size_t n) {
+[[maybe_unused]] void* allocate(size_t n) {
   if (t_active) {
     if (n > t_left) {
       t_exceeded = true;
@@ -39,10 +39,24 @@ void* allocate(size_t n) {
 
 }  // namespace r3dm
 
-// The replaceable global allocation functions (see alloc_guard.h for why).
+// The replaceable global allocation functions (see alloc_guard.h for why). Not under a
+// sanitizer: its runtime owns operator new and delete there (shared libraries bind to it, and a
+// replacement here would pair its new with our free), and it enforces its own allocation limit
+// (./dev runs the sanitized tests with allocator_may_return_null=1, so a huge request throws
+// std::bad_alloc as it does here).
+#if defined(__has_feature)
+#if __has_feature(address_sanitizer)
+#define R3DM_SANITIZED 1
+#endif
+#endif
+#if defined(__SANITIZE_ADDRESS__)
+#define R3DM_SANITIZED 1
+#endif
+#ifndef R3DM_SANITIZED
 void* operator new(size_t n) { return r3dm::allocate(n); }
 void* operator new[](size_t n) { return r3dm::allocate(n); }
 void operator delete(void* p) noexcept { std::free(p); }
 void operator delete[](void* p) noexcept { std::free(p); }
 void operator delete(void* p, size_t) noexcept { std::free(p); }
 void operator delete[](void* p, size_t) noexcept { std::free(p); }
+#endif  // R3DM_SANITIZED

@@ -6,7 +6,8 @@
 // operator new on this thread counts against it, and a request past it throws std::bad_alloc,
 // which the reader reports as a corrupt file. This is why r3dm-edit replaces the global
 // operator new and delete (alloc_guard.cc): thin wrappers of malloc and free that check the
-// budget when one is set, and do nothing else.
+// budget when one is set, and do nothing else. (Under ASan the sanitizer's allocator is used
+// instead and the budget is not enforced; see alloc_guard.cc.)
 #include <cstddef>
 
 namespace r3dm {
