@@ -17,7 +17,6 @@
 #include "runtime/output_dir.h"
 #include "runtime/root_file.h"
 #include "runtime/safe_write.h"
-#include "runtime/sha256.h"
 #include "runtime/source_tree.h"
 
 // The order of a build: prepare the edits, the finest level (exec/leaves.cc), untouched files
@@ -85,7 +84,7 @@ struct Levels {
       if (Status s = link_or_copy(*from, x.staging / rel, links); !s.ok()) return s;
     }
     r.sha_out = r.sha_in;
-    r.sha_desc_out = r.sha_desc_in = sha256_file(x.src / x.plan.info.descriptor_path(f.key));
+    r.sha_desc_out = r.sha_desc_in = x.inputs->at(f.path).descriptor;
     return {};
   }
 
@@ -178,6 +177,7 @@ Result<BuildSummary> build(const Plan& plan, const BuildOptions& opt) {
   }
   if (Status s = x.check_source_files(); !s.ok()) return s;
   const auto inputs = exec::file_inputs(plan, src);
+  x.inputs = &inputs;
   exec::decide_reuse(x, inputs);
   if (Status s = exec::prepare_edits(x); !s.ok()) return s;
   if (Status s = x.leaves_phase(); !s.ok()) return s;

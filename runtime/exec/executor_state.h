@@ -60,6 +60,9 @@ struct Executor {
   std::set<std::string> kept;
   std::set<std::string> elsewhere;  // plan files another shard builds
   std::optional<std::set<TileKey>> needed_leaves;
+  // What each plan file is made from (input_hash.h): its source and descriptor hashes among
+  // them, so that no file is hashed twice. Set before leaves_phase.
+  const std::map<std::string, FileInputs>* inputs = nullptr;
 
   // A file of the source by its dataset-relative path; a symbolic link that leads out of the
   // source dataset is refused (a build must never read, and so never link, outside it).

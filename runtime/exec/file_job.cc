@@ -126,7 +126,7 @@ Status Executor::edit_transform(const PlanTile& t, osg::MatrixTransform& mt, Fil
 Result<TileDescriptor> Executor::update_descriptor(const PlanFile& f, FileResult& r) {
   auto desc = read_source_descriptor(plan.info.descriptor_path(f.key));
   if (!desc.ok()) return desc.status();
-  r.sha_desc_in = sha256_file(src / plan.info.descriptor_path(f.key));
+  r.sha_desc_in = inputs->at(f.path).descriptor;
   // The descriptor must describe this file: its name and anchor, its children's names and anchors.
   const std::string where = plan.info.descriptor_path(f.key);
   if (desc->name != f.key.name())
@@ -167,7 +167,7 @@ Result<TileDescriptor> Executor::update_descriptor(const PlanFile& f, FileResult
 FileResult Executor::file_job(const PlanFile& f) {
   FileResult r;
   auto node = read_source_node(f.path);
-  r.sha_in = sha256_file(src / f.path);
+  r.sha_in = inputs->at(f.path).source;
   if (!node.ok()) return r.status = node.status(), r;
   auto ts = find_transforms(node->get());
   for (const PlanTile& t : f.tiles) {
