@@ -8,6 +8,7 @@
 #include <osg/PagedLOD>
 
 #include "runtime/exec/executor_state.h"
+#include "runtime/safe_write.h"
 #include "runtime/sha256.h"
 #include "runtime/texture_atlas.h"
 
@@ -186,9 +187,13 @@ FileResult Executor::file_job(const PlanFile& f) {
   const fs::path out = staging / f.path, dout = staging / plan.info.descriptor_path(f.key);
   std::error_code ec;
   fs::create_directories(out.parent_path(), ec);
-  if (Status s = write_node(**node, out); !s.ok()) return r.status = s, r;
+  // write_node's two steps, so that the bytes written are hashed without reading them back.
+  auto bytes = serialize_node(**node, plan.info.format);
+  if (!bytes.ok())
+    return r.status = Status::error(out.string() + ": " + bytes.status().message()), r;
+  if (Status s = write_file_atomic(out, *bytes); !s.ok()) return r.status = s, r;
   if (Status s = write_descriptor(dout, *desc); !s.ok()) return r.status = s, r;
-  r.sha_out = sha256_file(out);
+  r.sha_out = sha256_hex(*bytes);
   r.sha_desc_out = sha256_file(dout);
   return r;
 }
