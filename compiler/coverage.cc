@@ -47,16 +47,10 @@ void check_coverage(const Manifest& m, const DatasetInfo& ds, Diagnostics& diags
   };
   for (const Edit& e : m.edits) {
     if (!e.enabled) continue;
+    const GroundPoints g = std::visit([](const auto& b) { return ground(b); }, e.body);
+    const std::string crs = g.crs.empty() ? m.crs : g.crs;
     std::vector<std::array<double, 3>> pts;
-    std::string crs = m.crs;
-    const Footprint* fp = e.kind == "flatten" ? &e.flatten.footprint : e.kind == "offset" ? &e.offset.footprint : nullptr;
-    if (fp) {
-      if (!fp->crs.empty()) crs = fp->crs;
-      for (const Polygon& p : fp->polygons)
-        for (const Point2& q : p.outer) pts.push_back({q[0], q[1], 0});
-    } else if (e.kind == "model") {
-      pts.push_back({e.model.position[0], e.model.position[1], 0});
-    }
+    for (const Point2& q : g.points) pts.push_back({q[0], q[1], 0});
     if (pts.empty() || crs.empty()) continue;
     std::string err;
     // Horizontal only here: the dataset's hcs alone avoids vertical-grid requirements.

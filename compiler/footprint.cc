@@ -383,4 +383,10 @@ bool read_footprint(const SNode& t, ValidateContext& ctx, Footprint& out) {
   return read_geojson(t, *file, ctx, out, geographic);
 }
 
+GroundPoints footprint_ground(const Footprint& fp) {
+  GroundPoints g{fp.crs, {}};
+  for (const Polygon& p : fp.polygons) g.points.insert(g.points.end(), p.outer.begin(), p.outer.end());
+  return g;
+}
+
 }  // namespace r3dm

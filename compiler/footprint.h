@@ -17,6 +17,8 @@ bool read_footprint(const SNode& table, ValidateContext& ctx, Footprint& out);
 
 // Ring geometry used by the checks and by later stages.
 double signed_area(const Ring& r);
+// The footprint's outer rings' points in its CRS: where it is on the ground.
+GroundPoints footprint_ground(const Footprint& fp);
 bool point_in_ring(const Point2& p, const Ring& r);
 
 }  // namespace r3dm

@@ -1,11 +1,32 @@
 #include "compiler/keys.h"
 
+#include <cstdio>
+#include <cstdlib>
+
 namespace r3dm {
+
+std::string KeyDefault::text() const {
+  char b[32];
+  switch (type) {
+    case Type::kNone: return "";
+    case Type::kNumber: std::snprintf(b, sizeof b, "%g", number); return b;
+    case Type::kWord: return "\"" + word + "\"";
+    case Type::kBool: return boolean ? "true" : "false";
+  }
+  return "";
+}
 
 const KeyDecl* TableDecl::find(std::string_view key) const {
   for (const KeyDecl& k : keys)
     if (k.name == key) return &k;
   return nullptr;
+}
+
+const KeyDecl& TableDecl::key(std::string_view key) const {
+  if (const KeyDecl* k = find(key)) return *k;
+  std::fprintf(stderr, "r3dm-edit: internal error: table '%s' declares no key '%.*s'\n",
+               name.c_str(), int(key.size()), key.data());
+  std::abort();
 }
 
 std::vector<std::string> TableDecl::names() const {

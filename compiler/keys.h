@@ -35,6 +35,24 @@ constexpr double kMaxHeight = 1e5;   // |height|, |z|, |dz|, |z_offset| in the m
 constexpr double kMaxBand = 1e4;     // blend, margin, simplification error
 constexpr double kMinScale = 1e-4, kMaxScale = 1e4;
 
+// A key's default: what lowering uses when the key is absent, and what the schemas and the
+// reference print. None for required keys and for defaults that depend on other keys (the doc
+// line says how). Lengths are in metres.
+struct KeyDefault {
+  enum class Type { kNone, kNumber, kWord, kBool } type = Type::kNone;
+  double number = 0;
+  std::string word;
+  bool boolean = false;
+
+  KeyDefault() = default;
+  KeyDefault(double v) : type(Type::kNumber), number(v) {}           // NOLINT: implicit
+  KeyDefault(const char* w) : type(Type::kWord), word(w) {}          // NOLINT: implicit
+  KeyDefault(bool b) : type(Type::kBool), boolean(b) {}              // NOLINT: implicit
+  bool given() const { return type != Type::kNone; }
+  // As TOML would write it: 0.5, "both", true.
+  std::string text() const;
+};
+
 struct KeyDecl {
   std::string name;
   KeyType type = KeyType::kString;
@@ -46,12 +64,15 @@ struct KeyDecl {
   double min = -std::numeric_limits<double>::infinity();
   double max = std::numeric_limits<double>::infinity();
   const TableDecl* table = nullptr;   // kTable, kBoolOrTable
+  KeyDefault def;
 };
 
 struct TableDecl {
   std::string name;                   // "manifest", "footprint", "edit (flatten)", ...
   std::vector<KeyDecl> keys;          // in canonical (fmt) order
   const KeyDecl* find(std::string_view key) const;
+  // A key the table declares (a programming error otherwise: aborts).
+  const KeyDecl& key(std::string_view key) const;
   std::vector<std::string> names() const;
 };
 

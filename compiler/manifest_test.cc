@@ -86,9 +86,18 @@ TEST(Examples, BothSyntaxesGiveTheSameModel) {
     ASSERT_EQ(a.edits.size(), b.edits.size());
     for (size_t i = 0; i < a.edits.size(); ++i) {
       EXPECT_EQ(a.edits[i].id, b.edits[i].id);
-      EXPECT_EQ(a.edits[i].flatten.footprint.polygons.size(), b.edits[i].flatten.footprint.polygons.size());
-      EXPECT_EQ(a.edits[i].flatten.blend, b.edits[i].flatten.blend);
-      EXPECT_EQ(a.edits[i].model.position, b.edits[i].model.position);
+      EXPECT_STREQ(a.edits[i].kind(), b.edits[i].kind());
+      if (const auto* fa = a.edits[i].as<FlattenEdit>()) {
+        const auto* fb = b.edits[i].as<FlattenEdit>();
+        ASSERT_NE(fb, nullptr);
+        EXPECT_EQ(fa->footprint.polygons.size(), fb->footprint.polygons.size());
+        EXPECT_EQ(fa->blend, fb->blend);
+      }
+      if (const auto* ma = a.edits[i].as<ModelEdit>()) {
+        const auto* mb = b.edits[i].as<ModelEdit>();
+        ASSERT_NE(mb, nullptr);
+        EXPECT_EQ(ma->position, mb->position);
+      }
     }
   }
 }
@@ -146,10 +155,11 @@ blend = 2.0
   ASSERT_FALSE(d.has_errors()) << d.render();
   ASSERT_EQ(m.edits.size(), 2u);
   EXPECT_EQ(m.edits[0].id, "early");  // order 0 before order 5
-  EXPECT_DOUBLE_EQ(m.edits[0].flatten.height, 30.48);
-  EXPECT_DOUBLE_EQ(m.edits[0].flatten.blend, 2.0 * 0.3048);
-  EXPECT_EQ(m.edits[0].flatten.mode, "cut");  // inherited
-  const OffsetEdit& o = m.edits[1].offset;
+  const FlattenEdit& f = std::get<FlattenEdit>(m.edits[0].body);
+  EXPECT_DOUBLE_EQ(f.height, 30.48);
+  EXPECT_DOUBLE_EQ(f.blend, 2.0 * 0.3048);
+  EXPECT_EQ(f.mode, FlattenMode::kCut);  // inherited
+  const OffsetEdit& o = std::get<OffsetEdit>(m.edits[1].body);
   EXPECT_DOUBLE_EQ(o.dz, 0.3048);
   EXPECT_DOUBLE_EQ(o.blend, 10 * 0.3048);  // inherited, converted
   ASSERT_EQ(o.footprint.polygons.size(), 1u);
@@ -168,10 +178,11 @@ TEST(Validate, GeoJsonFeatureWithCrs) {
   for (const Edit& e : m.edits)
     if (e.id == "apron") apron = &e;
   ASSERT_NE(apron, nullptr);
-  EXPECT_EQ(apron->flatten.footprint.crs, "OGC:CRS84");
-  ASSERT_EQ(apron->flatten.footprint.polygons.size(), 1u);
-  EXPECT_NEAR(apron->flatten.footprint.polygons[0].outer[0][0], 15.64, 0.01);  // longitude first
-  EXPECT_EQ(apron->flatten.rule, HeightRule::kMean);
+  const FlattenEdit& f = std::get<FlattenEdit>(apron->body);
+  EXPECT_EQ(f.footprint.crs, "OGC:CRS84");
+  ASSERT_EQ(f.footprint.polygons.size(), 1u);
+  EXPECT_NEAR(f.footprint.polygons[0].outer[0][0], 15.64, 0.01);  // longitude first
+  EXPECT_EQ(f.rule, HeightRule::kMean);
 }
 
 }  // namespace

@@ -65,4 +65,45 @@ bool square_touches(const std::vector<PlanPolygon>& polys, double x0, double y0,
   return false;
 }
 
+std::vector<PlanPoint> convex_hull(std::vector<PlanPoint> p) {
+  std::sort(p.begin(), p.end());
+  p.erase(std::unique(p.begin(), p.end()), p.end());
+  if (p.size() < 3) return p;
+  std::vector<PlanPoint> h(2 * p.size());
+  size_t k = 0;
+  auto cross = [](const PlanPoint& o, const PlanPoint& a, const PlanPoint& b) {
+    return (a[0] - o[0]) * (b[1] - o[1]) - (a[1] - o[1]) * (b[0] - o[0]);
+  };
+  for (size_t i = 0; i < p.size(); ++i) {
+    while (k >= 2 && cross(h[k - 2], h[k - 1], p[i]) <= 0) --k;
+    h[k++] = p[i];
+  }
+  for (size_t i = p.size() - 1, t = k + 1; i > 0; --i) {
+    while (k >= t && cross(h[k - 2], h[k - 1], p[i - 1]) <= 0) --k;
+    h[k++] = p[i - 1];
+  }
+  h.resize(k - 1);
+  return h;  // counter-clockwise
+}
+
+// A convex counter-clockwise ring grown outwards by `d` (mitred corners).
+std::vector<PlanPoint> grow_convex(const std::vector<PlanPoint>& r, double d) {
+  if (d <= 0 || r.size() < 3) return r;
+  std::vector<PlanPoint> o;
+  const size_t n = r.size();
+  for (size_t i = 0; i < n; ++i) {
+    const PlanPoint& a = r[(i + n - 1) % n];
+    const PlanPoint& b = r[i];
+    const PlanPoint& c = r[(i + 1) % n];
+    auto normal = [](const PlanPoint& u, const PlanPoint& v) {
+      const double dx = v[0] - u[0], dy = v[1] - u[1], l = std::hypot(dx, dy);
+      return PlanPoint{dy / l, -dx / l};  // outward for counter-clockwise rings
+    };
+    const PlanPoint n1 = normal(a, b), n2 = normal(b, c);
+    const double k = d / std::max(0.2, 1 + n1[0] * n2[0] + n1[1] * n2[1]);
+    o.push_back({b[0] + (n1[0] + n2[0]) * k, b[1] + (n1[1] + n2[1]) * k});
+  }
+  return o;
+}
+
 }  // namespace r3dm

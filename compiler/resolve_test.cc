@@ -68,11 +68,12 @@ TEST_F(Resolve, HandCheckedPlan) {
   ASSERT_TRUE(mesh.ok());
   double lo = 1e9, hi = -1e9;
   for (size_t v = 0; v < mesh->vertex_count(); ++v) lo = std::min(lo, double(mesh->xyz[3 * v + 2])), hi = std::max(hi, double(mesh->xyz[3 * v + 2]));
-  EXPECT_GE(e.plane_c, lo - 1e-6);
-  EXPECT_LE(e.plane_c, hi + 1e-6);
-  EXPECT_EQ(e.height_rule, "min");
-  EXPECT_GE(e.height_samples, 400u);  // 20 m x 20 m at 1 m spacing
-  EXPECT_EQ(e.plane_a, 0.0);
+  const FlattenOp& f = std::get<FlattenOp>(e.op);
+  EXPECT_GE(f.c, lo - 1e-6);
+  EXPECT_LE(f.c, hi + 1e-6);
+  EXPECT_EQ(f.rule, HeightRule::kMin);
+  EXPECT_GE(f.height_samples, 400u);  // 20 m x 20 m at 1 m spacing
+  EXPECT_EQ(f.a, 0.0);
   // Stable: the same inputs give the same plan and JSON.
   Diagnostics d2;
   auto q = plan(kSquare, d2);
@@ -181,7 +182,7 @@ TEST_F(Resolve, HorizontalOnlyCrsWarnsAboutAssumedHeights) {
   auto p = plan(std::string(kSquare).replace(std::string(kSquare).find("\"min\""), 5, "70.0"), d, "EPSG:3006");
   ASSERT_TRUE(p) << d.render();
   EXPECT_NE(d.render().find("has no vertical part: this height is taken as EPSG:5613"), std::string::npos) << d.render();
-  EXPECT_DOUBLE_EQ(p->edits[0].plane_c, 70.0);
+  EXPECT_DOUBLE_EQ(std::get<FlattenOp>(p->edits[0].op).c, 70.0);
 }
 
 TEST_F(Resolve, ModelHeadingInGeographicCrsUsesMeridianConvergence) {
@@ -199,7 +200,7 @@ TEST_F(Resolve, ModelHeadingInGeographicCrsUsesMeridianConvergence) {
   Diagnostics d;
   auto p = plan(body.str(), d, "EPSG:4326");
   ASSERT_TRUE(p) << d.render();
-  const PlanEdit& e = p->edits[0];
+  const ModelOp& e = std::get<ModelOp>(p->edits[0].op);
   EXPECT_NEAR(e.position[0], 536900, 1e-3);
   EXPECT_NEAR(e.position[1], 6475100, 1e-3);
   // SWEREF 99 TM's central meridian is 15 E: at 15.64 E, 58.4 N true north lies

@@ -6,7 +6,7 @@
 
 #include "compiler/edits/edit_kind.h"
 #include "compiler/footprint.h"
-#include "compiler/validate.h"
+#include "compiler/manifest_decl.h"
 #include "compiler/writer.h"
 #include "runtime/json.h"
 

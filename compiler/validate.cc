@@ -11,6 +11,7 @@
 #include "compiler/crs.h"
 #include "compiler/edits/edit_kind.h"
 #include "compiler/edits/model.h"
+#include "compiler/manifest_decl.h"
 #include "compiler/suggest.h"
 #include "compiler/toml_reader.h"
 #include "compiler/validate_context.h"
@@ -19,33 +20,6 @@
 namespace r3dm {
 
 namespace fs = std::filesystem;
-
-const TableDecl& defaults_decl() {
-  static const TableDecl d{
-      "defaults",
-      {
-          {"blend", KeyType::kLength, false, "default blend of flatten and offset edits", {}, 0.0, kMaxBand},
-          {"mode", KeyType::kChoice, false, "default mode of flatten edits", kModes},
-          {"propagate", KeyType::kChoice, false, "default propagation of flatten and offset edits", kPropagations},
-      }};
-  return d;
-}
-
-const TableDecl& manifest_decl() {
-  static const TableDecl d{
-      "manifest",
-      {
-          {"schema_version", KeyType::kInteger, true, "manifest format version; this release reads 1", {}, 1.0, 1.0},
-          {"name", KeyType::kString, false, "short name of the change"},
-          {"description", KeyType::kString, false, "what the change is for"},
-          {"dataset", KeyType::kString, false, "dataset folder, relative to the manifest (the CLI's --dataset wins)"},
-          {"crs", KeyType::kString, false, "CRS of the coordinates, e.g. EPSG:3006+5613 (horizontal + vertical)"},
-          {"units", KeyType::kChoice, false, "length unit of heights, dz, blend, z_offset: m (default), ft, us-ft", {"m", "ft", "us-ft"}},
-          {"defaults", KeyType::kTable, false, "values edits inherit when they do not set them", {}, -INFINITY, INFINITY, &defaults_decl()},
-          {"edit", KeyType::kEdits, false, "the edits, applied in order (see 'order')"},
-      }};
-  return d;
-}
 
 namespace {
 
@@ -310,7 +284,7 @@ Manifest validate(const SyntaxTree& tree, const ValidateOptions& options, Diagno
     e.index = i;
     e.loc = t.key_loc;
     e.id = ctx.string(t, "id", "");
-    e.kind = ctx.string(t, "kind", "");
+    const std::string kind_name = ctx.string(t, "kind", "");
     const std::string label = "edit " + (e.id.empty() ? "#" + std::to_string(i + 1) : "'" + e.id + "'");
     if (const SNode* id = t.get("id"); id && id->is_string()) {
       if (id->str.find('\0') != std::string::npos) {
@@ -325,13 +299,17 @@ Manifest validate(const SyntaxTree& tree, const ValidateOptions& options, Diagno
         diags.note(it->second->loc, "first used here");
       }
     }
-    const EditKind* kind = find_edit_kind(e.kind);
+    const EditKind* kind = find_edit_kind(kind_name);
     if (!kind) {
       // Without a kind only the common keys can be checked.
       TableDecl common{label, common_edit_keys()};
       for (const KeyDecl& k : common.keys)
         if (const SNode* v = t.get(k.name)) ck.value(*v, k, label);
-      if (!t.get("kind")) diags.error(t.key_loc, label + " is missing required key 'kind' (one of flatten, offset, model, patch)");
+      if (!t.get("kind")) {
+        std::string names;
+        for (const EditKind* k : edit_kinds()) names += (names.empty() ? "" : ", ") + k->name;
+        diags.error(t.key_loc, label + " is missing required key 'kind' (one of " + names + ")");
+      }
       if (!t.get("id")) diags.error(t.key_loc, label + " is missing required key 'id'");
       continue;
     }

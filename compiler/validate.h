@@ -6,6 +6,7 @@
 
 #include "compiler/diagnostics.h"
 #include "compiler/keys.h"
+#include "compiler/manifest_decl.h"
 #include "compiler/manifest.h"
 #include "compiler/syntax.h"
 
@@ -14,10 +15,6 @@ namespace r3dm {
 struct ValidateOptions {
   bool allow_outside_paths = false;
 };
-
-// The keys of the manifest's top level and of its defaults table.
-const TableDecl& manifest_decl();
-const TableDecl& defaults_decl();
 
 // Checks a parsed manifest; the model is returned even with errors (for tools that want what
 // could be read), so callers test diags.has_errors().

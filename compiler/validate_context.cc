@@ -116,11 +116,7 @@ HeightRule height_rule(const SNode& v, double length_factor, double& value) {
     value = v.number * length_factor;
     return HeightRule::kValue;
   }
-  if (v.str == "min") return HeightRule::kMin;
-  if (v.str == "max") return HeightRule::kMax;
-  if (v.str == "mean") return HeightRule::kMean;
-  if (v.str == "median") return HeightRule::kMedian;
-  return HeightRule::kPlane;
+  return parse_word<HeightRule>(v.str).value_or(HeightRule::kPlane);
 }
 
 }  // namespace r3dm

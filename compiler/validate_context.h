@@ -6,8 +6,10 @@
 #include <string>
 
 #include "compiler/diagnostics.h"
+#include "compiler/keys.h"
 #include "compiler/manifest.h"
 #include "compiler/syntax.h"
+#include "runtime/edit_enums.h"
 #include "runtime/input_file.h"
 
 namespace r3dm {
@@ -25,11 +27,27 @@ struct ValidateContext {
 
   // The value of `key` in `t`, else in defaults when `inherit`; nullptr if absent.
   const SNode* lookup(const SNode& t, const char* key, bool inherit = false) const;
-  // Typed getters for keys that check_table has type-checked: the fallback when absent or bad.
+  // Typed getters for keys that validation has already type-checked: the fallback when absent or bad.
   double number(const SNode& t, const char* key, double fallback, bool inherit = false) const;
   double length(const SNode& t, const char* key, double fallback, bool inherit = false) const;
   std::string string(const SNode& t, const char* key, const std::string& fallback, bool inherit = false) const;
   bool boolean(const SNode& t, const char* key, bool fallback) const;
+  // The same, by declaration: the fallback is the key's declared default.
+  double number(const SNode& t, const KeyDecl& k, bool inherit = false) const {
+    return number(t, k.name.c_str(), k.def.number, inherit);
+  }
+  double length(const SNode& t, const KeyDecl& k, bool inherit = false) const {
+    return length(t, k.name.c_str(), k.def.number, inherit);
+  }
+  // A kChoice key as its enum; `fallback` when absent (keys whose default depends on others).
+  template <class E>
+  E choice(const SNode& t, const KeyDecl& k, E fallback, bool inherit = false) const {
+    return parse_word<E>(string(t, k.name.c_str(), "", inherit)).value_or(fallback);
+  }
+  template <class E>
+  E choice(const SNode& t, const KeyDecl& k, bool inherit = false) const {
+    return choice(t, k, parse_word<E>(k.def.word).value(), inherit);
+  }
   // A file named by a kPath key: resolved against the manifest folder, refused when it or its
   // real path (symlinks followed) leaves the folder (unless allowed), when it is not a regular
   // file, or when it is over the size limit of `kind`. nullopt (with an error) otherwise.

@@ -7,7 +7,7 @@
 #include <functional>
 
 #include "compiler/edits/edit_kind.h"
-#include "compiler/validate.h"
+#include "compiler/manifest_decl.h"
 #include "runtime/json.h"
 
 namespace r3dm {

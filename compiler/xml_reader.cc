@@ -11,7 +11,7 @@
 #include "compiler/edits/edit_kind.h"
 #include "compiler/edits/model.h"
 #include "compiler/footprint.h"
-#include "compiler/validate.h"
+#include "compiler/manifest_decl.h"
 
 namespace r3dm {
 

@@ -302,8 +302,8 @@ TEST(Gltf, ManifestAcceptsGlbAndDefaultsUpAxisToY) {
   Manifest m;
   ASSERT_TRUE(load_manifest((dir / "m.toml").string(), {}, d, m)) << d.render();
   ASSERT_EQ(m.edits.size(), 2u);
-  EXPECT_EQ(m.edits[0].model.up_axis, "y");
-  EXPECT_EQ(m.edits[1].model.up_axis, "z");  // given: kept
+  EXPECT_EQ(std::get<ModelEdit>(m.edits[0].body).up_axis, UpAxis::kY);
+  EXPECT_EQ(std::get<ModelEdit>(m.edits[1].body).up_axis, UpAxis::kZ);  // given: kept
 }
 
 }  // namespace

@@ -25,10 +25,13 @@ LockContents lock_contents(const Plan& plan, const fs::path& src, const fs::path
   // same on every machine and in every folder that builds the same checkout.
   std::error_code ec;
   const fs::path base = fs::weakly_canonical(fs::absolute(plan.manifest).parent_path(), ec);
-  for (const PlanEdit& e : plan.edits)
-    if (!e.model_file.empty())
-      c.models[fs::weakly_canonical(e.model_file, ec).lexically_relative(base).generic_string()] =
-          sha256_file(e.model_file);
+  for (const PlanEdit& e : plan.edits) {
+    const std::string file =
+        std::visit([](const auto& op) { return ops::input_file(op); }, e.op);
+    if (!file.empty())
+      c.models[fs::weakly_canonical(file, ec).lexically_relative(base).generic_string()] =
+          sha256_file(file);
+  }
   for (const PlanEdit& e : plan.edits) c.edits[e.id] = plan_edit_text(e);
   c.records = records;
   return c;

@@ -7,61 +7,14 @@ namespace r3dm {
 
 namespace {
 
-void polygons_json(JsonWriter& j, const std::vector<PlanPolygon>& ps) {
-  j.begin_array();
-  for (const PlanPolygon& p : ps) {
-    j.begin_object();
-    auto ring = [&](const std::vector<PlanPoint>& r) {
-      j.begin_array();
-      for (const PlanPoint& q : r) j.begin_array().value(q[0], 4).value(q[1], 4).end_array();
-      j.end_array();
-    };
-    j.key("outer");
-    ring(p.outer);
-    j.key("holes").begin_array();
-    for (const auto& h : p.holes) ring(h);
-    j.end_array();
-    j.end_object();
-  }
-  j.end_array();
-}
-
 // `for_hash`: content only (see plan_edit_text).
-void edit_json(JsonWriter& j, const PlanEdit& e, bool with_tiles, int root_level, bool for_hash = false) {
-  const std::string file = for_hash && !e.model_file.empty() ? "sha256:" + sha256_file(e.model_file) : e.model_file;
+void edit_json(JsonWriter& j, const PlanEdit& e, bool with_tiles, int root_level,
+               bool for_hash = false) {
   j.begin_object();
   j.key("id").value(e.id);
-  j.key("kind").value(e.kind);
+  j.key("kind").value(e.kind());
   if (!e.source.empty() && !for_hash) j.key("source").value(e.source);
-  if (e.kind != "model") {
-    j.key("polygons");
-    polygons_json(j, e.polygons);
-    j.key("blend").value(e.blend, 4);
-    j.key("propagate").value(e.propagate);
-  }
-  if (e.kind == "flatten") {
-    j.key("mode").value(e.mode);
-    j.key("height_rule").value(e.height_rule);
-    j.key("target").begin_object().key("a").value(e.plane_a, 9).key("b").value(e.plane_b, 9).key("c").value(e.plane_c, 4).end_object();
-    j.key("height_samples").value(e.height_samples);
-  }
-  if (e.kind == "offset") j.key("dz").value(e.dz, 4);
-  if (e.kind == "patch") {
-    j.key("patch_file").value(file);
-    j.key("origin").begin_array().value(e.position[0], 4).value(e.position[1], 4).value(e.position[2], 4).end_array();
-  }
-  if (e.kind == "model") {
-    j.key("model_file").value(file);
-    j.key("position").begin_array().value(e.position[0], 4).value(e.position[1], 4).value(e.position[2], 4).end_array();
-    j.key("grid_heading").value(e.grid_heading, 6);
-    j.key("z_from_terrain").value(e.z_from_terrain);
-    j.key("placement").begin_array();
-    for (double v : e.placement) j.value(v, 9);
-    j.end_array();
-    j.key("min_level").value(e.min_level);
-    j.key("simplify_ratio").value(e.simplify_ratio, 4);
-    j.key("simplify_error").value(e.simplify_error, 4);
-  }
+  std::visit([&](const auto& op) { ops::write_json(j, e, op, for_hash); }, e.op);
   j.key("bbox").begin_array();
   for (double v : e.bbox) j.value(v, 4);
   j.end_array();

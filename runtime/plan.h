@@ -6,9 +6,14 @@
 #include <array>
 #include <cstdint>
 #include <string>
+#include <variant>
 #include <vector>
 
 #include "runtime/dataset.h"
+#include "runtime/ops/flatten.h"
+#include "runtime/ops/model.h"
+#include "runtime/ops/offset.h"
+#include "runtime/ops/patch.h"
 #include "runtime/tile_key.h"
 
 namespace r3dm {
@@ -19,31 +24,27 @@ struct PlanPolygon {
   std::vector<std::vector<PlanPoint>> holes;  // clockwise
 };
 
-// One resolved edit. A flatten's target is z = a*x + b*y + c (a = b = 0 unless "plane").
+// One resolved edit: what every kind has (its name, where it was written, the ground it covers,
+// the tiles it touches) and its kind's own parameters. A kind is registered by adding its op type
+// to EditOp (its runtime unit is runtime/ops/<kind>.{h,cc}; CONTRIBUTING.md, "Adding an edit
+// kind").
+using EditOp = std::variant<FlattenOp, OffsetOp, ModelOp, PatchOp>;
+
 struct PlanEdit {
   std::string id;
-  std::string kind;          // "flatten", "offset", "model"
-  std::string source;        // "file:line:col" of the edit in the manifest
-  std::vector<PlanPolygon> polygons;  // footprint in dataset coordinates
-  double blend = 0;
-  std::string mode = "both";
-  std::string propagate = "direct";
-  std::string height_rule;   // "value", "min", "max", "mean", "median", "plane"
-  double plane_a = 0, plane_b = 0, plane_c = 0;
-  size_t height_samples = 0; // terrain samples the rule was computed from
-  double dz = 0;             // offset
-  // model
-  std::string model_file;    // absolute path
-  std::array<double, 16> placement{};  // column-major 4x4, model -> dataset coordinates
-  std::array<double, 3> position{0, 0, 0};  // dataset coordinates of the anchor
-  double grid_heading = 0;   // degrees clockwise from grid north, after convergence
-  bool z_from_terrain = false;
-  int min_level = -1;
-  double simplify_ratio = 0.5, simplify_error = 0;
-  bool clear = false;        // a clear_footprint flatten precedes the model (its own PlanEdit)
-  // influence
-  std::array<double, 4> bbox{0, 0, 0, 0};  // xmin ymin xmax ymax, footprint + blend
+  std::string source;                 // "file:line:col" of the edit in the manifest
+  std::vector<PlanPolygon> polygons;  // the ground it covers, in dataset coordinates
+  std::array<double, 4> bbox{0, 0, 0, 0};  // xmin ymin xmax ymax of polygons + reach
   std::vector<std::vector<TileKey>> tiles_per_level;  // index = level - root_level, sorted
+  EditOp op;
+
+  const char* kind() const {
+    return std::visit([](const auto& o) { return o.kKind; }, op);
+  }
+  template <class Op>
+  const Op* as() const {
+    return std::get_if<Op>(&op);
+  }
 };
 
 // The operations on one transform (a tile) inside one file, in application order.

@@ -251,7 +251,7 @@ TEST(BuildReal, AutzenFeetFlatten) {
       auto mesh = read_tile_mesh(*t);
       for (size_t v = 0; v < mesh->vertex_count(); ++v)
         if (op.weight(mesh->anchor[0] + mesh->xyz[3 * v], mesh->anchor[1] + mesh->xyz[3 * v + 1]) == 1.0) {
-          EXPECT_NEAR(mesh->xyz[3 * v + 2], p->edits[0].plane_c, 1e-3);
+          EXPECT_NEAR(mesh->xyz[3 * v + 2], std::get<FlattenOp>(p->edits[0].op).c, 1e-3);
           ++inside;
         }
     }

@@ -128,14 +128,14 @@ TEST_F(Models, PlacementAndHeading) {
   EXPECT_NEAR(n.x1, 537000.0 + 6, 0.01);
   EXPECT_LT(e.max_normal_error, 1e-5);
   // Every level from the finest to min_level carries a copy, none coarser; counts never grow.
-  ASSERT_EQ(p.edits[0].kind, "model");
-  for (int L = p.edits[0].min_level; L <= p.info.grid.leaf_level; ++L) {
+  ASSERT_NE(p.edits[0].as<ModelOp>(), nullptr);
+  for (int L = std::get<ModelOp>(p.edits[0].op).min_level; L <= p.info.grid.leaf_level; ++L) {
     ASSERT_TRUE(e.triangles.count(L)) << "level " << L;
     if (L < p.info.grid.leaf_level) {
       EXPECT_LE(e.triangles.at(L), e.triangles.at(L + 1));
     }
   }
-  EXPECT_FALSE(e.triangles.count(p.edits[0].min_level - 1));
+  EXPECT_FALSE(e.triangles.count(std::get<ModelOp>(p.edits[0].op).min_level - 1));
   auto r = inspect(out, true);
   ASSERT_TRUE(r.ok());
   EXPECT_TRUE(r->problems.empty()) << r->problems[0].file << ": " << r->problems[0].message;

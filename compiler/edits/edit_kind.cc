@@ -2,23 +2,48 @@
 
 namespace r3dm {
 
-const std::vector<std::string> kHeightRules = {"min", "max", "mean", "median", "plane"};
-const std::vector<std::string> kModes = {"both", "cut", "fill"};
-const std::vector<std::string> kPropagations = {"direct", "raycast", "nearest", "linear"};
+namespace {
+
+// The kinds' names straight from EditBody's types: no list to keep in step, and no static
+// initialisation order between the kinds' declarations (which call common_edit_keys()).
+template <class... Kind>
+std::vector<std::string> kind_names(const std::variant<Kind...>*) {
+  return {Kind::kKind...};
+}
+
+template <class... Kind>
+std::vector<const EditKind*> kinds(const std::variant<Kind...>*) {
+  return {&Kind::decl()...};
+}
+
+}  // namespace
 
 std::vector<KeyDecl> common_edit_keys() {
   return {
-      {"id", KeyType::kString, true, "unique name of the edit, used in plans, logs and node names"},
-      {"kind", KeyType::kChoice, true, "what the edit does", {"flatten", "offset", "model", "patch"}},
-      {"enabled", KeyType::kBool, false, "false keeps the edit in the manifest but skips it"},
-      {"order", KeyType::kInteger, false, "application order; edits without it have 0; ties keep file order"},
-      {"note", KeyType::kString, false, "free text for reviewers"},
+      {.name = "id",
+       .type = KeyType::kString,
+       .required = true,
+       .doc = "unique name of the edit, used in plans, logs and node names"},
+      {.name = "kind",
+       .type = KeyType::kChoice,
+       .required = true,
+       .doc = "what the edit does",
+       .choices = kind_names(static_cast<const EditBody*>(nullptr))},
+      {.name = "enabled",
+       .type = KeyType::kBool,
+       .doc = "false keeps the edit in the manifest but skips it",
+       .def = true},
+      {.name = "order",
+       .type = KeyType::kInteger,
+       .doc = "application order; edits without it have 0; ties keep file order",
+       .def = 0.0},
+      {.name = "note", .type = KeyType::kString, .doc = "free text for reviewers"},
   };
 }
 
 const std::vector<const EditKind*>& edit_kinds() {
-  static const std::vector<const EditKind*> kinds = {&flatten_kind(), &offset_kind(), &model_kind(), &patch_kind()};
-  return kinds;
+  static const std::vector<const EditKind*> all = kinds(static_cast<const EditBody*>(nullptr));
+  return all;
 }
 
 const EditKind* find_edit_kind(std::string_view name) {

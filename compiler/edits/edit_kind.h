@@ -1,6 +1,7 @@
 #pragma once
 // An edit kind: its declared keys and its lowering from a type-checked table to the model.
-// Each kind lives in one file pair under compiler/edits/ (see CONTRIBUTING.md).
+// Each kind is one unit in compiler/edits/<kind>.{h,cc} (kind_api.h lists what it provides;
+// CONTRIBUTING.md shows how to add one).
 #include <string>
 #include <string_view>
 #include <vector>
@@ -16,23 +17,15 @@ struct EditKind {
   std::string name;
   std::string summary;
   TableDecl table;  // every key an edit of this kind may have, common keys first
-  // Semantic checks and conversion to the model; type errors were already reported.
+  // Semantic checks and conversion to the model (sets out.body); type errors were already
+  // reported.
   void (*lower)(const SNode& edit, ValidateContext& ctx, Edit& out);
 };
 
 // Keys every edit has: id, kind, enabled, order, note.
 std::vector<KeyDecl> common_edit_keys();
-// Choices shared by several kinds.
-extern const std::vector<std::string> kHeightRules;    // min max mean median plane
-extern const std::vector<std::string> kModes;          // both cut fill
-extern const std::vector<std::string> kPropagations;   // direct raycast nearest linear
 
-const EditKind& flatten_kind();
-const EditKind& offset_kind();
-const EditKind& model_kind();
-const EditKind& patch_kind();
-
-// All kinds, in documentation order.
+// All kinds, in EditBody's order (the documentation's).
 const std::vector<const EditKind*>& edit_kinds();
 const EditKind* find_edit_kind(std::string_view name);
 

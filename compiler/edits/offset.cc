@@ -2,35 +2,81 @@
 
 #include <cmath>
 
+#include "compiler/edits/edit_kind.h"
 #include "compiler/footprint.h"
+#include "compiler/resolver.h"
 
 namespace r3dm {
 
 namespace {
 
+const KeyDecl& key(const char* name) { return OffsetEdit::decl().table.key(name); }
+
 void lower(const SNode& t, ValidateContext& ctx, Edit& e) {
-  OffsetEdit& o = e.offset;
-  if (const SNode* fp = t.get("footprint"); fp && fp->is_table()) read_footprint(*fp, ctx, o.footprint);
-  o.dz = ctx.length(t, "dz", 0.0);
+  OffsetEdit o;
+  if (const SNode* fp = t.get("footprint"); fp && fp->is_table())
+    read_footprint(*fp, ctx, o.footprint);
+  o.dz = ctx.length(t, key("dz"));
   if (const SNode* dz = t.get("dz"); dz && dz->is_number() && dz->number == 0)
     ctx.diags.warning(dz->loc, "dz = 0 changes nothing; remove the edit or set enabled = false");
-  o.blend = ctx.length(t, "blend", 0.0, true);
-  o.propagate = ctx.string(t, "propagate", "direct", true);
+  o.blend = ctx.length(t, key("blend"), true);
+  o.propagate = ctx.choice<Propagation>(t, key("propagate"), true);
+  e.body = std::move(o);
 }
 
 }  // namespace
 
-const EditKind& offset_kind() {
+const EditKind& OffsetEdit::decl() {
   static const EditKind k = [] {
-    EditKind kind{"offset", "raise or lower the terrain inside a footprint", {"edit (offset)", common_edit_keys()}, lower};
+    EditKind kind{kKind,
+                  "raise or lower the terrain inside a footprint",
+                  {"edit (offset)", common_edit_keys()},
+                  lower};
     auto& keys = kind.table.keys;
-    keys.push_back({"dz", KeyType::kLength, true, "height change in metres (negative lowers)", {}, -kMaxHeight, kMaxHeight});
-    keys.push_back({"blend", KeyType::kLength, false, "width of the smooth transition band outside the footprint (default 0)", {}, 0.0, kMaxBand});
-    keys.push_back({"propagate", KeyType::kChoice, false, "how coarser levels follow: direct (default), raycast, nearest, linear", kPropagations});
-    keys.push_back({"footprint", KeyType::kTable, true, "the area to move", {}, -INFINITY, INFINITY, &footprint_decl()});
+    keys.push_back({.name = "dz",
+                    .type = KeyType::kLength,
+                    .required = true,
+                    .doc = "height change in metres (negative lowers)",
+                    .min = -kMaxHeight,
+                    .max = kMaxHeight});
+    keys.push_back({.name = "blend",
+                    .type = KeyType::kLength,
+                    .doc = "width of the smooth transition band outside the footprint (default 0)",
+                    .min = 0.0,
+                    .max = kMaxBand,
+                    .def = 0.0});
+    keys.push_back({.name = "propagate",
+                    .type = KeyType::kChoice,
+                    .doc = "how coarser levels follow: direct (default), raycast, nearest, linear",
+                    .choices = words<Propagation>(),
+                    .def = "direct"});
+    keys.push_back({.name = "footprint",
+                    .type = KeyType::kTable,
+                    .required = true,
+                    .doc = "the area to move",
+                    .table = &footprint_decl()});
     return kind;
   }();
   return k;
+}
+
+GroundPoints ground(const OffsetEdit& o) { return footprint_ground(o.footprint); }
+
+bool resolve_edit(Resolver& r, const Edit& ed, const OffsetEdit& o, std::vector<PlanEdit>& out) {
+  PlanEdit e;
+  e.id = ed.id;
+  e.source = Resolver::loc_text(ed.loc);
+  if (!r.transform_polygons(o.footprint, e.polygons, ed.loc) || e.polygons.empty()) return false;
+  OffsetOp op;
+  op.blend = o.blend;
+  op.propagate = o.propagate;
+  op.dz = o.dz;
+  Resolver::influence(e, op.blend);
+  const GroundPoints where = ground(o);
+  if (!r.tiles(e, op.blend, r.ds.info.root_level, ed.loc, "edit", &where)) return false;
+  e.op = op;
+  r.add(std::move(e), ed.loc, out);
+  return true;
 }
 
 }  // namespace r3dm

@@ -17,6 +17,7 @@
 #include "runtime/executor.h"
 #include "runtime/kernels/propagate.h"
 #include "runtime/model_pieces.h"
+#include "runtime/ops/height_edit.h"
 
 namespace r3dm::exec {
 
@@ -40,17 +41,14 @@ struct Executor {
   const Plan& plan;
   const BuildOptions& opt;
   std::filesystem::path src, staging;  // src: the source's real path
-  std::vector<HeightOp> ops;
-  std::map<size_t, std::unique_ptr<DeltaField>> deltas;  // per non-direct edit
+  std::map<size_t, ops::HeightEdit> heights;  // flatten, offset; a patch's region
+  std::map<size_t, std::unique_ptr<DeltaField>> deltas;  // per edit that reads the finest level
   std::map<TileKey, TileWork> leaves;                    // phase 1 results
   std::map<TileKey, Box3> child_boxes;                   // rewritten, for parents' descriptors
   std::map<TileKey, std::pair<double, double>> child_z;  // world z range of a rewritten subtree
-  // Boundaries each edit inserts, computed once: at the finest level the footprint and the
-  // blend band's outer edge; coarser TINs follow only the footprint's own edge, which keeps their
-  // triangle counts (and draw cost) close to the original. None for patches.
-  std::vector<Segments> finest_segments, coarse_segments;
-  std::set<size_t> skip;  // edits that are not height operators
-  std::map<size_t, std::map<int, std::vector<ModelPiece>>> models;  // per model edit, per level
+  // New geometry per level, inserted into the tiles it overlaps: models, and what a patch
+  // modelled that is no longer terrain.
+  std::map<size_t, std::map<int, std::vector<ModelPiece>>> models;
   std::map<size_t, std::map<TileKey, WorldMesh>> patches;  // per patch edit, per finest tile
   std::set<TileKey> patched;                               // finest tiles a patch changed
   // Incremental builds: the previous build at OUT, the files kept from it, and the finest tiles
@@ -89,7 +87,6 @@ struct Executor {
 
  private:
   void edit_leaf(const TileKey& k, const std::vector<size_t>& edits, TileWork& w);
-  void apply_patch(const TileKey& k, size_t e, TileWork& w);
   Status check_patched_borders() const;
   Status edit_transform(const PlanTile& t, osg::MatrixTransform& mt, FileResult& r,
                         const std::string& path);

@@ -95,18 +95,9 @@ Status Executor::edit_transform(const PlanTile& t, osg::MatrixTransform& mt, Fil
     if (Status s = check_anchor(plan.info.grid, t.key, mesh->anchor, path); !s.ok()) return s;
     local = load_work(*mesh);
     w = &local;
-    const auto box = tile_box(t.key, 1e-9);
-    for (size_t e : t.edits) {
-      if (skip.count(e)) continue;
-      const PlanEdit& pe = plan.edits[e];
-      if (pe.propagate == "direct" || !deltas.count(e))
-        edit_tile(local, coarse_segments[e], ops[e], box,
-                  [&](double x, double y, double z) { return ops[e].apply(x, y, z); });
-      else
-        edit_tile(local, coarse_segments[e], ops[e], box, [&](double x, double y, double z) {
-          return z + deltas.at(e)->sample(pe.propagate, x, y);
-        });
-    }
+    for (size_t e : t.edits)
+      std::visit([&](const auto& op) { ops::edit_coarse(*this, t.key, e, op, local); },
+                 plan.edits[e].op);
   }
   TileWork copy = *w;  // leaves are shared read-only between jobs
   if (!unchanged(copy)) r.unchanged = false;

@@ -16,7 +16,9 @@ bool reusable(const Executor& x, const PlanFile& f, const FileInputs& in) {
          sha256_file(*desc) == rec->second.descriptor_out;
 }
 
-bool reads_finest(const PlanEdit& e) { return e.propagate != "direct" || e.kind == "patch"; }
+bool reads_finest(const PlanEdit& e) {
+  return std::visit([](const auto& op) { return ops::reads_finest(op); }, e.op);
+}
 
 }  // namespace
 
@@ -37,14 +39,14 @@ void decide_reuse(Executor& x, const std::map<std::string, FileInputs>& inputs) 
       if (t.key.level == leaf) need.insert(t.key);
       for (size_t e : t.edits) {
         if (reads_finest(x.plan.edits[e])) finest_edits.insert(e);
-        any_patch = any_patch || x.plan.edits[e].kind == "patch";
+        any_patch = any_patch || x.plan.edits[e].as<PatchOp>();
       }
     }
   }
   // Patch borders are checked against patched neighbours: all patches' tiles, then.
   if (any_patch)
     for (size_t e = 0; e < x.plan.edits.size(); ++e)
-      if (x.plan.edits[e].kind == "patch") finest_edits.insert(e);
+      if (x.plan.edits[e].as<PatchOp>()) finest_edits.insert(e);
   for (size_t e : finest_edits)
     for (const TileKey& k : x.plan.edits[e].tiles_per_level.back()) need.insert(k);
   x.needed_leaves = std::move(need);

@@ -44,7 +44,7 @@ struct Hasher {
   }
 
   static bool reads_finest(const PlanEdit& e) {
-    return e.propagate != "direct" || e.kind == "patch";
+    return std::visit([](const auto& op) { return ops::reads_finest(op); }, e.op);
   }
 };
 

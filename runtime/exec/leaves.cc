@@ -2,44 +2,14 @@
 #include <cmath>
 
 #include "runtime/exec/executor_state.h"
+#include "runtime/plan.h"
 
 namespace r3dm::exec {
 
-// Repaired by construction: the tile's pieces were merged into one mesh; the transform, its name
-// and matrix, and the texture stay the dataset's own. A sculpt that changed nothing keeps the tile.
-void Executor::apply_patch(const TileKey& k, size_t e, TileWork& w) {
-  WorldMesh before = w.mesh;
-  const WorldMesh& sculpt = patches.at(e).at(k);
-  const std::array<double, 3> o{plan.edits[e].position[0], plan.edits[e].position[1],
-                                plan.edits[e].position[2]};
-  if (triangle_set(sculpt, o) != triangle_set(w.mesh, o)) {
-    w.mesh = sculpt;
-    const double s = plan.info.grid.tile_size(k.level);
-    for (size_t v = 0; v < w.mesh.size(); ++v) {
-      w.mesh.u[v] = float((w.mesh.x[v] - plan.info.grid.min_x(k)) / s);
-      w.mesh.v[v] = float((w.mesh.y[v] - plan.info.grid.min_y(k)) / s);
-    }
-    w.replaced = true;
-    patched.insert(k);
-  }
-  deltas[e]->add_tile(k.x, k.y, before, w.mesh);
-}
-
+// Every edit of the tile in application order, each by its kind (runtime/ops/).
 void Executor::edit_leaf(const TileKey& k, const std::vector<size_t>& edits, TileWork& w) {
-  const auto box = tile_box(k, 1e-9);
-  for (size_t e : edits) {
-    if (patches.count(e)) {
-      apply_patch(k, e, w);
-      continue;
-    }
-    if (skip.count(e)) continue;
-    const bool snap = deltas.count(e) > 0;
-    WorldMesh before;
-    if (snap) before = w.mesh;
-    edit_tile(w, finest_segments[e], ops[e], box,
-              [&](double x, double y, double z) { return ops[e].apply(x, y, z); });
-    if (snap) deltas[e]->add_tile(k.x, k.y, before, w.mesh);
-  }
+  for (size_t e : edits)
+    std::visit([&](const auto& op) { ops::edit_leaf(*this, k, e, op, w); }, plan.edits[e].op);
 }
 
 Status Executor::leaves_phase() {
@@ -58,7 +28,8 @@ Status Executor::leaves_phase() {
       files[path] = *n;
     }
   for (size_t i = 0; i < plan.edits.size(); ++i)
-    if (plan.edits[i].propagate != "direct") deltas[i] = std::make_unique<DeltaField>();
+    if (std::visit([](const auto& op) { return ops::reads_finest(op); }, plan.edits[i].op))
+      deltas[i] = std::make_unique<DeltaField>();
   // Sequential over tiles in key order: deterministic, and leaves are cheap next to I/O.
   for (const auto& [k, edits] : leaf_edits) {
     auto ts = find_transforms(files[leaf_file[k]].get());

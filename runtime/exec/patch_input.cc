@@ -58,9 +58,10 @@ std::vector<ModelPiece> split_new_geometry(WorldMesh& w, const std::array<double
   return out;
 }
 
-Status load_patch(const Plan& plan, size_t index, std::map<TileKey, WorldMesh>& out) {
+Status load_patch(const Plan& plan, size_t index, const PatchOp& op,
+                  std::map<TileKey, WorldMesh>& out) {
   const PlanEdit& e = plan.edits[index];
-  auto node = read_model(e.model_file);
+  auto node = read_model(op.file);
   if (!node.ok()) return node.status();
   struct Split : osg::NodeVisitor {
     Split() : osg::NodeVisitor(TRAVERSE_ALL_CHILDREN) {}
@@ -100,11 +101,11 @@ Status load_patch(const Plan& plan, size_t index, std::map<TileKey, WorldMesh>& 
     std::map<TileKey, std::map<std::array<double, 3>, uint32_t>> welds;
   } split;
   split.leaf = plan.info.grid.leaf_level;
-  split.origin = e.position;
+  split.origin = op.origin;
   split.out = &out;
   (*node)->accept(split);
   for (const auto& t : e.tiles_per_level.back())
-    if (!out.count(t)) return Status::error(e.model_file + ": no geometry for tile " + t.name());
+    if (!out.count(t)) return Status::error(op.file + ": no geometry for tile " + t.name());
   // Counter-clockwise seen from above, as the dataset's TINs (some exporters flip faces).
   for (auto& [k, w] : out)
     for (size_t t = 0; t + 2 < w.tri.size(); t += 3) {

@@ -15,7 +15,8 @@ namespace r3dm::exec {
 // Every Geometry goes to the tile named by itself, its Geode or the nearest enclosing node (extra
 // groups, several Geodes, split Geometries are all fine); positions get the extract's origin back
 // and are welded per tile; triangles face up. Error if a tile of the edit has no geometry.
-Status load_patch(const Plan& plan, size_t index, std::map<TileKey, WorldMesh>& out);
+Status load_patch(const Plan& plan, size_t index, const PatchOp& op,
+                  std::map<TileKey, WorldMesh>& out);
 
 // Removes from `w` every connected piece that does not reach the tile square `sq`'s border and
 // returns them as model pieces (with an empty state set).

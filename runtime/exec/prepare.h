@@ -6,8 +6,9 @@ namespace r3dm::exec {
 
 struct Executor;
 
-// Fills x.ops, the boundary segments, x.models (placed and simplified per level) and x.patches
-// (split per finest tile). Errors: a model or patch file that cannot be read or placed.
+// Calls each edit's ops::prepare in plan order: fills x.heights, x.models (placed and simplified
+// per level) and x.patches (split per finest tile). Errors: a model or patch file that cannot be
+// read or placed; the first one is returned.
 Status prepare_edits(Executor& x);
 
 }  // namespace r3dm::exec

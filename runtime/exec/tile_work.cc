@@ -8,31 +8,6 @@
 
 namespace r3dm::exec {
 
-HeightOp make_op(const PlanEdit& e) {
-  HeightOp op;
-  op.kind = e.kind == "offset" ? HeightOp::Kind::kOffset : HeightOp::Kind::kFlatten;
-  for (const PlanPolygon& p : e.polygons) {
-    op.outers.push_back(p.outer);
-    op.holes.push_back(p.holes);
-  }
-  op.blend = e.blend;
-  op.a = e.plane_a, op.b = e.plane_b, op.c = e.plane_c;
-  op.dz = e.dz;
-  op.mode = e.mode == "cut"    ? HeightOp::Mode::kCut
-            : e.mode == "fill" ? HeightOp::Mode::kFill
-                               : HeightOp::Mode::kBoth;
-  return op;
-}
-
-std::vector<std::vector<std::array<double, 2>>> rings_of(const PlanEdit& e) {
-  std::vector<std::vector<std::array<double, 2>>> r;
-  for (const PlanPolygon& p : e.polygons) {
-    r.push_back(p.outer);
-    for (const auto& h : p.holes) r.push_back(h);
-  }
-  return r;
-}
-
 std::vector<std::array<int64_t, 9>> triangle_set(const WorldMesh& m,
                                                  const std::array<double, 3>& origin) {
   std::vector<std::array<int64_t, 9>> out;

@@ -13,11 +13,6 @@
 
 namespace r3dm::exec {
 
-// The height operator of a flatten or offset edit.
-HeightOp make_op(const PlanEdit& e);
-// Every ring (outer and holes) of an edit's polygons.
-std::vector<std::vector<std::array<double, 2>>> rings_of(const PlanEdit& e);
-
 // A tile's terrain, in world coordinates, with what is needed to write it back.
 struct TileWork {
   TileMesh original;  // as read

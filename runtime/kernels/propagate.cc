@@ -85,10 +85,14 @@ double DeltaField::linear(double x, double y) const {
   return d;
 }
 
-double DeltaField::sample(const std::string& mode, double x, double y) const {
-  if (mode == "nearest") return nearest(x, y);
-  if (mode == "linear") return linear(x, y);
-  return raycast(x, y);
+double DeltaField::sample(Propagation how, double x, double y) const {
+  switch (how) {
+    case Propagation::kDirect: return 0;
+    case Propagation::kRaycast: return raycast(x, y);
+    case Propagation::kNearest: return nearest(x, y);
+    case Propagation::kLinear: return linear(x, y);
+  }
+  return 0;
 }
 
 }  // namespace r3dm

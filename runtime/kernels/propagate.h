@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "runtime/edit_enums.h"
 #include "runtime/kernels/boundary_insert.h"
 #include "runtime/kernels/tin_locator.h"
 
@@ -29,8 +30,8 @@ class DeltaField {
   double raycast(double x, double y) const;
   double nearest(double x, double y) const;
   double linear(double x, double y) const;
-  // By mode name: "raycast", "nearest" or "linear".
-  double sample(const std::string& mode, double x, double y) const;
+  // By propagation: raycast, nearest or linear (kDirect samples nothing: 0).
+  double sample(Propagation how, double x, double y) const;
 
  private:
   struct Tile;

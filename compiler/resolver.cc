@@ -1,0 +1,201 @@
+#include "compiler/resolver.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+
+#include "compiler/coverage.h"
+#include "compiler/footprint.h"
+#include "compiler/region.h"
+#include "runtime/bounds.h"
+#include "runtime/crs_name.h"
+#include "runtime/input_file.h"
+
+namespace r3dm {
+
+namespace fs = std::filesystem;
+
+Resolver::Resolver(const Manifest& manifest, const Dataset& dataset, Diagnostics& d)
+    : m(manifest),
+      ds(dataset),
+      diags(d),
+      view(dataset),
+      sample_spacing(dataset.info.grid.leaf_size / std::max(1, dataset.info.grid_cells)) {}
+
+std::string Resolver::loc_text(const Loc& l) {
+  return (l.file ? l.file->path : std::string()) + ":" + std::to_string(l.line) + ":" +
+         std::to_string(l.col);
+}
+
+ModelReadOptions Resolver::model_options() const {
+  if (m.allow_outside_paths) return {};
+  const fs::path dir = fs::path(m.path).parent_path();
+  return {real_path(dir.empty() ? fs::path(".") : dir)};
+}
+
+std::string Resolver::dataset_crs() const {
+  return ds.info.vcs.empty() ? ds.info.hcs : ds.info.hcs + "+" + ds.info.vcs;
+}
+
+const CrsTransform* Resolver::horizontal(const std::string& from, const Loc& at) {
+  auto it = to_dataset.find(from);
+  if (it == to_dataset.end()) {
+    std::string err;
+    it = to_dataset.emplace(from, CrsTransform::create(from, ds.info.hcs, &err)).first;
+    if (!it->second) diags.error(at, err);
+  }
+  return it->second.get();
+}
+
+bool Resolver::transform_polygons(const Footprint& fp, std::vector<PlanPolygon>& out,
+                                  const Loc& at) {
+  const CrsTransform* t = horizontal(fp.crs.empty() ? m.crs : fp.crs, at);
+  if (!t) return false;
+  auto ring = [&](const Ring& r, std::vector<PlanPoint>& o) {
+    std::vector<std::array<double, 3>> pts;
+    for (const Point2& p : r) pts.push_back({p[0], p[1], 0});
+    std::string err;
+    if (!t->apply(pts, &err)) {
+      diags.error(at, err);
+      return false;
+    }
+    for (const auto& p : pts) o.push_back({p[0], p[1]});
+    return true;
+  };
+  for (const Polygon& p : fp.polygons) {
+    PlanPolygon q;
+    if (!ring(p.outer, q.outer)) return false;
+    // A transformation may mirror (rare axis conventions): keep the orientation contract.
+    if (signed_area(q.outer) < 0) std::reverse(q.outer.begin(), q.outer.end());
+    for (const Ring& h : p.holes) {
+      q.holes.emplace_back();
+      if (!ring(h, q.holes.back())) return false;
+      if (signed_area(q.holes.back()) > 0)
+        std::reverse(q.holes.back().begin(), q.holes.back().end());
+    }
+    out.push_back(std::move(q));
+  }
+  return true;
+}
+
+void Resolver::influence(PlanEdit& e, double reach) {
+  Bounds2 b;
+  for (const PlanPolygon& p : e.polygons) b.add_all(p.outer);
+  e.bbox = b.box(reach);
+}
+
+// "; with x and y swapped ..." when the points would fall inside the dataset swapped.
+std::string Resolver::outside_hint(const GroundPoints& g) {
+  const auto it = to_dataset.find(g.crs.empty() ? m.crs : g.crs);
+  if (it == to_dataset.end() || !it->second) return "";
+  std::vector<std::array<double, 3>> pts;
+  for (const Point2& q : g.points) pts.push_back({q[0], q[1], 0});
+  return swapped_axes_hint(pts, *it->second, ds.info.extent);
+}
+
+bool Resolver::tiles(PlanEdit& e, double reach, int coarsest, const Loc& at, const char* what,
+                     const GroundPoints* hint) {
+  const TileGrid& g = ds.info.grid;
+  e.tiles_per_level.assign(size_t(g.leaf_level - ds.info.root_level + 1), {});
+  size_t candidates_leaf = 0, existing_leaf = 0;
+  for (int L = g.leaf_level; L >= std::max(coarsest, ds.info.root_level); --L) {
+    const TileKey a = g.key_at(L, e.bbox[0], e.bbox[1]), b = g.key_at(L, e.bbox[2], e.bbox[3]);
+    auto& out = e.tiles_per_level[size_t(L - ds.info.root_level)];
+    for (int64_t y = a.y; y <= b.y; ++y)
+      for (int64_t x = a.x; x <= b.x; ++x) {
+        const TileKey k{L, x, y};
+        const double x0 = g.min_x(k), y0 = g.min_y(k), x1 = g.max_x(k), y1 = g.max_y(k);
+        if (!square_touches(e.polygons, x0, y0, x1, y1, reach)) continue;
+        const bool ok = view.exists(k);
+        // Only the footprint itself counts for "outside"; a blend band may hang over the edge.
+        if (L == g.leaf_level && square_touches(e.polygons, x0, y0, x1, y1, 0)) {
+          ++candidates_leaf;
+          existing_leaf += ok;
+        }
+        if (ok) out.push_back(k);
+      }
+  }
+  const std::string name = std::string(what) + " '" + e.id + "'";
+  if (existing_leaf == 0) {
+    char ext[160];
+    std::snprintf(ext, sizeof ext, "x %.2f..%.2f, y %.2f..%.2f", ds.info.extent.min[0],
+                  ds.info.extent.max[0], ds.info.extent.min[1], ds.info.extent.max[1]);
+    diags.error(at, name +
+                        " lies wholly outside the dataset (no finest-level tile under it; the "
+                        "dataset covers " +
+                        ext + " in " + crs_display_name(ds.info.hcs) + ")" +
+                        (hint ? outside_hint(*hint) : ""));
+    return false;
+  }
+  if (existing_leaf < candidates_leaf)
+    diags.warning(at, name + " lies partly outside the dataset: " +
+                          std::to_string(candidates_leaf - existing_leaf) + " of its " +
+                          std::to_string(candidates_leaf) + " finest-level tiles do not exist");
+  return true;
+}
+
+void Resolver::add(PlanEdit e, const Loc& at, std::vector<PlanEdit>& out) {
+  out.push_back(std::move(e));
+  locs.push_back(at);
+}
+
+namespace {
+
+bool boxes_overlap(const PlanEdit& a, const PlanEdit& b) {
+  return a.bbox[0] < b.bbox[2] && b.bbox[0] < a.bbox[2] && a.bbox[1] < b.bbox[3] &&
+         b.bbox[1] < a.bbox[3];
+}
+
+// Whether (x, y) is inside the edit's polygons or within `grow` of their outer rings.
+bool in_any(const PlanEdit& e, double x, double y, double grow) {
+  for (const PlanPolygon& p : e.polygons) {
+    if (in_polygon({x, y}, p)) return true;
+    for (size_t i = 0; i < p.outer.size(); ++i)
+      if (seg_dist2({x, y}, p.outer[i], p.outer[(i + 1) % p.outer.size()]) <= grow * grow)
+        return true;
+  }
+  return false;
+}
+
+template <class F>
+auto on_op(const PlanEdit& e, F f) {
+  return std::visit(f, e.op);
+}
+
+}  // namespace
+
+void Resolver::overlaps(const std::vector<PlanEdit>& edits) {
+  for (size_t i = 0; i < edits.size(); ++i)
+    for (size_t j = i + 1; j < edits.size(); ++j) {
+      const PlanEdit& a = edits[i];
+      const PlanEdit& b = edits[j];
+      if (!boxes_overlap(a, b) || (locs[i].line == locs[j].line && locs[i].file == locs[j].file))
+        continue;
+      const double cx = 0.5 * (std::max(a.bbox[0], b.bbox[0]) + std::min(a.bbox[2], b.bbox[2]));
+      const double cy = 0.5 * (std::max(a.bbox[1], b.bbox[1]) + std::min(a.bbox[3], b.bbox[3]));
+      const auto za = on_op(a, [&](const auto& op) { return ops::target_height(op, cx, cy); });
+      const auto zb = on_op(b, [&](const auto& op) { return ops::target_height(op, cx, cy); });
+      const auto stands = on_op(a, [](const auto& op) { return ops::stands_at(op); });
+      const bool b_stands = on_op(b, [](const auto& op) { return ops::stands_at(op); }).has_value();
+      if (za && zb) {
+        if (std::fabs(*za - *zb) <= 0.01) continue;
+        char msg[300];
+        std::snprintf(msg, sizeof msg,
+                      "'%s' flattens ground that '%s' also flattens, to a different height "
+                      "(%.2f m vs %.2f m); the later one wins where they overlap",
+                      b.id.c_str(), a.id.c_str(), *zb, *za);
+        diags.warning(locs[j], msg);
+        diags.note(locs[i], "'" + a.id + "' is here");
+      } else if (stands && !b_stands &&
+                 in_any(b, (*stands)[0], (*stands)[1],
+                        on_op(b, [](const auto& op) { return ops::reach(op); }))) {
+        diags.warning(locs[j], "'" + b.id + "' moves the ground under model '" + a.id +
+                                   "', which was placed before it; give the model a higher "
+                                   "'order' to place it on the final ground");
+        diags.note(locs[i], "'" + a.id + "' is here");
+      }
+    }
+}
+
+}  // namespace r3dm

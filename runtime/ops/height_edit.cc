@@ -1,0 +1,44 @@
+#include "runtime/ops/height_edit.h"
+
+#include "runtime/exec/executor_state.h"
+#include "runtime/ops/op_util.h"
+
+namespace r3dm::ops {
+
+HeightEdit make_height_edit(const PlanEdit& e, HeightOp op, double blend) {
+  for (const PlanPolygon& p : e.polygons) {
+    op.outers.push_back(p.outer);
+    op.holes.push_back(p.holes);
+  }
+  op.blend = blend;
+  HeightEdit h{std::move(op), {}, {}};
+  h.finest = boundary_segments(rings_of(e.polygons), blend);
+  h.coarse = boundary_segments(rings_of(e.polygons), 0.0);
+  return h;
+}
+
+void edit_height_leaf(exec::Executor& x, const TileKey& k, size_t i, exec::TileWork& w) {
+  const HeightEdit& h = x.heights.at(i);
+  auto delta = x.deltas.find(i);
+  WorldMesh before;
+  if (delta != x.deltas.end()) before = w.mesh;
+  exec::edit_tile(w, h.finest, h.op, x.tile_box(k, 1e-9),
+                  [&](double px, double py, double z) { return h.op.apply(px, py, z); });
+  if (delta != x.deltas.end()) delta->second->add_tile(k.x, k.y, before, w.mesh);
+}
+
+void edit_height_coarse(exec::Executor& x, const TileKey& k, size_t i, Propagation how,
+                        exec::TileWork& w) {
+  const HeightEdit& h = x.heights.at(i);
+  auto delta = x.deltas.find(i);
+  const auto box = x.tile_box(k, 1e-9);
+  if (how == Propagation::kDirect || delta == x.deltas.end())
+    exec::edit_tile(w, h.coarse, h.op, box,
+                    [&](double px, double py, double z) { return h.op.apply(px, py, z); });
+  else
+    exec::edit_tile(w, h.coarse, h.op, box, [&](double px, double py, double z) {
+      return z + delta->second->sample(how, px, py);
+    });
+}
+
+}  // namespace r3dm::ops

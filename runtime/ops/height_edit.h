@@ -1,0 +1,31 @@
+#pragma once
+// The build steps flatten and offset share: a height operator (runtime/kernels/height_ops.h)
+// evaluated on every vertex it may change, after the edit's boundary is inserted into the TIN.
+#include <map>
+
+#include "runtime/exec/tile_work.h"
+#include "runtime/kernels/height_ops.h"
+
+namespace r3dm::ops {
+
+// One height edit made ready for the build: its operator, and the boundaries it inserts. At the
+// finest level those are the footprint and the blend band's outer edge; coarser TINs follow only
+// the footprint's own edge, which keeps their triangle counts (and draw cost) close to the
+// original's.
+struct HeightEdit {
+  HeightOp op;
+  exec::Segments finest, coarse;
+};
+
+// The operator of edit `e` with the kind-specific fields (kind, target or dz, mode) already set
+// in `op`: polygons and blend are added here.
+HeightEdit make_height_edit(const PlanEdit& e, HeightOp op, double blend);
+// The finest tile `k`: boundary inserted, operator applied; the change recorded for propagation
+// when edit `i` has a delta field.
+void edit_height_leaf(exec::Executor& x, const TileKey& k, size_t i, exec::TileWork& w);
+// A coarser tile: evaluated directly, or by the finest level's change (`how`) when edit `i`
+// propagates.
+void edit_height_coarse(exec::Executor& x, const TileKey& k, size_t i, Propagation how,
+                        exec::TileWork& w);
+
+}  // namespace r3dm::ops

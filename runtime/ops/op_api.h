@@ -1,0 +1,66 @@
+#pragma once
+// What every edit kind's runtime unit (runtime/ops/<kind>.h) provides, as overloads on its op
+// type; plan.cc, plan_text and the executor call them through std::visit, so a kind that lacks
+// one does not compile. Declared per kind:
+//
+//   // Plan JSON (docs/plan-format.md): the kind's keys, between "source" and "bbox". With
+//   // for_hash, content only: input files by the SHA-256 of their bytes, not their path.
+//   void write_json(JsonWriter& j, const PlanEdit& e, const XOp& op, bool for_hash);
+//   // The kind's lines of `r3dm-edit plan` (what a reviewer checks).
+//   void write_text(std::ostream& o, const PlanEdit& e, const XOp& op, const DatasetInfo& info);
+//   // The input file the edit reads (model, patch), "" for none.
+//   std::string input_file(const XOp& op);
+//   // How far the edit reaches beyond its polygons (a blend band), in metres.
+//   double reach(const XOp& op);
+//   // The height the edit sets the ground to at (x, y), if it sets one (conflict warnings).
+//   std::optional<double> target_height(const XOp& op, double x, double y);
+//   // The ground point an inserted object stands on, if any (warnings about later edits).
+//   std::optional<std::array<double, 2>> stands_at(const XOp& op);
+//   // Coarser levels follow the change of the finest level (propagation, patches): the build
+//   // must compute every finest tile the edit touches before them.
+//   bool reads_finest(const XOp& op);
+//   // Build steps (runtime/exec/executor_state.h): once before any tile is read; on a finest
+//   // tile in application order; on a coarser tile.
+//   Status prepare(exec::Executor& x, size_t i, const XOp& op);
+//   void edit_leaf(exec::Executor& x, const TileKey& k, size_t i, const XOp& op,
+//                  exec::TileWork& w);
+//   void edit_coarse(exec::Executor& x, const TileKey& k, size_t i, const XOp& op,
+//                    exec::TileWork& w);
+#include <array>
+#include <iosfwd>
+#include <optional>
+#include <string>
+
+#include "runtime/edit_enums.h"
+#include "runtime/result.h"
+#include "runtime/tile_key.h"
+
+namespace r3dm {
+
+class JsonWriter;
+struct DatasetInfo;
+struct PlanEdit;
+
+namespace exec {
+struct Executor;
+struct TileWork;
+}  // namespace exec
+
+}  // namespace r3dm
+
+// Declares the op_api functions for one op type.
+#define R3DM_DECLARE_EDIT_OPS(XOp)                                                           \
+  namespace r3dm::ops {                                                                    \
+  void write_json(JsonWriter& j, const PlanEdit& e, const XOp& op, bool for_hash);         \
+  void write_text(std::ostream& o, const PlanEdit& e, const XOp& op, const DatasetInfo& info); \
+  std::string input_file(const XOp& op);                                                   \
+  double reach(const XOp& op);                                                             \
+  std::optional<double> target_height(const XOp& op, double x, double y);                  \
+  std::optional<std::array<double, 2>> stands_at(const XOp& op);                           \
+  bool reads_finest(const XOp& op);                                                        \
+  Status prepare(exec::Executor& x, size_t i, const XOp& op);                              \
+  void edit_leaf(exec::Executor& x, const TileKey& k, size_t i, const XOp& op,             \
+                 exec::TileWork& w);                                                       \
+  void edit_coarse(exec::Executor& x, const TileKey& k, size_t i, const XOp& op,           \
+                   exec::TileWork& w);                                                     \
+  }

@@ -1,0 +1,114 @@
+#include "runtime/ops/patch.h"
+
+#include <algorithm>
+#include <filesystem>
+#include <ostream>
+
+#include "runtime/exec/executor_state.h"
+#include "runtime/exec/patch_input.h"
+#include "runtime/json.h"
+#include "runtime/ops/height_edit.h"
+#include "runtime/bounds.h"
+#include "runtime/ops/op_util.h"
+
+namespace r3dm::ops {
+
+void write_json(JsonWriter& j, const PlanEdit& e, const PatchOp& op, bool for_hash) {
+  j.key("polygons");
+  write_polygons(j, e.polygons);
+  j.key("blend").value(0.0, 4);
+  j.key("propagate").value(word(op.propagate));
+  j.key("patch_file").value(file_field(op.file, for_hash));
+  j.key("origin").begin_array();
+  for (double v : op.origin) j.value(v, 4);
+  j.end_array();
+}
+
+void write_text(std::ostream& o, const PlanEdit&, const PatchOp& op, const DatasetInfo&) {
+  o << "  patch     " << std::filesystem::path(op.file).filename().string() << ", origin "
+    << f2(op.origin[0]) << " " << f2(op.origin[1]) << " " << f2(op.origin[2]) << ", propagate "
+    << word(op.propagate) << "\n";
+}
+
+std::string input_file(const PatchOp& op) { return op.file; }
+double reach(const PatchOp&) { return 0; }
+std::optional<double> target_height(const PatchOp&, double, double) { return std::nullopt; }
+std::optional<std::array<double, 2>> stands_at(const PatchOp&) { return std::nullopt; }
+bool reads_finest(const PatchOp&) { return true; }
+
+namespace {
+
+// The patch's new geometry, with each triangle kept in a patched tile: the one under its
+// centroid, else its own.
+std::vector<ModelPiece> new_pieces(exec::Executor& x, size_t i) {
+  std::vector<ModelPiece> fresh;
+  const TileGrid& grid = x.plan.info.grid;
+  for (auto& [k, w] : x.patches[i])
+    for (ModelPiece& p : exec::split_new_geometry(w, x.tile_box(k, 0))) {
+      for (size_t t = 0; t + 2 < p.tri.size(); t += 3) {
+        double cx = 0, cy = 0;
+        for (size_t c = 0; c < 3; ++c)
+          cx += p.xyz[3 * p.tri[t + c]] / 3, cy += p.xyz[3 * p.tri[t + c] + 1] / 3;
+        const TileKey under = grid.key_at(grid.leaf_level, cx, cy);
+        p.owner.push_back(x.patches[i].count(under) ? under : k);
+      }
+      fresh.push_back(std::move(p));
+    }
+  return fresh;
+}
+
+}  // namespace
+
+// The sculpt split back into tiles; new geometry goes the model path, placed at the finest level
+// and simplified per coarser level while it is larger than about a texel there. The patched
+// squares are the region coarser levels follow the finest change in.
+Status prepare(exec::Executor& x, size_t i, const PatchOp& op) {
+  const Plan& plan = x.plan;
+  x.heights.emplace(i, HeightEdit{make_height_edit(plan.edits[i], HeightOp{}, 0.0).op, {}, {}});
+  if (Status s = exec::load_patch(plan, i, op, x.patches[i]); !s.ok()) return s;
+  std::vector<ModelPiece> fresh = new_pieces(x, i);
+  if (fresh.empty()) return {};
+  Bounds3 b;
+  for (const ModelPiece& p : fresh)
+    for (size_t v = 0; v < p.xyz.size(); v += 3) b.add(p.xyz[v], p.xyz[v + 1], p.xyz[v + 2]);
+  const double size = b.max_extent();
+  auto& levels = x.models[i];
+  const int leaf = plan.info.grid.leaf_level;
+  levels[leaf] = std::move(fresh);
+  for (int L = leaf - 1; L >= plan.info.root_level && size >= plan.info.resolution(L); --L)
+    levels[L] = simplify_pieces(levels[L + 1], 0.5, plan.info.resolution(L));
+  return {};
+}
+
+// Repaired by construction: the tile's pieces were merged into one mesh; the transform, its name
+// and matrix, and the texture stay the dataset's own. A sculpt that changed nothing keeps the
+// tile.
+void edit_leaf(exec::Executor& x, const TileKey& k, size_t i, const PatchOp& op,
+               exec::TileWork& w) {
+  WorldMesh before = w.mesh;
+  const WorldMesh& sculpt = x.patches.at(i).at(k);
+  if (exec::triangle_set(sculpt, op.origin) != exec::triangle_set(w.mesh, op.origin)) {
+    w.mesh = sculpt;
+    const TileGrid& g = x.plan.info.grid;
+    const double s = g.tile_size(k.level);
+    for (size_t v = 0; v < w.mesh.size(); ++v) {
+      w.mesh.u[v] = float((w.mesh.x[v] - g.min_x(k)) / s);
+      w.mesh.v[v] = float((w.mesh.y[v] - g.min_y(k)) / s);
+    }
+    w.replaced = true;
+    x.patched.insert(k);
+  }
+  x.deltas.at(i)->add_tile(k.x, k.y, before, w.mesh);
+}
+
+// Inside the patched squares, coarser levels follow the finest level's change.
+void edit_coarse(exec::Executor& x, const TileKey& k, size_t i, const PatchOp& op,
+                 exec::TileWork& w) {
+  const HeightOp& region = x.heights.at(i).op;
+  const DeltaField& d = *x.deltas.at(i);
+  exec::edit_tile(w, {}, region, x.tile_box(k, 1e-9), [&](double px, double py, double z) {
+    return z + d.sample(op.propagate, px, py);
+  });
+}
+
+}  // namespace r3dm::ops
