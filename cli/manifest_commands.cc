@@ -1,4 +1,4 @@
-// validate, fmt, schema: the manifest front end's commands.
+// The manifest and build commands: validate, fmt, schema, plan, build, select, extract.
 #include <CLI/CLI.hpp>
 
 #include <cstdio>

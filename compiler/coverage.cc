@@ -1,5 +1,7 @@
 #include "compiler/coverage.h"
 
+#include "runtime/bounds.h"
+
 #include <algorithm>
 #include <map>
 #include <memory>
@@ -9,11 +11,6 @@
 namespace r3dm {
 
 namespace {
-
-struct Bounds {
-  double x0 = 1e300, y0 = 1e300, x1 = -1e300, y1 = -1e300;
-  void add(double x, double y) { x0 = std::min(x0, x), y0 = std::min(y0, y), x1 = std::max(x1, x), y1 = std::max(y1, y); }
-};
 
 std::string dataset_crs(const DatasetInfo& d) { return d.vcs.empty() ? d.hcs : d.hcs + "+" + d.vcs; }
 
@@ -60,15 +57,16 @@ void check_coverage(const Manifest& m, const DatasetInfo& ds, Diagnostics& diags
       diags.error(e.loc, "edit '" + e.id + "': " + err);
       continue;
     }
-    Bounds b;
+    Bounds2 b;
     size_t inside = 0;
     for (const auto& p : pts) {
       b.add(p[0], p[1]);
       inside += p[0] >= ds.extent.min[0] && p[0] <= ds.extent.max[0] && p[1] >= ds.extent.min[1] && p[1] <= ds.extent.max[1];
     }
-    const bool overlaps = b.x1 >= ds.extent.min[0] && b.x0 <= ds.extent.max[0] && b.y1 >= ds.extent.min[1] && b.y0 <= ds.extent.max[1];
+    const bool overlaps = b.max[0] >= ds.extent.min[0] && b.min[0] <= ds.extent.max[0] &&
+                          b.max[1] >= ds.extent.min[1] && b.min[1] <= ds.extent.max[1];
     char where[200];
-    std::snprintf(where, sizeof where, "x %.2f..%.2f, y %.2f..%.2f", b.x0, b.x1, b.y0, b.y1);
+    std::snprintf(where, sizeof where, "x %.2f..%.2f, y %.2f..%.2f", b.min[0], b.max[0], b.min[1], b.max[1]);
     char ext[200];
     std::snprintf(ext, sizeof ext, "x %.2f..%.2f, y %.2f..%.2f", ds.extent.min[0], ds.extent.max[0], ds.extent.min[1], ds.extent.max[1]);
     if (!overlaps)

@@ -151,7 +151,7 @@ bool make_polygon(const std::vector<RawRing>& rings, ValidateContext& ctx, bool 
   return ok;
 }
 
-// A ring from [[x, y], ...]; false if a point is malformed (check_table reported it).
+// A ring from [[x, y], ...]; false if a point is malformed (validation reported it).
 bool ring_from_points(const SNode& arr, const std::string& label, RawRing& r) {
   r.where = arr.loc;
   r.label = label;

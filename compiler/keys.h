@@ -5,6 +5,7 @@
 #include <limits>
 #include <string>
 #include <string_view>
+#include <utility>
 #include <vector>
 
 namespace r3dm {
@@ -47,6 +48,7 @@ struct KeyDefault {
   KeyDefault() = default;
   KeyDefault(double v) : type(Type::kNumber), number(v) {}           // NOLINT: implicit
   KeyDefault(const char* w) : type(Type::kWord), word(w) {}          // NOLINT: implicit
+  KeyDefault(std::string w) : type(Type::kWord), word(std::move(w)) {}  // NOLINT: implicit
   KeyDefault(bool b) : type(Type::kBool), boolean(b) {}              // NOLINT: implicit
   bool given() const { return type != Type::kNone; }
   // As TOML would write it: 0.5, "both", true.

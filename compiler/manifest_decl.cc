@@ -20,12 +20,12 @@ const TableDecl& defaults_decl() {
            .type = KeyType::kChoice,
            .doc = "default mode of flatten edits",
            .choices = words<FlattenMode>(),
-           .def = "both"},
+           .def = word(FlattenMode::kBoth)},
           {.name = "propagate",
            .type = KeyType::kChoice,
            .doc = "default propagation of flatten and offset edits",
            .choices = words<Propagation>(),
-           .def = "direct"},
+           .def = word(Propagation::kDirect)},
       }};
   return d;
 }

@@ -40,6 +40,17 @@ void table_schema(JsonWriter& j, const TableDecl& d, const std::string& const_ki
 void key_schema(JsonWriter& j, const KeyDecl& k, const std::string& const_kind) {
   j.begin_object();
   j.key("description").value(k.doc);
+  switch (k.def.type) {
+    case KeyDefault::Type::kNone: break;
+    case KeyDefault::Type::kNumber:
+      if (k.def.number == std::floor(k.def.number) && std::fabs(k.def.number) < 1e15)
+        j.key("default").value(static_cast<long long>(k.def.number));
+      else
+        j.key("default").value(k.def.number, 4);
+      break;
+    case KeyDefault::Type::kWord: j.key("default").value(k.def.word); break;
+    case KeyDefault::Type::kBool: j.key("default").value(k.def.boolean); break;
+  }
   switch (k.type) {
     case KeyType::kString:
     case KeyType::kPath:

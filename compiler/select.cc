@@ -1,5 +1,7 @@
 #include "compiler/select.h"
 
+#include "runtime/bounds.h"
+
 #include <algorithm>
 #include <cctype>
 #include <filesystem>
@@ -92,13 +94,13 @@ bool selection_area(const std::vector<double>& bbox, const std::string& file, co
 
 std::vector<TileChain> select_tiles(const Dataset& ds, const std::vector<PlanPolygon>& area) {
   const TileGrid& g = ds.info.grid;
-  double x0 = 1e300, y0 = 1e300, x1 = -1e300, y1 = -1e300;
-  for (const PlanPolygon& p : area)
-    for (const PlanPoint& q : p.outer) x0 = std::min(x0, q[0]), x1 = std::max(x1, q[0]), y0 = std::min(y0, q[1]), y1 = std::max(y1, q[1]);
+  Bounds2 box;
+  for (const PlanPolygon& p : area) box.add_all(p.outer);
   std::vector<TileChain> out;
   if (area.empty()) return out;
   DatasetView view(ds);
-  const TileKey a = g.key_at(g.leaf_level, x0, y0), b = g.key_at(g.leaf_level, x1, y1);
+  const TileKey a = g.key_at(g.leaf_level, box.min[0], box.min[1]),
+                 b = g.key_at(g.leaf_level, box.max[0], box.max[1]);
   for (int64_t y = a.y; y <= b.y; ++y)
     for (int64_t x = a.x; x <= b.x; ++x) {
       const TileKey k{g.leaf_level, x, y};

@@ -4,7 +4,6 @@
 #include <osg/Image>
 #include <osg/MatrixTransform>
 #include <osg/Texture2D>
-#include <osg/TriangleIndexFunctor>
 
 #include <algorithm>
 #include <cmath>

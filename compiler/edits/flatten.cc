@@ -44,7 +44,7 @@ const EditKind& FlattenEdit::decl() {
                     .type = KeyType::kChoice,
                     .doc = "both (default), cut (only lower) or fill (only raise)",
                     .choices = words<FlattenMode>(),
-                    .def = "both"});
+                    .def = word(FlattenMode::kBoth)});
     keys.push_back({.name = "blend",
                     .type = KeyType::kLength,
                     .doc = "width of the smooth transition band outside the footprint (default 0)",
@@ -55,7 +55,7 @@ const EditKind& FlattenEdit::decl() {
                     .type = KeyType::kChoice,
                     .doc = "how coarser levels follow: direct (default), raycast, nearest, linear",
                     .choices = words<Propagation>(),
-                    .def = "direct"});
+                    .def = word(Propagation::kDirect)});
     keys.push_back({.name = "footprint",
                     .type = KeyType::kTable,
                     .required = true,

@@ -49,7 +49,7 @@ const EditKind& OffsetEdit::decl() {
                     .type = KeyType::kChoice,
                     .doc = "how coarser levels follow: direct (default), raycast, nearest, linear",
                     .choices = words<Propagation>(),
-                    .def = "direct"});
+                    .def = word(Propagation::kDirect)});
     keys.push_back({.name = "footprint",
                     .type = KeyType::kTable,
                     .required = true,

@@ -141,7 +141,7 @@ const EditKind& PatchEdit::decl() {
                     .type = KeyType::kChoice,
                     .doc = "how coarser levels follow: raycast (default), nearest, linear",
                     .choices = words(Propagation::kRaycast),
-                    .def = "raycast"});
+                    .def = word(Propagation::kRaycast)});
     return kind;
   }();
   return k;

@@ -8,6 +8,7 @@
 #include <mutex>
 #include <vector>
 
+#include "runtime/bounds.h"
 #include "runtime/crs_name.h"
 #include "runtime/synth/height_source.h"
 
@@ -151,7 +152,7 @@ Result<std::unique_ptr<HeightSource>> open_raster_source(const std::string& path
     return Status::error(path + ": cannot read band 1" + last_gdal_error());
   int has_nodata = 0;
   const double nodata = band->GetNoDataValue(&has_nodata);
-  double xmin = 1e300, ymin = 1e300, xmax = -1e300, ymax = -1e300;
+  Bounds2 valid;  // centres of the cells that hold a height
   for (int y = 0; y < g.h; ++y)
     for (int x = 0; x < g.w; ++x) {
       float& v = src->data_[size_t(y) * size_t(g.w) + size_t(x)];
@@ -160,11 +161,10 @@ Result<std::unique_ptr<HeightSource>> open_raster_source(const std::string& path
         continue;
       }
       const double cx = (g.gt[0] + (x + 0.5) * g.gt[1]) * g.to_m, cy = (g.gt[3] + (y + 0.5) * g.gt[5]) * g.to_m;
-      xmin = std::min(xmin, cx), xmax = std::max(xmax, cx);
-      ymin = std::min(ymin, cy), ymax = std::max(ymax, cy);
+      valid.add(cx, cy);
     }
-  if (xmin > xmax) return Status::error(path + ": raster holds no valid height (all nodata)");
-  src->extent_ = {xmin, ymin, xmax, ymax};
+  if (valid.empty()) return Status::error(path + ": raster holds no valid height (all nodata)");
+  src->extent_ = valid.box();
   // A vertical CRS only where the raster declares a compound CRS.
   if (const OGRSpatialReference* srs = ds->GetSpatialRef(); srs && srs->IsCompound()) {
     const char* auth = srs->GetAuthorityName("COMPD_CS|VERT_CS");

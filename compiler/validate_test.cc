@@ -1,0 +1,121 @@
+#include "compiler/validate.h"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <functional>
+
+#include "compiler/edits/edit_kind.h"
+#include "compiler/footprint.h"
+#include "compiler/toml_reader.h"
+
+namespace r3dm {
+namespace {
+
+Manifest validate_text(const std::string& toml, Diagnostics& d) {
+  auto src = std::make_shared<SourceFile>();
+  src->path = "m.toml";
+  src->text = toml;
+  SyntaxTree t;
+  EXPECT_TRUE(read_toml(src, t, d)) << d.render();
+  return validate(t, {}, d);
+}
+
+constexpr const char* kHead = "schema_version = 1\ncrs = \"EPSG:3006\"\n";
+constexpr const char* kSquare =
+    "footprint = { polygon = [[0.0, 0.0], [10.0, 0.0], [10.0, 10.0], [0.0, 10.0]] }\n";
+
+// Every declaration's default is a value the declaration itself accepts: one place for defaults
+// cannot hold one that validation would refuse.
+void check_defaults(const TableDecl& t, const std::string& where) {
+  for (const KeyDecl& k : t.keys) {
+    const std::string name = where + "." + k.name;
+    if (k.required) {
+      EXPECT_FALSE(k.def.given()) << name << ": a required key has no default";
+    }
+    if (k.def.type == KeyDefault::Type::kWord && !k.choices.empty()) {
+      EXPECT_NE(std::find(k.choices.begin(), k.choices.end(), k.def.word), k.choices.end())
+          << name;
+    }
+    if (k.def.type == KeyDefault::Type::kNumber) {
+      EXPECT_GE(k.def.number, k.min) << name;
+      EXPECT_LE(k.def.number, k.max) << name;
+    }
+    if (k.table) check_defaults(*k.table, name);
+  }
+}
+
+TEST(Validate, EveryDefaultIsValidForItsKey) {
+  check_defaults(manifest_decl(), "manifest");
+  for (const EditKind* kind : edit_kinds()) check_defaults(kind->table, kind->name);
+}
+
+TEST(Validate, KindsComeFromTheEditBodyTypes) {
+  std::vector<std::string> names;
+  for (const EditKind* k : edit_kinds()) names.push_back(k->name);
+  EXPECT_EQ(names, (std::vector<std::string>{"flatten", "offset", "model", "patch"}));
+  EXPECT_EQ(common_edit_keys()[1].choices, names) << "the 'kind' key's choices";
+  EXPECT_EQ(find_edit_kind("offset"), &OffsetEdit::decl());
+  EXPECT_EQ(find_edit_kind("smooth"), nullptr);
+}
+
+TEST(Validate, AbsentKeysTakeTheirDeclaredDefaults) {
+  Diagnostics d;
+  const Manifest m = validate_text(std::string(kHead) + "[[edit]]\nid = \"a\"\nkind = \"flatten\"\n" +
+                                       "height = 3.0\n" + kSquare,
+                                   d);
+  ASSERT_FALSE(d.has_errors()) << d.render();
+  const FlattenEdit& f = std::get<FlattenEdit>(m.edits.at(0).body);
+  const TableDecl& decl = FlattenEdit::decl().table;
+  EXPECT_EQ(word(f.mode), decl.key("mode").def.word);
+  EXPECT_EQ(word(f.propagate), decl.key("propagate").def.word);
+  EXPECT_EQ(f.blend, decl.key("blend").def.number);
+  EXPECT_TRUE(m.edits[0].enabled);
+}
+
+TEST(Validate, DefaultsTableIsInheritedAndAnEditsOwnKeyWins) {
+  Diagnostics d;
+  const Manifest m =
+      validate_text(std::string(kHead) +
+                        "[defaults]\npropagate = \"nearest\"\nmode = \"fill\"\n\n"
+                        "[[edit]]\nid = \"a\"\nkind = \"flatten\"\nheight = 3.0\n" +
+                        kSquare +
+                        "\n[[edit]]\nid = \"b\"\nkind = \"flatten\"\nheight = 3.0\n"
+                        "propagate = \"linear\"\n" +
+                        kSquare,
+                    d);
+  ASSERT_FALSE(d.has_errors()) << d.render();
+  EXPECT_EQ(std::get<FlattenEdit>(m.edits[0].body).propagate, Propagation::kNearest);
+  EXPECT_EQ(std::get<FlattenEdit>(m.edits[0].body).mode, FlattenMode::kFill);
+  EXPECT_EQ(std::get<FlattenEdit>(m.edits[1].body).propagate, Propagation::kLinear);
+}
+
+TEST(Validate, AnUnknownKindIsAnErrorNamingTheKinds) {
+  Diagnostics d;
+  validate_text(std::string(kHead) + "[[edit]]\nid = \"a\"\nkind = \"smooth\"\n", d);
+  EXPECT_TRUE(d.has_errors());
+  EXPECT_NE(d.render().find("smooth"), std::string::npos) << d.render();
+  Diagnostics d2;
+  validate_text(std::string(kHead) + "[[edit]]\nid = \"a\"\n", d2);
+  EXPECT_NE(d2.render().find("(one of flatten, offset, model, patch)"), std::string::npos)
+      << d2.render();
+}
+
+TEST(Validate, ChoicesBecomeEnumsOnce) {
+  Diagnostics d;
+  const Manifest m = validate_text(std::string(kHead) +
+                                       "[[edit]]\nid = \"o\"\nkind = \"offset\"\ndz = -1.0\n"
+                                       "propagate = \"raycast\"\n" +
+                                       kSquare,
+                                   d);
+  ASSERT_FALSE(d.has_errors()) << d.render();
+  const OffsetEdit* o = m.edits.at(0).as<OffsetEdit>();
+  ASSERT_NE(o, nullptr);
+  EXPECT_STREQ(m.edits[0].kind(), "offset");
+  EXPECT_EQ(o->propagate, Propagation::kRaycast);
+  EXPECT_EQ(o->dz, -1.0);
+}
+
+}  // namespace
+}  // namespace r3dm
