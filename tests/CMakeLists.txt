@@ -43,3 +43,9 @@ endif()
 add_executable(gltf_fuzz_smoke ${CMAKE_SOURCE_DIR}/tests/fuzz/gltf_fuzz.cc ${CMAKE_SOURCE_DIR}/tests/fuzz/smoke_main.cc)
 target_link_libraries(gltf_fuzz_smoke PRIVATE r3dm_core)
 add_test(NAME fuzz_smoke_gltf COMMAND gltf_fuzz_smoke ${CMAKE_SOURCE_DIR}/tests/fuzz/corpus/gltf 200)
+
+# The tree is clang-format clean (./dev format fixes it).
+find_program(R3DM_CLANG_FORMAT clang-format)
+if(R3DM_CLANG_FORMAT)
+  add_test(NAME format_check COMMAND ${CMAKE_SOURCE_DIR}/tests/format_check.sh ${CMAKE_SOURCE_DIR})
+endif()
