@@ -238,6 +238,87 @@ struct Checker {
 
 }  // namespace
 
+namespace {
+
+// The top level: name, units, CRS, defaults; fills the context the edits are lowered in.
+void top_level(const SNode& root, Manifest& m, ValidateContext& ctx, Diagnostics& diags) {
+  if (const SNode* v = root.get("schema_version"); v && v->type == SNode::Type::kInteger)
+    m.schema_version = v->integer;
+  m.name = ctx.string(root, "name", "");
+  m.description = ctx.string(root, "description", "");
+  m.dataset = ctx.string(root, "dataset", "");
+  m.units = ctx.string(root, "units", manifest_decl().key("units").def.word);
+  ctx.length_factor = m.units == "ft" ? 0.3048 : m.units == "us-ft" ? 1200.0 / 3937.0 : 1.0;
+  if (const SNode* c = root.get("crs"); c && c->is_string()) {
+    ctx.crs_given = true;
+    const CrsInfo info = describe_crs(c->str);
+    if (!info.ok) {
+      diags.error(c->loc, "unknown CRS '" + c->str + "' (PROJ: " + info.error +
+                              "); use an EPSG code such as EPSG:3006+5613");
+    } else {
+      m.crs = c->str;
+      ctx.crs = c->str;
+      ctx.crs_valid = true;
+      ctx.crs_geographic = info.geographic;
+    }
+  }
+  if (const SNode* d = root.get("defaults"); d && d->is_table()) ctx.defaults = d;
+}
+
+// An edit's id: printable, usable in node and file names, unique.
+void check_id(const SNode& t, std::map<std::string, const SNode*>& ids, Diagnostics& diags) {
+  const SNode* id = t.get("id");
+  if (!id || !id->is_string()) return;
+  if (id->str.find('\0') != std::string::npos) {
+    // reported with the key's type check
+  } else if (!printable(id->str)) {
+    diags.error(id->loc, "edit id must be printable text, without control characters (found " +
+                             first_control(id->str) + ")");
+  } else if (id->str.empty() || id->str.find_first_of(" /\\:") != std::string::npos) {
+    diags.error(id->loc, "edit id '" + id->str +
+                             "' must be non-empty, without spaces, slashes or colons (it names "
+                             "nodes and files)");
+  }
+  auto [it, fresh] = ids.emplace(id->str, id);
+  if (!fresh) {
+    diags.error(id->loc, "duplicate edit id '" + id->str + "'");
+    diags.note(it->second->loc, "first used here");
+  }
+}
+
+// One edit table: its keys checked against its kind, then lowered. nullopt without a kind (only
+// the common keys could be checked).
+std::optional<Edit> one_edit(const SNode& t, size_t i, Checker& ck, ValidateContext& ctx,
+                             Diagnostics& diags) {
+  Edit e;
+  e.index = i;
+  e.loc = t.key_loc;
+  e.id = ctx.string(t, "id", "");
+  const std::string label =
+      "edit " + (e.id.empty() ? "#" + std::to_string(i + 1) : "'" + e.id + "'");
+  const EditKind* kind = find_edit_kind(ctx.string(t, "kind", ""));
+  if (!kind) {
+    TableDecl common{label, common_edit_keys()};
+    for (const KeyDecl& k : common.keys)
+      if (const SNode* v = t.get(k.name)) ck.value(*v, k, label);
+    if (!t.get("kind")) {
+      std::string names;
+      for (const EditKind* k : edit_kinds()) names += (names.empty() ? "" : ", ") + k->name;
+      diags.error(t.key_loc, label + " is missing required key 'kind' (one of " + names + ")");
+    }
+    if (!t.get("id")) diags.error(t.key_loc, label + " is missing required key 'id'");
+    return std::nullopt;
+  }
+  ck.table(t, kind->table, label + " (" + kind->name + ")");
+  e.enabled = ctx.boolean(t, "enabled", true);
+  e.note = ctx.string(t, "note", "");
+  if (const SNode* o = t.get("order"); o && o->type == SNode::Type::kInteger) e.order = o->integer;
+  kind->lower(t, ctx, e);
+  return e;
+}
+
+}  // namespace
+
 Manifest validate(const SyntaxTree& tree, const ValidateOptions& options, Diagnostics& diags) {
   Manifest m;
   m.path = tree.source ? tree.source->path : "";
@@ -248,29 +329,13 @@ Manifest validate(const SyntaxTree& tree, const ValidateOptions& options, Diagno
   ValidateContext ctx{diags};
   ctx.manifest_dir = fs::path(m.path).parent_path().string();
   ctx.allow_outside_paths = options.allow_outside_paths;
-  if (const SNode* v = root.get("schema_version"); v && v->type == SNode::Type::kInteger) m.schema_version = v->integer;
-  m.name = ctx.string(root, "name", "");
-  m.description = ctx.string(root, "description", "");
-  m.dataset = ctx.string(root, "dataset", "");
-  m.units = ctx.string(root, "units", "m");
-  ctx.length_factor = m.units == "ft" ? 0.3048 : m.units == "us-ft" ? 1200.0 / 3937.0 : 1.0;
-  if (const SNode* c = root.get("crs"); c && c->is_string()) {
-    ctx.crs_given = true;
-    const CrsInfo info = describe_crs(c->str);
-    if (!info.ok) {
-      diags.error(c->loc, "unknown CRS '" + c->str + "' (PROJ: " + info.error + "); use an EPSG code such as EPSG:3006+5613");
-    } else {
-      m.crs = c->str;
-      ctx.crs = c->str;
-      ctx.crs_valid = true;
-      ctx.crs_geographic = info.geographic;
-    }
-  }
-  if (const SNode* d = root.get("defaults"); d && d->is_table()) ctx.defaults = d;
-
+  top_level(root, m, ctx, diags);
   const SNode* edits = root.get("edit");
-  if (edits && !(edits->is_array() && std::all_of(edits->items.begin(), edits->items.end(), [](const SNode& e) { return e.is_table(); }))) {
-    diags.error(edits->key_loc, "'edit' must be a list of tables: write each edit as [[edit]] (TOML) or <edit> (XML)");
+  if (edits && !(edits->is_array() && std::all_of(edits->items.begin(), edits->items.end(),
+                                                  [](const SNode& e) { return e.is_table(); }))) {
+    diags.error(edits->key_loc,
+                "'edit' must be a list of tables: write each edit as [[edit]] (TOML) or <edit> "
+                "(XML)");
     edits = nullptr;
   }
   if (!edits || edits->items.empty()) {
@@ -279,48 +344,11 @@ Manifest validate(const SyntaxTree& tree, const ValidateOptions& options, Diagno
   }
   std::map<std::string, const SNode*> ids;
   for (size_t i = 0; i < edits->items.size(); ++i) {
-    const SNode& t = edits->items[i];
-    Edit e;
-    e.index = i;
-    e.loc = t.key_loc;
-    e.id = ctx.string(t, "id", "");
-    const std::string kind_name = ctx.string(t, "kind", "");
-    const std::string label = "edit " + (e.id.empty() ? "#" + std::to_string(i + 1) : "'" + e.id + "'");
-    if (const SNode* id = t.get("id"); id && id->is_string()) {
-      if (id->str.find('\0') != std::string::npos) {
-        // reported with the key's type check
-      } else if (!printable(id->str))
-        diags.error(id->loc, "edit id must be printable text, without control characters (found " + first_control(id->str) + ")");
-      else if (id->str.empty() || id->str.find_first_of(" /\\:") != std::string::npos)
-        diags.error(id->loc, "edit id '" + id->str + "' must be non-empty, without spaces, slashes or colons (it names nodes and files)");
-      auto [it, fresh] = ids.emplace(id->str, id);
-      if (!fresh) {
-        diags.error(id->loc, "duplicate edit id '" + id->str + "'");
-        diags.note(it->second->loc, "first used here");
-      }
-    }
-    const EditKind* kind = find_edit_kind(kind_name);
-    if (!kind) {
-      // Without a kind only the common keys can be checked.
-      TableDecl common{label, common_edit_keys()};
-      for (const KeyDecl& k : common.keys)
-        if (const SNode* v = t.get(k.name)) ck.value(*v, k, label);
-      if (!t.get("kind")) {
-        std::string names;
-        for (const EditKind* k : edit_kinds()) names += (names.empty() ? "" : ", ") + k->name;
-        diags.error(t.key_loc, label + " is missing required key 'kind' (one of " + names + ")");
-      }
-      if (!t.get("id")) diags.error(t.key_loc, label + " is missing required key 'id'");
-      continue;
-    }
-    ck.table(t, kind->table, label + " (" + kind->name + ")");
-    e.enabled = ctx.boolean(t, "enabled", true);
-    e.note = ctx.string(t, "note", "");
-    if (const SNode* o = t.get("order"); o && o->type == SNode::Type::kInteger) e.order = o->integer;
-    kind->lower(t, ctx, e);
-    m.edits.push_back(std::move(e));
+    check_id(edits->items[i], ids, diags);
+    if (auto e = one_edit(edits->items[i], i, ck, ctx, diags)) m.edits.push_back(std::move(*e));
   }
-  std::stable_sort(m.edits.begin(), m.edits.end(), [](const Edit& a, const Edit& b) { return a.order < b.order; });
+  std::stable_sort(m.edits.begin(), m.edits.end(),
+                   [](const Edit& x, const Edit& y) { return x.order < y.order; });
   return m;
 }
 
