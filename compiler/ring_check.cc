@@ -1,30 +1,15 @@
 #include "compiler/ring_check.h"
 
-#include <geos_c.h>
-
 #include <algorithm>
 #include <cmath>
 #include <memory>
 #include <vector>
 
+#include "compiler/geos_handle.h"
+
 namespace r3dm {
 
 namespace {
-
-// One GEOS context per thread (GEOS contexts are not shared between threads).
-GEOSContextHandle_t geos() {
-  struct Handle {
-    GEOSContextHandle_t h = GEOS_init_r();
-    ~Handle() { GEOS_finish_r(h); }
-  };
-  thread_local Handle handle;
-  return handle.h;
-}
-
-struct GeomDeleter {
-  void operator()(GEOSGeometry* g) const { GEOSGeom_destroy_r(geos(), g); }
-};
-using Geom = std::unique_ptr<GEOSGeometry, GeomDeleter>;
 
 GEOSCoordSequence* sequence(const Ring& r, bool close) {
   const size_t n = r.size() + (close ? 1 : 0);

@@ -85,13 +85,18 @@ osg::ref_ptr<osg::StateSet> halve_textures(const osg::StateSet* s) {
 Result<std::vector<ModelPiece>> load_model_pieces(const std::string& file, const std::array<double, 16>& pl) {
   auto node = read_model(file);
   if (!node.ok()) return node.status();
+  std::vector<ModelPiece> pieces = place_model_pieces(**node, pl);
+  if (pieces.empty()) return Status::error(file + ": the model has no triangles");
+  return pieces;
+}
+
+std::vector<ModelPiece> place_model_pieces(osg::Node& model, const std::array<double, 16>& pl) {
   osg::Matrixd m;
   for (int r = 0; r < 4; ++r)
     for (int c = 0; c < 4; ++c) m(r, c) = pl[size_t(c * 4 + r)];
   PieceVisitor v(m);
-  (*node)->accept(v);
-  if (v.pieces.empty()) return Status::error(file + ": the model has no triangles");
-  return v.pieces;
+  model.accept(v);
+  return std::move(v.pieces);
 }
 
 size_t triangle_count(const std::vector<ModelPiece>& pieces) {

@@ -1,6 +1,7 @@
 #pragma once
 // Inserted models as triangle pieces in dataset coordinates, and their per-tile geometry.
 #include <osg/Geometry>
+#include <osg/Node>
 #include <osg/StateSet>
 #include <osg/ref_ptr>
 
@@ -29,6 +30,8 @@ struct ModelPiece {
 // Loads `file` and places it with the column-major model -> dataset matrix. Normals go through
 // the inverse transpose and are renormalised.
 Result<std::vector<ModelPiece>> load_model_pieces(const std::string& file, const std::array<double, 16>& placement);
+// The same for a model already read (empty when it has no triangles).
+std::vector<ModelPiece> place_model_pieces(osg::Node& model, const std::array<double, 16>& placement);
 
 // The copy for a coarser level: at most `ratio` of `previous`'s triangles (never below a floor of
 // 12 per piece), simplified with an error of about `error` metres; textures halved.

@@ -57,7 +57,10 @@ void lower_clear(const SNode& c, ValidateContext& ctx, ModelEdit& m) {
   } else if (c.is_table()) {
     const TableDecl& d = clear_footprint_decl();
     ClearFootprint cf;
-    if (const SNode* h = c.get("height")) cf.rule = height_rule(*h, ctx.length_factor, cf.height);
+    if (const SNode* h = c.get("height")) {
+      cf.rule = height_rule(*h, ctx.length_factor, cf.height);
+      cf.height_given = true;
+    }
     cf.mode = ctx.choice<FlattenMode>(c, d.key("mode"));
     cf.blend = ctx.length(c, d.key("blend"));
     cf.margin = ctx.length(c, d.key("margin"));
@@ -100,11 +103,11 @@ const TableDecl& clear_footprint_decl() {
       {
           {.name = "height",
            .type = KeyType::kHeight,
-           .doc = "height to flatten to (default min: the lowest terrain under the model)",
+           .doc = "height to flatten to (default: the model's base with an explicit z; min, the "
+                  "lowest terrain under the model, with z = \"terrain\")",
            .choices = words(HeightRule::kMin),
            .min = -kMaxHeight,
-           .max = kMaxHeight,
-           .def = word(HeightRule::kMin)},
+           .max = kMaxHeight},
           {.name = "mode",
            .type = KeyType::kChoice,
            .doc = "both (default), cut or fill",

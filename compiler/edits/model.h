@@ -11,6 +11,7 @@ namespace r3dm {
 struct TableDecl;
 
 struct ClearFootprint {
+  bool height_given = false;  // else: the model's base (explicit z) or "min" (z from terrain)
   HeightRule rule = HeightRule::kMin;
   double height = 0;
   FlattenMode mode = FlattenMode::kBoth;

@@ -5,8 +5,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "compiler/edits/model.h"
+#include "compiler/model_outline.h"
 #include "compiler/region.h"
 #include "compiler/resolver.h"
 #include "runtime/bounds.h"
@@ -92,24 +94,37 @@ osg::Matrixd placement(const ModelEdit& mo, const ModelOp& op, const Box3& bound
          osg::Matrixd::translate(op.position[0], op.position[1], op.position[2]);
 }
 
-// The flatten under the model, its own plan edit before it. With z from the terrain, the model
-// is lowered or raised onto the cleared ground.
-bool clear_edit(Resolver& r, const Edit& ed, const ModelEdit& mo, const PlanEdit& model,
-                ModelOp& op, osg::Matrixd& M, std::vector<PlanEdit>& out) {
+// The flatten under the model, its own plan edit before it: the model's real outline (its
+// triangles seen from above) grown by the margin. Its height meets the model's base: with an
+// explicit z the ground is cleared to the base; with z = "terrain" the ground is cleared by the
+// rule (default min) and the model's base is set on it (plus z_offset). A height given in
+// clear_footprint is used as given.
+bool clear_edit(Resolver& r, const Edit& ed, const ModelEdit& mo, osg::Node& model,
+                const PlanEdit& e, ModelOp& op, osg::Matrixd& M, std::vector<PlanEdit>& out) {
   const ClearFootprint& cf = *mo.clear;
+  const std::vector<ModelPiece> pieces = place_model_pieces(model, op.placement);
+  double base = std::numeric_limits<double>::infinity();
+  for (const ModelPiece& p : pieces)
+    for (size_t v = 2; v < p.xyz.size(); v += 3) base = std::min(base, p.xyz[v]);
   PlanEdit c;
   c.id = ed.id + ":clear";
-  c.source = model.source;
+  c.source = e.source;
+  c.polygons = model_outline(pieces, cf.margin);
+  if (c.polygons.empty())  // nothing with an area from above (a sign seen edge-on): its box
+    c.polygons = {PlanPolygon{grow_convex(e.polygons[0].outer, cf.margin), {}}};
   FlattenOp f;
   f.mode = cf.mode;
   f.blend = cf.blend;
-  c.polygons = {PlanPolygon{grow_convex(model.polygons[0].outer, cf.margin), {}}};
   Resolver::influence(c, f.blend);
   if (!r.tiles(c, f.blend, r.ds.info.root_level, ed.loc)) return false;
-  if (!r.target(c, f, cf.rule, cf.height, ed.loc)) return false;
-  if (mo.z_terrain) {
-    const double dzc = f.a * op.position[0] + f.b * op.position[1] + f.c -
-                       (op.position[2] - mo.z_offset);
+  if (!mo.z_terrain && !cf.height_given && std::isfinite(base)) {
+    f.rule = HeightRule::kValue;
+    f.c = base;  // already in the dataset's vertical CRS
+  } else if (!r.target(c, f, cf.rule, cf.height, ed.loc)) {
+    return false;
+  }
+  if (mo.z_terrain && std::isfinite(base)) {
+    const double dzc = f.a * op.position[0] + f.b * op.position[1] + f.c + mo.z_offset - base;
     op.position[2] += dzc;
     M = M * osg::Matrixd::translate(0, 0, dzc);
     store_placement(M, op);
@@ -165,7 +180,7 @@ bool resolve_edit(Resolver& r, const Edit& ed, const ModelEdit& mo, std::vector<
   op.simplify_ratio = mo.simplify_ratio;
   op.simplify_error = mo.simplify_error;
   op.clear = mo.clear.has_value();
-  if (mo.clear && !clear_edit(r, ed, mo, e, op, M, out)) return false;
+  if (mo.clear && !clear_edit(r, ed, mo, **node, e, op, M, out)) return false;
   // Tiles of every level: levels coarser than min_level get no geometry, but their bounds
   // (PagedLOD spheres, descriptor boxes) must still contain the model's finer copies.
   if (!r.tiles(e, 0, r.ds.info.root_level, ed.loc, "model")) return false;

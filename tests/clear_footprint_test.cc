@@ -1,0 +1,128 @@
+// clear_footprint follows the model's real outline, not its box, and the cleared ground meets
+// the model's base.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+
+#include "compiler/region.h"
+#include "runtime/executor.h"
+#include "runtime/synth/synth.h"
+#include "runtime/tile_io.h"
+#include "tests/test_util.h"
+
+namespace r3dm {
+namespace {
+
+namespace fs = std::filesystem;
+
+// An L of two 10 m high boxes in model coordinates: x 0..20 by y 0..6, and x 0..6 by y 6..20,
+// from z = z0 up.
+void write_l_model(const fs::path& file, double z0 = 0) {
+  std::ofstream o(file);
+  int base = 0;
+  auto box = [&](double x0, double y0, double x1, double y1) {
+    for (int c = 0; c < 8; ++c)
+      o << "v " << (c & 1 ? x1 : x0) << " " << (c & 2 ? y1 : y0) << " " << (c & 4 ? z0 + 10 : z0) << "\n";
+    const int f[12][3] = {{0, 2, 1}, {1, 2, 3}, {4, 5, 6}, {5, 7, 6}, {0, 1, 4}, {1, 5, 4},
+                          {2, 6, 3}, {3, 6, 7}, {0, 4, 2}, {2, 4, 6}, {1, 3, 5}, {3, 7, 5}};
+    for (const auto& t : f)
+      o << "f " << base + t[0] + 1 << " " << base + t[1] + 1 << " " << base + t[2] + 1 << "\n";
+    base += 8;
+  };
+  box(0, 0, 20, 6);
+  box(0, 6, 6, 20);
+}
+
+struct Terrain {
+  std::vector<std::array<double, 3>> before, after;  // original vertices, world coordinates
+};
+
+// The finest level's original vertices of every rewritten file, in the source and in OUT.
+Terrain finest_terrain(const Plan& p, const fs::path& src, const fs::path& out) {
+  Terrain t;
+  for (const PlanFile& f : p.files) {
+    auto a = read_node(src / f.path), b = read_node(out / f.path);
+    for (auto& [name, tr] : find_transforms(a->get())) {
+      if (TileKey::parse(name)->level != p.info.grid.leaf_level) continue;
+      auto ma = read_tile_mesh(*tr), mb = read_tile_mesh(*find_transforms(b->get()).at(name));
+      for (size_t v = 0; v < ma->vertex_count(); ++v)
+        for (auto [m, into] : {std::pair{&*ma, &t.before}, std::pair{&*mb, &t.after}})
+          into->push_back({m->anchor[0] + m->xyz[3 * v], m->anchor[1] + m->xyz[3 * v + 1],
+                           m->anchor[2] + m->xyz[3 * v + 2]});
+    }
+  }
+  return t;
+}
+
+class ClearFootprint : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    dir_ = new fs::path(test::temp_dir("clear"));
+    ASSERT_TRUE(synth(test::small_options(*dir_ / "src")).ok());
+    write_l_model(*dir_ / "l.obj");
+    write_l_model(*dir_ / "l_raised.obj", 2.0);  // its origin 2 m below its base
+  }
+  static void TearDownTestSuite() { delete dir_; }
+  static fs::path* dir_;
+};
+fs::path* ClearFootprint::dir_ = nullptr;
+
+constexpr double kX = 536960, kY = 6475136, kHeading = 30, kMargin = 0.5, kScale = 3;
+
+TEST_F(ClearFootprint, FollowsTheModelsOutlineAndClearsToItsBase) {
+  Diagnostics d;
+  const std::string m =
+      "schema_version = 1\ncrs = \"EPSG:3006+5613\"\n\n[[edit]]\nid = \"l\"\nkind = "
+      "\"model\"\nsource = \"l.obj\"\nposition = [536960.0, 6475136.0, 50.0]\nheading = 30.0\n"
+      "scale = 3.0\n"
+      "[edit.clear_footprint]\nmargin = 0.5\n";
+  auto p = test::plan_manifest(*dir_ / "m.toml", m, *dir_ / "src", d);
+  ASSERT_TRUE(p) << d.render();
+  BuildOptions o;
+  o.out = *dir_ / "out";
+  ASSERT_TRUE(build(*p, o).ok());
+  const Terrain t = finest_terrain(*p, *dir_ / "src", o.out);
+  ASSERT_EQ(t.before.size(), t.after.size());
+  size_t inside = 0, notch = 0;
+  for (size_t i = 0; i < t.before.size(); ++i) {
+    // Back into the model's frame (+x of the model points along the heading).
+    const double dx = t.before[i][0] - kX, dy = t.before[i][1] - kY;
+    const double a = (90.0 - kHeading) * M_PI / 180;
+    const double u = (dx * std::cos(a) + dy * std::sin(a)) / kScale,
+                 v = (-dx * std::sin(a) + dy * std::cos(a)) / kScale;
+    const bool in_l = (u > 0 && u < 20 && v > 0 && v < 6) || (u > 0 && u < 6 && v > 0 && v < 20);
+    if (in_l) {
+      ++inside;
+      EXPECT_NEAR(t.after[i][2], 50.0, 1e-3) << "cleared to the model's base (z = 50)";
+    }
+    // In the L's box but clear of the L by more than the margin: the notch keeps its ground.
+    const double clear = (kMargin + 0.05) / kScale;
+    if (u > 6 + clear && u < 20 && v > 6 + clear && v < 20) {
+      ++notch;
+      EXPECT_EQ(t.after[i][2], t.before[i][2]) << u << " " << v;
+    }
+  }
+  EXPECT_GE(inside, 5u);
+  EXPECT_GE(notch, 5u) << "the test must look at the notch";
+}
+
+TEST_F(ClearFootprint, WithZFromTerrainTheBaseSitsOnTheClearedGround) {
+  Diagnostics d;
+  const std::string m =
+      "schema_version = 1\ncrs = \"EPSG:3006+5613\"\n\n[[edit]]\nid = \"l\"\nkind = "
+      "\"model\"\nsource = \"l_raised.obj\"\nposition = [536960.0, 6475136.0, \"terrain\"]\n"
+      "z_offset = 0.25\nclear_footprint = true\n";
+  auto p = test::plan_manifest(*dir_ / "m.toml", m, *dir_ / "src", d);
+  ASSERT_TRUE(p) << d.render();
+  ASSERT_EQ(p->edits.size(), 2u);
+  const FlattenOp& clear = std::get<FlattenOp>(p->edits[0].op);
+  const ModelOp& model = std::get<ModelOp>(p->edits[1].op);
+  EXPECT_EQ(clear.rule, HeightRule::kMin);
+  // The base, not the origin (2 m below it), is set z_offset above the cleared ground.
+  EXPECT_NEAR(model.position[2] + 2.0, clear.c + 0.25, 1e-9);
+}
+
+}  // namespace
+}  // namespace r3dm
