@@ -135,6 +135,15 @@ bool Resolver::tiles(PlanEdit& e, double reach, int coarsest, const Loc& at, con
   return true;
 }
 
+bool Resolver::footprint_edit(const Edit& ed, const Footprint& fp, double reach, PlanEdit& e) {
+  e.id = ed.id;
+  e.source = loc_text(ed.loc);
+  if (!transform_polygons(fp, e.polygons, ed.loc) || e.polygons.empty()) return false;
+  influence(e, reach);
+  const GroundPoints where = footprint_ground(fp);
+  return tiles(e, reach, ds.info.root_level, ed.loc, "edit", &where);
+}
+
 void Resolver::add(PlanEdit e, const Loc& at, std::vector<PlanEdit>& out) {
   out.push_back(std::move(e));
   locs.push_back(at);

@@ -41,6 +41,23 @@ std::vector<KeyDecl> common_edit_keys() {
   };
 }
 
+KeyDecl blend_key() {
+  return {.name = "blend",
+          .type = KeyType::kLength,
+          .doc = "width of the smooth transition band outside the footprint (default 0)",
+          .min = 0.0,
+          .max = kMaxBand,
+          .def = 0.0};
+}
+
+KeyDecl propagate_key() {
+  return {.name = "propagate",
+          .type = KeyType::kChoice,
+          .doc = "how coarser levels follow: direct (default), raycast, nearest, linear",
+          .choices = words<Propagation>(),
+          .def = word(Propagation::kDirect)};
+}
+
 const std::vector<const EditKind*>& edit_kinds() {
   static const std::vector<const EditKind*> all = kinds(static_cast<const EditBody*>(nullptr));
   return all;

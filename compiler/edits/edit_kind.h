@@ -24,6 +24,10 @@ struct EditKind {
 
 // Keys every edit has: id, kind, enabled, order, note.
 std::vector<KeyDecl> common_edit_keys();
+// The keys of the kinds that change heights inside a footprint: `blend` (the band outside it)
+// and `propagate` (how coarser levels follow).
+KeyDecl blend_key();
+KeyDecl propagate_key();
 
 // All kinds, in EditBody's order (the documentation's).
 const std::vector<const EditKind*>& edit_kinds();

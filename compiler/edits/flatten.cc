@@ -45,17 +45,8 @@ const EditKind& FlattenEdit::decl() {
                     .doc = "both (default), cut (only lower) or fill (only raise)",
                     .choices = words<FlattenMode>(),
                     .def = word(FlattenMode::kBoth)});
-    keys.push_back({.name = "blend",
-                    .type = KeyType::kLength,
-                    .doc = "width of the smooth transition band outside the footprint (default 0)",
-                    .min = 0.0,
-                    .max = kMaxBand,
-                    .def = 0.0});
-    keys.push_back({.name = "propagate",
-                    .type = KeyType::kChoice,
-                    .doc = "how coarser levels follow: direct (default), raycast, nearest, linear",
-                    .choices = words<Propagation>(),
-                    .def = word(Propagation::kDirect)});
+    keys.push_back(blend_key());
+    keys.push_back(propagate_key());
     keys.push_back({.name = "footprint",
                     .type = KeyType::kTable,
                     .required = true,
@@ -70,16 +61,8 @@ GroundPoints ground(const FlattenEdit& f) { return footprint_ground(f.footprint)
 
 bool resolve_edit(Resolver& r, const Edit& ed, const FlattenEdit& f, std::vector<PlanEdit>& out) {
   PlanEdit e;
-  e.id = ed.id;
-  e.source = Resolver::loc_text(ed.loc);
-  if (!r.transform_polygons(f.footprint, e.polygons, ed.loc) || e.polygons.empty()) return false;
-  FlattenOp op;
-  op.blend = f.blend;
-  op.mode = f.mode;
-  op.propagate = f.propagate;
-  Resolver::influence(e, op.blend);
-  const GroundPoints where = ground(f);
-  if (!r.tiles(e, op.blend, r.ds.info.root_level, ed.loc, "edit", &where)) return false;
+  if (!r.footprint_edit(ed, f.footprint, f.blend, e)) return false;
+  FlattenOp op{.blend = f.blend, .mode = f.mode, .propagate = f.propagate};
   if (!r.target(e, op, f.rule, f.height, ed.loc)) return false;
   e.op = op;
   r.add(std::move(e), ed.loc, out);

@@ -39,17 +39,8 @@ const EditKind& OffsetEdit::decl() {
                     .doc = "height change in metres (negative lowers)",
                     .min = -kMaxHeight,
                     .max = kMaxHeight});
-    keys.push_back({.name = "blend",
-                    .type = KeyType::kLength,
-                    .doc = "width of the smooth transition band outside the footprint (default 0)",
-                    .min = 0.0,
-                    .max = kMaxBand,
-                    .def = 0.0});
-    keys.push_back({.name = "propagate",
-                    .type = KeyType::kChoice,
-                    .doc = "how coarser levels follow: direct (default), raycast, nearest, linear",
-                    .choices = words<Propagation>(),
-                    .def = word(Propagation::kDirect)});
+    keys.push_back(blend_key());
+    keys.push_back(propagate_key());
     keys.push_back({.name = "footprint",
                     .type = KeyType::kTable,
                     .required = true,
@@ -64,17 +55,8 @@ GroundPoints ground(const OffsetEdit& o) { return footprint_ground(o.footprint);
 
 bool resolve_edit(Resolver& r, const Edit& ed, const OffsetEdit& o, std::vector<PlanEdit>& out) {
   PlanEdit e;
-  e.id = ed.id;
-  e.source = Resolver::loc_text(ed.loc);
-  if (!r.transform_polygons(o.footprint, e.polygons, ed.loc) || e.polygons.empty()) return false;
-  OffsetOp op;
-  op.blend = o.blend;
-  op.propagate = o.propagate;
-  op.dz = o.dz;
-  Resolver::influence(e, op.blend);
-  const GroundPoints where = ground(o);
-  if (!r.tiles(e, op.blend, r.ds.info.root_level, ed.loc, "edit", &where)) return false;
-  e.op = op;
+  if (!r.footprint_edit(ed, o.footprint, o.blend, e)) return false;
+  e.op = OffsetOp{.blend = o.blend, .propagate = o.propagate, .dz = o.dz};
   r.add(std::move(e), ed.loc, out);
   return true;
 }
