@@ -189,127 +189,168 @@ void register_ogr() {
   });
 }
 
-// Reads the polygons of a GeoJSON file. out.crs: the footprint's crs key when set (it wins
-// over the file's, for the checks too), else the file's crs member, else OGC:CRS84.
-bool read_geojson(const SNode& t, const std::string& file, ValidateContext& ctx, Footprint& out, bool& geographic) {
+// The file, opened with GDAL's GeoJSON driver only; nullptr after an error at `key`. A
+// "GeoJSON" that is really a VRT, a shapefile or a /vsi path must not make GDAL open other files
+// on the manifest's behalf.
+std::unique_ptr<GDALDataset> open_geojson(const std::string& file, const SNode& key,
+                                          ValidateContext& ctx) {
   register_ogr();
-  const SNode* key = t.get("geojson");
-  // Only the GeoJSON driver: a "GeoJSON" that is really a VRT, a shapefile or a /vsi path must
-  // not make GDAL open other files on the manifest's behalf.
   static const char* const kDrivers[] = {"GeoJSON", nullptr};
   CPLErrorReset();
-  std::unique_ptr<GDALDataset> ds(
-      GDALDataset::Open(file.c_str(), GDAL_OF_VECTOR | GDAL_OF_READONLY | GDAL_OF_VERBOSE_ERROR, kDrivers));
-  if (!ds || ds->GetLayerCount() < 1) {
-    std::string m = CPLGetLastErrorMsg();
-    // GDAL names the file by its absolute path; the manifest's own spelling reads better.
-    for (size_t at; (at = m.find(file)) != std::string::npos;) m.replace(at, file.size(), key->str);
-    if (m.find("not recognized as a supported file format") != std::string::npos)
-      m = "it is not GeoJSON (only GDAL's GeoJSON driver is used for footprints)";
-    ctx.diags.error(key->loc, "cannot read GeoJSON '" + key->str + "'" + (m.empty() ? std::string() : ": " + m));
+  std::unique_ptr<GDALDataset> ds(GDALDataset::Open(
+      file.c_str(), GDAL_OF_VECTOR | GDAL_OF_READONLY | GDAL_OF_VERBOSE_ERROR, kDrivers));
+  if (ds && ds->GetLayerCount() >= 1) return ds;
+  std::string m = CPLGetLastErrorMsg();
+  // GDAL names the file by its absolute path; the manifest's own spelling reads better.
+  for (size_t at; (at = m.find(file)) != std::string::npos;) m.replace(at, file.size(), key.str);
+  if (m.find("not recognized as a supported file format") != std::string::npos)
+    m = "it is not GeoJSON (only GDAL's GeoJSON driver is used for footprints)";
+  ctx.diags.error(key.loc,
+                  "cannot read GeoJSON '" + key.str + "'" + (m.empty() ? std::string() : ": " + m));
+  return nullptr;
+}
+
+// The layer's CRS: its authority code, else its WKT, else OGC:CRS84 (RFC 7946). EPSG:4326 is
+// read as OGC:CRS84, since GeoJSON's axis order is longitude, latitude.
+std::string geojson_crs(OGRLayer& layer) {
+  const OGRSpatialReference* srs = layer.GetSpatialRef();
+  if (!srs) return "OGC:CRS84";
+  const char* auth = srs->GetAuthorityName(nullptr);
+  const char* code = srs->GetAuthorityCode(nullptr);
+  if (auth && code) {
+    const std::string crs = std::string(auth) + ":" + code;
+    return crs == "EPSG:4326" ? "OGC:CRS84" : crs;
+  }
+  char* wkt = nullptr;
+  srs->exportToWkt(&wkt);
+  std::string crs = wkt ? wkt : "";
+  CPLFree(wkt);
+  return crs;
+}
+
+// The feature filter of a geojson footprint: feature_id, or property = value.
+struct FeatureFilter {
+  const SNode* fid = nullptr;
+  const SNode* prop = nullptr;
+  const SNode* val = nullptr;
+  std::vector<std::string> seen_ids;  // the first few, for "no feature with id ..."
+
+  std::string wanted_id() const { return fid->is_string() ? fid->str : std::to_string(fid->integer); }
+  bool selects(OGRFeature& f) {
+    if (fid) {
+      const int idx = f.GetFieldIndex("id");
+      const std::string have = idx >= 0 ? f.GetFieldAsString(idx) : std::to_string(f.GetFID());
+      if (seen_ids.size() < 5) seen_ids.push_back(have);
+      if (have != wanted_id() && std::to_string(f.GetFID()) != wanted_id()) return false;
+    }
+    if (prop) {
+      const int idx = f.GetFieldIndex(prop->str.c_str());
+      if (idx < 0 || val->str != f.GetFieldAsString(idx)) return false;
+    }
+    return true;
+  }
+};
+
+// The polygons of one selected feature into `out`; false after an error.
+bool feature_polygons(const OGRFeature& f, size_t feature_no, const SNode& key,
+                      ValidateContext& ctx, bool geographic, Footprint& out) {
+  const OGRGeometry* g = f.GetGeometryRef();
+  std::vector<const OGRPolygon*> polys;
+  if (g && wkbFlatten(g->getGeometryType()) == wkbPolygon) {
+    polys.push_back(g->toPolygon());
+  } else if (g && wkbFlatten(g->getGeometryType()) == wkbMultiPolygon) {
+    for (const OGRPolygon* p : *g->toMultiPolygon()) polys.push_back(p);
+  } else {
+    ctx.diags.error(key.loc, "GeoJSON feature " + std::to_string(feature_no) + " of '" + key.str +
+                                 "' is " +
+                                 (g ? std::string("a ") + g->getGeometryName()
+                                    : std::string("without geometry")) +
+                                 ", not a Polygon or MultiPolygon");
     return false;
   }
-  OGRLayer* layer = ds->GetLayer(0);
-  const bool crs_given = !out.crs.empty();
-  if (crs_given) {
-    // geographic already follows the footprint's crs
-  } else if (const OGRSpatialReference* srs = layer->GetSpatialRef()) {
-    const char* auth = srs->GetAuthorityName(nullptr);
-    const char* code = srs->GetAuthorityCode(nullptr);
-    if (auth && code) {
-      out.crs = std::string(auth) + ":" + code;
-      if (out.crs == "EPSG:4326" || out.crs == "OGC:CRS84") out.crs = "OGC:CRS84";  // GeoJSON axis order: lon, lat
-    } else {
-      char* wkt = nullptr;
-      srs->exportToWkt(&wkt);
-      out.crs = wkt ? wkt : "";
-      CPLFree(wkt);
-    }
-  } else {
-    out.crs = "OGC:CRS84";  // RFC 7946
+  bool ok = true;
+  for (size_t pi = 0; pi < polys.size(); ++pi) {
+    std::vector<RawRing> rings;
+    auto add = [&](const OGRLinearRing* lr, const std::string& what) {
+      RawRing r;
+      r.where = key.loc;
+      r.must_close = true;
+      r.label = "GeoJSON '" + key.str + "' feature " + std::to_string(feature_no) +
+                (polys.size() > 1 ? " polygon " + std::to_string(pi + 1) : "") + " " + what;
+      for (int k = 0; lr && k < lr->getNumPoints(); ++k)
+        r.points.push_back({lr->getX(k), lr->getY(k)});
+      rings.push_back(std::move(r));
+    };
+    add(polys[pi]->getExteriorRing(), "outer ring");
+    for (int h = 0; h < polys[pi]->getNumInteriorRings(); ++h)
+      add(polys[pi]->getInteriorRing(h), "hole " + std::to_string(h + 1));
+    Polygon p;
+    if (make_polygon(rings, ctx, geographic, true, p))
+      out.polygons.push_back(std::move(p));
+    else
+      ok = false;
   }
-  if (!crs_given) geographic = describe_crs(out.crs).geographic;
-  const SNode* fid = t.get("feature_id");
-  const SNode* prop = t.get("property");
-  const SNode* val = t.get("value");
-  if ((prop != nullptr) != (val != nullptr)) {
-    ctx.diags.error((prop ? prop : val)->key_loc, "'property' and 'value' go together: give both to filter GeoJSON features");
+  return ok;
+}
+
+// Reads the polygons of a GeoJSON file. out.crs: the footprint's crs key when set (it wins
+// over the file's, for the checks too), else the file's crs member, else OGC:CRS84.
+bool read_geojson(const SNode& t, const std::string& file, ValidateContext& ctx, Footprint& out,
+                  bool& geographic) {
+  const SNode* key = t.get("geojson");
+  auto ds = open_geojson(file, *key, ctx);
+  if (!ds) return false;
+  OGRLayer* layer = ds->GetLayer(0);
+  if (out.crs.empty()) {
+    out.crs = geojson_crs(*layer);
+    geographic = describe_crs(out.crs).geographic;
+  }
+  FeatureFilter filter{t.get("feature_id"), t.get("property"), t.get("value"), {}};
+  if ((filter.prop != nullptr) != (filter.val != nullptr)) {
+    ctx.diags.error((filter.prop ? filter.prop : filter.val)->key_loc,
+                    "'property' and 'value' go together: give both to filter GeoJSON features");
     return false;
   }
   size_t matched = 0, feature_no = 0;
-  std::vector<std::string> seen_ids;  // the first few, for "no feature with id ..."
   bool ok = true;
   layer->ResetReading();
   for (auto& f : *layer) {
     ++feature_no;
-    if (fid) {
-      const std::string want = fid->is_string() ? fid->str : std::to_string(fid->integer);
-      const int idx = f->GetFieldIndex("id");
-      const std::string have = idx >= 0 ? f->GetFieldAsString(idx) : std::to_string(f->GetFID());
-      if (seen_ids.size() < 5) seen_ids.push_back(have);
-      if (have != want && std::to_string(f->GetFID()) != want) continue;
-    }
-    if (prop) {
-      const int idx = f->GetFieldIndex(prop->str.c_str());
-      if (idx < 0 || val->str != f->GetFieldAsString(idx)) continue;
-    }
+    if (!filter.selects(*f)) continue;
     ++matched;
-    const OGRGeometry* g = f->GetGeometryRef();
-    std::vector<const OGRPolygon*> polys;
-    if (g && wkbFlatten(g->getGeometryType()) == wkbPolygon) polys.push_back(g->toPolygon());
-    else if (g && wkbFlatten(g->getGeometryType()) == wkbMultiPolygon)
-      for (const OGRPolygon* p : *g->toMultiPolygon()) polys.push_back(p);
-    else {
-      ctx.diags.error(key->loc, "GeoJSON feature " + std::to_string(feature_no) + " of '" + key->str + "' is " +
-                                    (g ? std::string("a ") + g->getGeometryName() : std::string("without geometry")) +
-                                    ", not a Polygon or MultiPolygon");
-      ok = false;
-      continue;
-    }
-    for (size_t pi = 0; pi < polys.size(); ++pi) {
-      std::vector<RawRing> rings;
-      auto add = [&](const OGRLinearRing* lr, const std::string& what) {
-        RawRing r;
-        r.where = key->loc;
-        r.must_close = true;
-        r.label = "GeoJSON '" + key->str + "' feature " + std::to_string(feature_no) + (polys.size() > 1 ? " polygon " + std::to_string(pi + 1) : "") + " " + what;
-        for (int k = 0; lr && k < lr->getNumPoints(); ++k) r.points.push_back({lr->getX(k), lr->getY(k)});
-        rings.push_back(std::move(r));
-      };
-      add(polys[pi]->getExteriorRing(), "outer ring");
-      for (int h = 0; h < polys[pi]->getNumInteriorRings(); ++h) add(polys[pi]->getInteriorRing(h), "hole " + std::to_string(h + 1));
-      Polygon p;
-      if (make_polygon(rings, ctx, geographic, true, p)) out.polygons.push_back(std::move(p));
-      else ok = false;
-    }
+    ok = feature_polygons(*f, feature_no, *key, ctx, geographic, out) && ok;
   }
-  if (matched == 0 && fid && !prop) {
+  if (matched == 0 && filter.fid && !filter.prop) {
     std::string list;
-    for (const std::string& id : seen_ids) list += (list.empty() ? "'" : ", '") + id + "'";
-    if (feature_no > seen_ids.size()) list += ", ...";
-    ctx.diags.error(fid->loc, "GeoJSON '" + key->str + "' has no feature with id '" + (fid->is_string() ? fid->str : std::to_string(fid->integer)) +
-                                  "'" + (list.empty() ? std::string(" (it has no features)") : "; its " + std::to_string(feature_no) +
-                                  " feature(s) have ids " + list));
+    for (const std::string& id : filter.seen_ids) list += (list.empty() ? "'" : ", '") + id + "'";
+    if (feature_no > filter.seen_ids.size()) list += ", ...";
+    ctx.diags.error(filter.fid->loc,
+                    "GeoJSON '" + key->str + "' has no feature with id '" + filter.wanted_id() +
+                        "'" +
+                        (list.empty() ? std::string(" (it has no features)")
+                                      : "; its " + std::to_string(feature_no) +
+                                            " feature(s) have ids " + list));
     return false;
   }
   if (matched == 0) {
-    ctx.diags.error(key->loc, "GeoJSON '" + key->str + "' has no " + (fid || prop ? "feature matching the filter" : "feature"));
+    ctx.diags.error(key->loc, "GeoJSON '" + key->str + "' has no " +
+                                  (filter.fid || filter.prop ? "feature matching the filter"
+                                                             : "feature"));
     return false;
   }
   return ok;
 }
 
-}  // namespace
-
-bool read_footprint(const SNode& t, ValidateContext& ctx, Footprint& out) {
-  out.loc = t.loc;
+// Exactly one of polygon, wkt and geojson, and only the keys that go with it.
+bool one_source(const SNode& t, ValidateContext& ctx) {
   const SNode* poly = t.get("polygon");
-  const SNode* wkt = t.get("wkt");
   const SNode* gj = t.get("geojson");
-  const int sources = int(poly != nullptr) + int(wkt != nullptr) + int(gj != nullptr);
+  const int sources = int(poly != nullptr) + int(t.get("wkt") != nullptr) + int(gj != nullptr);
   if (sources != 1) {
-    ctx.diags.error(t.key_loc, sources == 0 ? "footprint needs one of 'polygon', 'wkt' or 'geojson'"
-                                            : "footprint has more than one of 'polygon', 'wkt' and 'geojson'; keep one");
+    ctx.diags.error(t.key_loc,
+                    sources == 0
+                        ? "footprint needs one of 'polygon', 'wkt' or 'geojson'"
+                        : "footprint has more than one of 'polygon', 'wkt' and 'geojson'; keep one");
     return false;
   }
   if (const SNode* h = t.get("holes"); h && !poly) {
@@ -318,10 +359,16 @@ bool read_footprint(const SNode& t, ValidateContext& ctx, Footprint& out) {
   }
   for (const char* k : {"feature_id", "property", "value"})
     if (const SNode* v = t.get(k); v && !gj) {
-      ctx.diags.error(v->key_loc, std::string("'") + k + "' filters GeoJSON features; it needs 'geojson'");
+      ctx.diags.error(v->key_loc,
+                      std::string("'") + k + "' filters GeoJSON features; it needs 'geojson'");
       return false;
     }
-  bool geographic = ctx.crs_geographic;
+  return true;
+}
+
+// The footprint's own crs key (out.crs, `geographic`), or the manifest's; false after an error.
+bool footprint_crs(const SNode& t, ValidateContext& ctx, Footprint& out, bool& geographic) {
+  geographic = ctx.crs_geographic;
   if (const SNode* c = t.get("crs"); c && c->is_string()) {
     const CrsInfo info = describe_crs(c->str);
     if (!info.ok) {
@@ -330,56 +377,77 @@ bool read_footprint(const SNode& t, ValidateContext& ctx, Footprint& out) {
     }
     out.crs = c->str;
     geographic = info.geographic;
-  } else if (!ctx.crs_valid && !ctx.crs_given && !gj) {
-    ctx.diags.error(t.key_loc, "footprint coordinates have no CRS: set 'crs' at the top of the manifest or in the footprint");
+  } else if (!ctx.crs_valid && !ctx.crs_given && !t.get("geojson")) {
+    ctx.diags.error(t.key_loc,
+                    "footprint coordinates have no CRS: set 'crs' at the top of the manifest or "
+                    "in the footprint");
     return false;
   }
-  if (poly) {
-    out.origin = "polygon";
-    std::vector<RawRing> rings(1);
-    if (!ring_from_points(*poly, "polygon", rings[0])) return false;
-    if (const SNode* h = t.get("holes"))
-      for (size_t i = 0; i < h->items.size(); ++i) {
-        rings.emplace_back();
-        if (!ring_from_points(h->items[i], "hole " + std::to_string(i + 1), rings.back())) return false;
-      }
+  return true;
+}
+
+bool polygon_footprint(const SNode& t, const SNode& poly, ValidateContext& ctx, bool geographic,
+                       Footprint& out) {
+  out.origin = "polygon";
+  std::vector<RawRing> rings(1);
+  if (!ring_from_points(poly, "polygon", rings[0])) return false;
+  if (const SNode* h = t.get("holes"))
+    for (size_t i = 0; i < h->items.size(); ++i) {
+      rings.emplace_back();
+      if (!ring_from_points(h->items[i], "hole " + std::to_string(i + 1), rings.back()))
+        return false;
+    }
+  Polygon p;
+  if (!make_polygon(rings, ctx, geographic, false, p)) return false;
+  out.polygons.push_back(std::move(p));
+  return true;
+}
+
+bool wkt_footprint(const SNode& wkt, ValidateContext& ctx, bool geographic, Footprint& out) {
+  out.origin = "wkt";
+  std::vector<WktPolygon> polys;
+  std::string err;
+  size_t at = 0;
+  if (!parse_wkt(wkt.str, polys, err, at)) {
+    ctx.diags.error(StringLocs(wkt).at(at), "WKT: " + err);
+    return false;
+  }
+  bool ok = true;
+  const StringLocs locs(wkt);
+  for (size_t pi = 0; pi < polys.size(); ++pi) {
+    std::vector<RawRing> rings;
+    for (size_t ri = 0; ri < polys[pi].rings.size(); ++ri) {
+      RawRing r;
+      r.points = polys[pi].rings[ri].points;
+      for (size_t off : polys[pi].rings[ri].offsets) r.locs.push_back(locs.at(off));
+      r.where = r.locs.empty() ? wkt.loc : r.locs[0];
+      r.must_close = true;
+      r.label = std::string("WKT ") +
+                (polys.size() > 1 ? "polygon " + std::to_string(pi + 1) + " " : "") +
+                (ri == 0 ? "outer ring" : "ring " + std::to_string(ri + 1));
+      rings.push_back(std::move(r));
+    }
     Polygon p;
-    if (!make_polygon(rings, ctx, geographic, false, p)) return false;
-    out.polygons.push_back(std::move(p));
-    return true;
+    if (make_polygon(rings, ctx, geographic, true, p))
+      out.polygons.push_back(std::move(p));
+    else
+      ok = false;
   }
-  if (wkt) {
-    out.origin = "wkt";
-    std::vector<WktPolygon> polys;
-    std::string err;
-    size_t at = 0;
-    if (!parse_wkt(wkt->str, polys, err, at)) {
-      ctx.diags.error(StringLocs(*wkt).at(at), "WKT: " + err);
-      return false;
-    }
-    bool ok = true;
-    const StringLocs locs(*wkt);
-    for (size_t pi = 0; pi < polys.size(); ++pi) {
-      std::vector<RawRing> rings;
-      for (size_t ri = 0; ri < polys[pi].rings.size(); ++ri) {
-        RawRing r;
-        r.points = polys[pi].rings[ri].points;
-        for (size_t off : polys[pi].rings[ri].offsets) r.locs.push_back(locs.at(off));
-        r.where = r.locs.empty() ? wkt->loc : r.locs[0];
-        r.must_close = true;
-        r.label = std::string("WKT ") + (polys.size() > 1 ? "polygon " + std::to_string(pi + 1) + " " : "") +
-                  (ri == 0 ? "outer ring" : "ring " + std::to_string(ri + 1));
-        rings.push_back(std::move(r));
-      }
-      Polygon p;
-      if (make_polygon(rings, ctx, geographic, true, p)) out.polygons.push_back(std::move(p));
-      else ok = false;
-    }
-    return ok;
-  }
+  return ok;
+}
+
+}  // namespace
+
+bool read_footprint(const SNode& t, ValidateContext& ctx, Footprint& out) {
+  out.loc = t.loc;
+  if (!one_source(t, ctx)) return false;
+  bool geographic = false;
+  if (!footprint_crs(t, ctx, out, geographic)) return false;
+  if (const SNode* poly = t.get("polygon")) return polygon_footprint(t, *poly, ctx, geographic, out);
+  if (const SNode* wkt = t.get("wkt")) return wkt_footprint(*wkt, ctx, geographic, out);
   auto file = ctx.path(t, "geojson", "GeoJSON file", InputKind::kGeoJson);
   if (!file) return false;
-  out.origin = "geojson:" + gj->str;
+  out.origin = "geojson:" + t.get("geojson")->str;
   return read_geojson(t, *file, ctx, out, geographic);
 }
 
