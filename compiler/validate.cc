@@ -131,14 +131,56 @@ struct Checker {
     }
   }
 
+  void text(const SNode& v, const std::string& what) {
+    if (!v.is_string())
+      diags.error(v.loc, what + " must be a string, not " + v.type_name());
+    else if (v.str.find('\0') != std::string::npos)
+      diags.error(v.loc, what + " must not contain a NUL character");
+    else if (!valid_utf8(v.str))
+      diags.error(v.loc, what + " must be UTF-8 text (it holds bytes that are not)");
+  }
+
+  void position(const SNode& v, const KeyDecl& k, const std::string& what) {
+    if (!v.is_array() || v.items.size() != 3) {
+      diags.error(v.loc, what + " must be [x, y, z] (z a number or \"terrain\")");
+      return;
+    }
+    finite_number(v.items[0], what + " x");
+    finite_number(v.items[1], what + " y");
+    if (v.items[2].is_string()) {
+      if (v.items[2].str != "terrain")
+        diags.error(v.items[2].loc,
+                    what + " z must be a number or \"terrain\", not '" + v.items[2].str + "'");
+    } else if (finite_number(v.items[2], what + " z")) {
+      range(v.items[2], k, what + " z");
+    }
+  }
+
+  void scale(const SNode& v, const KeyDecl& k, const std::string& what) {
+    if (v.is_number()) {
+      if (finite_number(v, what)) range(v, k, what);
+    } else if (v.is_array() && v.items.size() == 3) {
+      for (const SNode& c : v.items)
+        if (finite_number(c, what + " factors")) range(c, k, what + " factors");
+    } else {
+      diags.error(v.loc, what + " must be a number or [sx, sy, sz]");
+    }
+  }
+
+  void id(const SNode& v, const std::string& what) {
+    if (!v.is_string() && v.type != SNode::Type::kInteger)
+      diags.error(v.loc, what + " must be a string or an integer, not " + v.type_name());
+    else if (v.is_string() && !printable(v.str))
+      diags.error(v.loc, what + " must be printable text, without control characters (found " +
+                             first_control(v.str) + ")");
+  }
+
   void value(const SNode& v, const KeyDecl& k, const std::string& where) {
     const std::string what = "'" + k.name + "'";
     switch (k.type) {
       case KeyType::kString:
       case KeyType::kPath:
-        if (!v.is_string()) diags.error(v.loc, what + " must be a string, not " + v.type_name());
-        else if (v.str.find('\0') != std::string::npos) diags.error(v.loc, what + " must not contain a NUL character");
-        else if (!valid_utf8(v.str)) diags.error(v.loc, what + " must be UTF-8 text (it holds bytes that are not)");
+        text(v, what);
         break;
       case KeyType::kChoice:
         choice(v, k, what);
@@ -160,28 +202,10 @@ struct Checker {
         else if (finite_number(v, what)) range(v, k, what);
         break;
       case KeyType::kPosition:
-        if (!v.is_array() || v.items.size() != 3) {
-          diags.error(v.loc, what + " must be [x, y, z] (z a number or \"terrain\")");
-          break;
-        }
-        finite_number(v.items[0], what + " x");
-        finite_number(v.items[1], what + " y");
-        if (v.items[2].is_string()) {
-          if (v.items[2].str != "terrain")
-            diags.error(v.items[2].loc, what + " z must be a number or \"terrain\", not '" + v.items[2].str + "'");
-        } else if (finite_number(v.items[2], what + " z")) {
-          range(v.items[2], k, what + " z");
-        }
+        position(v, k, what);
         break;
       case KeyType::kScale:
-        if (v.is_number()) {
-          if (finite_number(v, what)) range(v, k, what);
-        } else if (v.is_array() && v.items.size() == 3) {
-          for (const SNode& c : v.items)
-            if (finite_number(c, what + " factors")) range(c, k, what + " factors");
-        } else {
-          diags.error(v.loc, what + " must be a number or [sx, sy, sz]");
-        }
+        scale(v, k, what);
         break;
       case KeyType::kPoints:
         points(v, what);
@@ -200,10 +224,7 @@ struct Checker {
         else if (v.type != SNode::Type::kBool) diags.error(v.loc, what + " must be true, false or a table, not " + v.type_name());
         break;
       case KeyType::kId:
-        if (!v.is_string() && v.type != SNode::Type::kInteger)
-          diags.error(v.loc, what + " must be a string or an integer, not " + v.type_name());
-        else if (v.is_string() && !printable(v.str))
-          diags.error(v.loc, what + " must be printable text, without control characters (found " + first_control(v.str) + ")");
+        id(v, what);
         break;
       case KeyType::kEdits:
         break;  // checked edit by edit
