@@ -37,20 +37,51 @@ void ring_schema(JsonWriter& j) {
 
 void table_schema(JsonWriter& j, const TableDecl& d, const std::string& const_kind = "");
 
+// [x, y, z], z a number or "terrain".
+void position_schema(JsonWriter& j, const KeyDecl& k) {
+  j.key("type").value("array").key("items").begin_array();
+  j.begin_object().key("type").value("number").end_object();
+  j.begin_object().key("type").value("number").end_object();
+  j.begin_object().key("oneOf").begin_array();
+  j.begin_object().key("type").value("number");
+  number_bounds(j, k);
+  j.end_object();
+  j.begin_object().key("const").value("terrain").end_object();
+  j.end_array().end_object();
+  j.end_array().key("minItems").value(3).key("maxItems").value(3);
+}
+
+// A number, or [sx, sy, sz].
+void scale_schema(JsonWriter& j, const KeyDecl& k) {
+  j.key("oneOf").begin_array();
+  j.begin_object().key("type").value("number");
+  number_bounds(j, k);
+  j.end_object();
+  j.begin_object().key("type").value("array").key("items").begin_object().key("type").value("number");
+  number_bounds(j, k);
+  j.end_object().key("minItems").value(3).key("maxItems").value(3).end_object();
+  j.end_array();
+}
+
+// The key's default, as a JSON Schema annotation.
+void default_of(JsonWriter& j, const KeyDefault& d) {
+  switch (d.type) {
+    case KeyDefault::Type::kNone: break;
+    case KeyDefault::Type::kNumber:
+      if (d.number == std::floor(d.number) && std::fabs(d.number) < 1e15)
+        j.key("default").value(static_cast<long long>(d.number));
+      else
+        j.key("default").value(d.number, 4);
+      break;
+    case KeyDefault::Type::kWord: j.key("default").value(d.word); break;
+    case KeyDefault::Type::kBool: j.key("default").value(d.boolean); break;
+  }
+}
+
 void key_schema(JsonWriter& j, const KeyDecl& k, const std::string& const_kind) {
   j.begin_object();
   j.key("description").value(k.doc);
-  switch (k.def.type) {
-    case KeyDefault::Type::kNone: break;
-    case KeyDefault::Type::kNumber:
-      if (k.def.number == std::floor(k.def.number) && std::fabs(k.def.number) < 1e15)
-        j.key("default").value(static_cast<long long>(k.def.number));
-      else
-        j.key("default").value(k.def.number, 4);
-      break;
-    case KeyDefault::Type::kWord: j.key("default").value(k.def.word); break;
-    case KeyDefault::Type::kBool: j.key("default").value(k.def.boolean); break;
-  }
+  default_of(j, k.def);
   switch (k.type) {
     case KeyType::kString:
     case KeyType::kPath:
@@ -83,26 +114,10 @@ void key_schema(JsonWriter& j, const KeyDecl& k, const std::string& const_kind) 
       j.end_array();
       break;
     case KeyType::kPosition:
-      j.key("type").value("array").key("items").begin_array();
-      j.begin_object().key("type").value("number").end_object();
-      j.begin_object().key("type").value("number").end_object();
-      j.begin_object().key("oneOf").begin_array();
-      j.begin_object().key("type").value("number");
-      number_bounds(j, k);
-      j.end_object();
-      j.begin_object().key("const").value("terrain").end_object();
-      j.end_array().end_object();
-      j.end_array().key("minItems").value(3).key("maxItems").value(3);
+      position_schema(j, k);
       break;
     case KeyType::kScale:
-      j.key("oneOf").begin_array();
-      j.begin_object().key("type").value("number");
-      number_bounds(j, k);
-      j.end_object();
-      j.begin_object().key("type").value("array").key("items").begin_object().key("type").value("number");
-      number_bounds(j, k);
-      j.end_object().key("minItems").value(3).key("maxItems").value(3).end_object();
-      j.end_array();
+      scale_schema(j, k);
       break;
     case KeyType::kPoints:
       j.key("type").value("array").key("items");
