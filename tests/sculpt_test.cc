@@ -351,5 +351,26 @@ TEST(SculptReal, IgnLidarRoundTripAndSculpt) {
   EXPECT_TRUE(rep->problems.empty()) << rep->problems[0].file << " " << rep->problems[0].message;
 }
 
+// A tile group left without geometry is not a patched tile: the plan, not the build, says the
+// extract lost it (resolving and building assign geometry to tiles by one rule).
+TEST_F(Sculpt, AGroupWithoutGeometryIsMissingAtPlanTime) {
+  const auto origin = do_extract(*dir_ / "e.osgt");
+  osg::ref_ptr<osg::Node> n = osgDB::readRefNodeFile((*dir_ / "e.osgt").string());
+  struct Strip : osg::NodeVisitor {
+    Strip() : osg::NodeVisitor(TRAVERSE_ALL_CHILDREN) {}
+    void apply(osg::Geode& g) override {
+      if (!done) g.removeDrawables(0, g.getNumDrawables()), done = true;
+    }
+    bool done = false;
+  } strip;
+  n->accept(strip);
+  ASSERT_TRUE(strip.done);
+  ASSERT_TRUE(osgDB::writeNodeFile(*n, (*dir_ / "e2.osgt").string()));
+  Diagnostics d;
+  EXPECT_FALSE(plan("e2.osgt", origin, d));
+  EXPECT_NE(d.render().find("of the extract is missing from e2.osgt"), std::string::npos)
+      << d.render();
+}
+
 }  // namespace
 }  // namespace r3dm

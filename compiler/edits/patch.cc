@@ -8,6 +8,7 @@
 
 #include "compiler/edits/edit_kind.h"
 #include "compiler/resolver.h"
+#include "runtime/exec/patch_input.h"
 #include "runtime/fsutil.h"
 
 namespace r3dm {
@@ -62,30 +63,30 @@ struct Names : osg::NodeVisitor {
   std::vector<std::string> descriptions;
 };
 
-// The finest tiles the extract's groups name, each checked against the dataset and against the
-// extract's own list. Empty after an error.
+// The finest tiles the extract's geometry belongs to (the build's own rule, patch_input.h),
+// checked against the extract's own list. Every group name is checked too: one named after a
+// tile of another level, or after a tile the dataset does not have, is an error. Empty after an
+// error.
 std::set<TileKey> patched_tiles(Resolver& r, const Edit& ed, const PatchEdit& pa, const Names& v,
-                                const std::set<std::string>& listed) {
+                                osg::Node& patch, const std::set<std::string>& listed) {
   const TileGrid& g = r.ds.info.grid;
   const std::string who = "patch '" + ed.id + "': ";
-  std::set<TileKey> leaves;
   bool ok = true;
   for (const std::string& n : v.names) {
-    auto k = TileKey::find_in(n, g.leaf_level);
-    if (!k) {
-      if (auto other = TileKey::parse(n); other && n.rfind("map_", 0) == 0) {
-        r.diags.error(ed.loc, who + "group '" + n + "' is not a finest-level tile (level " +
-                                  std::to_string(g.leaf_level) + ")");
-        ok = false;
-      }
-    } else if (!r.view.exists(*k)) {
+    const auto k = TileKey::find_in(n, g.leaf_level);
+    if (!k && TileKey::parse(n) && n.rfind("map_", 0) == 0) {
+      r.diags.error(ed.loc, who + "group '" + n + "' is not a finest-level tile (level " +
+                                std::to_string(g.leaf_level) + ")");
+      ok = false;
+    } else if (k && !r.view.exists(*k)) {
       r.diags.error(ed.loc, who + "group '" + n + "' names " + k->name() +
                                 ", a tile the dataset does not have");
       ok = false;
-    } else {
-      leaves.insert(*k);
     }
   }
+  std::set<TileKey> leaves;
+  for (const TileKey& k : exec::patch_tiles(patch, g.leaf_level))
+    if (r.view.exists(k)) leaves.insert(k);
   for (const std::string& t : listed)
     if (auto k = TileKey::parse(t); k && !leaves.count(*k)) {
       r.diags.error(ed.loc, who + "group '" + t + "' of the extract is missing from " +
@@ -179,7 +180,7 @@ bool resolve_edit(Resolver& r, const Edit& ed, const PatchEdit& pa, std::vector<
                               "[x, y, z] as extract printed it");
     return false;
   }
-  const std::set<TileKey> leaves = patched_tiles(r, ed, pa, v, listed);
+  const std::set<TileKey> leaves = patched_tiles(r, ed, pa, v, **node, listed);
   if (leaves.empty()) return false;
   PlanEdit e;
   e.id = ed.id;
