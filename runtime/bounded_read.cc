@@ -6,6 +6,7 @@
 
 #include <cerrno>
 #include <cstring>
+#include <new>
 
 namespace r3dm {
 
@@ -30,7 +31,12 @@ Result<std::string> read_file_bounded(const std::filesystem::path& file, uint64_
     status = Status::input_error(file.string() + ": larger than " + std::to_string(max_bytes) +
                                  " bytes");
   } else {
-    out.resize(size_t(st.st_size));
+    try {
+      out.resize(size_t(st.st_size));
+    } catch (const std::bad_alloc&) {
+      ::close(fd);
+      return Status::error(file.string() + ": out of memory while reading it");
+    }
     size_t done = 0;
     while (done < out.size()) {
       const ssize_t n = ::read(fd, out.data() + done, out.size() - done);

@@ -1,6 +1,8 @@
 #pragma once
 // Reading a file r3dm-edit did not write: it must be a regular file after following symlinks (a
 // FIFO would block, a device never ends, a directory is not a file) and no larger than a limit.
+// The one reader of untrusted files; input_file.h adds the per-kind limits and messages of
+// manifest inputs.
 #include <cstdint>
 #include <filesystem>
 #include <string>

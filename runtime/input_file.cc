@@ -1,5 +1,7 @@
 #include "runtime/input_file.h"
 
+#include "runtime/bounded_read.h"
+
 #include <fcntl.h>
 #include <sys/stat.h>
 #include <unistd.h>
@@ -96,42 +98,9 @@ Status check_input_file(const std::string& path, InputKind kind) {
 
 Result<std::string> read_input_file(const std::string& path, InputKind kind) {
   if (Status s = check_input_file(path, kind); !s.ok()) return s;
-  // O_NONBLOCK: should the file have been swapped for a FIFO since the check, open must not
-  // wait for a writer; fstat then refuses it.
-  const int fd = ::open(path.c_str(), O_RDONLY | O_NONBLOCK | O_CLOEXEC);
-  if (fd < 0) return Status::error(path + ": cannot read (" + std::strerror(errno) + ")");
-  struct stat st {};
-  if (::fstat(fd, &st) != 0 || !S_ISREG(st.st_mode)) {
-    ::close(fd);
-    return Status::error(path + ": is not a regular file");
-  }
-  const uint64_t limit = input_limit(kind);
-  std::string out;
-  try {
-    out.reserve(size_t(st.st_size));
-    char buf[1 << 16];
-    for (;;) {
-      const ssize_t n = ::read(fd, buf, sizeof buf);
-      if (n < 0) {
-        if (errno == EINTR) continue;
-        const std::string err = std::strerror(errno);
-        ::close(fd);
-        return Status::error(path + ": cannot read (" + err + ")");
-      }
-      if (n == 0) break;
-      out.append(buf, size_t(n));
-      if (out.size() > limit) {
-        ::close(fd);
-        return Status::error(path + ": grew past the " + mib_text(limit) + " limit for " +
-                             kind_name(kind) + " while being read");
-      }
-    }
-  } catch (const std::bad_alloc&) {
-    ::close(fd);
-    return Status::error(path + ": out of memory while reading it");
-  }
-  ::close(fd);
-  return out;
+  // The read itself re-checks what it opened (a file swapped for a FIFO since the check is
+  // refused, not waited on) and reads no more than the limit.
+  return read_file_bounded(path, input_limit(kind));
 }
 
 fs::path real_path(const fs::path& path) {
