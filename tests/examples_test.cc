@@ -83,15 +83,8 @@ TEST(ExampleBuilds, EveryExamplePagesAtEveryLevel) {
     for (const auto& [path, bytes] : tiles) all += path + " " + sha256_hex(bytes) + "\n";
     digests += name + " " + sha256_hex(all) + "\n";
   }
-  const fs::path golden = fs::path(R3DM_SOURCE_DIR) / "tests/golden/example_outputs.txt";
-  if (std::getenv("R3DM_UPDATE_GOLDEN")) {
-    fs::create_directories(golden.parent_path());
-    std::ofstream(golden, std::ios::binary) << digests;
-  }
-  std::string recorded;
-  ASSERT_EQ(test::run("cat " + golden.string(), &recorded), 0)
-      << "missing " << golden << " (run with R3DM_UPDATE_GOLDEN=1)";
-  EXPECT_EQ(digests, recorded) << "example outputs changed";
+  test::expect_golden(fs::path(R3DM_SOURCE_DIR) / "tests/golden/example_outputs.txt", digests,
+                      "example outputs");
 }
 
 }  // namespace

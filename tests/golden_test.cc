@@ -8,24 +8,18 @@
 #include <sstream>
 
 #include "compiler/validate.h"
+#include "tests/test_util.h"
 
 namespace r3dm {
 namespace {
 
 namespace fs = std::filesystem;
 
-std::string slurp(const fs::path& p) {
-  std::ifstream f(p, std::ios::binary);
-  std::ostringstream s;
-  s << f.rdbuf();
-  return s.str();
-}
 
 TEST(GoldenDiagnostics, InvalidManifests) {
   const fs::path dir = fs::path(R3DM_SOURCE_DIR) / "tests/manifests/invalid";
   const fs::path old = fs::current_path();
   fs::current_path(dir);  // diagnostics print paths as given: keep them short and stable
-  const bool update = std::getenv("R3DM_UPDATE_GOLDEN") != nullptr;
   size_t cases = 0;
   std::vector<fs::path> files;
   for (const auto& e : fs::directory_iterator(dir)) {
@@ -40,12 +34,7 @@ TEST(GoldenDiagnostics, InvalidManifests) {
     const std::string got = d.render();
     EXPECT_FALSE(d.all().empty()) << f << " produced no diagnostic";
     const fs::path expected = f.string() + ".expected";
-    if (update) {
-      std::ofstream(expected, std::ios::binary) << got;
-    } else {
-      ASSERT_TRUE(fs::exists(expected)) << "missing " << expected << " (run with R3DM_UPDATE_GOLDEN=1)";
-      EXPECT_EQ(got, slurp(expected)) << "diagnostics of " << f << " changed";
-    }
+    test::expect_golden(expected, got, "diagnostics of " + f.string());
     ++cases;
   }
   fs::current_path(old);

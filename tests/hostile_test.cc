@@ -76,7 +76,6 @@ TEST(HostileCorpus, EveryCaseFailsCleanlyWithItsGoldenMessage) {
   SynthOptions o = test::small_options(tmp / "ds");
   ASSERT_TRUE(synth(o).ok());
   fs::create_directories(tmp / "out");
-  const bool update = std::getenv("R3DM_UPDATE_GOLDEN") != nullptr;
   std::vector<Case> cases;
   std::istringstream lines(slurp(src / "cases.txt"));
   for (std::string line; std::getline(lines, line);) {
@@ -129,12 +128,7 @@ TEST(HostileCorpus, EveryCaseFailsCleanlyWithItsGoldenMessage) {
     replace_all(msg, tmp.string(), "$TMP");
     const std::string got = "exit " + std::to_string(rc) + "\n" + msg + "\n";
     const fs::path golden = src / "expected" / (c.golden() + ".txt");
-    if (update) {
-      fs::create_directories(golden.parent_path());
-      std::ofstream(golden, std::ios::binary) << got;
-    } else {
-      EXPECT_EQ(got, slurp(golden)) << c.command << " " << c.manifest;
-    }
+    test::expect_golden(golden, got, c.command + " " + c.manifest);
     EXPECT_NE(rc, 124) << c.manifest << " hung";
     EXPECT_LT(rc, 4) << c.manifest << " crashed";
     if (c.command == "build" && rc != 0) {

@@ -5,7 +5,10 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <gtest/gtest.h>
+
 #include <cstdio>
+#include <cstdlib>
 #include <fstream>
 #include <sstream>
 
@@ -107,6 +110,19 @@ int run(const std::string& command, std::string* output) {
   const int st = pclose(p);
   if (output) *output = out;
   return WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+}
+
+void expect_golden(const fs::path& golden, const std::string& got, const std::string& what) {
+  if (std::getenv("R3DM_UPDATE_GOLDEN")) {
+    fs::create_directories(golden.parent_path());
+    std::ofstream(golden, std::ios::binary) << got;
+    return;
+  }
+  std::ifstream in(golden, std::ios::binary);
+  ASSERT_TRUE(in) << "missing " << golden << " (run with R3DM_UPDATE_GOLDEN=1)";
+  std::ostringstream recorded;
+  recorded << in.rdbuf();
+  EXPECT_EQ(got, recorded.str()) << what << " changed (" << golden << ")";
 }
 
 }  // namespace r3dm::test

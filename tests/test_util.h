@@ -16,6 +16,12 @@ namespace r3dm::test {
 // A fresh empty folder under the build's temp area, removed at exit of the test binary.
 std::filesystem::path temp_dir(const std::string& name);
 
+// Golden files (what a user reads: diagnostics, plans, diffs, output digests): `got` must equal
+// the file `golden`. With R3DM_UPDATE_GOLDEN=1 the file is written instead, for the change to be
+// reviewed as its diff. `what` names the case in the failure message.
+void expect_golden(const std::filesystem::path& golden, const std::string& got,
+                   const std::string& what);
+
 // Every regular file below `dir` by relative path, with its bytes.
 std::map<std::string, std::string> read_tree(const std::filesystem::path& dir);
 
