@@ -1,6 +1,7 @@
 #pragma once
-// The runtime's one error model: a Status (ok or a message with the file it concerns) and
-// Result<T> (a value or a Status). Runtime code never throws across its API and never exits.
+// The runtime's one error model: a Status (ok, or a failure: a message that names the file it
+// concerns, and whether the input is at fault or the environment) and Result<T> (a value or a
+// failed Status). Runtime code never throws across its API and never exits.
 #include <string>
 #include <utility>
 #include <variant>
