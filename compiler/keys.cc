@@ -5,17 +5,6 @@
 
 namespace r3dm {
 
-std::string KeyDefault::text() const {
-  char b[32];
-  switch (type) {
-    case Type::kNone: return "";
-    case Type::kNumber: std::snprintf(b, sizeof b, "%g", number); return b;
-    case Type::kWord: return "\"" + word + "\"";
-    case Type::kBool: return boolean ? "true" : "false";
-  }
-  return "";
-}
-
 const KeyDecl* TableDecl::find(std::string_view key) const {
   for (const KeyDecl& k : keys)
     if (k.name == key) return &k;

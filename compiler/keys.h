@@ -36,9 +36,10 @@ constexpr double kMaxHeight = 1e5;   // |height|, |z|, |dz|, |z_offset| in the m
 constexpr double kMaxBand = 1e4;     // blend, margin, simplification error
 constexpr double kMinScale = 1e-4, kMaxScale = 1e4;
 
-// A key's default: what lowering uses when the key is absent, and what the schemas and the
-// reference print. None for required keys and for defaults that depend on other keys (the doc
-// line says how). Lengths are in metres.
+// A key's default: what lowering uses when the key is absent, and what the JSON schema prints
+// as "default". None for required keys and for defaults that depend on other keys (the doc line
+// says how). Lowering does not scale a length default by the manifest's units, so length
+// defaults are 0 (a test checks).
 struct KeyDefault {
   enum class Type { kNone, kNumber, kWord, kBool } type = Type::kNone;
   double number = 0;
@@ -51,8 +52,6 @@ struct KeyDefault {
   KeyDefault(std::string w) : type(Type::kWord), word(std::move(w)) {}  // NOLINT: implicit
   KeyDefault(bool b) : type(Type::kBool), boolean(b) {}              // NOLINT: implicit
   bool given() const { return type != Type::kNone; }
-  // As TOML would write it: 0.5, "both", true.
-  std::string text() const;
 };
 
 struct KeyDecl {

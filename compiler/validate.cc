@@ -10,7 +10,6 @@
 
 #include "compiler/crs.h"
 #include "compiler/edits/edit_kind.h"
-#include "compiler/edits/model.h"
 #include "compiler/manifest_decl.h"
 #include "compiler/suggest.h"
 #include "compiler/toml_reader.h"
@@ -331,7 +330,7 @@ std::optional<Edit> one_edit(const SNode& t, size_t i, Checker& ck, ValidateCont
     return std::nullopt;
   }
   ck.table(t, kind->table, label + " (" + kind->name + ")");
-  e.enabled = ctx.boolean(t, "enabled", true);
+  e.enabled = ctx.boolean(t, "enabled", kind->table.key("enabled").def.boolean);
   e.note = ctx.string(t, "note", "");
   if (const SNode* o = t.get("order"); o && o->type == SNode::Type::kInteger) e.order = o->integer;
   kind->lower(t, ctx, e);

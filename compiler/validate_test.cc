@@ -41,6 +41,9 @@ void check_defaults(const TableDecl& t, const std::string& where) {
     if (k.def.type == KeyDefault::Type::kNumber) {
       EXPECT_GE(k.def.number, k.min) << name;
       EXPECT_LE(k.def.number, k.max) << name;
+      if (k.type == KeyType::kLength) {
+        EXPECT_EQ(k.def.number, 0.0) << name << ": lowering does not scale defaults by 'units'";
+      }
     }
     if (k.table) check_defaults(*k.table, name);
   }
@@ -51,13 +54,19 @@ TEST(Validate, EveryDefaultIsValidForItsKey) {
   for (const EditKind* kind : edit_kinds()) check_defaults(kind->table, kind->name);
 }
 
+template <class... Kind>
+std::vector<std::string> body_kinds(const std::variant<Kind...>*) {
+  return {Kind::kKind...};
+}
+
 TEST(Validate, KindsComeFromTheEditBodyTypes) {
   std::vector<std::string> names;
   for (const EditKind* k : edit_kinds()) names.push_back(k->name);
-  EXPECT_EQ(names, (std::vector<std::string>{"flatten", "offset", "model", "patch"}));
+  EXPECT_EQ(names, body_kinds(static_cast<const EditBody*>(nullptr)));
+  EXPECT_GE(names.size(), 4u);
   EXPECT_EQ(common_edit_keys()[1].choices, names) << "the 'kind' key's choices";
-  EXPECT_EQ(find_edit_kind("offset"), &OffsetEdit::decl());
-  EXPECT_EQ(find_edit_kind("smooth"), nullptr);
+  for (const EditKind* k : edit_kinds()) EXPECT_EQ(find_edit_kind(k->name), k);
+  EXPECT_EQ(find_edit_kind("no-such-kind"), nullptr);
 }
 
 TEST(Validate, AbsentKeysTakeTheirDeclaredDefaults) {
@@ -93,13 +102,14 @@ TEST(Validate, DefaultsTableIsInheritedAndAnEditsOwnKeyWins) {
 
 TEST(Validate, AnUnknownKindIsAnErrorNamingTheKinds) {
   Diagnostics d;
-  validate_text(std::string(kHead) + "[[edit]]\nid = \"a\"\nkind = \"smooth\"\n", d);
+  validate_text(std::string(kHead) + "[[edit]]\nid = \"a\"\nkind = \"no-such-kind\"\n", d);
   EXPECT_TRUE(d.has_errors());
-  EXPECT_NE(d.render().find("smooth"), std::string::npos) << d.render();
+  EXPECT_NE(d.render().find("no-such-kind"), std::string::npos) << d.render();
   Diagnostics d2;
   validate_text(std::string(kHead) + "[[edit]]\nid = \"a\"\n", d2);
-  EXPECT_NE(d2.render().find("(one of flatten, offset, model, patch)"), std::string::npos)
-      << d2.render();
+  std::string names;
+  for (const EditKind* k : edit_kinds()) names += (names.empty() ? "" : ", ") + k->name;
+  EXPECT_NE(d2.render().find("(one of " + names + ")"), std::string::npos) << d2.render();
 }
 
 TEST(Validate, ChoicesBecomeEnumsOnce) {

@@ -9,7 +9,6 @@
 #include <sstream>
 
 #include "compiler/edits/edit_kind.h"
-#include "compiler/edits/model.h"
 #include "compiler/footprint.h"
 #include "compiler/manifest_decl.h"
 

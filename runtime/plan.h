@@ -47,6 +47,11 @@ struct PlanEdit {
   }
 };
 
+// Whether the edit's coarser levels follow its finest level's change (ops::reads_finest).
+inline bool reads_finest(const PlanEdit& e) {
+  return std::visit([](const auto& op) { return ops::reads_finest(op); }, e.op);
+}
+
 // The operations on one transform (a tile) inside one file, in application order.
 struct PlanTile {
   TileKey key;

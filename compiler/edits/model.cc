@@ -88,10 +88,12 @@ void lower(const SNode& t, ValidateContext& ctx, Edit& e) {
   if (const SNode* c = t.get("clear_footprint")) lower_clear(*c, ctx, m);
   if (const SNode* l = t.get("min_level"); l && l->type == SNode::Type::kInteger)
     m.min_level = int(l->integer);
-  if (const SNode* s = t.get("simplify"); s && s->is_table()) {
-    m.simplify_ratio = ctx.number(*s, simplify_decl().key("ratio"));
-    m.simplify_error = ctx.length(*s, simplify_decl().key("error"));
-  }
+  // Without a simplify table, its keys' defaults (an empty table has none of them).
+  static const SNode kNone;
+  const SNode* s = t.get("simplify");
+  const SNode& simplify = s && s->is_table() ? *s : kNone;
+  m.simplify_ratio = ctx.number(simplify, simplify_decl().key("ratio"));
+  m.simplify_error = ctx.length(simplify, simplify_decl().key("error"));
   e.body = std::move(m);
 }
 

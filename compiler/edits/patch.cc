@@ -8,7 +8,7 @@
 
 #include "compiler/edits/edit_kind.h"
 #include "compiler/resolver.h"
-#include "runtime/exec/patch_input.h"
+#include "runtime/patch_groups.h"
 #include "runtime/fsutil.h"
 
 namespace r3dm {
@@ -85,7 +85,7 @@ std::set<TileKey> patched_tiles(Resolver& r, const Edit& ed, const PatchEdit& pa
     }
   }
   std::set<TileKey> leaves;
-  for (const TileKey& k : exec::patch_tiles(patch, g.leaf_level))
+  for (const TileKey& k : patch_tiles(patch, g.leaf_level))
     if (r.view.exists(k)) leaves.insert(k);
   for (const std::string& t : listed)
     if (auto k = TileKey::parse(t); k && !leaves.count(*k)) {

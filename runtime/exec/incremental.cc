@@ -16,8 +16,8 @@ bool reusable(const Executor& x, const PlanFile& f, const FileInputs& in) {
          sha256_file(*desc) == rec->second.descriptor_out;
 }
 
-bool reads_finest(const PlanEdit& e) {
-  return std::visit([](const auto& op) { return ops::reads_finest(op); }, e.op);
+bool checked_together(const PlanEdit& e) {
+  return std::visit([](const auto& op) { return ops::leaves_checked_together(op); }, e.op);
 }
 
 }  // namespace
@@ -32,21 +32,21 @@ void decide_reuse(Executor& x, const std::map<std::string, FileInputs>& inputs) 
   const int leaf = x.plan.info.grid.leaf_level;
   std::set<TileKey> need;
   std::set<size_t> finest_edits;
-  bool any_patch = false;
+  bool together = false;
   for (const PlanFile& f : x.plan.files) {
     if (x.kept.count(f.path) || x.elsewhere.count(f.path)) continue;
     for (const PlanTile& t : f.tiles) {
       if (t.key.level == leaf) need.insert(t.key);
       for (size_t e : t.edits) {
         if (reads_finest(x.plan.edits[e])) finest_edits.insert(e);
-        any_patch = any_patch || x.plan.edits[e].as<PatchOp>();
+        together = together || checked_together(x.plan.edits[e]);
       }
     }
   }
-  // Patch borders are checked against patched neighbours: all patches' tiles, then.
-  if (any_patch)
+  // Tiles checked against each other (patch borders): all of them, then.
+  if (together)
     for (size_t e = 0; e < x.plan.edits.size(); ++e)
-      if (x.plan.edits[e].as<PatchOp>()) finest_edits.insert(e);
+      if (checked_together(x.plan.edits[e])) finest_edits.insert(e);
   for (size_t e : finest_edits)
     for (const TileKey& k : x.plan.edits[e].tiles_per_level.back()) need.insert(k);
   x.needed_leaves = std::move(need);

@@ -43,9 +43,6 @@ struct Hasher {
     return propagation_hash[e] = h.hex();
   }
 
-  static bool reads_finest(const PlanEdit& e) {
-    return std::visit([](const auto& op) { return ops::reads_finest(op); }, e.op);
-  }
 };
 
 }  // namespace
@@ -74,7 +71,7 @@ std::map<std::string, FileInputs> file_inputs(const Plan& plan, const fs::path& 
       for (size_t e : t.edits)
         if (seen.insert(e).second) {
           in.ops.push_back({plan.edits[e].id, h.edit_hashes[e]});
-          if (Hasher::reads_finest(plan.edits[e]))
+          if (reads_finest(plan.edits[e]))
             in.propagation.push_back({plan.edits[e].id, h.propagation(e)});
         }
     if (f->key.level + 1 < leaf)

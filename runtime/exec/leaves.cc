@@ -28,8 +28,7 @@ Status Executor::leaves_phase() {
       files[path] = *n;
     }
   for (size_t i = 0; i < plan.edits.size(); ++i)
-    if (std::visit([](const auto& op) { return ops::reads_finest(op); }, plan.edits[i].op))
-      deltas[i] = std::make_unique<DeltaField>();
+    if (reads_finest(plan.edits[i])) deltas[i] = std::make_unique<DeltaField>();
   // Sequential over tiles in key order: deterministic, and leaves are cheap next to I/O.
   for (const auto& [k, edits] : leaf_edits) {
     auto ts = find_transforms(files[leaf_file[k]].get());

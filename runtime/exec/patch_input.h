@@ -3,26 +3,15 @@
 // tile, and the geometry that is no longer terrain (a modelled building) split off as model pieces.
 #include <array>
 #include <map>
-#include <optional>
-#include <osg/Geometry>
-#include <osg/Node>
-#include <set>
 #include <vector>
 
 #include "runtime/kernels/boundary_insert.h"
 #include "runtime/model_pieces.h"
+#include "runtime/patch_groups.h"
 #include "runtime/plan.h"
 #include "runtime/result.h"
 
 namespace r3dm::exec {
-
-// The finest tile a Geometry of a patch belongs to: the one named by the Geometry itself, its
-// Geode, or the nearest enclosing node (`path` ends at the Geode). The one rule that resolving
-// (which tiles a patch replaces) and building (which mesh each Geometry joins) both use.
-std::optional<TileKey> patch_group_tile(const osg::Geometry& geom, const osg::NodePath& path,
-                                        int leaf);
-// Every finest tile that some Geometry with vertices belongs to, by that rule.
-std::set<TileKey> patch_tiles(osg::Node& patch, int leaf);
 
 // Every Geometry goes to the tile named by itself, its Geode or the nearest enclosing node (extra
 // groups, several Geodes, split Geometries are all fine); positions get the extract's origin back

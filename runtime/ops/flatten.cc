@@ -45,6 +45,7 @@ std::optional<double> target_height(const FlattenOp& op, double x, double y) {
 }
 std::optional<std::array<double, 2>> stands_at(const FlattenOp&) { return std::nullopt; }
 bool reads_finest(const FlattenOp& op) { return op.propagate != Propagation::kDirect; }
+bool leaves_checked_together(const FlattenOp&) { return false; }
 
 Status prepare(exec::Executor& x, size_t i, const FlattenOp& op) {
   HeightOp h;

@@ -39,6 +39,7 @@ std::optional<std::array<double, 2>> stands_at(const ModelOp& op) {
   return std::array<double, 2>{op.position[0], op.position[1]};
 }
 bool reads_finest(const ModelOp&) { return false; }
+bool leaves_checked_together(const ModelOp&) { return false; }
 
 // Placed once, then one simplified copy per coarser level down to min_level.
 Status prepare(exec::Executor& x, size_t i, const ModelOp& op) {

@@ -27,6 +27,7 @@ double reach(const OffsetOp& op) { return op.blend; }
 std::optional<double> target_height(const OffsetOp&, double, double) { return std::nullopt; }
 std::optional<std::array<double, 2>> stands_at(const OffsetOp&) { return std::nullopt; }
 bool reads_finest(const OffsetOp& op) { return op.propagate != Propagation::kDirect; }
+bool leaves_checked_together(const OffsetOp&) { return false; }
 
 Status prepare(exec::Executor& x, size_t i, const OffsetOp& op) {
   HeightOp h;

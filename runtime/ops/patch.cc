@@ -35,6 +35,7 @@ double reach(const PatchOp&) { return 0; }
 std::optional<double> target_height(const PatchOp&, double, double) { return std::nullopt; }
 std::optional<std::array<double, 2>> stands_at(const PatchOp&) { return std::nullopt; }
 bool reads_finest(const PatchOp&) { return true; }
+bool leaves_checked_together(const PatchOp&) { return true; }
 
 namespace {
 
@@ -64,7 +65,13 @@ std::vector<ModelPiece> new_pieces(exec::Executor& x, size_t i) {
 // squares are the region coarser levels follow the finest change in.
 Status prepare(exec::Executor& x, size_t i, const PatchOp& op) {
   const Plan& plan = x.plan;
-  x.heights.emplace(i, HeightEdit{make_height_edit(plan.edits[i], HeightOp{}, 0.0).op, {}, {}});
+  // Only the operator's footprint test is used (edit_coarse): the patched squares, no band.
+  HeightEdit region;
+  for (const PlanPolygon& p : plan.edits[i].polygons) {
+    region.op.outers.push_back(p.outer);
+    region.op.holes.push_back(p.holes);
+  }
+  x.heights.emplace(i, std::move(region));
   if (Status s = exec::load_patch(plan, i, op, x.patches[i]); !s.ok()) return s;
   std::vector<ModelPiece> fresh = new_pieces(x, i);
   if (fresh.empty()) return {};
