@@ -1,6 +1,12 @@
 #pragma once
 // The subcommands. Each parses its own options and calls into the core library; no logic here.
+#include <optional>
 #include <string>
+
+namespace r3dm {
+struct Manifest;
+struct Plan;
+}  // namespace r3dm
 
 namespace r3dm::cli {
 
@@ -18,6 +24,18 @@ int snapshot(int argc, char** argv);
 int select(int argc, char** argv);
 int extract(int argc, char** argv);
 int view(int argc, char** argv);
+int diff(int argc, char** argv);
+
+// The dataset a manifest is planned against: `given` (--dataset), else its 'dataset' key.
+std::string dataset_for(const Manifest& m, const std::string& given);
+
+// plan --out: resolves and writes the reviewed plan (every input's content hash) to `out`.
+int write_reviewed_plan(const std::string& file, const std::string& dataset, bool outside,
+                        const std::string& out);
+// build --plan: -1 with `plan` set when the manifest (`file`, default the plan's) resolves now
+// from exactly the reviewed inputs; else prints what changed and returns the exit status.
+int load_reviewed_plan(const std::string& plan_file, std::string file, std::string dataset,
+                       bool outside, std::optional<Plan>& plan);
 
 // Opens `dir` as a dataset; -1 when it is one, else prints why and returns kRuntime: a missing
 // or wrong dataset is the same exit status from every command.

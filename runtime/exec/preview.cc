@@ -1,0 +1,144 @@
+#include "runtime/exec/preview.h"
+
+#include <cmath>
+
+#include "runtime/exec/executor_state.h"
+#include "runtime/exec/prepare.h"
+#include "runtime/kernels/tin_locator.h"
+#include "runtime/output_dir.h"
+
+namespace r3dm::exec {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+// A finest tile as the source has it (no edit of the plan reaches it).
+Result<WorldMesh> source_leaf(const Executor& x, const TileKey& k) {
+  const std::string path = x.plan.info.file_path(x.plan.info.file_key(k));
+  auto node = x.read_source_node(path);
+  if (!node.ok()) return node.status();
+  auto ts = find_transforms(node->get());
+  auto it = ts.find(k.name());
+  if (it == ts.end()) return Status::input_error(path + ": transform " + k.name() + " not found");
+  auto mesh = read_tile_mesh(*it->second);
+  if (!mesh.ok()) return Status::input_error(path + ": " + mesh.status().message());
+  return load_work(*mesh).mesh;
+}
+
+}  // namespace
+
+Result<std::map<TileKey, WorldMesh>> preview_leaves(const Plan& plan,
+                                                    const std::set<TileKey>& leaves) {
+  std::error_code ec;
+  const fs::path src = fs::canonical(plan.dataset, ec);
+  if (ec)
+    return Status::input_error(plan.dataset + ": cannot open the source dataset: " + ec.message());
+  OutputDirOptions lock_options;
+  lock_options.protect = {src};
+  auto lock = ReadLock::acquire(src, lock_options);  // no build replaces it while it is read
+  if (!lock.ok()) return lock.status();
+  const BuildOptions options;  // one thread: the leaf phase is sequential anyway
+  Executor x(plan, options, src, fs::path());
+  if (Status s = x.check_source_files(); !s.ok()) return s;
+  if (Status s = prepare_edits(x); !s.ok()) return s;
+  x.needed_leaves = leaves;
+  if (Status s = x.leaves_phase(); !s.ok()) return s;
+  std::map<TileKey, WorldMesh> out;
+  for (const TileKey& k : leaves) {
+    if (auto it = x.leaves.find(k); it != x.leaves.end()) {
+      out[k] = it->second.mesh;
+      continue;
+    }
+    if (!fs::exists(src / plan.info.file_path(plan.info.file_key(k)), ec)) continue;
+    auto m = source_leaf(x, k);
+    if (!m.ok()) return m.status();
+    out[k] = std::move(*m);
+  }
+  return out;
+}
+
+std::set<TileKey> finest_tiles_of(const Plan* a, const Plan* b, const std::string& id) {
+  std::set<TileKey> out;
+  for (const Plan* p : {a, b}) {
+    if (!p) continue;
+    for (const PlanEdit* e : plan_edits_of(*p, id))
+      for (const auto& level : e->tiles_per_level)
+        for (const TileKey& k : level)
+          if (k.level == p->info.grid.leaf_level) out.insert(k);
+  }
+  return out;
+}
+
+double sample_step(const DatasetInfo& info) {
+  return info.grid.tile_size(info.grid.leaf_level) / std::max(1, info.grid_cells);
+}
+
+namespace {
+
+struct Surface {
+  std::vector<double> xyz;
+  std::vector<uint32_t> tri;
+  std::unique_ptr<TinLocator> locator;
+  explicit Surface(const WorldMesh& m) : tri(m.tri) {
+    for (size_t i = 0; i < m.size(); ++i) xyz.insert(xyz.end(), {m.x[i], m.y[i], m.z[i]});
+    locator = std::make_unique<TinLocator>(xyz, tri);
+  }
+};
+
+}  // namespace
+
+GroundEffect measure_ground(const std::map<TileKey, WorldMesh>& before,
+                            const std::map<TileKey, WorldMesh>& after, const TileGrid& grid,
+                            double step) {
+  GroundEffect g;
+  g.measured = true;
+  const double cell = step * step;
+  for (const auto& [k, old_mesh] : before) {
+    const auto it = after.find(k);
+    if (it == after.end()) continue;
+    ++g.tiles;
+    const Surface a(old_mesh), b(it->second);
+    const int n = std::max(1, int(std::lround(grid.tile_size(k.level) / step)));
+    for (int j = 0; j < n; ++j)
+      for (int i = 0; i < n; ++i) {
+        const double x = grid.min_x(k) + (i + 0.5) * step, y = grid.min_y(k) + (j + 0.5) * step;
+        const auto za = a.locator->height(x, y), zb = b.locator->height(x, y);
+        if (!za || !zb) continue;
+        const double dz = *zb - *za;
+        if (std::fabs(dz) <= 1e-3) continue;
+        g.area_changed += cell;
+        (dz < 0 ? g.cut : g.fill) += std::fabs(dz) * cell;
+        g.max_abs_dz = std::max(g.max_abs_dz, std::fabs(dz));
+      }
+  }
+  return g;
+}
+
+Result<std::map<std::string, EditEffect>> edit_effects(const Plan& old_plan, const Plan& new_plan,
+                                                       const std::vector<std::string>& ids,
+                                                       Preview* preview) {
+  std::map<std::string, EditEffect> out;
+  std::set<TileKey> all;
+  for (const std::string& id : ids) {
+    out[id] = compare_plans(&old_plan, &new_plan, id);
+    for (const TileKey& k : finest_tiles_of(&old_plan, &new_plan, id)) all.insert(k);
+  }
+  auto before = preview_leaves(old_plan, all);
+  if (!before.ok()) return before.status();
+  auto after = preview_leaves(new_plan, all);
+  if (!after.ok()) return after.status();
+  const double step = sample_step(new_plan.info);
+  for (const std::string& id : ids) {
+    std::map<TileKey, WorldMesh> b, a;
+    for (const TileKey& k : finest_tiles_of(&old_plan, &new_plan, id)) {
+      if (auto it = before->find(k); it != before->end()) b[k] = it->second;
+      if (auto it = after->find(k); it != after->end()) a[k] = it->second;
+    }
+    out[id].ground = measure_ground(b, a, new_plan.info.grid, step);
+  }
+  if (preview) *preview = {std::move(*before), std::move(*after)};
+  return out;
+}
+
+}  // namespace r3dm::exec

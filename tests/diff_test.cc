@@ -1,0 +1,222 @@
+// r3dm-edit diff at manifest level: statuses, keys, footprints, files, the three formats
+// (golden files in tests/golden/diff/, regenerate with R3DM_UPDATE_GOLDEN=1 and review), and
+// git REV:path inputs in a temporary repository.
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "compiler/diff/diff_report.h"
+#include "compiler/diff/git_input.h"
+#include "compiler/diff/manifest_diff.h"
+#include "tests/test_util.h"
+
+namespace r3dm {
+namespace {
+
+namespace fs = std::filesystem;
+const std::string kCli = R3DM_CLI;
+const fs::path kCases = fs::path(R3DM_SOURCE_DIR) / "tests/diff";
+
+std::string slurp(const fs::path& p) {
+  std::ifstream f(p, std::ios::binary);
+  std::ostringstream s;
+  s << f.rdbuf();
+  return s.str();
+}
+
+void spit(const fs::path& p, const std::string& text) {
+  fs::create_directories(p.parent_path());
+  std::ofstream(p, std::ios::binary) << text;
+}
+
+// The city case, read from tests/diff with short relative labels.
+ManifestDiff city_diff() {
+  const fs::path old = fs::current_path();
+  fs::current_path(kCases);
+  Diagnostics diags;
+  ManifestDiff d;
+  const bool ok = diff_manifests({"old/city.toml", "old/city.toml"},
+                                 {"new/city.toml", "new/city.toml"}, diags, d);
+  fs::current_path(old);
+  EXPECT_TRUE(ok) << diags.render();
+  return d;
+}
+
+const EditDiff* find(const ManifestDiff& d, const std::string& id) {
+  for (const EditDiff& e : d.edits)
+    if (e.id == id) return &e;
+  return nullptr;
+}
+
+std::string changes(const EditDiff& e) {
+  std::string s;
+  for (const KeyChange& c : e.changes) s += c.key + ":" + c.old_value + "->" + c.new_value + ";";
+  return s;
+}
+
+TEST(ManifestDiff, StatusesKeysFootprintsAndFiles) {
+  const ManifestDiff d = city_diff();
+  ASSERT_EQ(d.edits.size(), 6u);
+  // New application order first, then the removed edit.
+  const std::vector<std::string> ids = {"embankment", "runway",  "apron",
+                                        "pad",        "new-pad", "remove-hill"};
+  for (size_t i = 0; i < ids.size(); ++i) EXPECT_EQ(d.edits[i].id, ids[i]);
+  const EditDiff* runway = find(d, "runway");
+  EXPECT_EQ(runway->status, EditStatus::kChanged);
+  EXPECT_EQ(changes(*runway),
+            "blend:12.0->20.0;footprint.polygon:[4 points]->[5 points];mode:->\"cut\";");
+  ASSERT_EQ(runway->footprints.size(), 1u);
+  const FootprintChange& f = runway->footprints[0];
+  EXPECT_EQ(f.vertices_added, 1u);
+  EXPECT_EQ(f.vertices_removed, 0u);
+  EXPECT_NEAR(f.area_old, 600.0 * 45.0, 1e-6);
+  EXPECT_NEAR(f.area_new - f.area_old, 0.5 * 45.0 * 20.0, 1e-6);  // the triangle added east
+  EXPECT_NEAR(f.hausdorff, 20.0, 0.5);  // the new vertex lies 20 m east of the old edge
+  const EditDiff* apron = find(d, "apron");
+  EXPECT_EQ(apron->status, EditStatus::kChanged);
+  EXPECT_TRUE(apron->changes.empty()) << changes(*apron);
+  ASSERT_EQ(apron->files.size(), 1u);
+  EXPECT_EQ(apron->files[0].key, "footprint.geojson");
+  EXPECT_TRUE(apron->files[0].content_changed);
+  ASSERT_EQ(apron->footprints.size(), 1u);
+  EXPECT_GT(apron->footprints[0].area_new, apron->footprints[0].area_old);
+  EXPECT_GT(apron->footprints[0].hausdorff, 20.0);  // ~30 m east, in the manifest's CRS
+  EXPECT_EQ(find(d, "embankment")->status, EditStatus::kReordered);
+  EXPECT_EQ(find(d, "pad")->status, EditStatus::kUnchanged);  // 61.5 written as 6.15e1
+  EXPECT_EQ(find(d, "new-pad")->status, EditStatus::kAdded);
+  EXPECT_EQ(find(d, "remove-hill")->status, EditStatus::kRemoved);
+  ASSERT_EQ(d.manifest_changes.size(), 1u);  // defaults.blend 8.0 == 8: no change
+  EXPECT_EQ(d.manifest_changes[0].key, "description");
+  EXPECT_EQ(diff_total(d), "1 added, 2 changed, 1 removed, 1 reordered, 1 unchanged");
+}
+
+TEST(ManifestDiff, SyntaxAndCommentsAreNeverAChange) {
+  const fs::path edits = fs::path(R3DM_SOURCE_DIR) / "edits";
+  Diagnostics diags;
+  ManifestDiff d;
+  ASSERT_TRUE(diff_manifests({(edits / "airfield.toml").string(), "airfield.toml"},
+                             {(edits / "airfield.xml").string(), "airfield.xml"}, diags, d))
+      << diags.render();
+  EXPECT_TRUE(d.empty()) << diff_text(d);
+  EXPECT_EQ(d.edits.size(), 5u);
+  // A default changed reaches every edit that inherits it, and only those.
+  const fs::path dir = test::temp_dir("diff-defaults");
+  std::string text = slurp(edits / "airfield.toml");
+  spit(dir / "apron.geojson", slurp(edits / "apron.geojson"));
+  fs::create_directories(dir / "models");
+  for (const auto& e : fs::directory_iterator(edits / "models"))
+    fs::copy(e.path(), dir / "models" / e.path().filename());
+  spit(dir / "a.toml", "# a comment\n" + text);
+  const size_t at = text.find("blend = 8.0");
+  ASSERT_NE(at, std::string::npos);
+  spit(dir / "b.toml", text.replace(at, 11, "blend = 9.0"));
+  ASSERT_TRUE(
+      diff_manifests({(dir / "a.toml").string(), "a"}, {(dir / "b.toml").string(), "b"}, diags, d));
+  std::vector<std::string> changed;
+  for (const EditDiff& e : d.edits)
+    if (e.status == EditStatus::kChanged) changed.push_back(e.id + " " + changes(e));
+  EXPECT_EQ(changed,
+            (std::vector<std::string>{"apron blend:8.0->9.0;", "embankment blend:8.0->9.0;"}));
+}
+
+TEST(ManifestDiff, GoldenReports) {
+  const ManifestDiff d = city_diff();
+  const bool update = std::getenv("R3DM_UPDATE_GOLDEN") != nullptr;
+  ReportOptions images;
+  images.images = "pictures";
+  const std::pair<std::string, std::string> cases[] = {
+      {"city.txt", diff_text(d)},
+      {"city.md", diff_markdown(d, images)},
+      {"city.json", diff_json(d, images)},
+  };
+  for (const auto& [name, got] : cases) {
+    const fs::path expected = fs::path(R3DM_SOURCE_DIR) / "tests/golden/diff" / name;
+    if (update)
+      spit(expected, got);
+    else
+      EXPECT_EQ(got, slurp(expected)) << name << " changed (R3DM_UPDATE_GOLDEN=1 to accept)";
+  }
+  EXPECT_EQ(diff_json(city_diff(), images), diff_json(d, images));  // same inputs, same bytes
+}
+
+// A two-commit repository: the second commit changes the GeoJSON only.
+fs::path two_commit_repo(const std::string& name) {
+  const fs::path repo = test::temp_dir(name);
+  const std::string git = "cd '" + repo.string() + "' && git -c user.name=t -c user.email=t@t ";
+  EXPECT_EQ(test::run("cd '" + repo.string() + "' && git init -q ."), 0);
+  fs::create_directories(repo / "edits");
+  spit(repo / "edits/city.toml", slurp(kCases / "old/city.toml"));
+  spit(repo / "edits/apron.geojson", slurp(kCases / "old/apron.geojson"));
+  EXPECT_EQ(test::run(git + "add -A && " + git + "commit -q -m one"), 0);
+  spit(repo / "edits/apron.geojson", slurp(kCases / "new/apron.geojson"));
+  EXPECT_EQ(test::run(git + "commit -q -a -m two"), 0);
+  return repo;
+}
+
+TEST(DiffCli, GitRevisionsReadInputsAtTheirRevision) {
+  const fs::path repo = two_commit_repo("diff-git");
+  std::string out;
+  const std::string cd = "cd '" + repo.string() + "' && ";
+  ASSERT_EQ(
+      test::run(cd + kCli + " diff HEAD~1:edits/city.toml edits/city.toml --format json", &out), 0)
+      << out;
+  EXPECT_NE(out.find("\"old\": \"HEAD~1:edits/city.toml\""), std::string::npos) << out;
+  EXPECT_NE(out.find("\"content_changed\": true"), std::string::npos) << out;
+  EXPECT_NE(out.find("\"changed\": 1"), std::string::npos) << out;
+  // Both sides at one revision: nothing differs, and --exit-code says so.
+  ASSERT_EQ(test::run(cd + kCli + " diff HEAD:edits/city.toml edits/city.toml --exit-code", &out),
+            0)
+      << out;
+  EXPECT_NE(out.find("No changes."), std::string::npos) << out;
+  EXPECT_EQ(
+      test::run(cd + kCli + " diff HEAD~1:edits/city.toml HEAD:edits/city.toml --exit-code", &out),
+      1);
+  // From a subfolder, ./ is relative to it, as for git show.
+  ASSERT_EQ(test::run(cd + "cd edits && " + kCli + " diff HEAD~1:./city.toml city.toml", &out), 0)
+      << out;
+  EXPECT_NE(out.find("footprint.geojson: apron.geojson: content changed"), std::string::npos)
+      << out;
+}
+
+TEST(DiffCli, HostileGitSpecsGetClearErrors) {
+  const fs::path repo = two_commit_repo("diff-git-hostile");
+  const std::string cd = "cd '" + repo.string() + "' && ";
+  const std::pair<std::string, std::string> cases[] = {
+      {"nosuch:edits/city.toml", "no revision 'nosuch'"},
+      {"HEAD:../outside.toml", "must lie inside the repository"},
+      {"HEAD:edits/missing.toml", "no file 'edits/missing.toml' at HEAD"},
+  };
+  for (const auto& [spec, message] : cases) {
+    std::string out;
+    EXPECT_EQ(test::run(cd + kCli + " diff '" + spec + "' edits/city.toml", &out), 1)
+        << spec << out;
+    EXPECT_NE(out.find(message), std::string::npos) << spec << ": " << out;
+  }
+  // A revision that git would take for an option never reaches git as one.
+  const fs::path old = fs::current_path();
+  fs::current_path(repo);
+  TempFolder into;
+  auto r = materialize_git_manifest("--output=x:edits/city.toml", into.path());
+  fs::current_path(old);
+  ASSERT_FALSE(r.ok());
+  EXPECT_NE(r.status().message().find("not a revision"), std::string::npos) << r.status().message();
+  EXPECT_FALSE(fs::exists(repo / "x"));
+  // A manifest reading a GeoJSON beside the folder: not materialized, so not found.
+  std::string text = slurp(kCases / "old/city.toml");
+  text.replace(text.find("\"apron.geojson\""), 15, "\"../apron.geojson\"");
+  spit(repo / "edits/city.toml", text);
+  spit(repo / "apron.geojson", slurp(kCases / "old/apron.geojson"));
+  const std::string git = "git -c user.name=t -c user.email=t@t ";
+  ASSERT_EQ(test::run(cd + git + "add -A && " + git + "commit -q -m three"), 0);
+  std::string out;
+  EXPECT_EQ(test::run(cd + kCli + " diff HEAD:edits/city.toml HEAD~1:edits/city.toml", &out), 1)
+      << out;
+  EXPECT_NE(out.find("HEAD:edits/city.toml:"), std::string::npos) << out;  // named by its spec
+  EXPECT_NE(out.find("leaves the manifest's folder"), std::string::npos) << out;
+}
+
+}  // namespace
+}  // namespace r3dm
