@@ -184,8 +184,12 @@ int plan(int argc, char** argv) {
   app.add_option("MANIFEST", file, "manifest file (.toml or .xml)")->required();
   app.add_option("--dataset", dataset, "dataset folder (default: the manifest's 'dataset')");
   app.add_flag("--json", json, "stable machine-readable plan (docs/plan-format.md)");
+  std::string out;
+  app.add_option("--out", out, "write the reviewed plan (the plan and the content hash of every input) for "
+                 "'build --plan'");
   app.add_flag("--allow-outside-paths", outside, "as for validate");
   if (int rc = parse(app, argc, argv); rc >= 0) return rc;
+  if (!out.empty()) return write_reviewed_plan(file, dataset, outside, out);
   std::optional<Plan> p;
   if (int rc = load_and_resolve("plan", file, dataset, outside, p); rc >= 0) return rc;
   std::fputs((json ? plan_json(*p) : plan_text(*p)).c_str(), stdout);
@@ -200,7 +204,10 @@ int build(int argc, char** argv) {
   int jobs = int(std::max(1u, std::thread::hardware_concurrency()));
   bool outside = false, no_wait = false, clean = false;
   std::string shard;
-  app.add_option("MANIFEST", file, "manifest file (.toml or .xml)")->required();
+  std::string reviewed;
+  app.add_option("MANIFEST", file, "manifest file (.toml or .xml); with --plan, the plan's by default");
+  app.add_option("--plan", reviewed, "apply exactly this reviewed plan ('plan --out'): refused (exit 1, naming "
+                 "what changed) when any input differs now");
   app.add_option("--dataset", dataset, "source dataset (default: the manifest's 'dataset')");
   app.add_flag("--clean", clean, "rebuild every file instead of keeping those whose inputs did not change since the previous build at --out");
   app.add_option("--shard", shard, "I/N: build share I (1..N) of the output files only, into a partial OUT for 'r3dm-edit merge' "
@@ -210,8 +217,16 @@ int build(int argc, char** argv) {
   app.add_option("-j,--jobs", jobs, "worker threads (the output is identical for any value)")->check(CLI::Range(1, 256));
   app.add_flag("--allow-outside-paths", outside, "as for validate");
   if (int rc = parse(app, argc, argv); rc >= 0) return rc;
+  if (file.empty() && reviewed.empty()) {
+    std::fprintf(stderr, "r3dm-edit build: give MANIFEST or --plan PLAN.json\n");
+    return exit_code::kUsage;
+  }
   std::optional<Plan> p;
-  if (int rc = load_and_resolve("build", file, dataset, outside, p); rc >= 0) return rc;
+  if (!reviewed.empty()) {
+    if (int rc = load_reviewed_plan(reviewed, file, dataset, outside, p); rc >= 0) return rc;
+  } else if (int rc = load_and_resolve("build", file, dataset, outside, p); rc >= 0) {
+    return rc;
+  }
   BuildOptions o;
   o.out = out;
   o.jobs = jobs;

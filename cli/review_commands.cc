@@ -1,0 +1,105 @@
+// plan --out and build --plan: plan, review, apply. The reviewed plan records the content hash
+// of every input (runtime/exec/plan_inputs.h); build refuses it when any differs now.
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "cli/commands.h"
+#include "cli/exit_codes.h"
+#include "cli/output.h"
+#include "compiler/diff/manifest_diff.h"
+#include "compiler/resolve.h"
+#include "compiler/validate.h"
+#include "runtime/exec/plan_inputs.h"
+#include "runtime/safe_write.h"
+
+namespace r3dm::cli {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+// Loads, validates and resolves like plan, keeping the syntax tree for the manifest's files.
+int resolve_with_inputs(const char* command, const std::string& file, const std::string& dataset,
+                        bool outside, std::optional<Plan>& plan, exec::PlanInputs& inputs) {
+  Diagnostics d;
+  Manifest m;
+  SyntaxTree tree;
+  if (!load_manifest(file, ValidateOptions{outside}, d, m, &tree)) {
+    std::fputs(rendered(d).c_str(), stderr);
+    return exit_code::kFailed;
+  }
+  const std::string ds = dataset_for(m, dataset);
+  if (ds.empty()) {
+    std::fprintf(stderr, "r3dm-edit %s: no dataset: pass --dataset DIR or set 'dataset' in %s\n",
+                 command, file.c_str());
+    return exit_code::kUsage;
+  }
+  if (int rc = check_dataset(command, ds); rc >= 0) return rc;
+  plan = resolve(m, ds, d);
+  std::fputs(rendered(d).c_str(), stderr);
+  if (!plan) return exit_code::kFailed;
+  inputs = exec::plan_inputs(*plan, manifest_input_files(tree), ds);
+  return -1;
+}
+
+Result<std::string> read_plan_file(const std::string& path) {
+  std::error_code ec;
+  if (!fs::is_regular_file(path, ec))
+    return Status::input_error(path + ": not a regular file (a reviewed plan from 'plan --out')");
+  if (fs::file_size(path, ec) > (1ull << 30)) return Status::input_error(path + ": over 1 GiB");
+  std::ifstream f(path, std::ios::binary);
+  std::ostringstream s;
+  s << f.rdbuf();
+  if (!f && !f.eof()) return Status::error("cannot read " + path);
+  return s.str();
+}
+
+}  // namespace
+
+int write_reviewed_plan(const std::string& file, const std::string& dataset, bool outside,
+                        const std::string& out) {
+  std::optional<Plan> p;
+  exec::PlanInputs in;
+  if (int rc = resolve_with_inputs("plan", file, dataset, outside, p, in); rc >= 0) return rc;
+  if (Status s = write_file_atomic(out, exec::reviewed_plan_json(in, *p)); !s.ok()) {
+    std::fprintf(stderr, "r3dm-edit plan: %s\n", s.message().c_str());
+    return exit_code::kRuntime;
+  }
+  say("plan: %zu edit(s), %zu file(s); %zu input file(s) and %zu source file(s) hashed into %s\n",
+      p->edits.size(), p->files.size(), in.files.size(), in.source.size(), out.c_str());
+  return exit_code::kOk;
+}
+
+int load_reviewed_plan(const std::string& plan_file, std::string file, std::string dataset,
+                       bool outside, std::optional<Plan>& plan) {
+  auto text = read_plan_file(plan_file);
+  if (!text.ok()) {
+    std::fprintf(stderr, "r3dm-edit build: error: %s\n", text.status().message().c_str());
+    return text.status().input() ? exit_code::kFailed : exit_code::kRuntime;
+  }
+  auto reviewed = exec::read_reviewed_plan(*text, plan_file);
+  if (!reviewed.ok()) {
+    std::fprintf(stderr, "r3dm-edit build: error: %s\n", reviewed.status().message().c_str());
+    return exit_code::kFailed;
+  }
+  if (file.empty()) file = reviewed->manifest;
+  if (dataset.empty()) dataset = reviewed->dataset;
+  exec::PlanInputs now;
+  if (int rc = resolve_with_inputs("build", file, dataset, outside, plan, now); rc >= 0) return rc;
+  const std::vector<std::string> changed = exec::changed_inputs(*reviewed, now);
+  if (changed.empty()) {
+    detail("build: %s applies as reviewed (plan %s)\n", plan_file.c_str(), now.plan_sha256.c_str());
+    return -1;
+  }
+  std::fprintf(stderr,
+               "r3dm-edit build: error: %s is not what would be built now; %zu input(s) differ:\n",
+               plan_file.c_str(), changed.size());
+  for (const std::string& c : changed) std::fprintf(stderr, "  %s\n", c.c_str());
+  std::fprintf(stderr, "review the change and write the plan again: r3dm-edit plan %s --out %s\n",
+               file.c_str(), plan_file.c_str());
+  return exit_code::kFailed;
+}
+
+}  // namespace r3dm::cli

@@ -1,0 +1,122 @@
+// Plan, review, apply: plan --out records every input's content hash; build --plan applies
+// exactly that plan, and refuses (exit 1, naming it) when the manifest, an input file or a
+// source tile differs now. A comment is not a change.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "runtime/synth/synth.h"
+#include "tests/test_util.h"
+
+namespace r3dm {
+namespace {
+
+namespace fs = std::filesystem;
+const std::string kCli = R3DM_CLI;
+
+// The dyke's footprint from a GeoJSON file (a path input), in the dataset's own CRS.
+const char* const kDykeGeojson =
+    R"({"type": "FeatureCollection", "crs": {"type": "name", "properties": {"name": "EPSG:3006"}},
+ "features": [{"type": "Feature", "properties": {}, "geometry": {"type": "Polygon", "coordinates":
+ [[[536990.0, 6475150.0], [537060.0, 6475150.0], [537060.0, 6475170.0], [536990.0, 6475170.0],
+   [536990.0, 6475150.0]]]}}]}
+)";
+const std::string kManifest = std::string(test::kPadManifest) + R"(
+[[edit]]
+id = "dyke"
+kind = "offset"
+dz = 2.5
+
+[edit.footprint]
+geojson = "dyke.geojson"
+)";
+
+void spit(const fs::path& p, const std::string& text) {
+  std::ofstream(p, std::ios::binary) << text;
+}
+
+class ReviewedPlan : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    dir_ = new fs::path(test::temp_dir("reviewed-plan"));
+    ASSERT_TRUE(synth(test::small_options(*dir_ / "src")).ok());
+  }
+  static void TearDownTestSuite() { delete dir_; }
+  void SetUp() override {
+    spit(*dir_ / "m.toml", kManifest);
+    spit(*dir_ / "dyke.geojson", kDykeGeojson);
+  }
+  static int cli(const std::string& args, std::string* out = nullptr) {
+    return test::run("cd '" + dir_->string() + "' && " + kCli + " " + args, out);
+  }
+  static fs::path* dir_;
+};
+fs::path* ReviewedPlan::dir_ = nullptr;
+
+TEST_F(ReviewedPlan, AppliesExactlyTheReviewedPlanAndTheSameBytes) {
+  std::string out;
+  ASSERT_EQ(cli("plan m.toml --dataset src --out plan.json", &out), 0) << out;
+  std::ifstream f(*dir_ / "plan.json");
+  std::stringstream s;
+  s << f.rdbuf();
+  const std::string plan = s.str();
+  EXPECT_NE(plan.find("\"format\": \"r3dm-edit reviewed plan\""), std::string::npos);
+  EXPECT_NE(plan.find("\"dyke.geojson\": \""), std::string::npos) << plan.substr(0, 2000);
+  EXPECT_NE(plan.find("\"dataset.xml\": \""), std::string::npos);
+  EXPECT_NE(plan.find("map_14_4194_50586"), std::string::npos);  // the pad's finest file
+  // A comment and a reformatting change nothing.
+  spit(*dir_ / "m.toml", "# reviewed in !42\n" + kManifest);
+  ASSERT_EQ(cli("build --plan plan.json --out out-plan", &out), 0) << out;
+  ASSERT_EQ(cli("build m.toml --dataset src --out out-direct", &out), 0) << out;
+  const std::set<std::string> except = {"r3dm-edit.explain.json"};
+  EXPECT_EQ(test::sha_tree(*dir_ / "out-plan", except),
+            test::sha_tree(*dir_ / "out-direct", except));
+}
+
+TEST_F(ReviewedPlan, RefusesWhatChangedAndNamesIt) {
+  std::string out;
+  ASSERT_EQ(cli("plan m.toml --dataset src --out plan2.json", &out), 0) << out;
+  // The manifest's content.
+  std::string changed = kManifest;
+  changed.replace(changed.find("dz = 2.5"), 8, "dz = 3.5");
+  spit(*dir_ / "m.toml", changed);
+  EXPECT_EQ(cli("build --plan plan2.json --out out-refused", &out), 1) << out;
+  EXPECT_NE(out.find("the manifest m.toml changed"), std::string::npos) << out;
+  EXPECT_FALSE(fs::exists(*dir_ / "out-refused"));
+  // An input file's content, the manifest unchanged.
+  spit(*dir_ / "m.toml", kManifest);
+  std::string g = kDykeGeojson;
+  g.replace(g.find("6475170.0], [536990.0, 6475170.0]"), 9, "6475180.0");
+  spit(*dir_ / "dyke.geojson", g);
+  EXPECT_EQ(cli("build --plan plan2.json --out out-refused", &out), 1) << out;
+  EXPECT_NE(out.find("input file dyke.geojson changed"), std::string::npos) << out;
+  // A source tile the build reads.
+  spit(*dir_ / "dyke.geojson", kDykeGeojson);
+  fs::copy(*dir_ / "src", *dir_ / "src2", fs::copy_options::recursive);
+  ASSERT_EQ(cli("plan m.toml --dataset src2 --out plan3.json", &out), 0) << out;
+  const fs::path tile = *dir_ / "src2/14/4194/map_14_4194_50586.osgb";
+  ASSERT_TRUE(fs::exists(tile));
+  std::ofstream(tile, std::ios::binary | std::ios::app) << "x";
+  EXPECT_EQ(cli("build --plan plan3.json --out out-refused", &out), 1) << out;
+  EXPECT_NE(out.find("source file 14/4194/map_14_4194_50586.osgb changed"), std::string::npos)
+      << out;
+  EXPECT_FALSE(fs::exists(*dir_ / "out-refused"));
+}
+
+TEST_F(ReviewedPlan, HostilePlanFilesGetClearErrors) {
+  std::string out;
+  spit(*dir_ / "bad.json", "{\"format\": ");
+  EXPECT_EQ(cli("build --plan bad.json --out o", &out), 1) << out;
+  EXPECT_NE(out.find("bad.json: not JSON"), std::string::npos) << out;
+  spit(*dir_ / "other.json", "{\"format\": \"something else\", \"version\": 1}");
+  EXPECT_EQ(cli("build --plan other.json --out o", &out), 1) << out;
+  EXPECT_NE(out.find("not a reviewed plan"), std::string::npos) << out;
+  EXPECT_EQ(cli("build --plan src --out o", &out), 1) << out;  // a folder
+  EXPECT_EQ(cli("build --out o", &out), 2) << out;
+  EXPECT_FALSE(fs::exists(*dir_ / "o"));
+}
+
+}  // namespace
+}  // namespace r3dm
