@@ -3,6 +3,7 @@
 #include <CLI/CLI.hpp>
 
 #include <cerrno>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -17,6 +18,7 @@
 #include "runtime/crs_name.h"
 #include "runtime/dataset.h"
 #include "runtime/inspect.h"
+#include "runtime/picture.h"
 #include "runtime/snapshot.h"
 #include "runtime/synth/synth.h"
 
@@ -144,12 +146,27 @@ int snapshot(int argc, char** argv) {
   std::vector<double> bbox;
   SnapshotOptions o;
   app.add_option("DATASET", dir, "dataset folder")->required();
-  app.add_option("--out", out, "PNG file to write")->required();
+  app.add_option("--out", out, "picture to write: .png or .jpg (with a world file .pgw/.jgw and a .prj beside it)")
+      ->required();
   app.add_option("--level", o.level, "level to draw (default: the finest)");
   app.add_option("--bbox", bbox, "xmin ymin xmax ymax in the dataset CRS (default: the whole extent)")->expected(4);
   app.add_option("--pixel", o.pixel, "metres per pixel");
+  std::vector<double> zrange;
+  app.add_option("--zrange", zrange, "MIN MAX: the colour range in metres (default: the dataset's heights); "
+                 "give before and after pictures the same range")->expected(2);
   if (int rc = parse(app, argc, argv); rc >= 0) return rc;
   if (!bbox.empty()) o.bbox = {bbox[0], bbox[1], bbox[2], bbox[3]};
+  if (!zrange.empty()) {
+    if (!(zrange[1] > zrange[0]) || !std::isfinite(zrange[0]) || !std::isfinite(zrange[1])) {
+      std::fprintf(stderr, "r3dm-edit snapshot: --zrange MIN MAX needs MIN < MAX\n");
+      return exit_code::kUsage;
+    }
+    o.zrange = std::array<double, 2>{zrange[0], zrange[1]};
+  }
+  if (auto f = image_format(out); !f.ok()) {
+    std::fprintf(stderr, "r3dm-edit snapshot: error: %s\n", f.status().message().c_str());
+    return exit_code::kUsage;
+  }
   if (int rc = check_dataset("snapshot", dir); rc >= 0) return rc;
   if (auto ds = Dataset::open(dir); ds.ok() && o.level >= 0 &&
                                     (o.level < ds->info.root_level || o.level > ds->info.grid.leaf_level)) {

@@ -13,6 +13,7 @@
 #include "compiler/diff/manifest_diff.h"
 #include "compiler/resolve.h"
 #include "compiler/validate.h"
+#include "runtime/diff_pictures.h"
 #include "runtime/exec/preview.h"
 #include "runtime/safe_write.h"
 
@@ -69,7 +70,7 @@ int plan_side(const Input& in, const std::string& dataset, std::optional<Plan>& 
 // only their finest tiles executed, in memory).
 int effects_of(const ManifestDiff& d, const Input& a, const Input& b, const std::string& dataset,
                std::map<std::string, EditEffect>& out, exec::Preview* preview,
-               std::optional<Plan>& new_plan) {
+               const std::string& images, std::optional<Plan>& new_plan) {
   if (int rc = check_dataset("diff", dataset); rc >= 0) return rc;
   std::optional<Plan> pa;
   if (int rc = plan_side(a, dataset, pa); rc >= 0) return rc;
@@ -79,12 +80,25 @@ int effects_of(const ManifestDiff& d, const Input& a, const Input& b, const std:
     if (e.status == EditStatus::kAdded || e.status == EditStatus::kRemoved ||
         e.status == EditStatus::kChanged)
       ids.push_back(e.id);
-  auto effects = exec::edit_effects(*pa, *new_plan, ids, preview);
+  auto effects = exec::edit_effects(*pa, *new_plan, ids, preview, kPictureMargin);
   if (!effects.ok()) {
     std::fprintf(stderr, "r3dm-edit diff: error: %s\n", effects.status().message().c_str());
     return effects.status().input() ? exit_code::kFailed : exit_code::kRuntime;
   }
   out = std::move(*effects);
+  if (!preview) return -1;
+  // The pictures: one colour range for every before and after picture of the review.
+  const std::array<double, 2> zrange{new_plan->info.extent.min[2], new_plan->info.extent.max[2]};
+  for (const EditDiff& e : d.edits) {
+    if (e.status != EditStatus::kAdded && e.status != EditStatus::kChanged) continue;
+    auto pics = write_edit_pictures(*preview, *pa, *new_plan, e.id, images, zrange);
+    if (!pics.ok()) {
+      std::fprintf(stderr, "r3dm-edit diff: error: %s\n", pics.status().message().c_str());
+      return pics.status().input() ? exit_code::kFailed : exit_code::kRuntime;
+    }
+    detail("diff: %s/%s, %s, %s (dz +-%g m)\n", images.c_str(), pics->before.c_str(),
+           pics->after.c_str(), pics->dz.c_str(), pics->dz_range);
+  }
   return -1;
 }
 
@@ -110,10 +124,19 @@ int diff(int argc, char** argv) {
       "also the effect on this dataset: resolved parameters, tiles and files per level, and on the "
       "finest level area, cut and fill, largest |dz| (both versions planned, only their tiles "
       "computed)");
+  app.add_option("--images", images,
+                 "with --dataset: write <id>-before.png, <id>-after.png, <id>-dz.png (world files, "
+                 ".prj) of every "
+                 "added or changed edit into this folder, and link them from the report");
   app.add_option("--out", out, "write the report to this file instead of stdout");
   app.add_flag("--exit-code", exit_code_flag,
                "exit 1 when anything differs (as git diff --exit-code)");
   if (int rc = parse(app, argc, argv); rc >= 0) return rc;
+  if (!images.empty() && dataset.empty()) {
+    std::fprintf(stderr,
+                 "r3dm-edit diff: --images needs --dataset (the pictures are of the dataset)\n");
+    return exit_code::kUsage;
+  }
   Input a, b;
   if (int rc = open_input(old_spec, a); rc >= 0) return rc;
   if (int rc = open_input(new_spec, b); rc >= 0) return rc;
@@ -130,7 +153,11 @@ int diff(int argc, char** argv) {
   std::map<std::string, EditEffect> effects;
   std::optional<Plan> new_plan;
   if (!dataset.empty()) {
-    if (int rc = effects_of(d, a, b, dataset, effects, nullptr, new_plan); rc >= 0) return rc;
+    exec::Preview preview;
+    if (int rc = effects_of(d, a, b, dataset, effects, images.empty() ? nullptr : &preview, images,
+                            new_plan);
+        rc >= 0)
+      return rc;
     ro.effects = &effects;
   }
   const std::string text = format == "json"       ? diff_json(d, ro)

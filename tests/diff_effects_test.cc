@@ -77,7 +77,7 @@ TEST_F(DiffEffects, OffsetChangeFillsItsFootprintByTheDifference) {
     ASSERT_TRUE(build(*p, o).ok());
   }
   std::map<TileKey, WorldMesh> built_a, built_b;
-  for (const auto& [k, m] : preview.after) {
+  for (const auto& [k, m] : preview.after.tiles) {
     built_a[k] = built_leaf(*dir_ / "out-a", a.info, k);
     built_b[k] = built_leaf(*dir_ / "out-b", b.info, k);
     EXPECT_EQ(built_b[k].z.size(), m.z.size()) << k.name();

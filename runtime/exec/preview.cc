@@ -28,8 +28,7 @@ Result<WorldMesh> source_leaf(const Executor& x, const TileKey& k) {
 
 }  // namespace
 
-Result<std::map<TileKey, WorldMesh>> preview_leaves(const Plan& plan,
-                                                    const std::set<TileKey>& leaves) {
+Result<Surfaces> preview_leaves(const Plan& plan, const std::set<TileKey>& leaves) {
   std::error_code ec;
   const fs::path src = fs::canonical(plan.dataset, ec);
   if (ec)
@@ -44,18 +43,39 @@ Result<std::map<TileKey, WorldMesh>> preview_leaves(const Plan& plan,
   if (Status s = prepare_edits(x); !s.ok()) return s;
   x.needed_leaves = leaves;
   if (Status s = x.leaves_phase(); !s.ok()) return s;
-  std::map<TileKey, WorldMesh> out;
+  Surfaces out;
   for (const TileKey& k : leaves) {
     if (auto it = x.leaves.find(k); it != x.leaves.end()) {
-      out[k] = it->second.mesh;
+      out.tiles[k] = it->second.mesh;
       continue;
     }
     if (!fs::exists(src / plan.info.file_path(plan.info.file_key(k)), ec)) continue;
     auto m = source_leaf(x, k);
     if (!m.ok()) return m.status();
-    out[k] = std::move(*m);
+    out.tiles[k] = std::move(*m);
+  }
+  // Models at the finest level they have (the executor prepared every level).
+  for (const auto& [e, levels] : x.models) {
+    if (levels.empty()) continue;
+    for (const ModelPiece& p : levels.rbegin()->second) {
+      const uint32_t base = uint32_t(out.model_xyz.size() / 3);
+      out.model_xyz.insert(out.model_xyz.end(), p.xyz.begin(), p.xyz.end());
+      for (uint32_t i : p.tri) out.model_tri.push_back(base + i);
+    }
   }
   return out;
+}
+
+std::array<double, 4> edit_box(const Plan* a, const Plan* b, const std::string& id) {
+  std::array<double, 4> box{1e300, 1e300, -1e300, -1e300};
+  for (const Plan* p : {a, b}) {
+    if (!p) continue;
+    for (const PlanEdit* e : plan_edits_of(*p, id)) {
+      box[0] = std::min(box[0], e->bbox[0]), box[1] = std::min(box[1], e->bbox[1]);
+      box[2] = std::max(box[2], e->bbox[2]), box[3] = std::max(box[3], e->bbox[3]);
+    }
+  }
+  return box;
 }
 
 std::set<TileKey> finest_tiles_of(const Plan* a, const Plan* b, const std::string& id) {
@@ -115,14 +135,32 @@ GroundEffect measure_ground(const std::map<TileKey, WorldMesh>& before,
   return g;
 }
 
+namespace {
+
+// Every finest tile whose square meets `box` grown by `margin`.
+void tiles_near(const DatasetInfo& info, std::array<double, 4> box, double margin,
+                std::set<TileKey>& out) {
+  if (box[0] > box[2]) return;
+  const TileGrid& g = info.grid;
+  const int L = g.leaf_level;
+  const TileKey a = g.key_at(L, box[0] - margin, box[1] - margin);
+  const TileKey c = g.key_at(L, box[2] + margin, box[3] + margin);
+  if ((c.x - a.x + 1) * (c.y - a.y + 1) > 4096) return;  // a picture that large is refused later
+  for (int64_t y = a.y; y <= c.y; ++y)
+    for (int64_t x = a.x; x <= c.x; ++x) out.insert({L, x, y});
+}
+
+}  // namespace
+
 Result<std::map<std::string, EditEffect>> edit_effects(const Plan& old_plan, const Plan& new_plan,
                                                        const std::vector<std::string>& ids,
-                                                       Preview* preview) {
+                                                       Preview* preview, double margin) {
   std::map<std::string, EditEffect> out;
   std::set<TileKey> all;
   for (const std::string& id : ids) {
     out[id] = compare_plans(&old_plan, &new_plan, id);
     for (const TileKey& k : finest_tiles_of(&old_plan, &new_plan, id)) all.insert(k);
+    if (preview) tiles_near(new_plan.info, edit_box(&old_plan, &new_plan, id), margin, all);
   }
   auto before = preview_leaves(old_plan, all);
   if (!before.ok()) return before.status();
@@ -132,8 +170,8 @@ Result<std::map<std::string, EditEffect>> edit_effects(const Plan& old_plan, con
   for (const std::string& id : ids) {
     std::map<TileKey, WorldMesh> b, a;
     for (const TileKey& k : finest_tiles_of(&old_plan, &new_plan, id)) {
-      if (auto it = before->find(k); it != before->end()) b[k] = it->second;
-      if (auto it = after->find(k); it != after->end()) a[k] = it->second;
+      if (auto it = before->tiles.find(k); it != before->tiles.end()) b[k] = it->second;
+      if (auto it = after->tiles.find(k); it != after->tiles.end()) a[k] = it->second;
     }
     out[id].ground = measure_ground(b, a, new_plan.info.grid, step);
   }

@@ -13,10 +13,17 @@
 
 namespace r3dm::exec {
 
+// The finest level after a plan: terrain per tile, and the inserted models' triangles.
+struct Surfaces {
+  std::map<TileKey, WorldMesh> tiles;
+  std::vector<double> model_xyz;  // 3 per vertex, dataset coordinates
+  std::vector<uint32_t> model_tri;
+};
+
 // The surface of each of `leaves` (finest-level tiles) after `plan` is applied: edited where
-// the plan edits them, else as in the source. Tiles that do not exist are left out.
-Result<std::map<TileKey, WorldMesh>> preview_leaves(const Plan& plan,
-                                                    const std::set<TileKey>& leaves);
+// the plan edits them, else as in the source; tiles that do not exist are left out. With the
+// finest-level pieces of every model the plan inserts.
+Result<Surfaces> preview_leaves(const Plan& plan, const std::set<TileKey>& leaves);
 
 // The finest tiles a manifest edit (`id` and its companions such as "id:clear") touches in
 // either plan (null: absent).
@@ -34,15 +41,20 @@ double sample_step(const DatasetInfo& info);
 
 // Both versions' finest tiles under a set of edits, computed once for every measure and picture.
 struct Preview {
-  std::map<TileKey, WorldMesh> before, after;
+  Surfaces before, after;
 };
 
 // The effect of each of `ids` (manifest edit ids, added, removed or changed between `old_plan`
 // and `new_plan` of one dataset): resolved parameters, tiles and files per level
 // (compare_plans), and the ground effect on its finest tiles. `preview`, when given, receives the
-// surfaces of every tile measured.
+// surfaces of every tile measured, and of every finest tile within `margin` metres of an
+// edit's influence box (what its pictures show around it).
 Result<std::map<std::string, EditEffect>> edit_effects(const Plan& old_plan, const Plan& new_plan,
                                                        const std::vector<std::string>& ids,
-                                                       Preview* preview = nullptr);
+                                                       Preview* preview = nullptr,
+                                                       double margin = 0);
+
+// The influence box (xmin ymin xmax ymax) of a manifest edit over both plans.
+std::array<double, 4> edit_box(const Plan* a, const Plan* b, const std::string& id);
 
 }  // namespace r3dm::exec
