@@ -25,6 +25,7 @@ int select(int argc, char** argv);
 int extract(int argc, char** argv);
 int view(int argc, char** argv);
 int diff(int argc, char** argv);
+int compare(int argc, char** argv);
 
 // The dataset a manifest is planned against: `given` (--dataset), else its 'dataset' key.
 std::string dataset_for(const Manifest& m, const std::string& given);
