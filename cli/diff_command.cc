@@ -1,13 +1,16 @@
 // diff: what changed between two manifests (files or git REV:path specs), for review.
 #include <CLI/CLI.hpp>
 #include <cstdio>
+#include <fstream>
 #include <memory>
 #include <optional>
+#include <sstream>
 
 #include "cli/commands.h"
 #include "cli/exit_codes.h"
 #include "cli/output.h"
 #include "cli/parse.h"
+#include "compiler/diff/diff_html.h"
 #include "compiler/diff/diff_report.h"
 #include "compiler/diff/git_input.h"
 #include "compiler/diff/manifest_diff.h"
@@ -102,6 +105,23 @@ int effects_of(const ManifestDiff& d, const Input& a, const Input& b, const std:
   return -1;
 }
 
+std::string slurp(const std::string& path) {
+  std::ifstream f(path, std::ios::binary);
+  std::ostringstream s;
+  s << f.rdbuf();
+  return s.str();
+}
+
+// The pictures of every added or changed edit, read back for the html page.
+std::map<std::string, EditImages> embedded(const ManifestDiff& d, const std::string& dir) {
+  std::map<std::string, EditImages> out;
+  for (const EditDiff& e : d.edits)
+    if (e.status == EditStatus::kAdded || e.status == EditStatus::kChanged)
+      out[e.id] = {slurp(dir + "/" + e.id + "-before.png"), slurp(dir + "/" + e.id + "-after.png"),
+                   slurp(dir + "/" + e.id + "-dz.png")};
+  return out;
+}
+
 }  // namespace
 
 int diff(int argc, char** argv) {
@@ -117,8 +137,10 @@ int diff(int argc, char** argv) {
       ->required();
   app.add_option("NEW", new_spec, "the manifest after: a file or REV:path")->required();
   app.add_option("--format", format,
-                 "text (like terraform plan), json (docs/diff-format.md), markdown")
-      ->check(CLI::IsMember({"text", "json", "markdown"}));
+                 "text (like terraform plan), json (docs/diff-format.md), markdown, html (one "
+                 "self-contained page "
+                 "with a before/after slider per edit; needs --dataset)")
+      ->check(CLI::IsMember({"text", "json", "markdown", "html"}));
   app.add_option(
       "--dataset", dataset,
       "also the effect on this dataset: resolved parameters, tiles and files per level, and on the "
@@ -132,6 +154,23 @@ int diff(int argc, char** argv) {
   app.add_flag("--exit-code", exit_code_flag,
                "exit 1 when anything differs (as git diff --exit-code)");
   if (int rc = parse(app, argc, argv); rc >= 0) return rc;
+  if (format == "html" && dataset.empty()) {
+    std::fprintf(
+        stderr,
+        "r3dm-edit diff: --format html needs --dataset (its pictures are of the dataset)\n");
+    return exit_code::kUsage;
+  }
+  // html embeds the pictures: without --images they are drawn into a private temporary folder.
+  std::unique_ptr<TempFolder> picture_temp;
+  const bool html = format == "html";
+  if (html && images.empty()) {
+    picture_temp = std::make_unique<TempFolder>();
+    if (!picture_temp->ok()) {
+      std::fprintf(stderr, "r3dm-edit diff: cannot make a temporary folder\n");
+      return exit_code::kRuntime;
+    }
+    images = (picture_temp->path() / "images").string();
+  }
   if (!images.empty() && dataset.empty()) {
     std::fprintf(stderr,
                  "r3dm-edit diff: --images needs --dataset (the pictures are of the dataset)\n");
@@ -149,7 +188,7 @@ int diff(int argc, char** argv) {
     return exit_code::kFailed;
   }
   ReportOptions ro;
-  ro.images = images;
+  ro.images = picture_temp ? "" : images;
   std::map<std::string, EditEffect> effects;
   std::optional<Plan> new_plan;
   if (!dataset.empty()) {
@@ -160,7 +199,8 @@ int diff(int argc, char** argv) {
       return rc;
     ro.effects = &effects;
   }
-  const std::string text = format == "json"       ? diff_json(d, ro)
+  const std::string text = html                   ? diff_html(d, ro, embedded(d, images))
+                           : format == "json"     ? diff_json(d, ro)
                            : format == "markdown" ? diff_markdown(d, ro)
                                                   : diff_text(d, ro);
   if (out.empty()) {
