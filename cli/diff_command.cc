@@ -1,6 +1,7 @@
 // diff: what changed between two manifests (files or git REV:path specs), for review.
 #include <CLI/CLI.hpp>
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <memory>
 #include <optional>
@@ -21,6 +22,8 @@
 #include "runtime/safe_write.h"
 
 namespace r3dm::cli {
+
+namespace fs = std::filesystem;
 
 namespace {
 
@@ -188,7 +191,13 @@ int diff(int argc, char** argv) {
     return exit_code::kFailed;
   }
   ReportOptions ro;
+  // Links from the report to its pictures: relative to the report's own folder when it is a file.
   ro.images = picture_temp ? "" : images;
+  if (!ro.images.empty() && !out.empty())
+    ro.images = fs::absolute(images)
+                    .lexically_normal()
+                    .lexically_relative(fs::absolute(out).parent_path().lexically_normal())
+                    .generic_string();
   std::map<std::string, EditEffect> effects;
   std::optional<Plan> new_plan;
   if (!dataset.empty()) {

@@ -90,11 +90,17 @@ int fmt(int argc, char** argv) {
   app.add_flag("-i,--in-place", in_place, "rewrite the file (with --to: write the converted file beside it)");
   app.add_flag("--drop-comments", drop_comments, "allow -i / --to to drop comments");
   app.add_flag("--allow-outside-paths", outside, "as for validate");
+  bool syntax_only = false;
+  app.add_flag("--syntax-only", syntax_only,
+               "check keys and types only, read no input file: for git's textconv, which passes a temporary copy "
+               "of the manifest without its GeoJSON and models (docs/workflows/review.md)");
   if (int rc = parse(app, argc, argv); rc >= 0) return rc;
   Diagnostics d;
   Manifest m;
   SyntaxTree tree;
-  if (!load_manifest(file, ValidateOptions{outside}, d, m, &tree)) {
+  const bool loaded = syntax_only ? parse_manifest_file(file, tree, d) && check_types(tree, d)
+                                  : load_manifest(file, ValidateOptions{outside}, d, m, &tree);
+  if (!loaded) {
     std::fputs(rendered(d).c_str(), stderr);
     std::fprintf(stderr, "r3dm-edit fmt: %s has errors; fix them first\n", file.c_str());
     return exit_code::kFailed;
@@ -132,7 +138,7 @@ int fmt(int argc, char** argv) {
     }
     return exit_code::kOk;
   }
-  if (!tree.comments.empty())
+  if (!tree.comments.empty() && !syntax_only)  // a textconv drops comments on purpose
     std::fprintf(stderr, "%s: warning: the output has no comments (%zu in the source)\n", file.c_str(), tree.comments.size());
   std::fputs(text.c_str(), stdout);
   return exit_code::kOk;

@@ -372,6 +372,25 @@ Manifest validate(const SyntaxTree& tree, const ValidateOptions& options, Diagno
   return m;
 }
 
+bool check_types(const SyntaxTree& tree, Diagnostics& diags) {
+  Checker ck{diags};
+  ck.table(tree.root, manifest_decl(), "the manifest");
+  const SNode* edits = tree.root.get("edit");
+  if (!edits || !edits->is_array()) return !diags.has_errors();
+  for (size_t i = 0; i < edits->items.size(); ++i) {
+    const SNode& t = edits->items[i];
+    const std::string label = "edit #" + std::to_string(i + 1);
+    const SNode* k = t.is_table() ? t.get("kind") : nullptr;
+    const EditKind* kind = k && k->is_string() ? find_edit_kind(k->str) : nullptr;
+    if (!kind) {
+      diags.error(t.key_loc, label + " needs a known 'kind' (one of flatten, offset, model, patch)");
+      continue;
+    }
+    ck.table(t, kind->table, label + " (" + kind->name + ")");
+  }
+  return !diags.has_errors();
+}
+
 bool parse_manifest_file(const std::string& path, SyntaxTree& tree, Diagnostics& diags) {
   std::string err;
   auto src = read_source(path, &err);

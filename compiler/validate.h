@@ -20,6 +20,11 @@ struct ValidateOptions {
 // could be read), so callers test diags.has_errors().
 Manifest validate(const SyntaxTree& tree, const ValidateOptions& options, Diagnostics& diags);
 
+// Keys declared and values well typed, and nothing more: no semantic check, no input file read.
+// Enough for the canonical writers (writer.h), so `fmt --syntax-only` can format a manifest
+// away from its inputs (git's textconv hands it a temporary copy). True when there is no error.
+bool check_types(const SyntaxTree& tree, Diagnostics& diags);
+
 // Reads a manifest file by extension (.toml or .xml) into a syntax tree. False on I/O or
 // syntax errors (reported in diags).
 bool parse_manifest_file(const std::string& path, SyntaxTree& tree, Diagnostics& diags);
