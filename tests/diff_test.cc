@@ -122,6 +122,37 @@ TEST(ManifestDiff, SyntaxAndCommentsAreNeverAChange) {
             (std::vector<std::string>{"apron blend:8.0->9.0;", "embankment blend:8.0->9.0;"}));
 }
 
+// n offset edits e0..e(n-1) in the given order.
+std::string offsets(const std::vector<int>& order) {
+  std::string m = "schema_version = 1\ncrs = \"EPSG:3006+5613\"\n";
+  for (int i : order)
+    m += "\n[[edit]]\nid = \"e" + std::to_string(i) +
+         "\"\nkind = \"offset\"\ndz = 1.0\n\n[edit.footprint]\n" +
+         "polygon = [[0.0, 0.0], [10.0, 0.0], [10.0, 10.0]]\n";
+  return m;
+}
+
+TEST(ManifestDiff, ReorderedIsTheFewestMoves) {
+  const fs::path dir = test::temp_dir("diff-reorder");
+  spit(dir / "a.toml", offsets({0, 1, 2, 3}));
+  spit(dir / "b.toml", offsets({1, 0, 2, 3}));
+  Diagnostics diags;
+  ManifestDiff d;
+  ASSERT_TRUE(
+      diff_manifests({(dir / "a.toml").string(), "a"}, {(dir / "b.toml").string(), "b"}, diags, d))
+      << diags.render();
+  EXPECT_EQ(d.count(EditStatus::kReordered), 1u);
+  EXPECT_EQ(d.count(EditStatus::kUnchanged), 3u);
+  // A reversed manifest of 3000 edits: all but one moved (and no quadratic cost).
+  std::vector<int> up, down;
+  for (int i = 0; i < 3000; ++i) up.push_back(i), down.push_back(2999 - i);
+  spit(dir / "a.toml", offsets(up));
+  spit(dir / "b.toml", offsets(down));
+  ASSERT_TRUE(
+      diff_manifests({(dir / "a.toml").string(), "a"}, {(dir / "b.toml").string(), "b"}, diags, d));
+  EXPECT_EQ(d.count(EditStatus::kReordered), 2999u);
+}
+
 TEST(ManifestDiff, GoldenReports) {
   const ManifestDiff d = city_diff();
   const bool update = std::getenv("R3DM_UPDATE_GOLDEN") != nullptr;

@@ -252,16 +252,20 @@ void compare_files(const Flat& a, const Side* sa, const Flat& b, const Side* sb,
 // Edits whose place in the application order changed: the common edits outside one longest
 // increasing run of old positions taken in new order (the fewest moves that explain it).
 std::vector<bool> moved_edits(const std::vector<size_t>& old_pos) {
+  // Patience sorting, O(n log n): tails[k] ends the best increasing run of length k + 1.
   const size_t n = old_pos.size();
-  std::vector<size_t> len(n, 1), prev(n, n);
-  size_t best = n;
+  std::vector<size_t> tails, prev(n, n);
   for (size_t i = 0; i < n; ++i) {
-    for (size_t j = 0; j < i; ++j)
-      if (old_pos[j] < old_pos[i] && len[j] + 1 > len[i]) len[i] = len[j] + 1, prev[i] = j;
-    if (best == n || len[i] > len[best]) best = i;
+    const auto at = std::lower_bound(tails.begin(), tails.end(), i,
+                                     [&](size_t t, size_t) { return old_pos[t] < old_pos[i]; });
+    if (at != tails.begin()) prev[i] = *(at - 1);
+    if (at == tails.end())
+      tails.push_back(i);
+    else
+      *at = i;
   }
   std::vector<bool> moved(n, true);
-  for (size_t i = best; i < n; i = prev[i]) moved[i] = false;
+  for (size_t i = tails.empty() ? n : tails.back(); i < n; i = prev[i]) moved[i] = false;
   return moved;
 }
 
