@@ -278,7 +278,7 @@ void diff_edits(const Side& a, const Side& b, ManifestDiff& out) {
   std::vector<size_t> common_out;  // their place in out.edits
   for (const Edit& e : b.model.edits) {
     EditDiff d;
-    d.id = e.id, d.kind = e.kind;
+    d.id = e.id, d.kind = e.kind();
     d.new_where = where(b, e.index);
     const SNode& nb = edit_node(b.canonical, e.index);
     const Flat fb = edit_keys(nb, db);
@@ -316,7 +316,7 @@ void diff_edits(const Side& a, const Side& b, ManifestDiff& out) {
   for (const Edit& e : a.model.edits) {
     if (in_new.count(e.id)) continue;
     EditDiff d;
-    d.id = e.id, d.kind = e.kind, d.status = EditStatus::kRemoved;
+    d.id = e.id, d.kind = e.kind(), d.status = EditStatus::kRemoved;
     d.old_where = where(a, e.index);
     const SNode& na = edit_node(a.canonical, e.index);
     const Flat fa = edit_keys(na, da);
