@@ -109,12 +109,14 @@ TEST_F(ReviewWorkflow, PreCommitHookRefusesNonCanonicalOrInvalidManifests) {
   // Canonical but invalid (a footprint that crosses itself): refused by validate.
   m = test::kPadManifest;
   const size_t poly = m.find("polygon = ");
-  m.replace(poly, m.find('\n', poly) - poly,
-            "polygon = [\n  [536870.0, 6475040.0],\n  [536930.0, 6475100.0],\n  [536930.0, 6475040.0],\n"
-            "  [536870.0, 6475100.0],\n]");
+  m.replace(
+      poly, m.find('\n', poly) - poly,
+      "polygon = [\n  [536870.0, 6475040.0],\n  [536930.0, 6475100.0],\n  [536930.0, 6475040.0],\n"
+      "  [536870.0, 6475100.0],\n]");
   spit(repo_ / "edits/city.toml", m);
   EXPECT_NE(sh("git commit -q -a -m invalid 2>&1", &out), 0) << out;
-  EXPECT_NE(out.find("edits/city.toml:11:11: error: polygon crosses itself"), std::string::npos) << out;
+  EXPECT_NE(out.find("edits/city.toml:11:11: error: polygon crosses itself"), std::string::npos)
+      << out;
   EXPECT_EQ(sh("git log --oneline | wc -l | grep -qx 1"), 0);  // neither was committed
   // Canonical and valid (after fmt -i): committed; a non-manifest file is not checked.
   m = std::string(test::kPadManifest) + test::kDykeEdit;
