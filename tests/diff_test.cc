@@ -3,7 +3,6 @@
 // git REV:path inputs in a temporary repository.
 #include <gtest/gtest.h>
 
-#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -155,21 +154,12 @@ TEST(ManifestDiff, ReorderedIsTheFewestMoves) {
 
 TEST(ManifestDiff, GoldenReports) {
   const ManifestDiff d = city_diff();
-  const bool update = std::getenv("R3DM_UPDATE_GOLDEN") != nullptr;
   ReportOptions images;
   images.images = "pictures";
-  const std::pair<std::string, std::string> cases[] = {
-      {"city.txt", diff_text(d)},
-      {"city.md", diff_markdown(d, images)},
-      {"city.json", diff_json(d, images)},
-  };
-  for (const auto& [name, got] : cases) {
-    const fs::path expected = fs::path(R3DM_SOURCE_DIR) / "tests/golden/diff" / name;
-    if (update)
-      spit(expected, got);
-    else
-      EXPECT_EQ(got, slurp(expected)) << name << " changed (R3DM_UPDATE_GOLDEN=1 to accept)";
-  }
+  const fs::path golden = fs::path(R3DM_SOURCE_DIR) / "tests/golden/diff";
+  test::expect_golden(golden / "city.txt", diff_text(d), "the text report");
+  test::expect_golden(golden / "city.md", diff_markdown(d, images), "the markdown report");
+  test::expect_golden(golden / "city.json", diff_json(d, images), "the JSON report");
   EXPECT_EQ(diff_json(city_diff(), images), diff_json(d, images));  // same inputs, same bytes
 }
 
