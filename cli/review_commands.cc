@@ -56,6 +56,22 @@ Result<std::string> read_plan_file(const std::string& path) {
   return s.str();
 }
 
+// The reviewed plan names the manifest and the dataset relative to its own folder, so that it
+// applies from any working folder (and in a checkout elsewhere).
+std::string relative_to(const std::string& path, const fs::path& dir) {
+  if (path.empty()) return path;
+  std::error_code ec;
+  const fs::path abs = fs::absolute(path, ec).lexically_normal();
+  const fs::path base = fs::absolute(dir.empty() ? fs::path(".") : dir, ec).lexically_normal();
+  const fs::path rel = abs.lexically_relative(base);
+  return rel.empty() ? abs.string() : rel.generic_string();
+}
+
+std::string resolved_from(const std::string& path, const fs::path& dir) {
+  if (path.empty() || fs::path(path).is_absolute()) return path;
+  return (dir / path).lexically_normal().string();
+}
+
 }  // namespace
 
 int write_reviewed_plan(const std::string& file, const std::string& dataset, bool outside,
@@ -63,6 +79,9 @@ int write_reviewed_plan(const std::string& file, const std::string& dataset, boo
   std::optional<Plan> p;
   exec::PlanInputs in;
   if (int rc = resolve_with_inputs("plan", file, dataset, outside, p, in); rc >= 0) return rc;
+  const fs::path dir = fs::path(out).parent_path();
+  in.manifest = relative_to(in.manifest, dir);
+  in.dataset = relative_to(in.dataset, dir);
   if (Status s = write_file_atomic(out, exec::reviewed_plan_json(in, *p)); !s.ok()) {
     std::fprintf(stderr, "r3dm-edit plan: %s\n", s.message().c_str());
     return exit_code::kRuntime;
@@ -84,8 +103,9 @@ int load_reviewed_plan(const std::string& plan_file, std::string file, std::stri
     std::fprintf(stderr, "r3dm-edit build: error: %s\n", reviewed.status().message().c_str());
     return exit_code::kFailed;
   }
-  if (file.empty()) file = reviewed->manifest;
-  if (dataset.empty()) dataset = reviewed->dataset;
+  const fs::path dir = fs::path(plan_file).parent_path();
+  if (file.empty()) file = resolved_from(reviewed->manifest, dir);
+  if (dataset.empty()) dataset = resolved_from(reviewed->dataset, dir);
   exec::PlanInputs now;
   if (int rc = resolve_with_inputs("build", file, dataset, outside, plan, now); rc >= 0) return rc;
   const std::vector<std::string> changed = exec::changed_inputs(*reviewed, now);

@@ -118,5 +118,26 @@ TEST_F(ReviewedPlan, HostilePlanFilesGetClearErrors) {
   EXPECT_FALSE(fs::exists(*dir_ / "o"));
 }
 
+// The reviewed plan names its manifest and dataset relative to itself: it applies from any
+// working folder.
+TEST_F(ReviewedPlan, AppliesFromAnyWorkingFolder) {
+  fs::create_directories(*dir_ / "review");
+  std::string out;
+  ASSERT_EQ(cli("plan m.toml --dataset src --out review/plan.json", &out), 0) << out;
+  const fs::path elsewhere = test::temp_dir("reviewed-plan-cwd");
+  const fs::path built = *dir_ / "from-elsewhere";
+  ASSERT_EQ(test::run("cd '" + elsewhere.string() + "' && " + kCli + " build --plan '" +
+                          (*dir_ / "review/plan.json").string() + "' --out '" + built.string() +
+                          "'",
+                      &out),
+            0)
+      << out;
+  EXPECT_TRUE(fs::exists(built / "r3dm-edit.lock"));
+  std::ifstream f(*dir_ / "review/plan.json");
+  std::stringstream s;
+  s << f.rdbuf();
+  EXPECT_NE(s.str().find("\"manifest\": \"../m.toml\""), std::string::npos) << s.str().substr(0, 400);
+}
+
 }  // namespace
 }  // namespace r3dm
