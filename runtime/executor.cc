@@ -9,6 +9,7 @@
 
 #include "runtime/exec/executor_state.h"
 #include "runtime/exec/explain.h"
+#include "runtime/exec/hash_cache.h"
 #include "runtime/exec/incremental.h"
 #include "runtime/exec/prepare.h"
 #include "runtime/exec/shards.h"
@@ -36,6 +37,7 @@ struct Levels {
   LockHashes& hashes;
   const std::map<std::string, exec::FileInputs>& inputs;
   std::map<std::string, exec::FileRecord>& records;
+  const fs::path& out;  // where the staging folder is published
   double zlo, zhi;  // world z range of everything written so far
   size_t done;
 
@@ -119,6 +121,11 @@ struct Levels {
       records[jobs[i]->path] = {
           inputs.at(jobs[i]->path), r.sha_out, r.sha_desc_out, r.zlo, r.zhi, r.boxes};
       sum.files_kept += r.kept ? 1 : 0;
+      if (!r.kept && !r.unchanged && x.hash_cache) {  // written here: known bytes, new inodes
+        const std::string desc = x.plan.info.descriptor_path(jobs[i]->key);
+        x.hash_cache->wrote(x.staging / jobs[i]->path, out / jobs[i]->path, r.sha_out);
+        x.hash_cache->wrote(x.staging / desc, out / desc, r.sha_desc_out);
+      }
     }
     return {};
   }
@@ -162,6 +169,9 @@ Result<BuildSummary> build(const Plan& plan, const BuildOptions& opt) {
         out.string() +
         ": exists and is not an r3dm-edit build output (no r3dm-edit.lock); choose another --out");
   exec::Executor x(plan, opt, src, (*outdir)->staging());
+  exec::HashCache hash_cache(out);
+  hash_cache.load(!opt.clean);  // --clean trusts nothing of earlier builds
+  x.hash_cache = &hash_cache;
   // Incremental: what the previous build at OUT made, and what of it can be kept.
   if (opt.clean) {
     x.previous.absent_because = "--clean";
@@ -176,7 +186,7 @@ Result<BuildSummary> build(const Plan& plan, const BuildOptions& opt) {
       if (s != opt.shard_index) x.elsewhere.insert(path);
   }
   if (Status s = x.check_source_files(); !s.ok()) return s;
-  const auto inputs = exec::file_inputs(plan, src);
+  const auto inputs = exec::file_inputs(plan, src, &hash_cache);
   x.inputs = &inputs;
   exec::decide_reuse(x, inputs);
   if (Status s = exec::prepare_edits(x); !s.ok()) return s;
@@ -194,8 +204,8 @@ Result<BuildSummary> build(const Plan& plan, const BuildOptions& opt) {
   // Rewritten files, finest file level first (a descriptor lists its children's new boxes).
   LockHashes hashes;  // path -> source and output SHA-256
   std::map<std::string, exec::FileRecord> records;
-  Levels levels{
-      x, sum, links, hashes, inputs, records, plan.info.extent.min[2], plan.info.extent.max[2], 0};
+  Levels levels{x,   sum, links, hashes, inputs, records, out, plan.info.extent.min[2],
+                plan.info.extent.max[2], 0};
   for (int L = plan.info.grid.leaf_level - 1; L >= plan.info.root_level; --L)
     if (Status s = levels.run(L); !s.ok()) return s;
   sum.files_rewritten = plan.files.size() - sum.files_kept - x.elsewhere.size();
@@ -215,6 +225,7 @@ Result<BuildSummary> build(const Plan& plan, const BuildOptions& opt) {
   const std::string why = exec::explain_json(plan, inputs, x.previous, x.kept, x.elsewhere);
   if (Status s = write_file_atomic(x.staging / "r3dm-edit.explain.json", why); !s.ok()) return s;
   if (Status s = (*outdir)->publish(true); !s.ok()) return s;
+  hash_cache.save();  // after the publish: the keys as the next build will see them
   sum.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return sum;
 }

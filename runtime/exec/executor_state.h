@@ -21,6 +21,8 @@
 
 namespace r3dm::exec {
 
+class HashCache;
+
 // What one output file's job produced.
 struct FileResult {
   Status status;
@@ -61,6 +63,8 @@ struct Executor {
   // What each plan file is made from (input_hash.h): its source and descriptor hashes among
   // them, so that no file is hashed twice. Set before leaves_phase.
   const std::map<std::string, FileInputs>* inputs = nullptr;
+  // Hashes of files already read by an earlier build into this OUT (hash_cache.h); may be null.
+  HashCache* hash_cache = nullptr;
 
   // A file of the source by its dataset-relative path; a symbolic link that leads out of the
   // source dataset is refused (a build must never read, and so never link, outside it).

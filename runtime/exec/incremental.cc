@@ -1,6 +1,7 @@
 #include "runtime/exec/incremental.h"
 
 #include "runtime/exec/executor_state.h"
+#include "runtime/exec/hash_cache.h"
 #include "runtime/sha256.h"
 
 namespace r3dm::exec {
@@ -12,8 +13,11 @@ bool reusable(const Executor& x, const PlanFile& f, const FileInputs& in) {
   if (rec == x.previous.files.end() || rec->second.inputs.hash != in.hash) return false;
   auto file = x.inside_previous(f.path),
        desc = x.inside_previous(x.plan.info.descriptor_path(f.key));
-  return file.ok() && desc.ok() && sha256_file(*file) == rec->second.out &&
-         sha256_file(*desc) == rec->second.descriptor_out;
+  auto sha = [&](const std::filesystem::path& p) {
+    return x.hash_cache ? x.hash_cache->sha(p) : sha256_file(p);
+  };
+  return file.ok() && desc.ok() && sha(*file) == rec->second.out &&
+         sha(*desc) == rec->second.descriptor_out;
 }
 
 bool checked_together(const PlanEdit& e) {

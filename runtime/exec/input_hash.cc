@@ -4,6 +4,7 @@
 #include <set>
 
 #include "runtime/dataset.h"
+#include "runtime/exec/hash_cache.h"
 #include "runtime/sha256.h"
 #include "runtime/version.h"
 
@@ -18,6 +19,7 @@ namespace {
 struct Hasher {
   const Plan& plan;
   const fs::path& src;
+  HashCache* cache;
   std::map<std::string, std::string> file_sha;  // source file -> SHA-256 (cached)
   std::map<TileKey, std::pair<const PlanFile*, const PlanTile*>> tile_of;
   std::vector<std::string> edit_hashes;
@@ -25,7 +27,8 @@ struct Hasher {
 
   const std::string& sha(const std::string& rel) {
     auto it = file_sha.find(rel);
-    if (it == file_sha.end()) it = file_sha.emplace(rel, sha256_file(src / rel)).first;
+    if (it == file_sha.end())
+      it = file_sha.emplace(rel, cache ? cache->sha(src / rel) : sha256_file(src / rel)).first;
     return it->second;
   }
 
@@ -47,8 +50,9 @@ struct Hasher {
 
 }  // namespace
 
-std::map<std::string, FileInputs> file_inputs(const Plan& plan, const fs::path& src) {
-  Hasher h{plan, src, {}, {}, {}, {}};
+std::map<std::string, FileInputs> file_inputs(const Plan& plan, const fs::path& src,
+                                              HashCache* cache) {
+  Hasher h{plan, src, cache, {}, {}, {}, {}};
   for (const PlanEdit& e : plan.edits) h.edit_hashes.push_back(edit_hash(e));
   for (const PlanFile& f : plan.files)
     for (const PlanTile& t : f.tiles) h.tile_of[t.key] = {&f, &t};

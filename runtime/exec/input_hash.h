@@ -32,7 +32,11 @@ struct FileInputs {
 // SHA-256 of one edit's content (plan_edit_text).
 std::string edit_hash(const PlanEdit& e);
 
-// Inputs of every file of the plan, by path. `src`: the source dataset's real path.
-std::map<std::string, FileInputs> file_inputs(const Plan& plan, const std::filesystem::path& src);
+class HashCache;
+
+// Inputs of every file of the plan, by path. `src`: the source dataset's real path. Source files
+// are hashed through `cache` where given (hash_cache.h).
+std::map<std::string, FileInputs> file_inputs(const Plan& plan, const std::filesystem::path& src,
+                                              HashCache* cache = nullptr);
 
 }  // namespace r3dm::exec
