@@ -95,10 +95,20 @@ void insert_segment(WorldMesh& m, P2 p, P2 q) {
   if (q < p) std::swap(p, q);  // canonical segment order
   insert_point(m, p);
   insert_point(m, q);
-  // Every edge crossed properly gets one vertex, shared by the triangles on both sides.
+  // Every edge crossed properly gets one vertex, shared by the triangles on both sides. A
+  // triangle whose box misses the segment's has no such edge: the test is skipped (a coarse tile
+  // under hundreds of edits takes thousands of segments, each scanning every triangle).
+  const double sx0 = std::min(p[0], q[0]), sx1 = std::max(p[0], q[0]);
+  const double sy0 = std::min(p[1], q[1]), sy1 = std::max(p[1], q[1]);
   std::map<uint64_t, uint32_t> split;
   const size_t nt = m.tri.size() / 3;
-  for (size_t t = 0; t < nt; ++t)
+  std::vector<char> near(nt, 0);  // the triangle's box meets the segment's
+  for (size_t t = 0; t < nt; ++t) {
+    const uint32_t a0 = m.tri[3 * t], b0 = m.tri[3 * t + 1], c0 = m.tri[3 * t + 2];
+    if (std::max({m.x[a0], m.x[b0], m.x[c0]}) < sx0 || std::min({m.x[a0], m.x[b0], m.x[c0]}) > sx1 ||
+        std::max({m.y[a0], m.y[b0], m.y[c0]}) < sy0 || std::min({m.y[a0], m.y[b0], m.y[c0]}) > sy1)
+      continue;
+    near[t] = 1;
     for (int k = 0; k < 3; ++k) {
       uint32_t a = m.tri[3 * t + size_t(k)], b = m.tri[3 * t + size_t((k + 1) % 3)];
       const uint64_t key = edge_key(a, b);
@@ -108,11 +118,16 @@ void insert_segment(WorldMesh& m, P2 p, P2 q) {
       if (lex_less(m, b, a)) std::swap(a, b);
       split[key] = split_point(m, a, b, tt);
     }
+  }
   if (split.empty()) return;
   std::vector<uint32_t> out;
   out.reserve(m.tri.size() + 6 * split.size());
   for (size_t t = 0; t < nt; ++t) {
     const uint32_t v[3] = {m.tri[3 * t], m.tri[3 * t + 1], m.tri[3 * t + 2]};
+    if (!near[t]) {
+      out.insert(out.end(), v, v + 3);
+      continue;
+    }
     int64_t s[3];
     int count = 0;
     for (int k = 0; k < 3; ++k) {
