@@ -27,7 +27,8 @@ bool lex_less(const WorldMesh& m, uint32_t a, uint32_t b) {
 uint32_t split_point(WorldMesh& m, uint32_t a, uint32_t b, double t) {
   auto lerp = [t](double p, double q) { return p + t * (q - p); };
   auto lerpf = [t](float p, float q) { return float(double(p) + t * (double(q) - double(p))); };
-  return m.add(lerp(m.x[a], m.x[b]), lerp(m.y[a], m.y[b]), lerp(m.z[a], m.z[b]), lerpf(m.u[a], m.u[b]), lerpf(m.v[a], m.v[b]));
+  return m.add(lerp(m.x[a], m.x[b]), lerp(m.y[a], m.y[b]), lerp(m.z[a], m.z[b]),
+               lerpf(m.u[a], m.u[b]), lerpf(m.v[a], m.v[b]));
 }
 
 // Parameter along canonical edge (a, b) where the canonical segment crosses it, if properly.
@@ -37,12 +38,15 @@ bool crossing(const WorldMesh& m, uint32_t a, uint32_t b, const P2& p, const P2&
   const double d2 = orient(p[0], p[1], q[0], q[1], m.x[b], m.y[b]);
   const double d3 = orient(m.x[a], m.y[a], m.x[b], m.y[b], p[0], p[1]);
   const double d4 = orient(m.x[a], m.y[a], m.x[b], m.y[b], q[0], q[1]);
-  if (!(((d1 > 0 && d2 < 0) || (d1 < 0 && d2 > 0)) && ((d3 > 0 && d4 < 0) || (d3 < 0 && d4 > 0)))) return false;
+  if (!(((d1 > 0 && d2 < 0) || (d1 < 0 && d2 > 0)) && ((d3 > 0 && d4 < 0) || (d3 < 0 && d4 > 0))))
+    return false;
   t = d1 / (d1 - d2);
   return t > 0 && t < 1;
 }
 
-uint64_t edge_key(uint32_t a, uint32_t b) { return a < b ? (uint64_t(a) << 32 | b) : (uint64_t(b) << 32 | a); }
+uint64_t edge_key(uint32_t a, uint32_t b) {
+  return a < b ? (uint64_t(a) << 32 | b) : (uint64_t(b) << 32 | a);
+}
 
 // Inserts a point: splits the triangle containing it (or the edges it lies on).
 void insert_point(WorldMesh& m, const P2& p) {
@@ -58,7 +62,8 @@ void insert_point(WorldMesh& m, const P2& p) {
       const double s = w0 + w1 + w2;
       const double l0 = w0 / s, l1 = w1 / s, l2 = 1 - l0 - l1;
       const uint32_t n = m.add(p[0], p[1], l0 * m.z[a] + l1 * m.z[b] + l2 * m.z[c],
-                               float(l0 * m.u[a] + l1 * m.u[b] + l2 * m.u[c]), float(l0 * m.v[a] + l1 * m.v[b] + l2 * m.v[c]));
+                               float(l0 * m.u[a] + l1 * m.u[b] + l2 * m.u[c]),
+                               float(l0 * m.v[a] + l1 * m.v[b] + l2 * m.v[c]));
       m.tri[3 * t + 2] = n;
       m.tri.insert(m.tri.end(), {b, c, n, c, a, n});
       return;
@@ -105,7 +110,8 @@ void insert_segment(WorldMesh& m, P2 p, P2 q) {
   std::vector<char> near(nt, 0);  // the triangle's box meets the segment's
   for (size_t t = 0; t < nt; ++t) {
     const uint32_t a0 = m.tri[3 * t], b0 = m.tri[3 * t + 1], c0 = m.tri[3 * t + 2];
-    if (std::max({m.x[a0], m.x[b0], m.x[c0]}) < sx0 || std::min({m.x[a0], m.x[b0], m.x[c0]}) > sx1 ||
+    if (std::max({m.x[a0], m.x[b0], m.x[c0]}) < sx0 ||
+        std::min({m.x[a0], m.x[b0], m.x[c0]}) > sx1 ||
         std::max({m.y[a0], m.y[b0], m.y[c0]}) < sy0 || std::min({m.y[a0], m.y[b0], m.y[c0]}) > sy1)
       continue;
     near[t] = 1;
@@ -148,9 +154,12 @@ void insert_segment(WorldMesh& m, P2 p, P2 q) {
       const uint32_t nbc = uint32_t(s[(k + 1) % 3]), nca = uint32_t(s[(k + 2) % 3]);
       // Triangle (nbc, c, nca) on one side; quad (a, b, nbc, nca) split along its shorter diagonal.
       out.insert(out.end(), {nbc, c, nca});
-      const double d1 = std::hypot(m.x[a] - m.x[nbc], m.y[a] - m.y[nbc]), d2 = std::hypot(m.x[b] - m.x[nca], m.y[b] - m.y[nca]);
-      if (d1 <= d2) out.insert(out.end(), {a, b, nbc, a, nbc, nca});
-      else out.insert(out.end(), {a, b, nca, b, nbc, nca});
+      const double d1 = std::hypot(m.x[a] - m.x[nbc], m.y[a] - m.y[nbc]),
+                   d2 = std::hypot(m.x[b] - m.x[nca], m.y[b] - m.y[nca]);
+      if (d1 <= d2)
+        out.insert(out.end(), {a, b, nbc, a, nbc, nca});
+      else
+        out.insert(out.end(), {a, b, nca, b, nbc, nca});
     } else {
       out.insert(out.end(), v, v + 3);  // three crossings by one line: impossible; keep
     }
@@ -158,7 +167,8 @@ void insert_segment(WorldMesh& m, P2 p, P2 q) {
   m.tri.swap(out);
 }
 
-std::vector<std::array<P2, 2>> boundary_segments(const std::vector<std::vector<P2>>& rings, double blend, double arc_step) {
+std::vector<std::array<P2, 2>> boundary_segments(const std::vector<std::vector<P2>>& rings,
+                                                 double blend, double arc_step) {
   std::vector<std::array<P2, 2>> segs;
   for (const auto& r : rings) {
     const size_t n = r.size();
@@ -175,7 +185,8 @@ std::vector<std::array<P2, 2>> boundary_segments(const std::vector<std::vector<P
       const P2& b = r[(i + 1) % n];
       const P2& c = r[(i + 2) % n];
       const P2 n1 = normal(a, b), n2 = normal(b, c);
-      segs.push_back({P2{a[0] + blend * n1[0], a[1] + blend * n1[1]}, P2{b[0] + blend * n1[0], b[1] + blend * n1[1]}});
+      segs.push_back({P2{a[0] + blend * n1[0], a[1] + blend * n1[1]},
+                      P2{b[0] + blend * n1[0], b[1] + blend * n1[1]}});
       const double turn = (b[0] - a[0]) * (c[1] - b[1]) - (b[1] - a[1]) * (c[0] - b[0]);
       if (turn <= 0) continue;  // concave corner: the parallel edges overlap inside the band
       double a1 = std::atan2(n1[1], n1[0]), a2 = std::atan2(n2[1], n2[0]);
