@@ -1,10 +1,17 @@
 // Sharded builds: N shards built as parallel processes and merged equal a single-process build
-// byte for byte (N = 3, 4 and 6 on the 4-root demo dataset: some shards then build nothing);
-// merge refuses shards that do not cover one plan exactly.
+// byte for byte, for N = 1..8 on the demo terrain with 16 root tiles (synth --levels 3) under
+// edits spread over every root, and for N = 8 under the airfield (most shards build nothing);
+// the largest share holds at most 1.3x the mean; merge refuses shards that do not cover one plan
+// exactly.
+#include "runtime/exec/shards.h"
+
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
+#include <sstream>
 
+#include "runtime/lock_file.h"
 #include "tests/test_util.h"
 
 namespace r3dm {
@@ -15,15 +22,41 @@ namespace fs = std::filesystem;
 const std::string kCli = R3DM_CLI;
 const std::string kAirfield = std::string(R3DM_SOURCE_DIR) + "/edits/airfield.toml";
 
+// One offset at the centre of the first leaf of k = 1 + (r mod 4) files of level 14 under root
+// r: root subtrees of 2, 3, 4 and 5 files, which whole-subtree shares can balance for N = 1..8.
+std::string spread_manifest() {
+  std::ostringstream o;
+  o.setf(std::ios::fixed);
+  o.precision(1);
+  o << "schema_version = 1\ncrs = \"EPSG:3006+5613\"\n";
+  for (int r = 0; r < 16; ++r)
+    for (int c = 0; c < 1 + r % 4; ++c) {
+      const double x = 536576 + 256 * (r % 4) + 128 * (c % 2) + 28,
+                   y = 6474752 + 256 * (r / 4) + 128 * (c / 2) + 28;
+      o << "\n[[edit]]\nid = \"r" << r << "c" << c << "\"\nkind = \"offset\"\ndz = 1.5\n\n"
+        << "[edit.footprint]\npolygon = [[" << x << ", " << y << "], [" << x + 8 << ", " << y
+        << "], [" << x + 8 << ", " << y + 8 << "], [" << x << ", " << y + 8 << "]]\n";
+    }
+  return o.str();
+}
+
 class Shards : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
     dir_ = new fs::path(test::temp_dir("shards"));
     std::string log;
-    ASSERT_EQ(run("synth -q -j 2 --out src", &log), 0) << log;
+    ASSERT_EQ(run("synth -q -j 2 --levels 3 --out src", &log), 0) << log;
     ASSERT_EQ(run("build -q " + kAirfield + " --dataset src --out single", &log), 0) << log;
+    Diagnostics d;
+    auto p = test::plan_manifest(*dir_ / "spread.toml", spread_manifest(), *dir_ / "src", d);
+    ASSERT_TRUE(p) << d.render();
+    spread_ = new Plan(*p);
+    ASSERT_EQ(run("build -q spread.toml --dataset src --out spread-single", &log), 0) << log;
   }
-  static void TearDownTestSuite() { delete dir_; }
+  static void TearDownTestSuite() {
+    delete dir_;
+    delete spread_;
+  }
   static int run(const std::string& args, std::string* log) {
     return test::run("cd '" + dir_->string() + "' && " + kCli + " " + args, log);
   }
@@ -44,20 +77,50 @@ class Shards : public ::testing::Test {
     for (int i = 1; i <= n; ++i) s += " " + prefix + std::to_string(i);
     return s;
   }
+  // N shards of `manifest` merged equal the single build at `single`.
+  static void expect_merge_equals(int n, const std::string& manifest, const std::string& single) {
+    const std::string prefix = single + "-n" + std::to_string(n) + "-",
+                      merged = single + "-merged" + std::to_string(n);
+    build_shards(n, prefix, manifest);
+    std::string log;
+    ASSERT_EQ(run("merge" + list(n, prefix) + " --out " + merged, &log), 0) << log;
+    EXPECT_TRUE(test::read_tree(*dir_ / merged) == test::read_tree(*dir_ / single))
+        << n << " shards of " << manifest << " differ from one build";
+    EXPECT_EQ(run("inspect --check " + merged, &log), 0) << log;
+  }
   static fs::path* dir_;
+  static Plan* spread_;
 };
 fs::path* Shards::dir_ = nullptr;
+Plan* Shards::spread_ = nullptr;
 
-TEST_F(Shards, MergedShardsEqualOneBuild) {
-  const auto single = test::read_tree(*dir_ / "single");
-  for (int n : {3, 4, 6}) {
-    const std::string prefix = "n" + std::to_string(n) + "-";
-    build_shards(n, prefix);
-    std::string log;
-    ASSERT_EQ(run("merge" + list(n, prefix) + " --out merged" + std::to_string(n), &log), 0) << log;
-    EXPECT_TRUE(test::read_tree(*dir_ / ("merged" + std::to_string(n))) == single)
-        << n << " shards differ from one build";
-    EXPECT_EQ(run("inspect --check merged" + std::to_string(n), &log), 0) << log;
+TEST_F(Shards, OneToEightShardsEqualOneBuild) {
+  ASSERT_EQ(spread_->info.roots.size(), 16u);
+  for (int n = 1; n <= 8; ++n) expect_merge_equals(n, "spread.toml", "spread-single");
+  expect_merge_equals(8, kAirfield, "single");
+  // Each part holds exactly the files assign_shards gives it.
+  const auto share = exec::assign_shards(*spread_, 5);
+  for (int i = 1; i <= 5; ++i) {
+    const fs::path part = *dir_ / ("spread-single-n5-" + std::to_string(i));
+    auto lock = read_lock(part / "r3dm-edit.lock");
+    ASSERT_TRUE(lock.ok()) << lock.status().message();
+    for (const auto& [path, r] : lock->records) EXPECT_EQ(share.at(path), i - 1) << path;
+    size_t mine = 0;
+    for (const auto& [path, s] : share) mine += s == i - 1;
+    EXPECT_EQ(lock->records.size(), mine) << "part " << i;
+  }
+}
+
+// The largest share is within 1.3x the mean: the subtrees of 2..5 files allow it for every N up
+// to 8 (a split in root order would not: 8, 12, 16 and 20 files for N = 4).
+TEST_F(Shards, TheLargestShareIsWithinOnePointThreeOfTheMean) {
+  for (int n = 1; n <= 8; ++n) {
+    const auto share = exec::assign_shards(*spread_, n);
+    std::vector<size_t> load(size_t(n), 0);
+    for (const auto& [path, s] : share) ++load[size_t(s)];
+    const double mean = double(spread_->files.size()) / n;
+    const size_t most = *std::max_element(load.begin(), load.end());
+    EXPECT_LE(double(most), 1.3 * mean) << n << " shards: " << most << " files vs mean " << mean;
   }
 }
 
