@@ -156,6 +156,23 @@ bool boxes_overlap(const PlanEdit& a, const PlanEdit& b) {
          b.bbox[1] < a.bbox[3];
 }
 
+// Every pair (i < j) of edits whose boxes overlap, in (i, j) order: a sweep over the boxes' west
+// edges instead of all pairs (100 000 edits over a country took minutes as all pairs).
+std::vector<std::pair<size_t, size_t>> overlapping_pairs(const std::vector<PlanEdit>& edits) {
+  std::vector<size_t> west(edits.size());
+  for (size_t i = 0; i < west.size(); ++i) west[i] = i;
+  std::stable_sort(west.begin(), west.end(),
+                   [&](size_t a, size_t b) { return edits[a].bbox[0] < edits[b].bbox[0]; });
+  std::vector<std::pair<size_t, size_t>> pairs;
+  for (size_t p = 0; p < west.size(); ++p)
+    // Sorted by west edge: once a box starts at or east of p's east edge, so do all after it.
+    for (size_t q = p + 1; q < west.size() && edits[west[q]].bbox[0] < edits[west[p]].bbox[2]; ++q)
+      if (boxes_overlap(edits[west[p]], edits[west[q]]))
+        pairs.push_back(std::minmax(west[p], west[q]));
+  std::sort(pairs.begin(), pairs.end());
+  return pairs;
+}
+
 // Whether (x, y) is inside the edit's polygons or within `grow` of their outer rings.
 bool in_any(const PlanEdit& e, double x, double y, double grow) {
   for (const PlanPolygon& p : e.polygons) {
@@ -175,36 +192,34 @@ auto on_op(const PlanEdit& e, F f) {
 }  // namespace
 
 void Resolver::overlaps(const std::vector<PlanEdit>& edits) {
-  for (size_t i = 0; i < edits.size(); ++i)
-    for (size_t j = i + 1; j < edits.size(); ++j) {
-      const PlanEdit& a = edits[i];
-      const PlanEdit& b = edits[j];
-      if (!boxes_overlap(a, b) || (locs[i].line == locs[j].line && locs[i].file == locs[j].file))
-        continue;
-      const double cx = 0.5 * (std::max(a.bbox[0], b.bbox[0]) + std::min(a.bbox[2], b.bbox[2]));
-      const double cy = 0.5 * (std::max(a.bbox[1], b.bbox[1]) + std::min(a.bbox[3], b.bbox[3]));
-      const auto za = on_op(a, [&](const auto& op) { return ops::target_height(op, cx, cy); });
-      const auto zb = on_op(b, [&](const auto& op) { return ops::target_height(op, cx, cy); });
-      const auto stands = on_op(a, [](const auto& op) { return ops::stands_at(op); });
-      const bool b_stands = on_op(b, [](const auto& op) { return ops::stands_at(op); }).has_value();
-      if (za && zb) {
-        if (std::fabs(*za - *zb) <= 0.01) continue;
-        char msg[300];
-        std::snprintf(msg, sizeof msg,
-                      "'%s' flattens ground that '%s' also flattens, to a different height "
-                      "(%.2f m vs %.2f m); the later one wins where they overlap",
-                      b.id.c_str(), a.id.c_str(), *zb, *za);
-        diags.warning(locs[j], msg);
-        diags.note(locs[i], "'" + a.id + "' is here");
-      } else if (stands && !b_stands &&
-                 in_any(b, (*stands)[0], (*stands)[1],
-                        on_op(b, [](const auto& op) { return ops::reach(op); }))) {
-        diags.warning(locs[j], "'" + b.id + "' moves the ground under model '" + a.id +
-                                   "', which was placed before it; give the model a higher "
-                                   "'order' to place it on the final ground");
-        diags.note(locs[i], "'" + a.id + "' is here");
-      }
+  for (const auto& [i, j] : overlapping_pairs(edits)) {
+    const PlanEdit& a = edits[i];
+    const PlanEdit& b = edits[j];
+    if (locs[i].line == locs[j].line && locs[i].file == locs[j].file) continue;
+    const double cx = 0.5 * (std::max(a.bbox[0], b.bbox[0]) + std::min(a.bbox[2], b.bbox[2]));
+    const double cy = 0.5 * (std::max(a.bbox[1], b.bbox[1]) + std::min(a.bbox[3], b.bbox[3]));
+    const auto za = on_op(a, [&](const auto& op) { return ops::target_height(op, cx, cy); });
+    const auto zb = on_op(b, [&](const auto& op) { return ops::target_height(op, cx, cy); });
+    const auto stands = on_op(a, [](const auto& op) { return ops::stands_at(op); });
+    const bool b_stands = on_op(b, [](const auto& op) { return ops::stands_at(op); }).has_value();
+    if (za && zb) {
+      if (std::fabs(*za - *zb) <= 0.01) continue;
+      char msg[300];
+      std::snprintf(msg, sizeof msg,
+                    "'%s' flattens ground that '%s' also flattens, to a different height "
+                    "(%.2f m vs %.2f m); the later one wins where they overlap",
+                    b.id.c_str(), a.id.c_str(), *zb, *za);
+      diags.warning(locs[j], msg);
+      diags.note(locs[i], "'" + a.id + "' is here");
+    } else if (stands && !b_stands &&
+               in_any(b, (*stands)[0], (*stands)[1],
+                      on_op(b, [](const auto& op) { return ops::reach(op); }))) {
+      diags.warning(locs[j], "'" + b.id + "' moves the ground under model '" + a.id +
+                                 "', which was placed before it; give the model a higher "
+                                 "'order' to place it on the final ground");
+      diags.note(locs[i], "'" + a.id + "' is here");
     }
+  }
 }
 
 }  // namespace r3dm
