@@ -169,11 +169,13 @@ void HashCache::save() {
     if (s.written && !older_than_clock(s.basis, clock, dev)) continue;  // racy: read it next time
     keep[now] = s.sha;
   }
-  // Leftovers of a write of ours that was killed: ours by name, never anything else.
+  // Leftovers of a write of ours that was killed: plain files with our temporary name only.
   std::error_code ec;
   const std::string tmp = file_.filename().string() + ".r3dm-tmp-";
-  for (const auto& e : fs::directory_iterator(parent_, ec))
-    if (e.path().filename().string().rfind(tmp, 0) == 0) fs::remove(e.path(), ec);
+  for (fs::directory_iterator it(parent_, ec), end; !ec && it != end; it.increment(ec))
+    if (it->path().filename().string().rfind(tmp, 0) == 0 &&
+        fs::is_regular_file(it->symlink_status(ec)))
+      fs::remove(it->path(), ec);
   (void)write_file_atomic(file_, hash_cache_text(keep));
 }
 
