@@ -38,7 +38,7 @@ struct Levels {
   const std::map<std::string, exec::FileInputs>& inputs;
   std::map<std::string, exec::FileRecord>& records;
   const fs::path& out;  // where the staging folder is published
-  double zlo, zhi;  // world z range of everything written so far
+  double zlo, zhi;      // world z range of everything written so far
   size_t done;
 
   std::vector<exec::FileResult> run_jobs(const std::vector<const PlanFile*>& jobs) {
@@ -204,8 +204,9 @@ Result<BuildSummary> build(const Plan& plan, const BuildOptions& opt) {
   // Rewritten files, finest file level first (a descriptor lists its children's new boxes).
   LockHashes hashes;  // path -> source and output SHA-256
   std::map<std::string, exec::FileRecord> records;
-  Levels levels{x,   sum, links, hashes, inputs, records, out, plan.info.extent.min[2],
-                plan.info.extent.max[2], 0};
+  Levels levels{
+      x, sum, links, hashes, inputs, records, out, plan.info.extent.min[2], plan.info.extent.max[2],
+      0};
   for (int L = plan.info.grid.leaf_level - 1; L >= plan.info.root_level; --L)
     if (Status s = levels.run(L); !s.ok()) return s;
   sum.files_rewritten = plan.files.size() - sum.files_kept - x.elsewhere.size();

@@ -42,8 +42,8 @@ struct Executor {
 
   const Plan& plan;
   const BuildOptions& opt;
-  std::filesystem::path src, staging;  // src: the source's real path
-  std::map<size_t, ops::HeightEdit> heights;  // flatten, offset; a patch's region
+  std::filesystem::path src, staging;                    // src: the source's real path
+  std::map<size_t, ops::HeightEdit> heights;             // flatten, offset; a patch's region
   std::map<size_t, std::unique_ptr<DeltaField>> deltas;  // per edit that reads the finest level
   std::map<TileKey, TileWork> leaves;                    // phase 1 results
   std::map<TileKey, Box3> child_boxes;                   // rewritten, for parents' descriptors
