@@ -169,6 +169,7 @@ void report(const char* name, const Plan& plan, double load_s, double plan_s) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  std::setvbuf(stdout, nullptr, _IOLBF, 0);  // progress while it runs, also into a file
   const size_t count = argc > 1 ? size_t(std::atol(argv[1])) : 100000;
   const int towns = argc > 2 ? std::atoi(argv[2]) : 100;
   const fs::path dir = fs::temp_directory_path() / "r3dm-shard-plan-bench";
