@@ -51,7 +51,6 @@ class Shards : public ::testing::Test {
     auto p = test::plan_manifest(*dir_ / "spread.toml", spread_manifest(), *dir_ / "src", d);
     ASSERT_TRUE(p) << d.render();
     spread_ = new Plan(*p);
-    ASSERT_EQ(run("build -q spread.toml --dataset src --out spread-single", &log), 0) << log;
   }
   static void TearDownTestSuite() {
     delete dir_;
@@ -96,6 +95,8 @@ Plan* Shards::spread_ = nullptr;
 
 TEST_F(Shards, OneToEightShardsEqualOneBuild) {
   ASSERT_EQ(spread_->info.roots.size(), 16u);
+  std::string log;
+  ASSERT_EQ(run("build -q spread.toml --dataset src --out spread-single", &log), 0) << log;
   for (int n = 1; n <= 8; ++n) expect_merge_equals(n, "spread.toml", "spread-single");
   expect_merge_equals(8, kAirfield, "single");
   // Each part holds exactly the files assign_shards gives it.
