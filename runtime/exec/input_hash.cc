@@ -45,7 +45,6 @@ struct Hasher {
         h.update(t->second.second->hash + sha(t->second.first->path));
     return propagation_hash[e] = h.hex();
   }
-
 };
 
 }  // namespace
