@@ -16,7 +16,9 @@ struct DatasetView::Leaf {
   std::unique_ptr<TinLocator> locator;
 };
 
-DatasetView::DatasetView(const Dataset& ds) : ds_(ds) {}
+DatasetView::DatasetView(const Dataset& ds) : ds_(ds), roots_(ds.info.roots) {
+  std::sort(roots_.begin(), roots_.end());
+}
 DatasetView::~DatasetView() = default;
 
 // Existence follows the links a viewer follows: dataset.xml lists the root files, each file's
@@ -25,7 +27,7 @@ bool DatasetView::file_exists(const TileKey& f) {
   if (auto it = file_exists_.find(f); it != file_exists_.end()) return it->second;
   bool yes = false;
   if (f.level <= ds_.info.root_level) {
-    yes = std::binary_search(ds_.info.roots.begin(), ds_.info.roots.end(), f);
+    yes = std::binary_search(roots_.begin(), roots_.end(), f);
   } else if (file_exists(f.parent())) {
     if (const TileDescriptor* d = descriptor(f.parent()))
       for (const DescriptorLevel& l : d->children) yes = yes || l.name == f.name();

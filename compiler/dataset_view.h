@@ -37,6 +37,7 @@ class DatasetView {
   const Leaf* leaf_mesh(const TileKey& k);
 
   const Dataset& ds_;
+  std::vector<TileKey> roots_;  // dataset.xml's roots, sorted (the file may list them any way)
   std::map<TileKey, std::optional<TileDescriptor>> descriptors_;
   std::map<TileKey, osg::ref_ptr<osg::Node>> files_;
   std::map<TileKey, std::unique_ptr<Leaf>> leaves_;

@@ -243,3 +243,52 @@ TEST(ResolveExamples, EveryExamplePlansOnTheDemoDataset) {
 
 }  // namespace
 }  // namespace r3dm
+
+namespace r3dm {
+namespace {
+
+// dataset.xml may list its roots in any order: every root is found.
+TEST(ResolveRoots, RootsInAnyOrder) {
+  const fs::path dir = test::temp_dir("roots-order");
+  SynthOptions o = test::small_options(dir / "ds");
+  o.extent = std::array<double, 4>{536576.0, 6474752.0, 536576.0 + 512, 6474752.0 + 512};
+  ASSERT_TRUE(synth(o).ok());
+  auto ds = Dataset::open(dir / "ds");
+  ASSERT_TRUE(ds.ok());
+  ASSERT_GE(ds->info.roots.size(), 2u);
+  // The roots written in reverse.
+  std::ifstream in(dir / "ds/dataset.xml");
+  std::stringstream text;
+  text << in.rdbuf();
+  std::string xml = text.str();
+  std::vector<std::string> lines;
+  for (const TileKey& k : ds->info.roots) lines.push_back("<tile>" + k.name() + "</tile>");
+  for (size_t i = 0; i < lines.size(); ++i) {
+    const size_t at = xml.find(lines[i]);
+    ASSERT_NE(at, std::string::npos) << lines[i];
+    xml.replace(at, lines[i].size(), "@" + std::to_string(i) + "@");
+  }
+  for (size_t i = 0; i < lines.size(); ++i) {
+    const std::string mark = "@" + std::to_string(i) + "@";
+    xml.replace(xml.find(mark), mark.size(), lines[lines.size() - 1 - i]);
+  }
+  fs::remove(dir / "ds/dataset.xml");
+  std::ofstream(dir / "ds/dataset.xml") << xml;
+  // One small flatten in the last root's square (the first one listed now).
+  const TileKey last = ds->info.roots.back();
+  const TileGrid& g = ds->info.grid;
+  const double x = g.center_x(last), y = g.center_y(last);
+  char edit[512];
+  std::snprintf(edit, sizeof edit,
+                "schema_version = 1\ncrs = \"EPSG:3006+5613\"\n\n[[edit]]\nid = \"a\"\nkind = "
+                "\"offset\"\ndz = 1.0\nfootprint = { polygon = [[%.1f, %.1f], [%.1f, %.1f], "
+                "[%.1f, %.1f]] }\n",
+                x, y, x + 10, y, x, y + 10);
+  Diagnostics d;
+  auto p = test::plan_manifest(dir / "m.toml", edit, dir / "ds", d);
+  ASSERT_TRUE(p) << d.render();
+  EXPECT_EQ(d.render().find("outside"), std::string::npos) << d.render();
+}
+
+}  // namespace
+}  // namespace r3dm
