@@ -131,49 +131,56 @@ struct Levels {
   }
 };
 
-}  // namespace
+// The source and OUT, checked against each other and locked: the source read-locked (no build
+// replaces it while this one reads it), OUT write-locked, in path order, so that two builds
+// reading each other's output cannot deadlock.
+struct Locked {
+  fs::path src, out;  // the source's real path; OUT as the operating system resolves it
+  std::unique_ptr<ReadLock> src_lock;
+  std::unique_ptr<OutputDir> outdir;
+};
 
-Result<BuildSummary> build(const Plan& plan, const BuildOptions& opt) {
-  const auto t0 = std::chrono::steady_clock::now();
+Result<Locked> open_locked(const Plan& plan, const BuildOptions& opt) {
   std::error_code ec;
+  Locked l;
   // The real source folder: every read and every link is checked to stay inside it.
-  const fs::path src = fs::canonical(plan.dataset, ec);
+  l.src = fs::canonical(plan.dataset, ec);
   if (ec)
     return Status::input_error(plan.dataset + ": cannot open the source dataset: " + ec.message());
   // OUT as the operating system resolves it: the checks look at the folder that is replaced.
   auto resolved = resolve_output_path(opt.out);
   if (!resolved.ok()) return resolved.status();
-  const fs::path out = *resolved;
-  if (path_within(out, src))
-    return Status::input_error(
-        out.string() + ": the output must not be inside the source dataset " + src.string());
-  if (path_within(src, out))
-    return Status::input_error(out.string() + ": the output must not contain the source dataset " +
-                               src.string());
+  l.out = *resolved;
+  if (path_within(l.out, l.src))
+    return Status::input_error(l.out.string() + ": the output must not be inside the source "
+                                                "dataset " + l.src.string());
+  if (path_within(l.src, l.out))
+    return Status::input_error(l.out.string() + ": the output must not contain the source "
+                                                "dataset " + l.src.string());
   OutputDirOptions dir_options;
   dir_options.wait = opt.wait;
   dir_options.note = opt.note;
-  dir_options.protect = {src};
-  // The source read-locked (no build replaces it while this one reads it), OUT write-locked; in
-  // path order, so that two builds reading each other's output cannot deadlock.
+  dir_options.protect = {l.src};
   Result<std::unique_ptr<ReadLock>> src_lock = Status::error("unlocked");
-  if (src < out) src_lock = ReadLock::acquire(src, dir_options);
-  auto outdir = OutputDir::open(out, dir_options);
+  if (l.src < l.out) src_lock = ReadLock::acquire(l.src, dir_options);
+  auto outdir = OutputDir::open(l.out, dir_options);
   if (!outdir.ok()) return outdir.status();
-  if (!(src < out)) src_lock = ReadLock::acquire(src, dir_options);
+  if (!(l.src < l.out)) src_lock = ReadLock::acquire(l.src, dir_options);
   if (!src_lock.ok()) return src_lock.status();
-  BuildSummary sum;
-  sum.recovered = (*outdir)->recovered();
-  if (fs::exists(out, ec) && !fs::exists(out / "r3dm-edit.lock", ec))
+  l.src_lock = std::move(*src_lock);
+  l.outdir = std::move(*outdir);
+  if (fs::exists(l.out, ec) && !fs::exists(l.out / "r3dm-edit.lock", ec))
     return Status::input_error(
-        out.string() +
+        l.out.string() +
         ": exists and is not an r3dm-edit build output (no r3dm-edit.lock); choose another --out");
-  exec::Executor x(plan, opt, src, (*outdir)->staging());
-  exec::HashCache hash_cache(out);
-  hash_cache.load(!opt.clean);  // --clean trusts nothing of earlier builds
-  x.hash_cache = &hash_cache;
-  // Incremental: what the previous build at OUT made, and what of it can be kept.
-  if (opt.clean) {
+  return l;
+}
+
+// Incremental and sharded builds: what the previous build at OUT made, and the plan files that
+// other shards build.
+void previous_and_shards(exec::Executor& x, const fs::path& out) {
+  std::error_code ec;
+  if (x.opt.clean) {
     x.previous.absent_because = "--clean";
   } else if (fs::exists(out, ec)) {
     x.previous_out = fs::canonical(out, ec);
@@ -181,51 +188,86 @@ Result<BuildSummary> build(const Plan& plan, const BuildOptions& opt) {
   } else {
     x.previous.absent_because = "no previous build";
   }
-  if (opt.shard_count > 0) {
-    for (const auto& [path, s] : exec::assign_shards(plan, opt.shard_count))
-      if (s != opt.shard_index) x.elsewhere.insert(path);
-  }
-  if (Status s = x.check_source_files(); !s.ok()) return s;
-  const auto inputs = exec::file_inputs(plan, src, &hash_cache);
-  x.inputs = &inputs;
-  exec::decide_reuse(x, inputs);
-  if (Status s = exec::prepare_edits(x); !s.ok()) return s;
-  if (Status s = x.leaves_phase(); !s.ok()) return s;
+  if (x.opt.shard_count > 0)
+    for (const auto& [path, s] : exec::assign_shards(x.plan, x.opt.shard_count))
+      if (s != x.opt.shard_index) x.elsewhere.insert(path);
+}
 
+// What a build writes into staging besides the rewritten files, and their records.
+struct Written {
+  LinkCounts links;
+  LockHashes hashes;  // path -> source and output SHA-256
+  std::map<std::string, exec::FileRecord> records;
+  double zlo = 0, zhi = 0;  // world z range of the edited dataset
+};
+
+// Untouched files as hard links into staging, then the rewritten files, finest file level
+// first (a descriptor lists its children's new boxes).
+Status write_files(exec::Executor& x, const std::map<std::string, exec::FileInputs>& inputs,
+                   const fs::path& out, BuildSummary& sum, Written& w) {
+  const Plan& plan = x.plan;
   std::set<std::string> rewritten{"dataset.xml", kRootFileName, "r3dm-edit.lock",
                                   "r3dm-edit.explain.json"};
   for (const PlanFile& f : plan.files) {
     rewritten.insert(f.path);
     rewritten.insert(plan.info.descriptor_path(f.key));
   }
-  // Untouched files: hard links into the staging tree.
-  LinkCounts links;
-  if (Status s = link_untouched(src, x.staging, rewritten, links); !s.ok()) return s;
-  // Rewritten files, finest file level first (a descriptor lists its children's new boxes).
-  LockHashes hashes;  // path -> source and output SHA-256
-  std::map<std::string, exec::FileRecord> records;
-  Levels levels{
-      x, sum, links, hashes, inputs, records, out, plan.info.extent.min[2], plan.info.extent.max[2],
-      0};
+  if (Status s = link_untouched(x.src, x.staging, rewritten, w.links); !s.ok()) return s;
+  Levels levels{x,   sum, w.links, w.hashes, inputs, w.records, out, plan.info.extent.min[2],
+                plan.info.extent.max[2], 0};
   for (int L = plan.info.grid.leaf_level - 1; L >= plan.info.root_level; --L)
     if (Status s = levels.run(L); !s.ok()) return s;
+  w.zlo = levels.zlo, w.zhi = levels.zhi;
   sum.files_rewritten = plan.files.size() - sum.files_kept - x.elsewhere.size();
+  sum.files_linked = w.links.linked, sum.files_copied = w.links.copied;
+  return {};
+}
+
+// dataset.xml with the new height range, the root file viewers open, the lock file and the
+// explanation, all in staging.
+Status write_metadata(const exec::Executor& x, const std::map<std::string, exec::FileInputs>& inputs,
+                      const Written& w) {
+  const Plan& plan = x.plan;
   DatasetInfo info = plan.info;
-  info.extent.min[2] = levels.zlo;
-  info.extent.max[2] = levels.zhi;
+  info.extent.min[2] = w.zlo;
+  info.extent.max[2] = w.zhi;
   if (Status s = write_dataset_info(x.staging / "dataset.xml", info); !s.ok()) return s;
-  if (Status s = write_root_file(x.staging, info); !s.ok()) return s;  // one root for viewers
-  sum.files_linked = links.linked, sum.files_copied = links.copied;
-  LockContents lock = lock_contents(plan, src, x.staging, hashes, records);
-  if (opt.shard_count > 0) {
-    lock.shard = LockShard{opt.shard_index, opt.shard_count, {}};
+  if (Status s = write_root_file(x.staging, info); !s.ok()) return s;
+  LockContents lock = lock_contents(plan, x.src, x.staging, w.hashes, w.records);
+  if (x.opt.shard_count > 0) {
+    lock.shard = LockShard{x.opt.shard_index, x.opt.shard_count, {}};
     for (const PlanFile& f : plan.files) lock.shard->plan_files.push_back(f.path);
   }
   if (Status s = write_file_atomic(x.staging / "r3dm-edit.lock", lock_json(lock)); !s.ok())
     return s;
   const std::string why = exec::explain_json(plan, inputs, x.previous, x.kept, x.elsewhere);
-  if (Status s = write_file_atomic(x.staging / "r3dm-edit.explain.json", why); !s.ok()) return s;
-  if (Status s = (*outdir)->publish(true); !s.ok()) return s;
+  return write_file_atomic(x.staging / "r3dm-edit.explain.json", why);
+}
+
+}  // namespace
+
+Result<BuildSummary> build(const Plan& plan, const BuildOptions& opt) {
+  const auto t0 = std::chrono::steady_clock::now();
+  auto locked = open_locked(plan, opt);
+  if (!locked.ok()) return locked.status();
+  const fs::path& out = locked->out;
+  BuildSummary sum;
+  sum.recovered = locked->outdir->recovered();
+  exec::Executor x(plan, opt, locked->src, locked->outdir->staging());
+  exec::HashCache hash_cache(out);
+  hash_cache.load(!opt.clean);  // --clean trusts nothing of earlier builds
+  x.hash_cache = &hash_cache;
+  previous_and_shards(x, out);
+  if (Status s = x.check_source_files(); !s.ok()) return s;
+  const auto inputs = exec::file_inputs(plan, x.src, &hash_cache);
+  x.inputs = &inputs;
+  exec::decide_reuse(x, inputs);
+  if (Status s = exec::prepare_edits(x); !s.ok()) return s;
+  if (Status s = x.leaves_phase(); !s.ok()) return s;
+  Written w;
+  if (Status s = write_files(x, inputs, out, sum, w); !s.ok()) return s;
+  if (Status s = write_metadata(x, inputs, w); !s.ok()) return s;
+  if (Status s = locked->outdir->publish(true); !s.ok()) return s;
   hash_cache.save();  // after the publish: the keys as the next build will see them
   sum.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return sum;
