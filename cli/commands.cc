@@ -37,6 +37,9 @@ void print_synth_summary(const SynthSummary& s, const fs::path& out) {
       tiles, files, s.levels.size(), s.levels.begin()->first, s.levels.rbegin()->first, out.string().c_str(), verts,
       tris, double(s.bytes) / (1024.0 * 1024.0), s.extent[0], s.extent[3], s.extent[1], s.extent[4], s.extent[2],
       s.extent[5], s.max_tin_error, s.seconds);
+  if (!s.building_footprints.empty())
+    say("synth: raised %zu building blobs; footprints in %s\n", s.building_footprints.size(),
+        s.buildings_geojson.string().c_str());
   if (s.nodata_filled > 0)
     say("synth: filled %.1f %% nodata of the finest level's samples (GDALFillNodata, smooth interpolation)\n",
         100.0 * s.nodata_filled);
@@ -97,8 +100,13 @@ int synth(int argc, char** argv) {
   app.add_option("--date", o.date, "meta/date written into descriptors (ISO 8601)");
   app.add_option("-j,--jobs", o.jobs, "worker threads (output is identical for any value)");
   app.add_flag("--force", o.force, "replace an existing dataset at --out");
+  std::string buildings_geojson;
+  app.add_option("--buildings", o.buildings, "raise this many building blobs (city benchmarks)");
+  app.add_option("--buildings-geojson", buildings_geojson,
+                 "where their footprints go (default OUT-buildings.geojson)");
   if (int rc = parse(app, argc, argv); rc >= 0) return rc;
   o.out = out;
+  o.buildings_geojson = buildings_geojson;
   if (!extent.empty()) o.extent = std::array<double, 4>{extent[0], extent[1], extent[2], extent[3]};
   ProgressPrinter progress;
   o.progress = progress.fn();

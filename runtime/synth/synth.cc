@@ -12,10 +12,12 @@
 
 #include "runtime/dataset.h"
 #include "runtime/fsutil.h"
-#include "runtime/output_dir.h"
-#include "runtime/root_file.h"
 #include "runtime/kernels/height_grid.h"
 #include "runtime/kernels/tin.h"
+#include "runtime/output_dir.h"
+#include "runtime/root_file.h"
+#include "runtime/safe_write.h"
+#include "runtime/synth/buildings.h"
 #include "runtime/synth/fill_nodata.h"
 #include "runtime/synth/height_source.h"
 #include "runtime/synth/texture.h"
@@ -47,6 +49,8 @@ Status check_options(const SynthOptions& o) {
   if (o.grid_cells != 0 && (o.grid_cells < 2 || o.grid_cells > 1024))
     return Status::error("--grid-cells must be in 2..1024");
   if (!(o.tin_error > 0) || !std::isfinite(o.tin_error)) return Status::error("--tin-error must be positive");
+  if (o.buildings < 0 || o.buildings > 1000000)
+    return Status::error("--buildings must be in 0..1000000");
   if (o.jobs < 1 || o.jobs > 256) return Status::error("-j must be in 1..256");
   if (o.extent) {
     const auto& e = *o.extent;
@@ -236,6 +240,11 @@ Result<SynthSummary> synth(const SynthOptions& given) {
                            (o.dem.empty() ? std::string("the procedural terrain") : o.dem) + ", which covers " +
                            describe_extent(source->extent(), *source));
   }
+  std::vector<BuildingBlob> blobs;
+  if (o.buildings > 0) {
+    blobs = make_buildings(o.buildings, ext, o.seed);
+    source = with_buildings(std::move(source), blobs, o.seed);
+  }
   std::unique_ptr<OrthoSource> ortho;
   if (!o.ortho.empty()) {
     auto r = open_ortho_source(o.ortho, source->hcs());
@@ -393,6 +402,17 @@ Result<SynthSummary> synth(const SynthOptions& given) {
   if (!sum.source_crs.empty()) sum.source_unit = source->unit_name();
   sum.nodata_filled = samples ? double(missing) / double(samples) : 0;
   sum.extent = {world.min[0], world.min[1], world.min[2], world.max[0], world.max[1], world.max[2]};
+  if (!blobs.empty()) {
+    // Beside the dataset, never in it: a dataset holds only what docs/dataset-format.md lists.
+    sum.buildings_geojson =
+        o.buildings_geojson.empty()
+            ? o.out.parent_path() / (o.out.filename().string() + "-buildings.geojson")
+            : o.buildings_geojson;
+    if (Status s = write_file_atomic(sum.buildings_geojson, buildings_geojson(blobs, info.hcs));
+        !s.ok())
+      return s;
+    for (const BuildingBlob& b : blobs) sum.building_footprints.push_back(b.footprint());
+  }
   sum.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return sum;
 }

@@ -6,6 +6,7 @@
 #include <map>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "runtime/progress.h"
 #include "runtime/result.h"
@@ -28,6 +29,11 @@ struct SynthOptions {
   std::string date = "2000-01-01T00:00:00";  // meta/date in descriptors; never the clock
   int jobs = 1;
   bool force = false;              // replace an existing dataset at `out`
+  // City benchmarks (runtime/synth/buildings.h): this many building blobs raised on the terrain,
+  // their footprints written as GeoJSON to `buildings_geojson` (default: beside `out`, named
+  // "<out>-buildings.geojson"; never inside the dataset).
+  int buildings = 0;
+  std::filesystem::path buildings_geojson;
   ProgressFn progress;
 };
 
@@ -44,6 +50,10 @@ struct SynthSummary {
   std::string source_crs, source_unit;  // the raster's CRS and unit where synth converted it to metres
   double nodata_filled = 0;        // fraction of the finest level's samples filled (GDALFillNodata)
   std::array<double, 6> extent{};  // xmin ymin zmin xmax ymax zmax
+  // With `buildings`: each blob's footprint (counter-clockwise, as in the GeoJSON, 1 mm
+  // rounding aside) and where the GeoJSON went.
+  std::vector<std::vector<std::array<double, 2>>> building_footprints;
+  std::filesystem::path buildings_geojson;
 };
 
 // Writes a complete dataset into options.out (through a staging folder renamed at the end;
