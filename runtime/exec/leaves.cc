@@ -6,10 +6,20 @@
 
 namespace r3dm::exec {
 
-// Every edit of the tile in application order, each by its kind (runtime/ops/).
+// Every edit of the tile in application order, each by its kind (runtime/ops/). The boundaries
+// of each run of edits between patches (which replace the mesh) go in first, in one pass.
 void Executor::edit_leaf(const TileKey& k, const std::vector<size_t>& edits, TileWork& w) {
-  for (size_t e : edits)
-    std::visit([&](const auto& op) { ops::edit_leaf(*this, k, e, op, w); }, plan.edits[e].op);
+  auto is_patch = [&](size_t e) { return std::holds_alternative<PatchOp>(plan.edits[e].op); };
+  for (size_t i = 0; i < edits.size(); ++i) {
+    if (i == 0 || is_patch(edits[i - 1])) {
+      std::vector<const Segments*> run;
+      for (size_t j = i; j < edits.size() && !is_patch(edits[j]); ++j)
+        if (auto h = heights.find(edits[j]); h != heights.end()) run.push_back(&h->second.finest);
+      insert_ahead(w, run, tile_box(k, 1e-9));
+    }
+    std::visit([&](const auto& op) { ops::edit_leaf(*this, k, edits[i], op, w); },
+               plan.edits[edits[i]].op);
+  }
 }
 
 Status Executor::leaves_phase() {

@@ -42,6 +42,30 @@ std::vector<std::array<int64_t, 3>> border_set(const WorldMesh& m,
   return out;
 }
 
+void insert_edit_boundaries(TileWork& w, const std::vector<const Segments*>& boundaries,
+                            const std::array<double, 4>& tile_box) {
+  // A segment within the snap distance of the border counts in both neighbours (the kernel
+  // snaps its ends there), so the margin is wider than the snap distance.
+  const double m = 2 * kBoundarySnap;
+  std::vector<Segment2> segs;
+  for (const Segments* b : boundaries)
+    for (const auto& s : *b) {
+      const double x0 = std::min(s[0][0], s[1][0]), x1 = std::max(s[0][0], s[1][0]);
+      const double y0 = std::min(s[0][1], s[1][1]), y1 = std::max(s[0][1], s[1][1]);
+      if (x1 < tile_box[0] - m || x0 > tile_box[2] + m || y1 < tile_box[1] - m ||
+          y0 > tile_box[3] + m)
+        continue;
+      segs.push_back(s);
+    }
+  insert_boundaries(w.mesh, segs);
+}
+
+void insert_ahead(TileWork& w, const std::vector<const Segments*>& boundaries,
+                  const std::array<double, 4>& tile_box) {
+  insert_edit_boundaries(w, boundaries, tile_box);
+  w.inserted = boundaries;
+}
+
 TileWork load_work(const TileMesh& m) {
   TileWork w;
   w.original = m;

@@ -1,17 +1,21 @@
 #pragma once
 // One tile's terrain while a build edits it, and the per-tile steps on it: the edit's boundary
 // inserted, a height function applied, the arrays written back into the tile's Geometry.
+#include <algorithm>
 #include <array>
 #include <cstdint>
 #include <osg/MatrixTransform>
 #include <vector>
 
 #include "runtime/kernels/boundary_insert.h"
+#include "runtime/kernels/boundary_pass.h"
 #include "runtime/kernels/height_ops.h"
 #include "runtime/plan.h"
 #include "runtime/tile_io.h"
 
 namespace r3dm::exec {
+
+using Segments = std::vector<std::array<std::array<double, 2>, 2>>;
 
 // A tile's terrain, in world coordinates, with what is needed to write it back.
 struct TileWork {
@@ -20,6 +24,8 @@ struct TileWork {
   size_t moved = 0;   // original vertices whose z changed
   size_t added_triangles = 0;
   bool replaced = false;  // a patch replaced the whole mesh
+  // Boundaries already in `mesh` (insert_ahead): edit_tile does not insert them again.
+  std::vector<const Segments*> inserted;
 };
 
 // The triangles of a mesh as position triplets rounded to 0.1 mm, each rotated to start at its
@@ -41,23 +47,36 @@ Status check_anchor(const TileGrid& g, const TileKey& k, const std::array<double
 // True when the work is the tile as read: same vertices, heights and triangles.
 bool unchanged(const TileWork& w);
 
-using Segments = std::vector<std::array<std::array<double, 2>, 2>>;
+// Splits the tile's mesh along every edit boundary in `boundaries` (one list of segments per
+// edit) that reaches the tile, all in one pass (insert_boundaries, runtime/kernels/
+// boundary_pass.h): one triangulation for all of a tile's edits, no scan per segment.
+void insert_edit_boundaries(TileWork& w, const std::vector<const Segments*>& boundaries,
+                            const std::array<double, 4>& tile_box);
 
-// Splits along the edit's boundary segments where they cross the tile, then applies `z_of` to
-// every vertex the edit may touch.
+// Applies `z_of` to every vertex the operator may touch (after its boundary is inserted).
+template <class ZFn>
+void apply_heights(TileWork& w, const HeightOp& op, ZFn z_of) {
+  const std::array<double, 4> b = op.bounds();  // weight 0 outside: skip the ring distances
+  for (size_t v = 0; v < w.mesh.size(); ++v) {
+    const double x = w.mesh.x[v], y = w.mesh.y[v];
+    if (x < b[0] || x > b[2] || y < b[1] || y > b[3] || !op.touches(x, y)) continue;
+    w.mesh.z[v] = z_of(w.mesh.x[v], w.mesh.y[v], w.mesh.z[v]);
+  }
+}
+
+// All the boundaries of a tile's edits (or of a run of them between patches) inserted ahead,
+// in one pass; the edits' edit_tile then only apply their operators. Replaces w.inserted.
+void insert_ahead(TileWork& w, const std::vector<const Segments*>& boundaries,
+                  const std::array<double, 4>& tile_box);
+
+// One edit on the tile: its boundary segments inserted where they reach the tile (unless
+// insert_ahead did), then `z_of` applied to every vertex the edit may touch.
 template <class ZFn>
 void edit_tile(TileWork& w, const Segments& segments, const HeightOp& op,
                const std::array<double, 4>& tile_box, ZFn z_of) {
-  for (const auto& s : segments) {
-    const double x0 = std::min(s[0][0], s[1][0]), x1 = std::max(s[0][0], s[1][0]);
-    const double y0 = std::min(s[0][1], s[1][1]), y1 = std::max(s[0][1], s[1][1]);
-    if (x1 < tile_box[0] || x0 > tile_box[2] || y1 < tile_box[1] || y0 > tile_box[3]) continue;
-    insert_segment(w.mesh, s[0], s[1]);
-  }
-  for (size_t v = 0; v < w.mesh.size(); ++v) {
-    if (!op.touches(w.mesh.x[v], w.mesh.y[v])) continue;
-    w.mesh.z[v] = z_of(w.mesh.x[v], w.mesh.y[v], w.mesh.z[v]);
-  }
+  if (std::find(w.inserted.begin(), w.inserted.end(), &segments) == w.inserted.end())
+    insert_edit_boundaries(w, {&segments}, tile_box);
+  apply_heights(w, op, z_of);
 }
 
 // Writes the edited arrays back into the transform's terrain Geometry. Original vertices keep

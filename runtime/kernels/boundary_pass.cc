@@ -1,0 +1,321 @@
+#include "runtime/kernels/boundary_pass.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "runtime/kernels/tri_mesh.h"
+
+namespace r3dm {
+
+namespace {
+
+constexpr double kSnap = kBoundarySnap;
+
+double dist(const P2& a, const P2& b) { return std::hypot(a[0] - b[0], a[1] - b[1]); }
+
+// Segments in uniform buckets over the square: the candidates near a border edge.
+class SegmentGrid {
+ public:
+  SegmentGrid(const std::vector<Segment2>& s, const std::array<double, 4>& sq) : sq_(sq) {
+    cell_ = std::max({(sq[2] - sq[0]) / 32, (sq[3] - sq[1]) / 32, 1e-6});
+    nx_ = int(std::ceil((sq[2] - sq[0]) / cell_)) + 1,
+    ny_ = int(std::ceil((sq[3] - sq[1]) / cell_)) + 1;
+    cells_.resize(size_t(nx_) * size_t(ny_));
+    for (size_t i = 0; i < s.size(); ++i)
+      visit(bbox(s[i][0], s[i][1]), [&](std::vector<uint32_t>& c) { c.push_back(uint32_t(i)); });
+    stamp_.assign(s.size(), 0);
+  }
+  static std::array<double, 4> bbox(const P2& a, const P2& b) {
+    return {std::min(a[0], b[0]) - kSnap, std::min(a[1], b[1]) - kSnap,
+            std::max(a[0], b[0]) + kSnap, std::max(a[1], b[1]) + kSnap};
+  }
+  // The segments whose buckets meet box, each once, in increasing index.
+  std::vector<uint32_t> near(const std::array<double, 4>& box) {
+    std::vector<uint32_t> out;
+    ++round_;
+    visit(box, [&](std::vector<uint32_t>& c) {
+      for (uint32_t i : c)
+        if (stamp_[i] != round_) stamp_[i] = round_, out.push_back(i);
+    });
+    std::sort(out.begin(), out.end());
+    return out;
+  }
+
+ private:
+  template <class F>
+  void visit(const std::array<double, 4>& b, F f) {
+    auto ix = [&](double x, int n, double o) {
+      return std::clamp(int(std::floor((x - o) / cell_)), 0, n - 1);
+    };
+    const int i0 = ix(b[0], nx_, sq_[0]), i1 = ix(b[2], nx_, sq_[0]);
+    const int j0 = ix(b[1], ny_, sq_[1]), j1 = ix(b[3], ny_, sq_[1]);
+    for (int j = j0; j <= j1; ++j)
+      for (int i = i0; i <= i1; ++i) f(cells_[size_t(j) * size_t(nx_) + size_t(i)]);
+  }
+  std::array<double, 4> sq_;
+  double cell_ = 1;
+  int nx_ = 1, ny_ = 1;
+  std::vector<std::vector<uint32_t>> cells_;
+  std::vector<uint32_t> stamp_;
+  uint32_t round_ = 0;
+};
+
+// Where segment (p, q) crosses edge (a, b) (both in lexicographic order) properly, as a
+// parameter from a, by exact orientation signs; -1: nowhere. A segment that only touches the
+// border (an end on it, or lying along it) makes no event: the neighbour across may not have
+// its edit at all (the plan gives an edit the tiles its area overlaps), and the segment's part
+// within the border band is not inserted either (see interior()).
+double border_event(const P2& a, const P2& b, const P2& p, const P2& q) {
+  const double dp = orient2(a, b, p), dq = orient2(a, b, q);
+  if (dp == 0 || dq == 0 || (dp > 0) == (dq > 0)) return -1;
+  const double da = orient2(p, q, a), db = orient2(p, q, b);
+  if (da == 0) return 0;
+  if (db == 0) return 1;
+  if ((da > 0) == (db > 0)) return -1;
+  return da / (da - db);
+}
+
+class Pass {
+ public:
+  Pass(WorldMesh& m, std::vector<Segment2> segs, const std::array<double, 4>& sq,
+       BoundaryPassStats& st)
+      : m_(m),
+        tm_(m),
+        segs_(std::move(segs)),
+        sq_(sq),
+        band_(std::max(2 * kSnap, 3e-6 * std::max(sq[2] - sq[0], sq[3] - sq[1]))),
+        grid_(segs_, sq),
+        st_(st) {}
+
+  void run() {
+    border();
+    for (size_t i = 0; i < segs_.size(); ++i) interior(i);
+    tm_.finish();
+  }
+
+ private:
+  // Every border edge split once, at all its events: the same points in both neighbours.
+  void border() {
+    std::vector<std::array<uint32_t, 2>> edges;
+    for (auto [t, k] : tm_.boundary_edges())
+      edges.push_back({tm_.tri(t).v[size_t(k)], tm_.tri(t).v[size_t((k + 1) % 3)]});
+    for (const auto& e : edges) {
+      const bool fw = !lex_less2(tm_.pt(e[1]), tm_.pt(e[0]));
+      const uint32_t lo = fw ? e[0] : e[1], hi = fw ? e[1] : e[0];
+      const P2 a = tm_.pt(lo), b = tm_.pt(hi);
+      const double len = dist(a, b);
+      std::vector<std::pair<double, uint32_t>> ev;  // (parameter from lo, segment)
+      for (uint32_t i : grid_.near(SegmentGrid::bbox(a, b))) {
+        const double s = border_event(a, b, segs_[i][0], segs_[i][1]);
+        if (s >= 0) ev.push_back({s, i});
+      }
+      if (ev.empty()) continue;
+      std::sort(ev.begin(), ev.end());
+      std::vector<double> cuts;  // one per cluster within the snap distance, its smallest; none
+                                 // within it of the edge's own vertices
+      for (const auto& [s, i] : ev)
+        if (s * len >= kSnap && (1 - s) * len >= kSnap &&
+            (cuts.empty() || (s - cuts.back()) * len >= kSnap))
+          cuts.push_back(s);
+      if (cuts.empty()) continue;
+      auto [t, k] = find_edge(e[0], e[1]);
+      st_.border_splits += tm_.split_boundary_edge(t, k, cuts).size();
+    }
+  }
+
+  std::pair<int32_t, int> find_edge(uint32_t a, uint32_t b) {
+    tm_.incident(a, around_);
+    for (auto [t, i] : around_)
+      if (tm_.tri(t).v[size_t((i + 1) % 3)] == b) return {t, i};
+    return {-1, -1};  // unreachable: (a, b) is an edge
+  }
+
+  // Within the border band: so close to the outline that a reader (inspect --check, with its
+  // tolerance of 1e-6 x the tile side) would take a vertex there for a border vertex.
+  bool in_band(const P2& p) const {
+    return std::min({p[0] - sq_[0], sq_[2] - p[0], p[1] - sq_[1], sq_[3] - p[1]}) < band_;
+  }
+  bool on_outline(uint32_t v) const {
+    const P2 p = tm_.pt(v);
+    return p[0] == sq_[0] || p[0] == sq_[2] || p[1] == sq_[1] || p[1] == sq_[3];
+  }
+  // A point in the band becomes the nearest outline vertex among `cands`, since only border()
+  // may add vertices there (-1 when none of them is on the outline).
+  int64_t band_vertex(const P2& p, std::initializer_list<uint32_t> cands) const {
+    int64_t best = -1;
+    double d = 1e300;
+    for (uint32_t v : cands)
+      if (on_outline(v) && dist(tm_.pt(v), p) < d) d = dist(tm_.pt(v), p), best = v;
+    return best;
+  }
+
+  // The segment's part inside the inner square (the square less the border band) as a chain of
+  // edges. Its parts in the band are represented by its border vertices alone (made by
+  // border()): they lie within the band's width of the outline, and a walk there would make
+  // vertices that a reader takes for border vertices, or run along a grazing segment for metres.
+  void interior(size_t i) {
+    const P2 p = segs_[i][0], q = segs_[i][1];
+    const double b = 1.01 * band_;  // (a clipped end lands on the inner square, not in the band)
+    double t0 = 0, t1 = 1;          // Liang-Barsky clip against the inner square
+    const double d[2] = {q[0] - p[0], q[1] - p[1]};
+    for (int k = 0; k < 2; ++k) {
+      const double lo = sq_[size_t(k)] + b, hi = sq_[size_t(k) + 2] - b;
+      if (d[k] == 0) {
+        if (p[size_t(k)] <= lo || p[size_t(k)] >= hi) return;
+        continue;
+      }
+      double a0 = (lo - p[size_t(k)]) / d[k], a1 = (hi - p[size_t(k)]) / d[k];
+      if (a0 > a1) std::swap(a0, a1);
+      t0 = std::max(t0, a0), t1 = std::min(t1, a1);
+    }
+    if (t1 <= t0) return;
+    auto at = [&](double t) { return P2{p[0] + t * d[0], p[1] + t * d[1]}; };
+    const P2 e0 = t0 > 0 ? at(t0) : p, e1 = t1 < 1 ? at(t1) : q;
+    if (dist(e0, e1) < kSnap) return;
+    const int64_t u = insert_point(e0), v = insert_point(e1);
+    if (u >= 0 && v >= 0 && u != v) join(uint32_t(u), uint32_t(v));
+  }
+
+  // A vertex at p (an existing one within the snap distance, or a new one on an edge or inside
+  // a triangle); -1 if p is outside the mesh.
+  int64_t insert_point(const P2& p) {
+    const TriMesh::Location l = tm_.locate(p, kSnap);
+    if (l.tri < 0) return -1;
+    const TriMesh::Tri& T = tm_.tri(l.tri);
+    if (l.vertex >= 0) return T.v[size_t(l.vertex)];
+    if (in_band(p))
+      if (int64_t v = band_vertex(p, {T.v[0], T.v[1], T.v[2]}); v >= 0) return v;
+    if (l.edge < 0) return tm_.split_triangle(l.tri, p);
+    const uint32_t a = T.v[size_t(l.edge)], b = T.v[size_t((l.edge + 1) % 3)];
+    const P2 pa = tm_.pt(a), pb = tm_.pt(b);
+    if (T.n[size_t(l.edge)] < 0) {  // border edges are only split by border(): stay off them
+      if (std::fabs(orient2(pa, pb, p)) / dist(pa, pb) > 1e-6) return tm_.split_triangle(l.tri, p);
+      return dist(p, pa) <= dist(p, pb) ? a : b;
+    }
+    const P2 lo = lex_less2(pb, pa) ? pb : pa, hi = lex_less2(pb, pa) ? pa : pb;
+    const double s = ((p[0] - lo[0]) * (hi[0] - lo[0]) + (p[1] - lo[1]) * (hi[1] - lo[1])) /
+                     ((hi[0] - lo[0]) * (hi[0] - lo[0]) + (hi[1] - lo[1]) * (hi[1] - lo[1]));
+    return tm_.split_edge(l.tri, l.edge, s);
+  }
+
+  // The line a walk follows, U to V.
+  struct Line {
+    P2 U, V;
+    double len;
+    Line(const P2& u, const P2& v) : U(u), V(v), len(dist(u, v)) {}
+    double along(const P2& x) const {
+      return ((x[0] - U[0]) * (V[0] - U[0]) + (x[1] - U[1]) * (V[1] - U[1])) / (len * len);
+    }
+    double off(const P2& x) const { return orient2(U, V, x) / len; }  // signed distance
+  };
+
+  // Makes u-v a chain of edges: walks from u towards v, through vertices within the snap
+  // distance of the line and splitting the edges it crosses. Where the predicates disagree with
+  // the line (it grazes the border, or an earlier path within the snap distance moved the walk
+  // off it) the line is aimed again from the vertex reached, once per vertex.
+  void join(uint32_t u, uint32_t v) {
+    seen_.clear();
+    Line line(tm_.pt(u), tm_.pt(v));
+    uint32_t w = u;
+    bool aimed_here = true;
+    for (size_t guard = 0; w != v; ++guard) {
+      if (guard > tm_.triangles() + 16) return ++st_.walk_failures, void();
+      const int64_t next = step(line, w, v);
+      if (next >= 0) {
+        w = uint32_t(next), aimed_here = false;
+      } else if (!aimed_here) {
+        line = Line(tm_.pt(w), tm_.pt(v)), aimed_here = true;
+      } else {
+        return ++st_.walk_failures, void();
+      }
+    }
+  }
+
+  // Whether this walk already moved to border vertex b instead of a point in the band (then it
+  // must not again: two border vertices would take turns).
+  bool band_seen(uint32_t b) {
+    if (std::find(seen_.begin(), seen_.end(), b) != seen_.end()) return true;
+    seen_.push_back(b);
+    return false;
+  }
+
+  // One step of a walk from w: the next vertex on the way to v (a neighbour on the line, a
+  // vertex of the crossed edge within the snap distance, a border vertex instead of a point in
+  // the band, or the new vertex splitting the crossed edge); -1 when no step makes progress.
+  int64_t step(const Line& line, uint32_t w, uint32_t v) {
+    const double sw = line.along(tm_.pt(w));
+    tm_.incident(w, around_);
+    int64_t next = -1;  // a neighbour on the line ahead, v itself included
+    double snext = 2;
+    for (auto [t, i] : around_)
+      for (int o : {1, 2}) {
+        const uint32_t x = tm_.tri(t).v[size_t((i + o) % 3)];
+        const double s = x == v ? 1 : line.along(tm_.pt(x));
+        const bool on = std::fabs(line.off(tm_.pt(x))) < kSnap && s > sw;
+        if ((x == v || (on && s * line.len < line.len + kSnap)) && s < snext) snext = s, next = x;
+      }
+    if (next >= 0) return next;
+    int32_t ct = -1;  // else the wedge the line leaves through: x right of it, y left
+    int ck = -1;
+    for (auto [t, i] : around_) {
+      const uint32_t x = tm_.tri(t).v[size_t((i + 1) % 3)], y = tm_.tri(t).v[size_t((i + 2) % 3)];
+      if (line.off(tm_.pt(x)) < 0 && line.off(tm_.pt(y)) > 0) ct = t, ck = (i + 1) % 3;
+    }
+    if (ct < 0) return -1;
+    const TriMesh::Tri T = tm_.tri(ct);
+    const uint32_t x = T.v[size_t(ck)], y = T.v[size_t((ck + 1) % 3)];
+    const bool fw = !lex_less2(tm_.pt(y), tm_.pt(x));
+    const uint32_t ia = fw ? x : y, ib = fw ? y : x;
+    const P2 a = tm_.pt(ia), b = tm_.pt(ib);
+    const double da = line.off(a), db = line.off(b), s = da / (da - db);
+    const P2 c{a[0] + s * (b[0] - a[0]), a[1] + s * (b[1] - a[1])};
+    const double sc = line.along(c);
+    if (sc <= sw || sc * line.len > line.len + kSnap) return -1;
+    if (dist(c, a) < kSnap) return ia;  // through a vertex of the edge
+    if (dist(c, b) < kSnap) return ib;
+    // An edge almost parallel to the line: the crossing is ill-conditioned and may land far from
+    // the line; go through the edge's end nearer the line instead (within about the snap).
+    if (std::fabs(line.off(c)) > kSnap) return std::fabs(da) <= std::fabs(db) ? ia : ib;
+    if (T.n[size_t(ck)] < 0) return -1;  // would leave the tile
+    if (in_band(c))  // (even one a little behind: the path stays within the band's width)
+      if (int64_t bv = band_vertex(c, {x, y}); bv >= 0 && !band_seen(uint32_t(bv))) return bv;
+    return tm_.split_edge(ct, ck, s);
+  }
+
+  WorldMesh& m_;
+  TriMesh tm_;
+  std::vector<Segment2> segs_;
+  std::array<double, 4> sq_;
+  double band_;
+  SegmentGrid grid_;
+  BoundaryPassStats& st_;
+  std::vector<std::pair<int32_t, int>> around_;
+  std::vector<uint32_t> seen_;  // border vertices the current walk moved to from the band
+};
+
+}  // namespace
+
+BoundaryPassStats insert_boundaries(WorldMesh& m, const std::vector<Segment2>& segments) {
+  BoundaryPassStats st;
+  if (m.tri.empty() || segments.empty()) return st;
+  std::array<double, 4> sq{m.x[0], m.y[0], m.x[0], m.y[0]};
+  for (size_t v = 0; v < m.size(); ++v)
+    sq = {std::min(sq[0], m.x[v]), std::min(sq[1], m.y[v]), std::max(sq[2], m.x[v]),
+          std::max(sq[3], m.y[v])};
+  std::vector<Segment2> segs;  // canonical, reaching the square, not shorter than the snap
+  for (Segment2 s : segments) {
+    if (lex_less2(s[1], s[0])) std::swap(s[0], s[1]);
+    const auto b = SegmentGrid::bbox(s[0], s[1]);
+    if (b[2] < sq[0] || b[0] > sq[2] || b[3] < sq[1] || b[1] > sq[3]) continue;
+    if (dist(s[0], s[1]) < kSnap) continue;
+    segs.push_back(s);
+  }
+  st.segments = segs.size();
+  if (segs.empty()) return st;
+  const size_t before = m.size();
+  Pass(m, std::move(segs), sq, st).run();
+  st.vertices_added = m.size() - before;
+  return st;
+}
+
+}  // namespace r3dm
