@@ -99,15 +99,9 @@ Status Executor::edit_transform(const PlanTile& t, osg::MatrixTransform& mt, Fil
     for (size_t e : t.edits)
       if (auto h = heights.find(e); h != heights.end()) boundaries.push_back(&h->second.coarse);
     insert_ahead(local, boundaries, tile_box(t.key, 1e-9));
-    std::vector<const HeightOp*> applied;
-    for (size_t e : t.edits) {
+    for (size_t e : t.edits)
       std::visit([&](const auto& op) { ops::edit_coarse(*this, t.key, e, op, local); },
                  plan.edits[e].op);
-      if (auto h = heights.find(e);
-          h != heights.end() && !std::holds_alternative<PatchOp>(plan.edits[e].op))
-        applied.push_back(&h->second.op);
-    }
-    simplify_edited(local, applied, resimplify_error(plan.info, t.key.level));
   }
   TileWork copy = *w;  // leaves are shared read-only between jobs
   if (!unchanged(copy)) r.unchanged = false;

@@ -20,11 +20,6 @@ void Executor::edit_leaf(const TileKey& k, const std::vector<size_t>& edits, Til
     std::visit([&](const auto& op) { ops::edit_leaf(*this, k, edits[i], op, w); },
                plan.edits[edits[i]].op);
   }
-  std::vector<const HeightOp*> applied;  // then the changed triangles simplified again
-  for (size_t e : edits)
-    if (auto h = heights.find(e); h != heights.end() && !is_patch(e))
-      applied.push_back(&h->second.op);
-  simplify_edited(w, applied, resimplify_error(plan.info, k.level));
 }
 
 Status Executor::leaves_phase() {

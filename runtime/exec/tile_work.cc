@@ -6,8 +6,6 @@
 #include <osg/Geode>
 #include <osg/Geometry>
 
-#include "runtime/kernels/region_simplify.h"
-
 namespace r3dm::exec {
 
 std::vector<std::array<int64_t, 9>> triangle_set(const WorldMesh& m,
@@ -66,38 +64,6 @@ void insert_ahead(TileWork& w, const std::vector<const Segments*>& boundaries,
                   const std::array<double, 4>& tile_box) {
   insert_edit_boundaries(w, boundaries, tile_box);
   w.inserted = boundaries;
-}
-
-size_t simplify_edited(TileWork& w, const std::vector<const HeightOp*>& ops, double max_error) {
-  if (w.replaced || ops.empty() || w.mesh.tri.empty()) return 0;
-  const TileMesh& o = w.original;
-  const size_t n0 = o.vertex_count();
-  std::vector<std::array<double, 4>> bounds;
-  for (const HeightOp* op : ops) bounds.push_back(op->bounds());
-  // Per vertex: 0 untouched, 1 changed, 2 + k changed and inside the footprint of ops[k].
-  std::vector<uint32_t> state(w.mesh.size(), UINT32_MAX);
-  auto vertex_state = [&](uint32_t v) {
-    if (state[v] != UINT32_MAX) return state[v];
-    const double x = w.mesh.x[v], y = w.mesh.y[v];
-    state[v] = v >= n0 || w.mesh.z[v] != o.anchor[2] + double(o.xyz[3 * v + 2]) ? 1 : 0;
-    for (size_t k = ops.size(); k-- > 0 && state[v] == 1;) {
-      const auto& b = bounds[k];
-      if (x >= b[0] && x <= b[2] && y >= b[1] && y <= b[3] && ops[k]->weight(x, y) >= 1.0)
-        state[v] = uint32_t(2 + k);
-    }
-    return state[v];
-  };
-  std::vector<uint32_t> zone(w.mesh.tri.size() / 3);
-  for (size_t t = 0; t < zone.size(); ++t) {
-    const uint32_t a = vertex_state(w.mesh.tri[3 * t]), b = vertex_state(w.mesh.tri[3 * t + 1]),
-                   c = vertex_state(w.mesh.tri[3 * t + 2]);
-    zone[t] = a == 0 && b == 0 && c == 0 ? 0 : a >= 2 && a == b && a == c ? a : 1;
-  }
-  return simplify_zones(w.mesh, zone, max_error);
-}
-
-double resimplify_error(const DatasetInfo& info, int level) {
-  return 0.5 * info.tin_error * info.grid.tile_size(level) / info.grid_cells;
 }
 
 TileWork load_work(const TileMesh& m) {

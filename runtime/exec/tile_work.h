@@ -79,18 +79,6 @@ void edit_tile(TileWork& w, const Segments& segments, const HeightOp& op,
   apply_heights(w, op, z_of);
 }
 
-// After all of a tile's edits: the triangles they changed (a corner moved or new) simplified
-// again within max_error (simplify_zones, runtime/kernels/region_simplify.h). The triangles with
-// all three corners inside the same edit's footprint (the last of `ops` that covers each) form
-// one zone per edit, the other changed triangles another, so that every footprint ring stays and
-// a flattened area stays exactly flat; the rest of the tile, every vertex and the tile borders
-// stay as they are. Nothing for a patched (replaced) mesh. Returns the triangles removed.
-size_t simplify_edited(TileWork& w, const std::vector<const HeightOp*>& ops, double max_error);
-
-// The error budget of that re-simplification at `level`: half the level's TIN bound (tin_error x
-// sample spacing), so that the level stays within its bound of the edited surface.
-double resimplify_error(const DatasetInfo& info, int level);
-
 // Writes the edited arrays back into the transform's terrain Geometry. Original vertices keep
 // their exact float values unless their height changed.
 void store(TileWork& w, osg::MatrixTransform& t);
