@@ -37,7 +37,8 @@ int main(int argc, char** argv) {
   country.roots.clear();
   const double s5 = country.grid.tile_size(5);
   for (double y = 6100000; y < 7700000; y += s5)
-    for (double x = 200000; x < 1000000; x += s5) country.roots.push_back(country.grid.key_at(5, x, y));
+    for (double x = 200000; x < 1000000; x += s5)
+      country.roots.push_back(country.grid.key_at(5, x, y));
   country.extent.min = {200000, 6100000, -10};
   country.extent.max = {1000000, 7700000, 2100};
   const fs::path big = dir / "country";
@@ -55,8 +56,10 @@ int main(int argc, char** argv) {
   }
   size_t leaf_tiles = country.roots.size() << (2 * (country.grid.leaf_level - 5));
   const fs::path m = dir / "m.toml";
-  std::ofstream(m) << "schema_version = 1\ncrs = \"EPSG:3006+5613\"\n\n[[edit]]\nid = \"a\"\nkind = \"flatten\"\nheight = \"median\"\n"
-                      "blend = 10.0\n\n[edit.footprint]\npolygon = [[536850.0, 6475020.0], [536950.0, 6475020.0], [536950.0, 6475120.0], [536850.0, 6475120.0]]\n";
+  std::ofstream(m) << "schema_version = 1\ncrs = \"EPSG:3006+5613\"\n\n[[edit]]\nid = \"a\"\nkind "
+                      "= \"flatten\"\nheight = \"median\"\n"
+                      "blend = 10.0\n\n[edit.footprint]\npolygon = [[536850.0, 6475020.0], "
+                      "[536950.0, 6475020.0], [536950.0, 6475120.0], [536850.0, 6475120.0]]\n";
   Diagnostics d;
   Manifest man;
   if (!load_manifest(m.string(), {}, d, man)) {
@@ -83,9 +86,12 @@ int main(int argc, char** argv) {
   size_t t_small = 0, t_big = 0;
   const double a = time_plan(o.out, t_small), b = time_plan(big, t_big);
   std::printf("plan, best of %d runs:\n", repeats);
-  std::printf("  small dataset   %8zu leaf tiles   %6.2f ms   %zu tiles planned\n", size_t(16), a * 1e3, t_small);
-  std::printf("  country index   %8.2e leaf tiles %6.2f ms   %zu tiles planned\n", double(leaf_tiles), b * 1e3, t_big);
-  std::printf("  ratio country / small: %.2f (the dataset is %.1e times larger)\n", b / a, double(leaf_tiles) / 16.0);
+  std::printf("  small dataset   %8zu leaf tiles   %6.2f ms   %zu tiles planned\n", size_t(16),
+              a * 1e3, t_small);
+  std::printf("  country index   %8.2e leaf tiles %6.2f ms   %zu tiles planned\n",
+              double(leaf_tiles), b * 1e3, t_big);
+  std::printf("  ratio country / small: %.2f (the dataset is %.1e times larger)\n", b / a,
+              double(leaf_tiles) / 16.0);
   fs::remove_all(dir);
   return 0;
 }

@@ -4,13 +4,12 @@
 // read + write of exactly the files it rewrites.
 //
 //   build/bench/propagation_bench [DATASET_DIR]   (default: synthesizes the demo dataset)
-#include <osg/KdTree>
-#include <osgUtil/IntersectionVisitor>
-#include <osgUtil/LineSegmentIntersector>
-
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
+#include <osg/KdTree>
+#include <osgUtil/IntersectionVisitor>
+#include <osgUtil/LineSegmentIntersector>
 #include <random>
 
 #include "compiler/resolve.h"
@@ -24,7 +23,9 @@ using namespace r3dm;
 namespace fs = std::filesystem;
 using Clock = std::chrono::steady_clock;
 
-static double seconds(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+static double seconds(Clock::time_point t0) {
+  return std::chrono::duration<double>(Clock::now() - t0).count();
+}
 
 int main(int argc, char** argv) {
   const fs::path tmp = fs::temp_directory_path() / "r3dm-prop-bench";
@@ -40,8 +41,9 @@ int main(int argc, char** argv) {
   // The finest tiles of one level-13 tile (16 leaf tiles, 256 m x 256 m), before and after a
   // 2 m offset over all of them.
   const TileGrid& g = d->info.grid;  // the level-13 tile at the centre of the data
-  const TileKey area = g.key_at(g.leaf_level - 2, 0.5 * (d->info.extent.min[0] + d->info.extent.max[0]),
-                                0.5 * (d->info.extent.min[1] + d->info.extent.max[1]));
+  const TileKey area =
+      g.key_at(g.leaf_level - 2, 0.5 * (d->info.extent.min[0] + d->info.extent.max[0]),
+               0.5 * (d->info.extent.min[1] + d->info.extent.max[1]));
   DeltaField field;
   (void)0;
   osg::ref_ptr<osg::Group> scene = new osg::Group;
@@ -58,7 +60,8 @@ int main(int argc, char** argv) {
       auto m = read_tile_mesh(*ts[leaf.name()]);
       WorldMesh before, after;
       for (size_t v = 0; v < m->vertex_count(); ++v) {
-        const double x = m->anchor[0] + m->xyz[3 * v], y = m->anchor[1] + m->xyz[3 * v + 1], z = m->xyz[3 * v + 2];
+        const double x = m->anchor[0] + m->xyz[3 * v], y = m->anchor[1] + m->xyz[3 * v + 1],
+                     z = m->xyz[3 * v + 2];
         before.add(x, y, z, 0, 0);
         after.add(x, y, z + 2.0 + 0.001 * (x - m->anchor[0]), 0, 0);
         x0 = std::min(x0, x), x1 = std::max(x1, x), y0 = std::min(y0, y), y1 = std::max(y1, y);
@@ -69,7 +72,8 @@ int main(int argc, char** argv) {
       scene->addChild(ts[leaf.name()]);
     }
   }
-  field.finish(d->info.grid.tile_size(d->info.grid.leaf_level), d->info.grid.origin_x, d->info.grid.origin_y);
+  field.finish(d->info.grid.tile_size(d->info.grid.leaf_level), d->info.grid.origin_x,
+               d->info.grid.origin_y);
   osg::ref_ptr<osg::KdTreeBuilder> kd = new osg::KdTreeBuilder;
   scene->accept(*kd);
   std::mt19937 rng(7);
@@ -84,17 +88,25 @@ int main(int argc, char** argv) {
     std::printf("  %-34s %12.0f queries/s  (checksum %.3f)\n", name, r, sink / double(n));
     return r;
   };
-  std::printf("propagation queries over %zu finest vertices (%zu leaf tiles of %s):\n", verts, size_t(scene->getNumChildren()), ds.string().c_str());
-  const double lin = rate("linear (brute force, the seed's)", 2000, [&](double x, double y) { return field.linear(x, y); });
-  const double nn = rate("nearest (nanoflann kd-tree)", q.size(), [&](double x, double y) { return field.nearest(x, y); });
-  const double rc = rate("raycast (2-D grid point location)", q.size(), [&](double x, double y) { return field.raycast(x, y); });
+  std::printf("propagation queries over %zu finest vertices (%zu leaf tiles of %s):\n", verts,
+              size_t(scene->getNumChildren()), ds.string().c_str());
+  const double lin = rate("linear (brute force, the seed's)", 2000,
+                          [&](double x, double y) { return field.linear(x, y); });
+  const double nn = rate("nearest (nanoflann kd-tree)", q.size(),
+                         [&](double x, double y) { return field.nearest(x, y); });
+  const double rc = rate("raycast (2-D grid point location)", q.size(),
+                         [&](double x, double y) { return field.raycast(x, y); });
   const double osgr = rate("OSG LineSegmentIntersector+KdTree", 20000, [&](double x, double y) {
-    osg::ref_ptr<osgUtil::LineSegmentIntersector> li = new osgUtil::LineSegmentIntersector(osg::Vec3d(x, y, 1e4), osg::Vec3d(x, y, -1e4));
+    osg::ref_ptr<osgUtil::LineSegmentIntersector> li =
+        new osgUtil::LineSegmentIntersector(osg::Vec3d(x, y, 1e4), osg::Vec3d(x, y, -1e4));
     osgUtil::IntersectionVisitor iv(li.get());
     scene->accept(iv);
-    return li->containsIntersections() ? li->getFirstIntersection().getWorldIntersectPoint().z() : 0.0;
+    return li->containsIntersections() ? li->getFirstIntersection().getWorldIntersectPoint().z()
+                                       : 0.0;
   });
-  std::printf("ratios: raycast / OSG intersector %.1fx, raycast / linear %.0fx, nearest / linear %.0fx\n", rc / osgr, rc / lin, nn / lin);
+  std::printf(
+      "ratios: raycast / OSG intersector %.1fx, raycast / linear %.0fx, nearest / linear %.0fx\n",
+      rc / osgr, rc / lin, nn / lin);
 
   // Build time of the airfield example against a bare read + write of the same files.
   Diagnostics diags;
@@ -113,11 +125,14 @@ int main(int argc, char** argv) {
   t0 = Clock::now();
   for (const PlanFile& f : plan->files) {
     auto n = read_node(ds / f.path);
-    write_node(**n, tmp / "bare" / (std::to_string(&f - plan->files.data()) + "." + plan->info.format));
+    write_node(**n,
+               tmp / "bare" / (std::to_string(&f - plan->files.data()) + "." + plan->info.format));
   }
   const double tr = seconds(t0);
-  std::printf("airfield build (-j1, %zu files rewritten): %.3f s; bare osgDB read + write of those files: %.3f s; ratio %.2f\n",
-              plan->files.size(), tb, tr, tb / tr);
+  std::printf(
+      "airfield build (-j1, %zu files rewritten): %.3f s; bare osgDB read + write of those files: "
+      "%.3f s; ratio %.2f\n",
+      plan->files.size(), tb, tr, tb / tr);
   fs::remove_all(tmp);
   return 0;
 }

@@ -3,12 +3,11 @@
 // (software rendering, so the absolute numbers say little; the ratios are the point).
 //
 //   bench/render.sh ORIGINAL_DATASET EDITED_DATASET [FRAMES]  (osg::Stats keeps the last 25 frames)
+#include <cstdio>
+#include <filesystem>
 #include <osg/Notify>
 #include <osgDB/ReadFile>
 #include <osgViewer/Viewer>
-
-#include <cstdio>
-#include <filesystem>
 
 #include "runtime/dataset.h"
 
@@ -23,7 +22,8 @@ struct Times {
 Times run(const fs::path& ds, const osg::Vec3d& eye, const osg::Vec3d& center, int frames) {
   auto d = Dataset::open(ds);
   osg::ref_ptr<osg::Group> root = new osg::Group;
-  for (const TileKey& k : d->info.roots) root->addChild(osgDB::readRefNodeFile(d->file(k).string()));
+  for (const TileKey& k : d->info.roots)
+    root->addChild(osgDB::readRefNodeFile(d->file(k).string()));
   osgViewer::Viewer viewer;
   viewer.setUpViewInWindow(0, 0, 800, 600);
   viewer.setSceneData(root.get());
@@ -34,14 +34,16 @@ Times run(const fs::path& ds, const osg::Vec3d& eye, const osg::Vec3d& center, i
   viewer.getCamera()->getStats()->collectStats("rendering", true);
   viewer.getCamera()->getStats()->collectStats("gpu", true);
   // Let the pager load what this view needs, then measure.
-  for (int i = 0; i < 400 && (i < 120 || viewer.getDatabasePager()->getRequestsInProgress()); ++i) viewer.frame();
+  for (int i = 0; i < 400 && (i < 120 || viewer.getDatabasePager()->getRequestsInProgress()); ++i)
+    viewer.frame();
   Times t;
   const unsigned first = viewer.getViewerStats()->getLatestFrameNumber() + 1;
   for (int i = 0; i < frames; ++i) viewer.frame();
   osg::Stats* s = viewer.getCamera()->getStats();
   for (unsigned f = first; f < first + unsigned(frames); ++f) {
     double c = 0, dr = 0;
-    if (s->getAttribute(f, "Cull traversal time taken", c) && s->getAttribute(f, "Draw traversal time taken", dr)) {
+    if (s->getAttribute(f, "Cull traversal time taken", c) &&
+        s->getAttribute(f, "Draw traversal time taken", dr)) {
       t.cull += c * 1e3, t.draw += dr * 1e3, ++t.frames;
     }
   }
@@ -63,13 +65,14 @@ int main(int argc, char** argv) {
   const struct {
     const char* name;
     osg::Vec3d eye;
-  } views[] = {{"overview", c + osg::Vec3d(0, -span, span)}, {"low oblique", c + osg::Vec3d(-0.3 * span, -0.3 * span, 0.12 * span)}};
+  } views[] = {{"overview", c + osg::Vec3d(0, -span, span)},
+               {"low oblique", c + osg::Vec3d(-0.3 * span, -0.3 * span, 0.12 * span)}};
   std::printf("view         | cull ms orig -> edited | draw ms orig -> edited | frames\n");
   for (const auto& v : views) {
     const Times a = run(argv[1], v.eye, c, frames), b = run(argv[2], v.eye, c, frames);
-    std::printf("%-12s | %6.3f -> %6.3f (%+5.1f%%) | %6.3f -> %6.3f (%+5.1f%%) | %d\n", v.name, a.cull, b.cull,
-                100 * (b.cull - a.cull) / std::max(1e-9, a.cull), a.draw, b.draw, 100 * (b.draw - a.draw) / std::max(1e-9, a.draw),
-                a.frames);
+    std::printf("%-12s | %6.3f -> %6.3f (%+5.1f%%) | %6.3f -> %6.3f (%+5.1f%%) | %d\n", v.name,
+                a.cull, b.cull, 100 * (b.cull - a.cull) / std::max(1e-9, a.cull), a.draw, b.draw,
+                100 * (b.draw - a.draw) / std::max(1e-9, a.draw), a.frames);
   }
   return 0;
 }

@@ -1,7 +1,8 @@
 #include "cli/commands.h"
 
-#include <CLI/CLI.hpp>
+#include <unistd.h>
 
+#include <CLI/CLI.hpp>
 #include <cerrno>
 #include <cmath>
 #include <cstdio>
@@ -9,7 +10,6 @@
 #include <cstring>
 #include <filesystem>
 #include <iostream>
-#include <unistd.h>
 
 #include "cli/exit_codes.h"
 #include "cli/output.h"
@@ -30,18 +30,22 @@ namespace {
 
 void print_synth_summary(const SynthSummary& s, const fs::path& out) {
   size_t tiles = 0, files = 0, verts = 0, tris = 0;
-  for (const auto& [L, lv] : s.levels) tiles += lv.tiles, files += lv.files, verts += lv.vertices, tris += lv.triangles;
-  say("synth: wrote %zu tiles in %zu files over %zu levels (%d..%d) to %s: %zu vertices, %zu triangles, %.1f MiB, "
-      "extent x %.1f..%.1f y %.1f..%.1f z %.1f..%.1f m; TIN vertical error <= %.3f m at the finest level "
+  for (const auto& [L, lv] : s.levels)
+    tiles += lv.tiles, files += lv.files, verts += lv.vertices, tris += lv.triangles;
+  say("synth: wrote %zu tiles in %zu files over %zu levels (%d..%d) to %s: %zu vertices, %zu "
+      "triangles, %.1f MiB, "
+      "extent x %.1f..%.1f y %.1f..%.1f z %.1f..%.1f m; TIN vertical error <= %.3f m at the finest "
+      "level "
       "(proportional to each level's sample spacing); %.1f s.\n",
-      tiles, files, s.levels.size(), s.levels.begin()->first, s.levels.rbegin()->first, out.string().c_str(), verts,
-      tris, double(s.bytes) / (1024.0 * 1024.0), s.extent[0], s.extent[3], s.extent[1], s.extent[4], s.extent[2],
-      s.extent[5], s.max_tin_error, s.seconds);
+      tiles, files, s.levels.size(), s.levels.begin()->first, s.levels.rbegin()->first,
+      out.string().c_str(), verts, tris, double(s.bytes) / (1024.0 * 1024.0), s.extent[0],
+      s.extent[3], s.extent[1], s.extent[4], s.extent[2], s.extent[5], s.max_tin_error, s.seconds);
   if (!s.building_footprints.empty())
     say("synth: raised %zu building blobs; footprints in %s\n", s.building_footprints.size(),
         s.buildings_geojson.string().c_str());
   if (s.nodata_filled > 0)
-    say("synth: filled %.1f %% nodata of the finest level's samples (GDALFillNodata, smooth interpolation)\n",
+    say("synth: filled %.1f %% nodata of the finest level's samples (GDALFillNodata, smooth "
+        "interpolation)\n",
         100.0 * s.nodata_filled);
   if (!s.source_crs.empty())
     say("synth: the raster's CRS %s is in %s; the dataset uses the same projection in metres: %s\n",
@@ -67,7 +71,8 @@ std::string find_program(const std::string& name) {
 
 void print_problems(const InspectReport& r) {
   for (const Problem& p : r.problems)
-    std::printf("%s%s%s: error: %s\n", p.file.c_str(), p.node.empty() ? "" : ": ", p.node.c_str(), p.message.c_str());
+    std::printf("%s%s%s: error: %s\n", p.file.c_str(), p.node.empty() ? "" : ": ", p.node.c_str(),
+                p.message.c_str());
 }
 
 }  // namespace
@@ -80,23 +85,31 @@ int check_dataset(const char* command, const std::string& dir) {
 }
 
 int synth(int argc, char** argv) {
-  CLI::App app{"Make an R3DM dataset from an elevation raster, or from the procedural demo terrain without --dem."};
+  CLI::App app{
+      "Make an R3DM dataset from an elevation raster, or from the procedural demo terrain without "
+      "--dem."};
   app.name("r3dm-edit synth");
   SynthOptions o;
   std::string out;
   std::vector<double> extent;
   app.add_option("--out", out, "dataset folder to create")->required();
-  app.add_option("--dem", o.dem, "elevation raster (any GDAL format, projected CRS, any linear unit)");
-  app.add_option("--ortho", o.ortho, "RGB orthophoto for the textures (default: hillshade + colour ramp)");
-  app.add_option("--levels", o.levels, "number of levels including the leaf level (default: up to 2x2 root tiles)");
+  app.add_option("--dem", o.dem,
+                 "elevation raster (any GDAL format, projected CRS, any linear unit)");
+  app.add_option("--ortho", o.ortho,
+                 "RGB orthophoto for the textures (default: hillshade + colour ramp)");
+  app.add_option("--levels", o.levels,
+                 "number of levels including the leaf level (default: up to 2x2 root tiles)");
   app.add_option("--format", o.format, "tile file format")->check(CLI::IsMember({"osgb", "ive"}));
-  app.add_option("--extent", extent, "xmin ymin xmax ymax in the dataset CRS (metres)")->expected(4);
+  app.add_option("--extent", extent, "xmin ymin xmax ymax in the dataset CRS (metres)")
+      ->expected(4);
   app.add_option("--seed", o.seed, "noise seed of the procedural terrain");
   app.add_option("--leaf-level", o.leaf_level, "quadtree level of the finest tiles");
   app.add_option("--leaf-size", o.leaf_size, "side of a finest-level tile in metres");
-  app.add_option("--grid-cells", o.grid_cells, "height samples per tile side (default: from the DEM resolution)");
+  app.add_option("--grid-cells", o.grid_cells,
+                 "height samples per tile side (default: from the DEM resolution)");
   app.add_option("--texture-size", o.texture_size, "texels per tile side (power of two)");
-  app.add_option("--tin-error", o.tin_error, "TIN vertical error bound as a fraction of the sample spacing");
+  app.add_option("--tin-error", o.tin_error,
+                 "TIN vertical error bound as a fraction of the sample spacing");
   app.add_option("--date", o.date, "meta/date written into descriptors (ISO 8601)");
   app.add_option("-j,--jobs", o.jobs, "worker threads (output is identical for any value)");
   app.add_flag("--force", o.force, "replace an existing dataset at --out");
@@ -121,13 +134,15 @@ int synth(int argc, char** argv) {
 }
 
 int inspect(int argc, char** argv) {
-  CLI::App app{"Describe an R3DM dataset: levels, tiles, files, vertices, triangles, extent, CRS, size."};
+  CLI::App app{
+      "Describe an R3DM dataset: levels, tiles, files, vertices, triangles, extent, CRS, size."};
   app.name("r3dm-edit inspect");
   std::string dir;
   bool json = false, check = false;
   app.add_option("DATASET", dir, "dataset folder (holding dataset.xml)")->required();
   app.add_flag("--json", json, "machine-readable output");
-  app.add_flag("--check", check, "verify links, names, structure, descriptors and cracks; exit 1 on any problem");
+  app.add_flag("--check", check,
+               "verify links, names, structure, descriptors and cracks; exit 1 on any problem");
   if (int rc = parse(app, argc, argv); rc >= 0) return rc;
   if (int rc = check_dataset("inspect", dir); rc >= 0) return rc;
   ProgressPrinter progress(json);
@@ -142,26 +157,38 @@ int inspect(int argc, char** argv) {
   } else {
     std::fputs(format_report(*r, dir).c_str(), stdout);
     print_problems(*r);
-    if (check && !(quiet() && r->problems.empty())) std::printf("check: %s\n", r->problems.empty() ? "ok" : (std::to_string(r->problems.size()) + " problem(s)").c_str());
+    if (check && !(quiet() && r->problems.empty()))
+      std::printf("check: %s\n",
+                  r->problems.empty()
+                      ? "ok"
+                      : (std::to_string(r->problems.size()) + " problem(s)").c_str());
   }
   return r->problems.empty() ? exit_code::kOk : exit_code::kFailed;
 }
 
 int snapshot(int argc, char** argv) {
-  CLI::App app{"Write a top-down hillshade PNG of one level of a dataset: how the before/after pictures in docs/ are made."};
+  CLI::App app{
+      "Write a top-down hillshade PNG of one level of a dataset: how the before/after pictures in "
+      "docs/ are made."};
   app.name("r3dm-edit snapshot");
   std::string dir, out;
   std::vector<double> bbox;
   SnapshotOptions o;
   app.add_option("DATASET", dir, "dataset folder")->required();
-  app.add_option("--out", out, "picture to write: .png or .jpg (with a world file .pgw/.jgw and a .prj beside it)")
+  app.add_option(
+         "--out", out,
+         "picture to write: .png or .jpg (with a world file .pgw/.jgw and a .prj beside it)")
       ->required();
   app.add_option("--level", o.level, "level to draw (default: the finest)");
-  app.add_option("--bbox", bbox, "xmin ymin xmax ymax in the dataset CRS (default: the whole extent)")->expected(4);
+  app.add_option("--bbox", bbox,
+                 "xmin ymin xmax ymax in the dataset CRS (default: the whole extent)")
+      ->expected(4);
   app.add_option("--pixel", o.pixel, "metres per pixel");
   std::vector<double> zrange;
-  app.add_option("--zrange", zrange, "MIN MAX: the colour range in metres (default: the dataset's heights); "
-                 "give before and after pictures the same range")->expected(2);
+  app.add_option("--zrange", zrange,
+                 "MIN MAX: the colour range in metres (default: the dataset's heights); "
+                 "give before and after pictures the same range")
+      ->expected(2);
   if (int rc = parse(app, argc, argv); rc >= 0) return rc;
   if (!bbox.empty()) o.bbox = {bbox[0], bbox[1], bbox[2], bbox[3]};
   if (!zrange.empty()) {
@@ -176,10 +203,11 @@ int snapshot(int argc, char** argv) {
     return exit_code::kUsage;
   }
   if (int rc = check_dataset("snapshot", dir); rc >= 0) return rc;
-  if (auto ds = Dataset::open(dir); ds.ok() && o.level >= 0 &&
-                                    (o.level < ds->info.root_level || o.level > ds->info.grid.leaf_level)) {
-    std::fprintf(stderr, "r3dm-edit snapshot: --level %d is outside the dataset's levels %d..%d\n", o.level,
-                 ds->info.root_level, ds->info.grid.leaf_level);
+  if (auto ds = Dataset::open(dir);
+      ds.ok() && o.level >= 0 &&
+      (o.level < ds->info.root_level || o.level > ds->info.grid.leaf_level)) {
+    std::fprintf(stderr, "r3dm-edit snapshot: --level %d is outside the dataset's levels %d..%d\n",
+                 o.level, ds->info.root_level, ds->info.grid.leaf_level);
     return exit_code::kUsage;
   }
   if (Status s = r3dm::snapshot(dir, o, out); !s.ok()) {
@@ -191,7 +219,9 @@ int snapshot(int argc, char** argv) {
 }
 
 int view(int argc, char** argv) {
-  CLI::App app{"Open a dataset in osgviewer through its root.osgb (one Group of the root tiles' PagedLODs)."};
+  CLI::App app{
+      "Open a dataset in osgviewer through its root.osgb (one Group of the root tiles' "
+      "PagedLODs)."};
   app.name("r3dm-edit view");
   std::string dir, viewer = "osgviewer";
   app.add_option("DATASET", dir, "dataset folder")->required();
@@ -205,8 +235,8 @@ int view(int argc, char** argv) {
   } else {
     auto ds = Dataset::open(dir);
     for (const TileKey& k : ds->info.roots) files.push_back(ds->file(k).string());
-    say("view: %s has no root.osgb (made by an older r3dm-edit): opening its %zu root tiles\n", dir.c_str(),
-        files.size());
+    say("view: %s has no root.osgb (made by an older r3dm-edit): opening its %zu root tiles\n",
+        dir.c_str(), files.size());
   }
   const std::string program = find_program(viewer);
   if (program.empty()) {
@@ -223,13 +253,16 @@ int view(int argc, char** argv) {
   detail("view: %s %s\n", program.c_str(), files.front().c_str());
   std::fflush(stdout);
   execv(program.c_str(), args.data());
-  std::fprintf(stderr, "r3dm-edit view: cannot start %s: %s\n", program.c_str(), std::strerror(errno));
+  std::fprintf(stderr, "r3dm-edit view: cannot start %s: %s\n", program.c_str(),
+               std::strerror(errno));
   return exit_code::kRuntime;
 }
 
 int demo(int argc, char** argv) {
-  CLI::App app{"The main job on the procedural sample dataset: synth, inspect --check, validate, plan and build "
-               "the airfield example (edits/airfield.toml), inspect --check the result."};
+  CLI::App app{
+      "The main job on the procedural sample dataset: synth, inspect --check, validate, plan and "
+      "build "
+      "the airfield example (edits/airfield.toml), inspect --check the result."};
   app.name("r3dm-edit demo");
   std::string work = "build/demo", manifest = "edits/airfield.toml";
   int jobs = 2;
@@ -264,7 +297,8 @@ int demo(int argc, char** argv) {
   std::string jobs_text = std::to_string(jobs);
   std::vector<std::string> v_args = {"validate", manifest, "--dataset", dataset.string()};
   std::vector<std::string> p_args = {"plan", manifest, "--dataset", dataset.string()};
-  std::vector<std::string> b_args = {"build", manifest, "--dataset", dataset.string(), "--out", edited.string(), "-j", jobs_text};
+  std::vector<std::string> b_args = {"build", manifest,        "--dataset", dataset.string(),
+                                     "--out", edited.string(), "-j",        jobs_text};
   auto call = [](int (*fn)(int, char**), std::vector<std::string> args) {
     std::vector<char*> av;
     for (std::string& a : args) av.push_back(a.data());
@@ -275,14 +309,16 @@ int demo(int argc, char** argv) {
   if (int rc = call(build, b_args); rc != 0) return rc;
   auto e = r3dm::inspect(edited, true);
   if (!e.ok()) {
-    std::fprintf(stderr, "demo: inspect of the edited dataset failed: %s\n", e.status().message().c_str());
+    std::fprintf(stderr, "demo: inspect of the edited dataset failed: %s\n",
+                 e.status().message().c_str());
     return exit_code::kRuntime;
   }
   print_problems(*e);
   say("\n== 4. inspect --check of the edited dataset: %s\n", e->problems.empty() ? "ok" : "FAILED");
-  say("\nThe sample dataset is in %s\nThe edited dataset is in %s\nView it with: r3dm-edit view %s\n",
-              fs::absolute(dataset).string().c_str(), fs::absolute(edited).string().c_str(),
-              fs::absolute(edited).string().c_str());
+  say("\nThe sample dataset is in %s\nThe edited dataset is in %s\nView it with: r3dm-edit view "
+      "%s\n",
+      fs::absolute(dataset).string().c_str(), fs::absolute(edited).string().c_str(),
+      fs::absolute(edited).string().c_str());
   return e->problems.empty() ? exit_code::kOk : exit_code::kFailed;
 }
 

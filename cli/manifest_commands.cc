@@ -1,6 +1,5 @@
 // The manifest and build commands: validate, fmt, schema, plan, build, select, extract.
 #include <CLI/CLI.hpp>
-
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -11,19 +10,19 @@
 #include "cli/exit_codes.h"
 #include "cli/output.h"
 #include "cli/parse.h"
-#include "compiler/canonical.h"
 #include "cli/progress.h"
+#include "compiler/canonical.h"
+#include "compiler/manifest.h"
 #include "compiler/resolve.h"
-#include "compiler/select.h"
-#include "runtime/extract.h"
-#include "runtime/executor.h"
-#include "runtime/safe_write.h"
-#include "runtime/plan.h"
 #include "compiler/schema_gen.h"
+#include "compiler/select.h"
 #include "compiler/validate.h"
 #include "compiler/writer.h"
-#include "compiler/manifest.h"
 #include "runtime/dataset.h"
+#include "runtime/executor.h"
+#include "runtime/extract.h"
+#include "runtime/plan.h"
+#include "runtime/safe_write.h"
 
 namespace r3dm::cli {
 
@@ -44,8 +43,10 @@ int validate(int argc, char** argv) {
   bool outside = false;
   app.add_option("MANIFEST", files, "manifest files (.toml or .xml)")->required();
   app.add_option("--dataset", dataset,
-                 "also resolve each manifest against this dataset, as plan does (default: the manifest's 'dataset')");
-  app.add_flag("--allow-outside-paths", outside, "allow model and GeoJSON files outside the manifest's folder");
+                 "also resolve each manifest against this dataset, as plan does (default: the "
+                 "manifest's 'dataset')");
+  app.add_flag("--allow-outside-paths", outside,
+               "allow model and GeoJSON files outside the manifest's folder");
   if (int rc = parse(app, argc, argv); rc >= 0) return rc;
   if (!dataset.empty())
     if (int rc = check_dataset("validate", dataset); rc >= 0) return rc;
@@ -60,8 +61,8 @@ int validate(int argc, char** argv) {
       if (auto opened = Dataset::open(ds); dataset.empty() && !opened.ok()) {
         // The manifest's own dataset may not be made yet: the manifest alone is still checked.
         if (!quiet())
-          std::fprintf(stderr, "%s: warning: its dataset does not open (%s); checked without it\n", f.c_str(),
-                       opened.status().message().c_str());
+          std::fprintf(stderr, "%s: warning: its dataset does not open (%s); checked without it\n",
+                       f.c_str(), opened.status().message().c_str());
       } else {
         detail("validate: %s against %s\n", f.c_str(), ds.c_str());
         resolve(m, ds, d);
@@ -70,29 +71,36 @@ int validate(int argc, char** argv) {
     std::fputs(rendered(d).c_str(), stderr);
     if (d.has_errors()) {
       failed = true;
-      std::fprintf(stderr, "%s: %zu error(s), %zu warning(s)\n", f.c_str(), d.error_count(), d.warning_count());
+      std::fprintf(stderr, "%s: %zu error(s), %zu warning(s)\n", f.c_str(), d.error_count(),
+                   d.warning_count());
     } else {
       say("%s: ok (%zu edit(s)%s)\n", f.c_str(), m.edits.size(),
-          d.warning_count() ? (", " + std::to_string(d.warning_count()) + " warning(s)").c_str() : "");
+          d.warning_count() ? (", " + std::to_string(d.warning_count()) + " warning(s)").c_str()
+                            : "");
     }
   }
   return failed ? exit_code::kFailed : exit_code::kOk;
 }
 
 int fmt(int argc, char** argv) {
-  CLI::App app{"Print a manifest in the canonical form (stable key order, fixed numbers, one vertex per line)."};
+  CLI::App app{
+      "Print a manifest in the canonical form (stable key order, fixed numbers, one vertex per "
+      "line)."};
   app.name("r3dm-edit fmt");
   std::string file, to;
   bool check = false, in_place = false, drop_comments = false, outside = false;
   app.add_option("MANIFEST", file, "manifest file (.toml or .xml)")->required();
   app.add_option("--to", to, "convert to this syntax")->check(CLI::IsMember({"toml", "xml"}));
-  app.add_flag("--check", check, "exit 1 when the file is not canonical (comments allowed); print nothing else");
-  app.add_flag("-i,--in-place", in_place, "rewrite the file (with --to: write the converted file beside it)");
+  app.add_flag("--check", check,
+               "exit 1 when the file is not canonical (comments allowed); print nothing else");
+  app.add_flag("-i,--in-place", in_place,
+               "rewrite the file (with --to: write the converted file beside it)");
   app.add_flag("--drop-comments", drop_comments, "allow -i / --to to drop comments");
   app.add_flag("--allow-outside-paths", outside, "as for validate");
   bool syntax_only = false;
   app.add_flag("--syntax-only", syntax_only,
-               "check keys and types only, read no input file: for git's textconv, which passes a temporary copy "
+               "check keys and types only, read no input file: for git's textconv, which passes a "
+               "temporary copy "
                "of the manifest without its GeoJSON and models (docs/workflows/review.md)");
   if (int rc = parse(app, argc, argv); rc >= 0) return rc;
   Diagnostics d;
@@ -109,17 +117,20 @@ int fmt(int argc, char** argv) {
   const std::string text = target == "xml" ? write_xml(tree) : write_toml(tree);
   if (check) {
     if (target != tree.syntax) {
-      std::fprintf(stderr, "r3dm-edit fmt: --check compares a file with its own syntax; drop --to\n");
+      std::fprintf(stderr,
+                   "r3dm-edit fmt: --check compares a file with its own syntax; drop --to\n");
       return exit_code::kUsage;
     }
     if (strip_comments(tree) == text) return exit_code::kOk;
-    std::fprintf(stderr, "%s: not in canonical form; run: r3dm-edit fmt -i %s\n", file.c_str(), file.c_str());
+    std::fprintf(stderr, "%s: not in canonical form; run: r3dm-edit fmt -i %s\n", file.c_str(),
+                 file.c_str());
     return exit_code::kFailed;
   }
   if (in_place) {
     if (!tree.comments.empty() && !drop_comments) {
       std::fprintf(stderr,
-                   "%s:%d:%d: error: fmt would drop %zu comment(s); move them into 'note' or 'description' keys, "
+                   "%s:%d:%d: error: fmt would drop %zu comment(s); move them into 'note' or "
+                   "'description' keys, "
                    "or pass --drop-comments\n",
                    file.c_str(), tree.comments[0].line, tree.comments[0].col, tree.comments.size());
       return exit_code::kFailed;
@@ -139,13 +150,15 @@ int fmt(int argc, char** argv) {
     return exit_code::kOk;
   }
   if (!tree.comments.empty() && !syntax_only)  // a textconv drops comments on purpose
-    std::fprintf(stderr, "%s: warning: the output has no comments (%zu in the source)\n", file.c_str(), tree.comments.size());
+    std::fprintf(stderr, "%s: warning: the output has no comments (%zu in the source)\n",
+                 file.c_str(), tree.comments.size());
   std::fputs(text.c_str(), stdout);
   return exit_code::kOk;
 }
 
 int schema(int argc, char** argv) {
-  CLI::App app{"Print the manifest schemas generated from the key declarations (what schemas/ holds)."};
+  CLI::App app{
+      "Print the manifest schemas generated from the key declarations (what schemas/ holds)."};
   app.name("r3dm-edit schema");
   bool json = false, xsd = false;
   app.add_flag("--json", json, "JSON Schema of the TOML form (schemas/manifest.schema.json)");
@@ -161,8 +174,8 @@ int schema(int argc, char** argv) {
 
 // Loads and validates a manifest and resolves it against its dataset, printing diagnostics;
 // -1 with the plan set, or the exit status.
-int load_and_resolve(const char* command, const std::string& file, const std::string& dataset, bool outside,
-                     std::optional<Plan>& plan) {
+int load_and_resolve(const char* command, const std::string& file, const std::string& dataset,
+                     bool outside, std::optional<Plan>& plan) {
   Diagnostics d;
   Manifest m;
   if (!load_manifest(file, ValidateOptions{outside}, d, m)) {
@@ -171,7 +184,8 @@ int load_and_resolve(const char* command, const std::string& file, const std::st
   }
   const std::string ds = dataset_for(m, dataset);
   if (ds.empty()) {
-    std::fprintf(stderr, "r3dm-edit %s: no dataset: pass --dataset DIR or set 'dataset' in %s\n", command, file.c_str());
+    std::fprintf(stderr, "r3dm-edit %s: no dataset: pass --dataset DIR or set 'dataset' in %s\n",
+                 command, file.c_str());
     return exit_code::kUsage;
   }
   if (int rc = check_dataset(command, ds); rc >= 0) return rc;
@@ -182,8 +196,10 @@ int load_and_resolve(const char* command, const std::string& file, const std::st
 }
 
 int plan(int argc, char** argv) {
-  CLI::App app{"Resolve a manifest against a dataset and print the plan: per edit its resolved parameters, tiles per "
-               "level, and the files and transform nodes to rewrite."};
+  CLI::App app{
+      "Resolve a manifest against a dataset and print the plan: per edit its resolved parameters, "
+      "tiles per "
+      "level, and the files and transform nodes to rewrite."};
   app.name("r3dm-edit plan");
   std::string file, dataset;
   bool json = false, outside = false;
@@ -191,7 +207,8 @@ int plan(int argc, char** argv) {
   app.add_option("--dataset", dataset, "dataset folder (default: the manifest's 'dataset')");
   app.add_flag("--json", json, "stable machine-readable plan (docs/plan-format.md)");
   std::string out;
-  app.add_option("--out", out, "write the reviewed plan (the plan and the content hash of every input) for "
+  app.add_option("--out", out,
+                 "write the reviewed plan (the plan and the content hash of every input) for "
                  "'build --plan'");
   app.add_flag("--allow-outside-paths", outside, "as for validate");
   if (int rc = parse(app, argc, argv); rc >= 0) return rc;
@@ -203,24 +220,35 @@ int plan(int argc, char** argv) {
 }
 
 int build(int argc, char** argv) {
-  CLI::App app{"Bake a manifest's edits through every level of detail into a new dataset at --out (staged, then "
-               "published by rename; the source dataset is only read)."};
+  CLI::App app{
+      "Bake a manifest's edits through every level of detail into a new dataset at --out (staged, "
+      "then "
+      "published by rename; the source dataset is only read)."};
   app.name("r3dm-edit build");
   std::string file, dataset, out;
   int jobs = int(std::max(1u, std::thread::hardware_concurrency()));
   bool outside = false, no_wait = false, clean = false;
   std::string shard;
   std::string reviewed;
-  app.add_option("MANIFEST", file, "manifest file (.toml or .xml); with --plan, the plan's by default");
-  app.add_option("--plan", reviewed, "apply exactly this reviewed plan ('plan --out'): refused (exit 1, naming "
+  app.add_option("MANIFEST", file,
+                 "manifest file (.toml or .xml); with --plan, the plan's by default");
+  app.add_option("--plan", reviewed,
+                 "apply exactly this reviewed plan ('plan --out'): refused (exit 1, naming "
                  "what changed) when any input differs now");
   app.add_option("--dataset", dataset, "source dataset (default: the manifest's 'dataset')");
-  app.add_flag("--clean", clean, "rebuild every file instead of keeping those whose inputs did not change since the previous build at --out");
-  app.add_option("--shard", shard, "I/N: build share I (1..N) of the output files only, into a partial OUT for 'r3dm-edit merge' "
+  app.add_flag("--clean", clean,
+               "rebuild every file instead of keeping those whose inputs did not change since the "
+               "previous build at --out");
+  app.add_option("--shard", shard,
+                 "I/N: build share I (1..N) of the output files only, into a partial OUT for "
+                 "'r3dm-edit merge' "
                  "(docs/workflows/scale.md)");
-  app.add_flag("--no-wait", no_wait, "if another build of --out is running, fail (exit 3) instead of waiting for it");
-  app.add_option("--out", out, "output dataset folder (replaced if it is a previous build output)")->required();
-  app.add_option("-j,--jobs", jobs, "worker threads (the output is identical for any value)")->check(CLI::Range(1, 256));
+  app.add_flag("--no-wait", no_wait,
+               "if another build of --out is running, fail (exit 3) instead of waiting for it");
+  app.add_option("--out", out, "output dataset folder (replaced if it is a previous build output)")
+      ->required();
+  app.add_option("-j,--jobs", jobs, "worker threads (the output is identical for any value)")
+      ->check(CLI::Range(1, 256));
   app.add_flag("--allow-outside-paths", outside, "as for validate");
   if (int rc = parse(app, argc, argv); rc >= 0) return rc;
   if (file.empty() && reviewed.empty()) {
@@ -242,7 +270,8 @@ int build(int argc, char** argv) {
     int i = 0, n = 0;
     char tail = 0;
     if (std::sscanf(shard.c_str(), "%d/%d%c", &i, &n, &tail) != 2 || n < 1 || i < 1 || i > n) {
-      std::fprintf(stderr, "r3dm-edit build: --shard must be I/N with 1 <= I <= N, not '%s'\n", shard.c_str());
+      std::fprintf(stderr, "r3dm-edit build: --shard must be I/N with 1 <= I <= N, not '%s'\n",
+                   shard.c_str());
       return exit_code::kUsage;
     }
     o.shard_index = i - 1, o.shard_count = n;
@@ -267,11 +296,11 @@ int build(int argc, char** argv) {
   }
   for (const std::string& m : r->recovered)
     if (!quiet()) std::fprintf(stderr, "r3dm-edit build: recovered: %s\n", m.c_str());
-  say("build: %zu rebuilt, %zu kept; %zu linked, %zu copied; tiles rewritten per level:", r->files_rewritten, r->files_kept,
-              r->files_linked, r->files_copied);
+  say("build: %zu rebuilt, %zu kept; %zu linked, %zu copied; tiles rewritten per level:",
+      r->files_rewritten, r->files_kept, r->files_linked, r->files_copied);
   for (const auto& [lv, n] : r->tiles_per_level) say(" %d:%zu", lv, n);
-  say("; %zu vertices moved, %zu triangles added; %.2f s\nthe edited dataset is in %s\n", r->vertices_moved,
-              r->triangles_added, r->seconds, fs::absolute(out).string().c_str());
+  say("; %zu vertices moved, %zu triangles added; %.2f s\nthe edited dataset is in %s\n",
+      r->vertices_moved, r->triangles_added, r->seconds, fs::absolute(out).string().c_str());
   return exit_code::kOk;
 }
 
@@ -312,8 +341,10 @@ struct AreaArgs {
 }  // namespace
 
 int select(int argc, char** argv) {
-  CLI::App app{"List the finest tiles under an area, each with the file and transform node of every level from finest "
-               "to root (the seed's Fig. 3.4 list, computed)."};
+  CLI::App app{
+      "List the finest tiles under an area, each with the file and transform node of every level "
+      "from finest "
+      "to root (the seed's Fig. 3.4 list, computed)."};
   app.name("r3dm-edit select");
   AreaArgs a;
   bool json = false;
@@ -328,8 +359,11 @@ int select(int argc, char** argv) {
 }
 
 int extract(int argc, char** argv) {
-  CLI::App app{"Merge the finest tiles under an area into one editable file (.osgt .osgb .flt .obj) in world-aligned "
-               "coordinates around a stated origin, one group per tile; edit it, then use it as a 'patch' edit."};
+  CLI::App app{
+      "Merge the finest tiles under an area into one editable file (.osgt .osgb .flt .obj) in "
+      "world-aligned "
+      "coordinates around a stated origin, one group per tile; edit it, then use it as a 'patch' "
+      "edit."};
   app.name("r3dm-edit extract");
   AreaArgs a;
   std::string out;
@@ -346,9 +380,10 @@ int extract(int argc, char** argv) {
     std::fprintf(stderr, "r3dm-edit extract: error: %s\n", r.status().message().c_str());
     return r.status().input() ? exit_code::kFailed : exit_code::kRuntime;
   }
-  say("extract: %zu tile(s), %zu triangles to %s\norigin = [%.3f, %.3f, %.3f]   (file coordinates + origin = dataset "
-              "coordinates; give it to the patch edit as 'origin')\n",
-              r->tiles, r->triangles, out.c_str(), r->origin[0], r->origin[1], r->origin[2]);
+  say("extract: %zu tile(s), %zu triangles to %s\norigin = [%.3f, %.3f, %.3f]   (file coordinates "
+      "+ origin = dataset "
+      "coordinates; give it to the patch edit as 'origin')\n",
+      r->tiles, r->triangles, out.c_str(), r->origin[0], r->origin[1], r->origin[2]);
   return exit_code::kOk;
 }
 

@@ -18,6 +18,7 @@ void check_coverage(const Manifest& m, const DatasetInfo& dataset, Diagnostics& 
 
 // For points that fall wholly outside `extent` after `t`: "; with x and y swapped ..." when
 // swapping each point's first two coordinates would put them all inside, else "".
-std::string swapped_axes_hint(const std::vector<std::array<double, 3>>& points, const CrsTransform& t, const Box3& extent);
+std::string swapped_axes_hint(const std::vector<std::array<double, 3>>& points,
+                              const CrsTransform& t, const Box3& extent);
 
 }  // namespace r3dm

@@ -2,10 +2,9 @@
 
 #include <proj.h>
 
+#include <cmath>
 #include <map>
 #include <mutex>
-
-#include <cmath>
 #include <utility>
 
 namespace r3dm {
@@ -35,8 +34,10 @@ CrsInfo describe_uncached(const std::string& text) {
       info.error = "a vertical CRS alone has no horizontal axes";
     }
     const PJ_TYPE t = proj_get_type(horizontal);
-    info.geographic = t == PJ_TYPE_GEOGRAPHIC_2D_CRS || t == PJ_TYPE_GEOGRAPHIC_3D_CRS || t == PJ_TYPE_GEOGRAPHIC_CRS;
-    if (t == PJ_TYPE_GEOGRAPHIC_3D_CRS) info.has_vertical = true, info.vertical_name = "ellipsoidal";
+    info.geographic = t == PJ_TYPE_GEOGRAPHIC_2D_CRS || t == PJ_TYPE_GEOGRAPHIC_3D_CRS ||
+                      t == PJ_TYPE_GEOGRAPHIC_CRS;
+    if (t == PJ_TYPE_GEOGRAPHIC_3D_CRS)
+      info.has_vertical = true, info.vertical_name = "ellipsoidal";
     if (proj_get_type(crs) == PJ_TYPE_COMPOUND_CRS)
       if (PJ* v = proj_crs_get_sub_crs(ctx, crs, 1)) {
         const char* vn = proj_get_name(v);
@@ -69,15 +70,17 @@ CrsTransform::~CrsTransform() {
   if (pj_) proj_destroy(static_cast<PJ*>(pj_));
   if (ctx_) proj_context_destroy(static_cast<PJ_CONTEXT*>(ctx_));
 }
-CrsTransform::CrsTransform(CrsTransform&& o) noexcept : ctx_(o.ctx_), pj_(o.pj_) { o.ctx_ = o.pj_ = nullptr; }
+CrsTransform::CrsTransform(CrsTransform&& o) noexcept : ctx_(o.ctx_), pj_(o.pj_) {
+  o.ctx_ = o.pj_ = nullptr;
+}
 CrsTransform& CrsTransform::operator=(CrsTransform&& o) noexcept {
   std::swap(ctx_, o.ctx_);
   std::swap(pj_, o.pj_);
   return *this;
 }
 
-std::unique_ptr<CrsTransform> CrsTransform::create(const std::string& from, const std::string& to, std::string* error,
-                                                   bool allow_ballpark) {
+std::unique_ptr<CrsTransform> CrsTransform::create(const std::string& from, const std::string& to,
+                                                   std::string* error, bool allow_ballpark) {
   std::unique_ptr<CrsTransform> t(new CrsTransform);
   PJ_CONTEXT* ctx = proj_context_create();
   proj_log_level(ctx, PJ_LOG_NONE);
@@ -85,12 +88,16 @@ std::unique_ptr<CrsTransform> CrsTransform::create(const std::string& from, cons
   PJ* src = proj_create(ctx, from.c_str());
   PJ* dst = proj_create(ctx, to.c_str());
   const char* no_ballpark[] = {"ALLOW_BALLPARK=NO", nullptr};
-  PJ* raw = src && dst ? proj_create_crs_to_crs_from_pj(ctx, src, dst, nullptr, allow_ballpark ? nullptr : no_ballpark) : nullptr;
+  PJ* raw = src && dst ? proj_create_crs_to_crs_from_pj(ctx, src, dst, nullptr,
+                                                        allow_ballpark ? nullptr : no_ballpark)
+                       : nullptr;
   if (src) proj_destroy(src);
   if (dst) proj_destroy(dst);
   if (!raw) {
     const int e = proj_context_errno(ctx);
-    if (error) *error = "no transformation from " + from + " to " + to + (e ? std::string(" (") + proj_context_errno_string(ctx, e) + ")" : "");
+    if (error)
+      *error = "no transformation from " + from + " to " + to +
+               (e ? std::string(" (") + proj_context_errno_string(ctx, e) + ")" : "");
     return nullptr;
   }
   PJ* norm = proj_normalize_for_visualization(ctx, raw);
@@ -108,8 +115,11 @@ bool CrsTransform::apply(std::vector<std::array<double, 3>>& xyz, std::string* e
   for (auto& p : xyz) {
     PJ_COORD c = proj_coord(p[0], p[1], p[2], 0);
     PJ_COORD r = proj_trans(pj, PJ_FWD, c);
-    if (!std::isfinite(r.xyz.x) || !std::isfinite(r.xyz.y) || !std::isfinite(r.xyz.z) || r.xyz.x == HUGE_VAL) {
-      if (error) *error = "PROJ cannot transform the point (" + std::to_string(p[0]) + ", " + std::to_string(p[1]) + ")";
+    if (!std::isfinite(r.xyz.x) || !std::isfinite(r.xyz.y) || !std::isfinite(r.xyz.z) ||
+        r.xyz.x == HUGE_VAL) {
+      if (error)
+        *error = "PROJ cannot transform the point (" + std::to_string(p[0]) + ", " +
+                 std::to_string(p[1]) + ")";
       return false;
     }
     p = {r.xyz.x, r.xyz.y, r.xyz.z};

@@ -6,11 +6,11 @@ namespace r3dm {
 
 struct CrsInfo {
   bool ok = false;
-  bool geographic = false;   // horizontal part in degrees
-  bool has_vertical = false; // a compound CRS with a vertical part, or geographic 3-D
-  std::string vertical_name; // the vertical part's name ("ellipsoidal" for geographic 3-D)
-  std::string name;          // PROJ's name for it
-  std::string error;         // when !ok
+  bool geographic = false;    // horizontal part in degrees
+  bool has_vertical = false;  // a compound CRS with a vertical part, or geographic 3-D
+  std::string vertical_name;  // the vertical part's name ("ellipsoidal" for geographic 3-D)
+  std::string name;           // PROJ's name for it
+  std::string error;          // when !ok
 };
 
 // Asks PROJ whether `text` (EPSG:3006+5613, WKT, PROJ string, ...) names a CRS.
@@ -34,8 +34,8 @@ class CrsTransform {
   // nullptr and a message when PROJ has no transformation between them.
   // With allow_ballpark = false, fails unless PROJ has a real transformation (e.g. the geoid
   // grid between two vertical datums) rather than a "ballpark" one that ignores the shift.
-  static std::unique_ptr<CrsTransform> create(const std::string& from, const std::string& to, std::string* error,
-                                              bool allow_ballpark = true);
+  static std::unique_ptr<CrsTransform> create(const std::string& from, const std::string& to,
+                                              std::string* error, bool allow_ballpark = true);
   // Transforms points in place; false (with a message) if any point fails.
   bool apply(std::vector<std::array<double, 3>>& xyz, std::string* error) const;
 

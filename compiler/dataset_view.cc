@@ -59,7 +59,8 @@ Result<fs::path> DatasetView::inside(const fs::path& p) {
   if (root_.empty()) root_ = fs::canonical(ds_.root, ec);
   const fs::path real = fs::weakly_canonical(p, ec);
   if (!root_.empty() && !path_within(real, root_))
-    return Status::input_error(p.string() + ": a symbolic link to " + real.string() + ", outside the dataset");
+    return Status::input_error(p.string() + ": a symbolic link to " + real.string() +
+                               ", outside the dataset");
   return real;
 }
 
@@ -69,8 +70,11 @@ const TileDescriptor* DatasetView::descriptor(const TileKey& f) {
     std::optional<TileDescriptor> d;
     auto path = inside(ds_.descriptor(f));
     auto r = path.ok() ? read_descriptor(*path) : Result<TileDescriptor>(path.status());
-    if (r.ok()) d = std::move(*r);
-    else errors_.push_back(r.status().message() + " (the descriptor of tile file " + ds_.info.file_path(f) + ", listed by the dataset)");
+    if (r.ok())
+      d = std::move(*r);
+    else
+      errors_.push_back(r.status().message() + " (the descriptor of tile file " +
+                        ds_.info.file_path(f) + ", listed by the dataset)");
     it = descriptors_.emplace(f, std::move(d)).first;
   }
   return it->second ? &*it->second : nullptr;
@@ -92,15 +96,17 @@ const DatasetView::Leaf* DatasetView::leaf_mesh(const TileKey& k) {
     if (fit->second) {
       auto ts = find_transforms(fit->second.get());
       auto t = ts.find(k.name());
-      auto m = t != ts.end() ? read_tile_mesh(*t->second) : Result<TileMesh>(Status::error("no transform " + k.name()));
+      auto m = t != ts.end() ? read_tile_mesh(*t->second)
+                             : Result<TileMesh>(Status::error("no transform " + k.name()));
       if (!m.ok()) errors_.push_back(ds_.info.file_path(f) + ": " + m.status().message());
       if (m.ok()) {
-          leaf = std::make_unique<Leaf>();
-          for (size_t v = 0; v < m->vertex_count(); ++v)
-            for (int c = 0; c < 3; ++c) leaf->xyz.push_back(m->anchor[size_t(c)] + double(m->xyz[3 * v + size_t(c)]));
-          leaf->idx = m->indices;
-          leaf->locator = std::make_unique<TinLocator>(leaf->xyz, leaf->idx);
-        }
+        leaf = std::make_unique<Leaf>();
+        for (size_t v = 0; v < m->vertex_count(); ++v)
+          for (int c = 0; c < 3; ++c)
+            leaf->xyz.push_back(m->anchor[size_t(c)] + double(m->xyz[3 * v + size_t(c)]));
+        leaf->idx = m->indices;
+        leaf->locator = std::make_unique<TinLocator>(leaf->xyz, leaf->idx);
+      }
     }
   }
   return leaves_.emplace(k, std::move(leaf)).first->second.get();

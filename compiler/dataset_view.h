@@ -1,13 +1,12 @@
 #pragma once
 // The dataset as resolve and select see it: tile existence confirmed by descriptors and the
 // finest-level surface, each file read lazily, once, and only when asked for.
-#include <osg/Node>
-#include <osg/ref_ptr>
-
 #include <filesystem>
 #include <map>
 #include <memory>
 #include <optional>
+#include <osg/Node>
+#include <osg/ref_ptr>
 #include <string>
 #include <vector>
 

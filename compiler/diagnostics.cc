@@ -48,17 +48,23 @@ std::string Diagnostics::render() const {
   // Notes stay right after the diagnostic they belong to: sort groups, not single entries.
   std::vector<std::vector<const Diagnostic*>> groups;
   for (const Diagnostic& d : list_) {
-    if (d.severity == Severity::kNote && !groups.empty()) groups.back().push_back(&d);
-    else groups.push_back({&d});
+    if (d.severity == Severity::kNote && !groups.empty())
+      groups.back().push_back(&d);
+    else
+      groups.push_back({&d});
   }
   auto key = [](const Diagnostic* d) {
-    return std::make_tuple(d->loc.file ? d->loc.file->path : std::string(), d->loc.line, d->loc.col);
+    return std::make_tuple(d->loc.file ? d->loc.file->path : std::string(), d->loc.line,
+                           d->loc.col);
   };
-  std::stable_sort(groups.begin(), groups.end(), [&](const auto& a, const auto& b) { return key(a[0]) < key(b[0]); });
+  std::stable_sort(groups.begin(), groups.end(),
+                   [&](const auto& a, const auto& b) { return key(a[0]) < key(b[0]); });
   std::ostringstream o;
   for (const auto& g : groups) {
     for (const Diagnostic* d : g) {
-      const char* sev = d->severity == Severity::kError ? "error" : d->severity == Severity::kWarning ? "warning" : "note";
+      const char* sev = d->severity == Severity::kError     ? "error"
+                        : d->severity == Severity::kWarning ? "warning"
+                                                            : "note";
       if (d->loc.file) {
         o << d->loc.file->path;
         if (d->loc.line > 0) o << ":" << d->loc.line << ":" << std::max(d->loc.col, 1);

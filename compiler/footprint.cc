@@ -16,13 +16,17 @@ const TableDecl& footprint_decl() {
   static const TableDecl d{
       "footprint",
       {
-          {"crs", KeyType::kString, false, "CRS of these coordinates (default: the manifest's crs)"},
-          {"polygon", KeyType::kPoints, false, "outer ring as [[x, y], ...]; closing point optional"},
+          {"crs", KeyType::kString, false,
+           "CRS of these coordinates (default: the manifest's crs)"},
+          {"polygon", KeyType::kPoints, false,
+           "outer ring as [[x, y], ...]; closing point optional"},
           {"holes", KeyType::kRings, false, "holes of the polygon, each [[x, y], ...]"},
           {"wkt", KeyType::kString, false, "POLYGON or MULTIPOLYGON as WKT"},
-          {"geojson", KeyType::kPath, false, "GeoJSON file (RFC 7946: EPSG:4326 unless it has a crs member)"},
+          {"geojson", KeyType::kPath, false,
+           "GeoJSON file (RFC 7946: EPSG:4326 unless it has a crs member)"},
           {"feature_id", KeyType::kId, false, "use only the GeoJSON feature with this id"},
-          {"property", KeyType::kString, false, "use only GeoJSON features whose property of this name ..."},
+          {"property", KeyType::kString, false,
+           "use only GeoJSON features whose property of this name ..."},
           {"value", KeyType::kString, false, "... equals this value (compared as text)"},
       }};
   return d;
@@ -55,7 +59,7 @@ struct RawRing {
   Ring points;
   std::vector<Loc> locs;  // one per point, or empty: use `where`
   Loc where;
-  std::string label;      // "polygon", "hole 2", "WKT polygon 1 ring 2", ...
+  std::string label;  // "polygon", "hole 2", "WKT polygon 1 ring 2", ...
   bool must_close = false;
   const Loc& at(size_t i) const { return i < locs.size() ? locs[i] : where; }
 };
@@ -72,11 +76,16 @@ bool clean_ring(const RawRing& raw, ValidateContext& ctx, bool geographic, Ring&
   for (size_t i = 0; i < raw.points.size(); ++i) {
     const Point2& p = raw.points[i];
     if (!std::isfinite(p[0]) || !std::isfinite(p[1])) {
-      ctx.diags.error(raw.at(i), raw.label + ": vertex " + std::to_string(i + 1) + " is not a finite number");
+      ctx.diags.error(raw.at(i),
+                      raw.label + ": vertex " + std::to_string(i + 1) + " is not a finite number");
       ok = false;
-    } else if (geographic ? (std::fabs(p[0]) > 180 || std::fabs(p[1]) > 90) : (std::fabs(p[0]) > 1e8 || std::fabs(p[1]) > 1e8)) {
-      ctx.diags.error(raw.at(i), raw.label + ": vertex " + std::to_string(i + 1) + " " + pt(p) + " is out of range for " +
-                                     (geographic ? "a geographic CRS (longitude -180..180, latitude -90..90)" : "a projected CRS (|x|, |y| <= 1e8 m)"));
+    } else if (geographic ? (std::fabs(p[0]) > 180 || std::fabs(p[1]) > 90)
+                          : (std::fabs(p[0]) > 1e8 || std::fabs(p[1]) > 1e8)) {
+      ctx.diags.error(raw.at(i),
+                      raw.label + ": vertex " + std::to_string(i + 1) + " " + pt(p) +
+                          " is out of range for " +
+                          (geographic ? "a geographic CRS (longitude -180..180, latitude -90..90)"
+                                      : "a projected CRS (|x|, |y| <= 1e8 m)"));
       ok = false;
     }
   }
@@ -85,7 +94,8 @@ bool clean_ring(const RawRing& raw, ValidateContext& ctx, bool geographic, Ring&
   if (raw.must_close) {
     if (r.size() < 2 || r.front() != r.back()) {
       ctx.diags.error(raw.at(r.empty() ? 0 : r.size() - 1),
-                      raw.label + " is not closed: its last point must repeat the first " + (r.empty() ? "" : pt(r.front())));
+                      raw.label + " is not closed: its last point must repeat the first " +
+                          (r.empty() ? "" : pt(r.front())));
       return false;
     }
   }
@@ -95,20 +105,25 @@ bool clean_ring(const RawRing& raw, ValidateContext& ctx, bool geographic, Ring&
     if (d.empty() || p != d.back()) d.push_back(p);
   while (d.size() > 1 && d.front() == d.back()) d.pop_back();
   if (d.size() < 3) {
-    ctx.diags.error(raw.where, raw.label + " needs at least 3 distinct points, has " + std::to_string(d.size()));
+    ctx.diags.error(raw.where, raw.label + " needs at least 3 distinct points, has " +
+                                   std::to_string(d.size()));
     return false;
   }
   const size_t n = d.size();
   double minx = d[0][0], maxx = minx, miny = d[0][1], maxy = miny;
-  for (const Point2& p : d) minx = std::min(minx, p[0]), maxx = std::max(maxx, p[0]), miny = std::min(miny, p[1]), maxy = std::max(maxy, p[1]);
+  for (const Point2& p : d)
+    minx = std::min(minx, p[0]), maxx = std::max(maxx, p[0]), miny = std::min(miny, p[1]),
+    maxy = std::max(maxy, p[1]);
   const double scale = std::max(maxx - minx, maxy - miny);
   const bool zero_area = std::fabs(signed_area(d)) <= 1e-12 * scale * scale || scale == 0;
   if (const RingCrossing c = ring_crossing(d); c.found && (c.has_edges || !zero_area)) {
     if (c.has_edges)
-      ctx.diags.error(raw.where, raw.label + " crosses itself: edge " + pt(d[c.a]) + "-" + pt(d[(c.a + 1) % n]) +
-                                     " intersects edge " + pt(d[c.b]) + "-" + pt(d[(c.b + 1) % n]));
+      ctx.diags.error(raw.where, raw.label + " crosses itself: edge " + pt(d[c.a]) + "-" +
+                                     pt(d[(c.a + 1) % n]) + " intersects edge " + pt(d[c.b]) + "-" +
+                                     pt(d[(c.b + 1) % n]));
     else
-      ctx.diags.error(raw.where, raw.label + " crosses itself near " + pt(c.at) + " (" + c.reason + ")");
+      ctx.diags.error(raw.where,
+                      raw.label + " crosses itself near " + pt(c.at) + " (" + c.reason + ")");
     return false;
   }
   if (zero_area) {
@@ -120,11 +135,12 @@ bool clean_ring(const RawRing& raw, ValidateContext& ctx, bool geographic, Ring&
 }
 
 // Builds one polygon from its raw rings (first = outer); false on error.
-bool make_polygon(const std::vector<RawRing>& rings, ValidateContext& ctx, bool geographic, bool ordered_rings,
-                  Polygon& out) {
+bool make_polygon(const std::vector<RawRing>& rings, ValidateContext& ctx, bool geographic,
+                  bool ordered_rings, Polygon& out) {
   std::vector<Ring> clean(rings.size());
   bool ok = true;
-  for (size_t i = 0; i < rings.size(); ++i) ok = clean_ring(rings[i], ctx, geographic, clean[i]) && ok;
+  for (size_t i = 0; i < rings.size(); ++i)
+    ok = clean_ring(rings[i], ctx, geographic, clean[i]) && ok;
   if (!ok) return false;
   out.outer = clean[0];
   if (signed_area(out.outer) < 0) std::reverse(out.outer.begin(), out.outer.end());
@@ -133,15 +149,17 @@ bool make_polygon(const std::vector<RawRing>& rings, ValidateContext& ctx, bool 
     const bool inside = !rings_meet(out.outer, h) && point_in_ring(h[0], out.outer);
     if (!inside) {
       if (ordered_rings && point_in_ring(out.outer[0], h))
-        ctx.diags.error(rings[i].where, rings[0].label + " lies inside " + rings[i].label +
-                                            ": rings are mis-ordered, the outer ring must come first");
+        ctx.diags.error(rings[i].where,
+                        rings[0].label + " lies inside " + rings[i].label +
+                            ": rings are mis-ordered, the outer ring must come first");
       else
         ctx.diags.error(rings[i].where, rings[i].label + " is not inside the outer ring");
       ok = false;
       continue;
     }
     for (size_t j = 1; j < i; ++j)
-      if (rings_meet(h, clean[j]) || point_in_ring(h[0], clean[j]) || point_in_ring(clean[j][0], h)) {
+      if (rings_meet(h, clean[j]) || point_in_ring(h[0], clean[j]) ||
+          point_in_ring(clean[j][0], h)) {
         ctx.diags.error(rings[i].where, rings[i].label + " overlaps " + rings[j].label);
         ok = false;
       }
@@ -156,7 +174,8 @@ bool ring_from_points(const SNode& arr, const std::string& label, RawRing& r) {
   r.where = arr.loc;
   r.label = label;
   for (const SNode& p : arr.items) {
-    if (!p.is_array() || p.items.size() != 2 || !p.items[0].is_number() || !p.items[1].is_number()) return false;
+    if (!p.is_array() || p.items.size() != 2 || !p.items[0].is_number() || !p.items[1].is_number())
+      return false;
     r.points.push_back({p.items[0].number, p.items[1].number});
     r.locs.push_back(p.loc);
   }
@@ -235,7 +254,9 @@ struct FeatureFilter {
   const SNode* val = nullptr;
   std::vector<std::string> seen_ids;  // the first few, for "no feature with id ..."
 
-  std::string wanted_id() const { return fid->is_string() ? fid->str : std::to_string(fid->integer); }
+  std::string wanted_id() const {
+    return fid->is_string() ? fid->str : std::to_string(fid->integer);
+  }
   bool selects(OGRFeature& f) {
     if (fid) {
       const int idx = f.GetFieldIndex("id");
@@ -261,11 +282,11 @@ bool feature_polygons(const OGRFeature& f, size_t feature_no, const SNode& key,
   } else if (g && wkbFlatten(g->getGeometryType()) == wkbMultiPolygon) {
     for (const OGRPolygon* p : *g->toMultiPolygon()) polys.push_back(p);
   } else {
-    ctx.diags.error(key.loc, "GeoJSON feature " + std::to_string(feature_no) + " of '" + key.str +
-                                 "' is " +
-                                 (g ? std::string("a ") + g->getGeometryName()
-                                    : std::string("without geometry")) +
-                                 ", not a Polygon or MultiPolygon");
+    ctx.diags.error(
+        key.loc,
+        "GeoJSON feature " + std::to_string(feature_no) + " of '" + key.str + "' is " +
+            (g ? std::string("a ") + g->getGeometryName() : std::string("without geometry")) +
+            ", not a Polygon or MultiPolygon");
     return false;
   }
   bool ok = true;
@@ -324,18 +345,17 @@ bool read_geojson(const SNode& t, const std::string& file, ValidateContext& ctx,
     std::string list;
     for (const std::string& id : filter.seen_ids) list += (list.empty() ? "'" : ", '") + id + "'";
     if (feature_no > filter.seen_ids.size()) list += ", ...";
-    ctx.diags.error(filter.fid->loc,
-                    "GeoJSON '" + key->str + "' has no feature with id '" + filter.wanted_id() +
-                        "'" +
-                        (list.empty() ? std::string(" (it has no features)")
-                                      : "; its " + std::to_string(feature_no) +
-                                            " feature(s) have ids " + list));
+    ctx.diags.error(filter.fid->loc, "GeoJSON '" + key->str + "' has no feature with id '" +
+                                         filter.wanted_id() + "'" +
+                                         (list.empty() ? std::string(" (it has no features)")
+                                                       : "; its " + std::to_string(feature_no) +
+                                                             " feature(s) have ids " + list));
     return false;
   }
   if (matched == 0) {
-    ctx.diags.error(key->loc, "GeoJSON '" + key->str + "' has no " +
-                                  (filter.fid || filter.prop ? "feature matching the filter"
-                                                             : "feature"));
+    ctx.diags.error(key->loc,
+                    "GeoJSON '" + key->str + "' has no " +
+                        (filter.fid || filter.prop ? "feature matching the filter" : "feature"));
     return false;
   }
   return ok;
@@ -347,14 +367,15 @@ bool one_source(const SNode& t, ValidateContext& ctx) {
   const SNode* gj = t.get("geojson");
   const int sources = int(poly != nullptr) + int(t.get("wkt") != nullptr) + int(gj != nullptr);
   if (sources != 1) {
-    ctx.diags.error(t.key_loc,
-                    sources == 0
-                        ? "footprint needs one of 'polygon', 'wkt' or 'geojson'"
-                        : "footprint has more than one of 'polygon', 'wkt' and 'geojson'; keep one");
+    ctx.diags.error(
+        t.key_loc, sources == 0
+                       ? "footprint needs one of 'polygon', 'wkt' or 'geojson'"
+                       : "footprint has more than one of 'polygon', 'wkt' and 'geojson'; keep one");
     return false;
   }
   if (const SNode* h = t.get("holes"); h && !poly) {
-    ctx.diags.error(h->key_loc, "'holes' go with 'polygon' (WKT and GeoJSON carry their own holes)");
+    ctx.diags.error(h->key_loc,
+                    "'holes' go with 'polygon' (WKT and GeoJSON carry their own holes)");
     return false;
   }
   for (const char* k : {"feature_id", "property", "value"})
@@ -443,7 +464,8 @@ bool read_footprint(const SNode& t, ValidateContext& ctx, Footprint& out) {
   if (!one_source(t, ctx)) return false;
   bool geographic = false;
   if (!footprint_crs(t, ctx, out, geographic)) return false;
-  if (const SNode* poly = t.get("polygon")) return polygon_footprint(t, *poly, ctx, geographic, out);
+  if (const SNode* poly = t.get("polygon"))
+    return polygon_footprint(t, *poly, ctx, geographic, out);
   if (const SNode* wkt = t.get("wkt")) return wkt_footprint(*wkt, ctx, geographic, out);
   auto file = ctx.path(t, "geojson", "GeoJSON file", InputKind::kGeoJson);
   if (!file) return false;
@@ -453,7 +475,8 @@ bool read_footprint(const SNode& t, ValidateContext& ctx, Footprint& out) {
 
 GroundPoints footprint_ground(const Footprint& fp) {
   GroundPoints g{fp.crs, {}};
-  for (const Polygon& p : fp.polygons) g.points.insert(g.points.end(), p.outer.begin(), p.outer.end());
+  for (const Polygon& p : fp.polygons)
+    g.points.insert(g.points.end(), p.outer.begin(), p.outer.end());
   return g;
 }
 

@@ -19,9 +19,9 @@ struct Polygon {
 
 struct Footprint {
   Loc loc;
-  std::string crs;          // of the coordinates ("" = the manifest's crs)
+  std::string crs;  // of the coordinates ("" = the manifest's crs)
   std::vector<Polygon> polygons;
-  std::string origin;       // "polygon", "wkt", "geojson:<path>" (for messages)
+  std::string origin;  // "polygon", "wkt", "geojson:<path>" (for messages)
 };
 
 // Where an edit is on the ground, in `crs` ("" = the manifest's): its footprint's outer rings,

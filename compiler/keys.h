@@ -11,11 +11,11 @@
 namespace r3dm {
 
 enum class KeyType {
-  kString,       // any string
-  kChoice,       // one of `choices`
+  kString,  // any string
+  kChoice,  // one of `choices`
   kInteger,
-  kNumber,       // a plain number (angles, ratios)
-  kLength,       // a number in the manifest's length unit (metres unless `units`)
+  kNumber,  // a plain number (angles, ratios)
+  kLength,  // a number in the manifest's length unit (metres unless `units`)
   kBool,
   kHeight,       // a length, or one of `choices` ("min", "max", ...)
   kPosition,     // [x, y, z]; z a number or "terrain"
@@ -32,8 +32,8 @@ enum class KeyType {
 struct TableDecl;
 
 // Bounds of what a map can hold, shared by the key declarations (docs/manifest.md, "Ranges").
-constexpr double kMaxHeight = 1e5;   // |height|, |z|, |dz|, |z_offset| in the manifest's unit
-constexpr double kMaxBand = 1e4;     // blend, margin, simplification error
+constexpr double kMaxHeight = 1e5;  // |height|, |z|, |dz|, |z_offset| in the manifest's unit
+constexpr double kMaxBand = 1e4;    // blend, margin, simplification error
 constexpr double kMinScale = 1e-4, kMaxScale = 1e4;
 
 // A key's default: what lowering uses when the key is absent, and what the JSON schema prints
@@ -47,10 +47,10 @@ struct KeyDefault {
   bool boolean = false;
 
   KeyDefault() = default;
-  KeyDefault(double v) : type(Type::kNumber), number(v) {}           // NOLINT: implicit
-  KeyDefault(const char* w) : type(Type::kWord), word(w) {}          // NOLINT: implicit
+  KeyDefault(double v) : type(Type::kNumber), number(v) {}              // NOLINT: implicit
+  KeyDefault(const char* w) : type(Type::kWord), word(w) {}             // NOLINT: implicit
   KeyDefault(std::string w) : type(Type::kWord), word(std::move(w)) {}  // NOLINT: implicit
-  KeyDefault(bool b) : type(Type::kBool), boolean(b) {}              // NOLINT: implicit
+  KeyDefault(bool b) : type(Type::kBool), boolean(b) {}                 // NOLINT: implicit
   bool given() const { return type != Type::kNone; }
 };
 
@@ -58,19 +58,19 @@ struct KeyDecl {
   std::string name;
   KeyType type = KeyType::kString;
   bool required = false;
-  std::string doc;                    // one line for the reference and the schemas
-  std::vector<std::string> choices;   // kChoice, kHeight
+  std::string doc;                   // one line for the reference and the schemas
+  std::vector<std::string> choices;  // kChoice, kHeight
   // Valid range of numbers (kInteger, kNumber, kLength, the number of kHeight, the z of
   // kPosition, each factor of kScale); the validator, the schemas and the reference use it.
   double min = -std::numeric_limits<double>::infinity();
   double max = std::numeric_limits<double>::infinity();
-  const TableDecl* table = nullptr;   // kTable, kBoolOrTable
+  const TableDecl* table = nullptr;  // kTable, kBoolOrTable
   KeyDefault def;
 };
 
 struct TableDecl {
-  std::string name;                   // "manifest", "footprint", "edit (flatten)", ...
-  std::vector<KeyDecl> keys;          // in canonical (fmt) order
+  std::string name;           // "manifest", "footprint", "edit (flatten)", ...
+  std::vector<KeyDecl> keys;  // in canonical (fmt) order
   const KeyDecl* find(std::string_view key) const;
   // A key the table declares (a programming error otherwise: aborts).
   const KeyDecl& key(std::string_view key) const;

@@ -20,11 +20,11 @@ using EditBody = std::variant<FlattenEdit, OffsetEdit, ModelEdit, PatchEdit>;
 
 struct Edit {
   std::string id;
-  Loc loc;                  // the edit's table
+  Loc loc;  // the edit's table
   bool enabled = true;
   std::string note;
   int64_t order = 0;
-  size_t index = 0;         // position in the file
+  size_t index = 0;  // position in the file
   EditBody body;
 
   const char* kind() const {
@@ -40,11 +40,11 @@ struct Manifest {
   std::string path;
   int64_t schema_version = 0;
   std::string name, description;
-  std::string dataset;      // as written, resolved against the manifest folder
+  std::string dataset;  // as written, resolved against the manifest folder
   std::string crs;
   std::string units = "m";
   bool allow_outside_paths = false;  // inputs may resolve outside the manifest's folder
-  std::vector<Edit> edits;  // in application order (order, then file position)
+  std::vector<Edit> edits;           // in application order (order, then file position)
   // SHA-256 of the canonical TOML form: the same for any spelling, comment or syntax (TOML or
   // XML) of the same content. Set by load_manifest.
   std::string canonical_sha256;

@@ -7,26 +7,25 @@
 namespace r3dm {
 
 const TableDecl& defaults_decl() {
-  static const TableDecl d{
-      "defaults",
-      {
-          {.name = "blend",
-           .type = KeyType::kLength,
-           .doc = "default blend of flatten and offset edits",
-           .min = 0.0,
-           .max = kMaxBand,
-           .def = 0.0},
-          {.name = "mode",
-           .type = KeyType::kChoice,
-           .doc = "default mode of flatten edits",
-           .choices = words<FlattenMode>(),
-           .def = word(FlattenMode::kBoth)},
-          {.name = "propagate",
-           .type = KeyType::kChoice,
-           .doc = "default propagation of flatten and offset edits",
-           .choices = words<Propagation>(),
-           .def = word(Propagation::kDirect)},
-      }};
+  static const TableDecl d{"defaults",
+                           {
+                               {.name = "blend",
+                                .type = KeyType::kLength,
+                                .doc = "default blend of flatten and offset edits",
+                                .min = 0.0,
+                                .max = kMaxBand,
+                                .def = 0.0},
+                               {.name = "mode",
+                                .type = KeyType::kChoice,
+                                .doc = "default mode of flatten edits",
+                                .choices = words<FlattenMode>(),
+                                .def = word(FlattenMode::kBoth)},
+                               {.name = "propagate",
+                                .type = KeyType::kChoice,
+                                .doc = "default propagation of flatten and offset edits",
+                                .choices = words<Propagation>(),
+                                .def = word(Propagation::kDirect)},
+                           }};
   return d;
 }
 

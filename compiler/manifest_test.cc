@@ -7,9 +7,9 @@
 #include "compiler/edits/edit_kind.h"
 #include "compiler/footprint.h"
 #include "compiler/schema_gen.h"
+#include "compiler/toml_reader.h"
 #include "compiler/validate.h"
 #include "compiler/writer.h"
-#include "compiler/toml_reader.h"
 #include "compiler/xml_reader.h"
 #include "tests/test_util.h"
 
@@ -60,8 +60,10 @@ SyntaxTree parse_text(const std::string& text, const std::string& name) {
 
 TEST(Examples, AreValidAndCanonical) {
   ASSERT_GE(examples(".toml").size(), 4u);
-  for (const fs::path& p : examples(".toml")) EXPECT_EQ(write_toml(parse_ok(p)), slurp(p)) << p << " is not canonical";
-  for (const fs::path& p : examples(".xml")) EXPECT_EQ(write_xml(parse_ok(p)), slurp(p)) << p << " is not canonical";
+  for (const fs::path& p : examples(".toml"))
+    EXPECT_EQ(write_toml(parse_ok(p)), slurp(p)) << p << " is not canonical";
+  for (const fs::path& p : examples(".xml"))
+    EXPECT_EQ(write_xml(parse_ok(p)), slurp(p)) << p << " is not canonical";
 }
 
 TEST(Examples, RoundTripLosslesslyBetweenSyntaxes) {
@@ -69,11 +71,13 @@ TEST(Examples, RoundTripLosslesslyBetweenSyntaxes) {
     const SyntaxTree t = parse_ok(p);
     const std::string xml = write_xml(t);
     EXPECT_EQ(xml, slurp(fs::path(p).replace_extension(".xml"))) << p;
-    EXPECT_EQ(write_toml(parse_text(xml, "rt.xml")), slurp(p)) << p << ": toml -> xml -> toml differs";
+    EXPECT_EQ(write_toml(parse_text(xml, "rt.xml")), slurp(p))
+        << p << ": toml -> xml -> toml differs";
   }
   for (const fs::path& p : examples(".xml")) {
     const std::string toml = write_toml(parse_ok(p));
-    EXPECT_EQ(write_xml(parse_text(toml, "rt.toml")), slurp(p)) << p << ": xml -> toml -> xml differs";
+    EXPECT_EQ(write_xml(parse_text(toml, "rt.toml")), slurp(p))
+        << p << ": xml -> toml -> xml differs";
   }
 }
 
@@ -104,14 +108,20 @@ TEST(Examples, BothSyntaxesGiveTheSameModel) {
 
 TEST(Schemas, CommittedFilesMatchTheDeclarations) {
   const fs::path s = fs::path(R3DM_SOURCE_DIR) / "schemas";
-  EXPECT_EQ(slurp(s / "manifest.schema.json"), manifest_json_schema()) << "run: r3dm-edit schema --json > schemas/manifest.schema.json";
-  EXPECT_EQ(slurp(s / "manifest.xsd"), manifest_xsd()) << "run: r3dm-edit schema --xsd > schemas/manifest.xsd";
+  EXPECT_EQ(slurp(s / "manifest.schema.json"), manifest_json_schema())
+      << "run: r3dm-edit schema --json > schemas/manifest.schema.json";
+  EXPECT_EQ(slurp(s / "manifest.xsd"), manifest_xsd())
+      << "run: r3dm-edit schema --xsd > schemas/manifest.xsd";
 }
 
 TEST(Schemas, XmlExamplesValidateWithXmllint) {
   std::string files, out;
   for (const fs::path& p : examples(".xml")) files += " " + p.string();
-  EXPECT_EQ(test::run("xmllint --noout --schema " + std::string(R3DM_SOURCE_DIR) + "/schemas/manifest.xsd" + files, &out), 0) << out;
+  EXPECT_EQ(test::run("xmllint --noout --schema " + std::string(R3DM_SOURCE_DIR) +
+                          "/schemas/manifest.xsd" + files,
+                      &out),
+            0)
+      << out;
 }
 
 TEST(Schemas, TomlExamplesValidateAgainstTheJsonSchema) {
@@ -119,13 +129,19 @@ TEST(Schemas, TomlExamplesValidateAgainstTheJsonSchema) {
   for (const fs::path& p : examples(".toml")) files += " " + p.string();
   const std::string src = R3DM_SOURCE_DIR;
   // Debian's python3-jsonschema is installed by ./dev; a pyenv python may shadow /usr/bin/python3.
-  const std::string py = "$(python3 -c 'import jsonschema' 2>/dev/null && echo python3 || echo /usr/bin/python3)";
-  EXPECT_EQ(test::run(py + " " + src + "/tests/check_json_schema.py " + src + "/schemas/manifest.schema.json" + files, &out), 0) << out;
+  const std::string py =
+      "$(python3 -c 'import jsonschema' 2>/dev/null && echo python3 || echo /usr/bin/python3)";
+  EXPECT_EQ(test::run(py + " " + src + "/tests/check_json_schema.py " + src +
+                          "/schemas/manifest.schema.json" + files,
+                      &out),
+            0)
+      << out;
   EXPECT_NE(out.find("airfield.toml ok"), std::string::npos) << out;
 }
 
 TEST(Validate, UnitsDefaultsOrderAndOrientation) {
-  const SyntaxTree t = parse_text(R"(schema_version = 1
+  const SyntaxTree t =
+      parse_text(R"(schema_version = 1
 crs = "EPSG:3006"
 units = "ft"
 
@@ -148,8 +164,9 @@ id = "early"
 kind = "flatten"
 height = 100.0
 blend = 2.0
-)" "\n[edit.footprint]\nwkt = \"POLYGON ((0 0, 10 0, 10 10, 0 0))\"\n",
-                                       "units.toml");
+)"
+                 "\n[edit.footprint]\nwkt = \"POLYGON ((0 0, 10 0, 10 10, 0 0))\"\n",
+                 "units.toml");
   Diagnostics d;
   const Manifest m = validate(t, {}, d);
   ASSERT_FALSE(d.has_errors()) << d.render();
@@ -164,10 +181,10 @@ blend = 2.0
   EXPECT_DOUBLE_EQ(o.blend, 10 * 0.3048);  // inherited, converted
   ASSERT_EQ(o.footprint.polygons.size(), 1u);
   const Polygon& p = o.footprint.polygons[0];
-  EXPECT_EQ(p.outer.size(), 4u);  // closing point dropped
-  EXPECT_GT(signed_area(p.outer), 0);      // written clockwise, normalised to counter-clockwise
+  EXPECT_EQ(p.outer.size(), 4u);       // closing point dropped
+  EXPECT_GT(signed_area(p.outer), 0);  // written clockwise, normalised to counter-clockwise
   ASSERT_EQ(p.holes.size(), 1u);
-  EXPECT_LT(signed_area(p.holes[0]), 0);   // holes clockwise
+  EXPECT_LT(signed_area(p.holes[0]), 0);  // holes clockwise
 }
 
 TEST(Validate, GeoJsonFeatureWithCrs) {
@@ -195,20 +212,25 @@ namespace {
 TEST(Docs, EveryKeyIsDocumented) {
   const fs::path docs = fs::path(R3DM_SOURCE_DIR) / "docs";
   const std::string manifest = slurp(docs / "manifest.md");
-  for (const KeyDecl& k : manifest_decl().keys) EXPECT_NE(manifest.find("`" + k.name + "`"), std::string::npos) << k.name;
-  for (const KeyDecl& k : footprint_decl().keys) EXPECT_NE(manifest.find("`" + k.name + "`"), std::string::npos) << k.name;
+  for (const KeyDecl& k : manifest_decl().keys)
+    EXPECT_NE(manifest.find("`" + k.name + "`"), std::string::npos) << k.name;
+  for (const KeyDecl& k : footprint_decl().keys)
+    EXPECT_NE(manifest.find("`" + k.name + "`"), std::string::npos) << k.name;
   for (const EditKind* kind : edit_kinds()) {
     const fs::path page = docs / "edits" / (kind->name + ".md");
     ASSERT_TRUE(fs::exists(page)) << page;
     const std::string text = slurp(page);
-    for (const KeyDecl& k : kind->table.keys) EXPECT_NE(text.find("`" + k.name + "`"), std::string::npos) << kind->name << "." << k.name;
+    for (const KeyDecl& k : kind->table.keys)
+      EXPECT_NE(text.find("`" + k.name + "`"), std::string::npos) << kind->name << "." << k.name;
   }
 }
 
 // The ranges in docs/manifest.md are the declared ones (generated by ranges_markdown()).
 TEST(Docs, RangesTableMatchesTheDeclarations) {
   const std::string manifest = slurp(fs::path(R3DM_SOURCE_DIR) / "docs/manifest.md");
-  EXPECT_NE(manifest.find(ranges_markdown()), std::string::npos) << "put this table in docs/manifest.md:\n" << ranges_markdown();
+  EXPECT_NE(manifest.find(ranges_markdown()), std::string::npos)
+      << "put this table in docs/manifest.md:\n"
+      << ranges_markdown();
 }
 
 }  // namespace

@@ -64,16 +64,16 @@ std::vector<PlanPolygon> model_outline(const std::vector<ModelPiece>& pieces, do
   std::vector<GEOSGeometry*> tris;
   for (const ModelPiece& p : pieces)
     for (size_t t = 0; t + 2 < p.tri.size(); t += 3)
-      if (GEOSGeometry* g = triangle(&p.xyz[3 * p.tri[t]], &p.xyz[3 * p.tri[t + 1]],
-                                     &p.xyz[3 * p.tri[t + 2]]))
+      if (GEOSGeometry* g =
+              triangle(&p.xyz[3 * p.tri[t]], &p.xyz[3 * p.tri[t + 1]], &p.xyz[3 * p.tri[t + 2]]))
         tris.push_back(g);
   if (tris.empty()) return {};
-  Geom all(GEOSGeom_createCollection_r(geos(), GEOS_MULTIPOLYGON, tris.data(),
-                                       unsigned(tris.size())));
+  Geom all(
+      GEOSGeom_createCollection_r(geos(), GEOS_MULTIPOLYGON, tris.data(), unsigned(tris.size())));
   Geom merged(GEOSUnaryUnionPrec_r(geos(), all.get(), 1e-4));
   if (!merged) return {};
-  Geom grown(margin > 0 ? GEOSBufferWithStyle_r(geos(), merged.get(), margin, 2,
-                                                GEOSBUF_CAP_FLAT, GEOSBUF_JOIN_MITRE, 2.0)
+  Geom grown(margin > 0 ? GEOSBufferWithStyle_r(geos(), merged.get(), margin, 2, GEOSBUF_CAP_FLAT,
+                                                GEOSBUF_JOIN_MITRE, 2.0)
                         : GEOSGeom_clone_r(geos(), merged.get()));
   if (!grown) return {};
   Geom simple(GEOSTopologyPreserveSimplify_r(geos(), grown.get(), 0.01));

@@ -7,7 +7,6 @@
 
 namespace r3dm {
 
-
 bool in_polygon(const PlanPoint& p, const PlanPolygon& poly) {
   if (!point_in_ring(p, poly.outer)) return false;
   for (const auto& h : poly.holes)
@@ -25,7 +24,8 @@ double seg_dist2(const PlanPoint& p, const PlanPoint& a, const PlanPoint& b) {
 }
 
 // Does the square [x0,x1]x[y0,y1] come within `blend` of the polygons (or overlap them)?
-bool square_touches(const std::vector<PlanPolygon>& polys, double x0, double y0, double x1, double y1, double blend) {
+bool square_touches(const std::vector<PlanPolygon>& polys, double x0, double y0, double x1,
+                    double y1, double blend) {
   const PlanPoint c{0.5 * (x0 + x1), 0.5 * (y0 + y1)};
   for (const PlanPolygon& p : polys) {
     if (in_polygon(c, p)) return true;
@@ -34,8 +34,8 @@ bool square_touches(const std::vector<PlanPolygon>& polys, double x0, double y0,
         const PlanPoint& a = r[i];
         const PlanPoint& b = r[(i + 1) % r.size()];
         // Edge inside the grown square?
-        if (std::max(a[0], b[0]) < x0 - blend || std::min(a[0], b[0]) > x1 + blend || std::max(a[1], b[1]) < y0 - blend ||
-            std::min(a[1], b[1]) > y1 + blend)
+        if (std::max(a[0], b[0]) < x0 - blend || std::min(a[0], b[0]) > x1 + blend ||
+            std::max(a[1], b[1]) < y0 - blend || std::min(a[1], b[1]) > y1 + blend)
           continue;
         if (a[0] >= x0 && a[0] <= x1 && a[1] >= y0 && a[1] <= y1) return true;
         // Distance from the square's corners and edges to the segment.
@@ -52,7 +52,8 @@ bool square_touches(const std::vector<PlanPolygon>& polys, double x0, double y0,
           auto orient = [](const PlanPoint& o, const PlanPoint& u, const PlanPoint& v) {
             return (u[0] - o[0]) * (v[1] - o[1]) - (u[1] - o[1]) * (v[0] - o[0]);
           };
-          const double d1 = orient(c0, c1, a), d2 = orient(c0, c1, b), d3 = orient(a, b, c0), d4 = orient(a, b, c1);
+          const double d1 = orient(c0, c1, a), d2 = orient(c0, c1, b), d3 = orient(a, b, c0),
+                       d4 = orient(a, b, c1);
           if (((d1 > 0) != (d2 > 0)) && ((d3 > 0) != (d4 > 0))) return true;
         }
       }

@@ -11,7 +11,8 @@ bool in_polygon(const PlanPoint& p, const PlanPolygon& poly);
 // Squared distance from p to segment a-b.
 double seg_dist2(const PlanPoint& p, const PlanPoint& a, const PlanPoint& b);
 // Whether the square [x0,x1]x[y0,y1] overlaps the polygons or comes within `blend` of them.
-bool square_touches(const std::vector<PlanPolygon>& polys, double x0, double y0, double x1, double y1, double blend);
+bool square_touches(const std::vector<PlanPolygon>& polys, double x0, double y0, double x1,
+                    double y1, double blend);
 
 // The convex hull of points, counter-clockwise, without repeated points.
 std::vector<PlanPoint> convex_hull(std::vector<PlanPoint> p);

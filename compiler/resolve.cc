@@ -44,7 +44,9 @@ std::optional<Plan> resolve(const Manifest& m, const std::string& dataset_dir, D
     return std::nullopt;
   }
   if (m.crs.empty()) {
-    diags.error(Loc{}, m.path + ": the manifest has no 'crs'; it is needed to place the edits in the dataset");
+    diags.error(
+        Loc{},
+        m.path + ": the manifest has no 'crs'; it is needed to place the edits in the dataset");
     return std::nullopt;
   }
   Resolver r(m, *ds, diags);
@@ -56,7 +58,9 @@ std::optional<Plan> resolve(const Manifest& m, const std::string& dataset_dir, D
   bool ok = true;
   for (const Edit& e : m.edits) {
     if (!e.enabled) continue;
-    ok = std::visit([&](const auto& body) { return resolve_edit(r, e, body, plan.edits); }, e.body) && ok;
+    ok = std::visit([&](const auto& body) { return resolve_edit(r, e, body, plan.edits); },
+                    e.body) &&
+         ok;
   }
   // A corrupt or missing file the edits needed: an error naming it, never a silent gap.
   for (const std::string& e : r.view.errors()) diags.error(Loc{}, e);

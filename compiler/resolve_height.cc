@@ -17,8 +17,8 @@ std::optional<double> Resolver::absolute_height(double x, double y, double z, co
     if (!ds.info.vcs.empty())
       diags.warning(at, "the manifest CRS '" + m.crs +
                             "' has no vertical part: this height is taken as " + ds.info.vcs +
-                            " (the dataset's); say so with a compound CRS such as " + m.crs +
-                            "+" + ds.info.vcs.substr(ds.info.vcs.find(':') + 1));
+                            " (the dataset's); say so with a compound CRS such as " + m.crs + "+" +
+                            ds.info.vcs.substr(ds.info.vcs.find(':') + 1));
     return z;
   }
   if (ds.info.vcs.empty()) {
@@ -53,8 +53,8 @@ bool Resolver::sample_terrain(const PlanEdit& e, HeightRule rule,
       for (size_t i = 0; i < p.outer.size(); ++i) {
         const PlanPoint& a = p.outer[i];
         const PlanPoint& b = p.outer[(i + 1) % p.outer.size()];
-        const int n = std::max(1, int(std::ceil(std::hypot(b[0] - a[0], b[1] - a[1]) /
-                                                sample_spacing)));
+        const int n =
+            std::max(1, int(std::ceil(std::hypot(b[0] - a[0], b[1] - a[1]) / sample_spacing)));
         for (int s = 0; s < n; ++s) {
           const double t = double(s) / n;
           take(a[0] + t * (b[0] - a[0]), a[1] + t * (b[1] - a[1]));
@@ -100,9 +100,12 @@ double statistic(std::vector<double> zs, HeightRule rule) {
   std::sort(zs.begin(), zs.end());
   const size_t n = zs.size();
   switch (rule) {
-    case HeightRule::kMin: return zs.front();
-    case HeightRule::kMax: return zs.back();
-    case HeightRule::kMedian: return n % 2 ? zs[n / 2] : 0.5 * (zs[n / 2 - 1] + zs[n / 2]);
+    case HeightRule::kMin:
+      return zs.front();
+    case HeightRule::kMax:
+      return zs.back();
+    case HeightRule::kMedian:
+      return n % 2 ? zs[n / 2] : 0.5 * (zs[n / 2 - 1] + zs[n / 2]);
     default: {
       double s = 0;
       for (double v : zs) s += v;

@@ -27,8 +27,10 @@ class Resolve : public ::testing::Test {
   }
   static void TearDownTestSuite() { delete dir_; }
 
-  std::optional<Plan> plan(const std::string& body, Diagnostics& d, const std::string& crs = "EPSG:3006+5613") {
-    return test::plan_manifest(*dir_ / "m.toml", "schema_version = 1\ncrs = \"" + crs + "\"\n\n" + body, *dir_ / "ds", d);
+  std::optional<Plan> plan(const std::string& body, Diagnostics& d,
+                           const std::string& crs = "EPSG:3006+5613") {
+    return test::plan_manifest(
+        *dir_ / "m.toml", "schema_version = 1\ncrs = \"" + crs + "\"\n\n" + body, *dir_ / "ds", d);
   }
   static fs::path* dir_;
 };
@@ -59,7 +61,8 @@ TEST_F(Resolve, HandCheckedPlan) {
   EXPECT_EQ(p->files[1].path, "14/4194/map_14_4194_50586.osgb");
   ASSERT_EQ(p->files[1].tiles.size(), 2u);
   EXPECT_EQ(p->files[1].tiles[0].node, "map_14_4194_50586");
-  EXPECT_EQ(p->files[1].tiles[1].node, "map_15_8388_101172");  // a leaf transform inside its parent's file
+  EXPECT_EQ(p->files[1].tiles[1].node,
+            "map_15_8388_101172");  // a leaf transform inside its parent's file
   // "min": the lowest finest-level terrain inside, checked against the leaf TIN's own vertices
   // and samples (the target is a surface value, never below every vertex of the area).
   auto node = read_node(*dir_ / "ds" / p->files[1].path);
@@ -67,7 +70,9 @@ TEST_F(Resolve, HandCheckedPlan) {
   auto mesh = read_tile_mesh(*find_transforms(node->get()).at("map_15_8388_101172"));
   ASSERT_TRUE(mesh.ok());
   double lo = 1e9, hi = -1e9;
-  for (size_t v = 0; v < mesh->vertex_count(); ++v) lo = std::min(lo, double(mesh->xyz[3 * v + 2])), hi = std::max(hi, double(mesh->xyz[3 * v + 2]));
+  for (size_t v = 0; v < mesh->vertex_count(); ++v)
+    lo = std::min(lo, double(mesh->xyz[3 * v + 2])),
+    hi = std::max(hi, double(mesh->xyz[3 * v + 2]));
   const FlattenOp& f = std::get<FlattenOp>(e.op);
   EXPECT_GE(f.c, lo - 1e-6);
   EXPECT_LE(f.c, hi + 1e-6);
@@ -80,7 +85,8 @@ TEST_F(Resolve, HandCheckedPlan) {
   ASSERT_TRUE(q);
   EXPECT_EQ(plan_json(*p), plan_json(*q));
   EXPECT_EQ(p->files[1].tiles[1].hash.size(), 64u);
-  EXPECT_NE(plan_text(*p).find("total: 1 edit(s), 3 tile(s), 2 file(s)"), std::string::npos) << plan_text(*p);
+  EXPECT_NE(plan_text(*p).find("total: 1 edit(s), 3 tile(s), 2 file(s)"), std::string::npos)
+      << plan_text(*p);
 }
 
 TEST_F(Resolve, BlendWidensTheInfluence) {
@@ -91,7 +97,8 @@ TEST_F(Resolve, BlendWidensTheInfluence) {
   ASSERT_TRUE(p) << d.render();
   // The band reaches x = 536900 > 536896, into the east neighbour; west and south neighbours
   // do not exist in this dataset, and the band may hang over the dataset's edge silently.
-  EXPECT_EQ(p->edits[0].tiles_per_level[2], (std::vector<TileKey>{{15, 8388, 101172}, {15, 8389, 101172}}));
+  EXPECT_EQ(p->edits[0].tiles_per_level[2],
+            (std::vector<TileKey>{{15, 8388, 101172}, {15, 8389, 101172}}));
   EXPECT_EQ(d.warning_count(), 0u) << d.render();
 }
 
@@ -116,44 +123,64 @@ TEST_F(Resolve, ForeignCrsMatchesCs2cs) {
     poly.precision(17);
     std::vector<std::array<double, 2>> want;
     for (const auto& p : sweref) {
-      const auto f = cs2cs("EPSG:3006", crs, p[1], p[0]);  // somewhere near the corner, in the foreign CRS
-      const double x = f[1], y = f[0];                    // easting / longitude first
+      const auto f =
+          cs2cs("EPSG:3006", crs, p[1], p[0]);  // somewhere near the corner, in the foreign CRS
+      const double x = f[1], y = f[0];          // easting / longitude first
       poly << (want.empty() ? "" : ", ") << "[" << x << ", " << y << "]";
-      const auto back = cs2cs(crs, "EPSG:3006", y, x);    // where cs2cs puts exactly that input
+      const auto back = cs2cs(crs, "EPSG:3006", y, x);  // where cs2cs puts exactly that input
       want.push_back({back[1], back[0]});
     }
     Diagnostics d;
-    auto p = plan("[[edit]]\nid = \"t\"\nkind = \"offset\"\ndz = 1.0\n\n[edit.footprint]\npolygon = [" + poly.str() + "]\n", d, crs);
+    auto p =
+        plan("[[edit]]\nid = \"t\"\nkind = \"offset\"\ndz = 1.0\n\n[edit.footprint]\npolygon = [" +
+                 poly.str() + "]\n",
+             d, crs);
     ASSERT_TRUE(p) << crs << ": " << d.render();
     const auto& ring = p->edits[0].polygons[0].outer;
     ASSERT_EQ(ring.size(), 3u);
     for (const auto& w : want) {
       bool found = false;
-      for (const auto& got : ring) found = found || (std::fabs(got[0] - w[0]) < 1e-3 && std::fabs(got[1] - w[1]) < 1e-3);
-      EXPECT_TRUE(found) << crs << ": cs2cs gives (" << w[0] << ", " << w[1] << "), the plan has no vertex within 1 mm";
+      for (const auto& got : ring)
+        found = found || (std::fabs(got[0] - w[0]) < 1e-3 && std::fabs(got[1] - w[1]) < 1e-3);
+      EXPECT_TRUE(found) << crs << ": cs2cs gives (" << w[0] << ", " << w[1]
+                         << "), the plan has no vertex within 1 mm";
     }
   }
 }
 
 TEST_F(Resolve, WhollyOutsideIsAnErrorPartlyAWarning) {
   Diagnostics d;
-  auto p = plan("[[edit]]\nid = \"far\"\nkind = \"offset\"\ndz = 1.0\n\n[edit.footprint]\npolygon = [[0.0, 0.0], [10.0, 0.0], [10.0, 10.0]]\n", d);
+  auto p = plan(
+      "[[edit]]\nid = \"far\"\nkind = \"offset\"\ndz = 1.0\n\n[edit.footprint]\npolygon = [[0.0, "
+      "0.0], [10.0, 0.0], [10.0, 10.0]]\n",
+      d);
   EXPECT_FALSE(p);
-  EXPECT_NE(d.render().find("m.toml:4:1: error: edit 'far' lies wholly outside the dataset"), std::string::npos) << d.render();
+  EXPECT_NE(d.render().find("m.toml:4:1: error: edit 'far' lies wholly outside the dataset"),
+            std::string::npos)
+      << d.render();
   Diagnostics d2;
-  p = plan("[[edit]]\nid = \"edge\"\nkind = \"offset\"\ndz = 1.0\n\n[edit.footprint]\npolygon = [[536800.0, 6475020.0], [536850.0, 6475020.0], [536850.0, 6475040.0]]\n", d2);
+  p = plan(
+      "[[edit]]\nid = \"edge\"\nkind = \"offset\"\ndz = 1.0\n\n[edit.footprint]\npolygon = "
+      "[[536800.0, 6475020.0], [536850.0, 6475020.0], [536850.0, 6475040.0]]\n",
+      d2);
   EXPECT_TRUE(p) << d2.render();
-  EXPECT_NE(d2.render().find("warning: edit 'edge' lies partly outside the dataset"), std::string::npos) << d2.render();
+  EXPECT_NE(d2.render().find("warning: edit 'edge' lies partly outside the dataset"),
+            std::string::npos)
+      << d2.render();
 }
 
 TEST_F(Resolve, ConflictingOverlapsWarnWithBothPositions) {
   Diagnostics d;
   std::string two = kSquare;
-  two += "\n[[edit]]\nid = \"sq2\"\nkind = \"flatten\"\nheight = 10.0\n\n[edit.footprint]\npolygon = [[536860.0, 6475030.0], [536880.0, 6475030.0], [536880.0, 6475050.0]]\n";
+  two +=
+      "\n[[edit]]\nid = \"sq2\"\nkind = \"flatten\"\nheight = 10.0\n\n[edit.footprint]\npolygon = "
+      "[[536860.0, 6475030.0], [536880.0, 6475030.0], [536880.0, 6475050.0]]\n";
   auto p = plan(two, d);
   ASSERT_TRUE(p) << d.render();
   const std::string r = d.render();
-  EXPECT_NE(r.find("m.toml:12:1: warning: 'sq2' flattens ground that 'sq' also flattens"), std::string::npos) << r;
+  EXPECT_NE(r.find("m.toml:12:1: warning: 'sq2' flattens ground that 'sq' also flattens"),
+            std::string::npos)
+      << r;
   EXPECT_NE(r.find("m.toml:4:1: note: 'sq' is here"), std::string::npos) << r;
 }
 
@@ -165,29 +192,43 @@ TEST_F(Resolve, VerticalDatumWithoutTransformationIsAnError) {
   in >> lat >> lon;
   std::ostringstream poly;
   poly.precision(12);
-  poly << "[[" << lon << ", " << lat << "], [" << lon + 1e-4 << ", " << lat << "], [" << lon + 1e-4 << ", " << lat + 1e-4 << "]]";
+  poly << "[[" << lon << ", " << lat << "], [" << lon + 1e-4 << ", " << lat << "], [" << lon + 1e-4
+       << ", " << lat + 1e-4 << "]]";
   Diagnostics d;
-  auto p = plan("[[edit]]\nid = \"h\"\nkind = \"flatten\"\nheight = 100.0\n\n[edit.footprint]\npolygon = " + poly.str() + "\n", d, "EPSG:4979");
+  auto p = plan(
+      "[[edit]]\nid = \"h\"\nkind = \"flatten\"\nheight = 100.0\n\n[edit.footprint]\npolygon = " +
+          poly.str() + "\n",
+      d, "EPSG:4979");
   // Ellipsoidal heights need the SWEN17 geoid grid to become RH2000 heights; without it,
   // PROJ would silently drop the ~30 m geoid separation: refuse instead.
   std::string out;
-  const bool grid = test::run("projinfo -s EPSG:4979 -t EPSG:3006+5613 --spatial-test intersects 2>&1 | grep -q 'at least one grid missing'", &out) != 0;
+  const bool grid = test::run(
+                        "projinfo -s EPSG:4979 -t EPSG:3006+5613 --spatial-test intersects 2>&1 | "
+                        "grep -q 'at least one grid missing'",
+                        &out) != 0;
   if (grid) GTEST_SKIP() << "the geoid grid is installed here";
   EXPECT_FALSE(p);
-  EXPECT_NE(d.render().find("PROJ cannot transform heights from 'ellipsoidal' to 'RH2000 height'"), std::string::npos) << d.render();
+  EXPECT_NE(d.render().find("PROJ cannot transform heights from 'ellipsoidal' to 'RH2000 height'"),
+            std::string::npos)
+      << d.render();
 }
 
 TEST_F(Resolve, HorizontalOnlyCrsWarnsAboutAssumedHeights) {
   Diagnostics d;
-  auto p = plan(std::string(kSquare).replace(std::string(kSquare).find("\"min\""), 5, "70.0"), d, "EPSG:3006");
+  auto p = plan(std::string(kSquare).replace(std::string(kSquare).find("\"min\""), 5, "70.0"), d,
+                "EPSG:3006");
   ASSERT_TRUE(p) << d.render();
-  EXPECT_NE(d.render().find("has no vertical part: this height is taken as EPSG:5613"), std::string::npos) << d.render();
+  EXPECT_NE(d.render().find("has no vertical part: this height is taken as EPSG:5613"),
+            std::string::npos)
+      << d.render();
   EXPECT_DOUBLE_EQ(std::get<FlattenOp>(p->edits[0].op).c, 70.0);
 }
 
 TEST_F(Resolve, ModelHeadingInGeographicCrsUsesMeridianConvergence) {
-  fs::copy_file(fs::path(R3DM_SOURCE_DIR) / "edits/models/arrow_tower.obj", *dir_ / "tower.obj", fs::copy_options::overwrite_existing);
-  fs::copy_file(fs::path(R3DM_SOURCE_DIR) / "edits/models/arrow_tower.mtl", *dir_ / "arrow_tower.mtl", fs::copy_options::overwrite_existing);
+  fs::copy_file(fs::path(R3DM_SOURCE_DIR) / "edits/models/arrow_tower.obj", *dir_ / "tower.obj",
+                fs::copy_options::overwrite_existing);
+  fs::copy_file(fs::path(R3DM_SOURCE_DIR) / "edits/models/arrow_tower.mtl",
+                *dir_ / "arrow_tower.mtl", fs::copy_options::overwrite_existing);
   std::string out;
   test::run("echo '6475100 536900' | cs2cs -f %.10f EPSG:3006 EPSG:4326", &out);
   std::istringstream in(out);
@@ -195,8 +236,8 @@ TEST_F(Resolve, ModelHeadingInGeographicCrsUsesMeridianConvergence) {
   in >> lat >> lon;
   std::ostringstream body;
   body.precision(12);
-  body << "[[edit]]\nid = \"m\"\nkind = \"model\"\nsource = \"tower.obj\"\nposition = [" << lon << ", " << lat
-       << ", \"terrain\"]\nheading = 0.0\n";
+  body << "[[edit]]\nid = \"m\"\nkind = \"model\"\nsource = \"tower.obj\"\nposition = [" << lon
+       << ", " << lat << ", \"terrain\"]\nheading = 0.0\n";
   Diagnostics d;
   auto p = plan(body.str(), d, "EPSG:4326");
   ASSERT_TRUE(p) << d.render();

@@ -1,7 +1,5 @@
 #include "compiler/select.h"
 
-#include "runtime/bounds.h"
-
 #include <algorithm>
 #include <cctype>
 #include <filesystem>
@@ -13,21 +11,24 @@
 #include "compiler/dataset_view.h"
 #include "compiler/footprint.h"
 #include "compiler/region.h"
+#include "runtime/bounds.h"
 #include "runtime/json.h"
 
 namespace r3dm {
 
 namespace fs = std::filesystem;
 
-bool selection_area(const std::vector<double>& bbox, const std::string& file, const std::string& crs, const DatasetInfo& info,
-                    std::vector<PlanPolygon>& area, Diagnostics& diags) {
+bool selection_area(const std::vector<double>& bbox, const std::string& file,
+                    const std::string& crs, const DatasetInfo& info, std::vector<PlanPolygon>& area,
+                    Diagnostics& diags) {
   Footprint fp;
   if (!bbox.empty()) {
     if (bbox.size() != 4 || !(bbox[2] > bbox[0]) || !(bbox[3] > bbox[1])) {
       diags.error(Loc{}, "--bbox needs xmin ymin xmax ymax with xmin < xmax and ymin < ymax");
       return false;
     }
-    fp.polygons.push_back(Polygon{{{bbox[0], bbox[1]}, {bbox[2], bbox[1]}, {bbox[2], bbox[3]}, {bbox[0], bbox[3]}}, {}});
+    fp.polygons.push_back(Polygon{
+        {{bbox[0], bbox[1]}, {bbox[2], bbox[1]}, {bbox[2], bbox[3]}, {bbox[0], bbox[3]}}, {}});
     fp.crs = crs;
   } else {
     // The footprint file goes through the manifest's footprint reader: same checks, same messages.
@@ -39,7 +40,8 @@ bool selection_area(const std::vector<double>& bbox, const std::string& file, co
     SNode v;
     v.type = SNode::Type::kString;
     v.loc = v.key_loc = t.loc;
-    const bool geojson = fs::path(file).extension() == ".geojson" || fs::path(file).extension() == ".json";
+    const bool geojson =
+        fs::path(file).extension() == ".geojson" || fs::path(file).extension() == ".json";
     if (geojson) {
       v.key = "geojson";
       v.str = fs::absolute(file).string();
@@ -53,7 +55,8 @@ bool selection_area(const std::vector<double>& bbox, const std::string& file, co
       s << in.rdbuf();
       v.key = "wkt";
       v.str = s.str();
-      while (!v.str.empty() && std::isspace(static_cast<unsigned char>(v.str.back()))) v.str.pop_back();
+      while (!v.str.empty() && std::isspace(static_cast<unsigned char>(v.str.back())))
+        v.str.pop_back();
       src->text = v.str;
       v.loc.line = 1, v.loc.col = 1;
     }
@@ -100,13 +103,14 @@ std::vector<TileChain> select_tiles(const Dataset& ds, const std::vector<PlanPol
   if (area.empty()) return out;
   DatasetView view(ds);
   const TileKey a = g.key_at(g.leaf_level, box.min[0], box.min[1]),
-                 b = g.key_at(g.leaf_level, box.max[0], box.max[1]);
+                b = g.key_at(g.leaf_level, box.max[0], box.max[1]);
   for (int64_t y = a.y; y <= b.y; ++y)
     for (int64_t x = a.x; x <= b.x; ++x) {
       const TileKey k{g.leaf_level, x, y};
       // Touching only along a border does not select a tile.
       const double e = 1e-9 * g.leaf_size;
-      if (!square_touches(area, g.min_x(k) + e, g.min_y(k) + e, g.max_x(k) - e, g.max_y(k) - e, 0)) continue;
+      if (!square_touches(area, g.min_x(k) + e, g.min_y(k) + e, g.max_x(k) - e, g.max_y(k) - e, 0))
+        continue;
       if (!view.exists(k)) continue;
       TileChain c{k, {}};
       for (TileKey t = k; t.level >= ds.info.root_level; t = t.parent()) {
@@ -115,7 +119,8 @@ std::vector<TileChain> select_tiles(const Dataset& ds, const std::vector<PlanPol
       }
       out.push_back(std::move(c));
     }
-  std::sort(out.begin(), out.end(), [](const TileChain& p, const TileChain& q) { return p.leaf < q.leaf; });
+  std::sort(out.begin(), out.end(),
+            [](const TileChain& p, const TileChain& q) { return p.leaf < q.leaf; });
   return out;
 }
 
@@ -135,7 +140,8 @@ std::string chains_json(const std::vector<TileChain>& chains) {
   j.begin_array();
   for (const TileChain& c : chains) {
     j.begin_object().key("tile").value(c.leaf.name()).key("levels").begin_array();
-    for (const auto& [file, node] : c.levels) j.begin_object().key("file").value(file).key("node").value(node).end_object();
+    for (const auto& [file, node] : c.levels)
+      j.begin_object().key("file").value(file).key("node").value(node).end_object();
     j.end_array().end_object();
   }
   j.end_array();

@@ -18,8 +18,9 @@ struct TileChain {
 
 // The area to select, in dataset coordinates: a bbox (4 numbers), or a footprint file (.wkt text
 // or GeoJSON), either in `crs` ("" = the dataset's horizontal CRS; GeoJSON carries its own).
-bool selection_area(const std::vector<double>& bbox, const std::string& footprint_file, const std::string& crs,
-                    const DatasetInfo& info, std::vector<PlanPolygon>& area, Diagnostics& diags);
+bool selection_area(const std::vector<double>& bbox, const std::string& footprint_file,
+                    const std::string& crs, const DatasetInfo& info, std::vector<PlanPolygon>& area,
+                    Diagnostics& diags);
 
 // Existing finest tiles that overlap the area, sorted by key.
 std::vector<TileChain> select_tiles(const Dataset& ds, const std::vector<PlanPolygon>& area);

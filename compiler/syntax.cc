@@ -10,13 +10,20 @@ const SNode* SNode::get(std::string_view name) const {
 
 const char* SNode::type_name() const {
   switch (type) {
-    case Type::kTable: return "a table";
-    case Type::kArray: return "an array";
-    case Type::kString: return "a string";
-    case Type::kInteger: return "an integer";
-    case Type::kFloat: return "a number";
-    case Type::kBool: return "a boolean";
-    case Type::kDateTime: return "a date-time";
+    case Type::kTable:
+      return "a table";
+    case Type::kArray:
+      return "an array";
+    case Type::kString:
+      return "a string";
+    case Type::kInteger:
+      return "an integer";
+    case Type::kFloat:
+      return "a number";
+    case Type::kBool:
+      return "a boolean";
+    case Type::kDateTime:
+      return "a date-time";
   }
   return "a value";
 }

@@ -30,7 +30,8 @@ SNode convert(const toml::node& n, const std::shared_ptr<const SourceFile>& f) {
     }
     // toml++ keeps keys sorted; restore source order so diagnostics and fmt follow the file.
     std::stable_sort(s.members.begin(), s.members.end(), [](const auto& a, const auto& b) {
-      return std::make_pair(a.key_loc.line, a.key_loc.col) < std::make_pair(b.key_loc.line, b.key_loc.col);
+      return std::make_pair(a.key_loc.line, a.key_loc.col) <
+             std::make_pair(b.key_loc.line, b.key_loc.col);
     });
   } else if (const toml::array* a = n.as_array()) {
     s.type = SNode::Type::kArray;
@@ -52,9 +53,12 @@ SNode convert(const toml::node& n, const std::shared_ptr<const SourceFile>& f) {
     // Dates and times: no manifest key takes them; keep the text so validation can say so.
     s.type = SNode::Type::kDateTime;
     std::ostringstream o;
-    if (const auto* dv = n.as_date()) o << dv->get();
-    else if (const auto* tv = n.as_time()) o << tv->get();
-    else if (const auto* dt = n.as_date_time()) o << dt->get();
+    if (const auto* dv = n.as_date())
+      o << dv->get();
+    else if (const auto* tv = n.as_time())
+      o << tv->get();
+    else if (const auto* dt = n.as_date_time())
+      o << dt->get();
     s.str = o.str();
   }
   return s;
@@ -79,21 +83,29 @@ std::vector<Loc> find_comments(const std::shared_ptr<const SourceFile>& f) {
         if (c == '#') {
           out.push_back({f, line, col});
           while (i + 1 < t.size() && t[i + 1] != '\n') ++i, ++col;
-        } else if (t.compare(i, 3, "\"\"\"") == 0) st = kMlBasic, i += 2, col += 2;
-        else if (t.compare(i, 3, "'''") == 0) st = kMlLiteral, i += 2, col += 2;
-        else if (c == '"') st = kBasic;
-        else if (c == '\'') st = kLiteral;
+        } else if (t.compare(i, 3, "\"\"\"") == 0)
+          st = kMlBasic, i += 2, col += 2;
+        else if (t.compare(i, 3, "'''") == 0)
+          st = kMlLiteral, i += 2, col += 2;
+        else if (c == '"')
+          st = kBasic;
+        else if (c == '\'')
+          st = kLiteral;
         break;
       case kBasic:
-        if (c == '\\') ++i, ++col;
-        else if (c == '"') st = kNone;
+        if (c == '\\')
+          ++i, ++col;
+        else if (c == '"')
+          st = kNone;
         break;
       case kLiteral:
         if (c == '\'') st = kNone;
         break;
       case kMlBasic:
-        if (c == '\\') ++i, ++col;
-        else if (t.compare(i, 3, "\"\"\"") == 0) st = kNone, i += 2, col += 2;
+        if (c == '\\')
+          ++i, ++col;
+        else if (t.compare(i, 3, "\"\"\"") == 0)
+          st = kNone, i += 2, col += 2;
         break;
       case kMlLiteral:
         if (t.compare(i, 3, "'''") == 0) st = kNone, i += 2, col += 2;
@@ -119,8 +131,10 @@ bool read_toml(std::shared_ptr<const SourceFile> source, SyntaxTree& out, Diagno
     const std::string line = source->line_text(at.line);
     if (what.find("control characters") != std::string::npos && at.col >= int(line.size()) &&
         line.find_first_of("\"'") != std::string::npos)
-      what = "unclosed string: the closing quote is missing before the end of the line (a basic or literal "
-             "string must end on the line it starts; use \"\"\" for text over several lines)";
+      what =
+          "unclosed string: the closing quote is missing before the end of the line (a basic or "
+          "literal "
+          "string must end on the line it starts; use \"\"\" for text over several lines)";
     diags.error(at, "TOML syntax: " + what);
     return false;
   }

@@ -1,8 +1,5 @@
 #include "compiler/validate.h"
 
-#include "compiler/writer.h"
-#include "runtime/sha256.h"
-
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
@@ -14,7 +11,9 @@
 #include "compiler/suggest.h"
 #include "compiler/toml_reader.h"
 #include "compiler/validate_context.h"
+#include "compiler/writer.h"
 #include "compiler/xml_reader.h"
+#include "runtime/sha256.h"
 
 namespace r3dm {
 
@@ -24,13 +23,15 @@ namespace {
 
 std::string choices_text(const std::vector<std::string>& c) {
   std::string s;
-  for (size_t i = 0; i < c.size(); ++i) s += (i ? (i + 1 == c.size() ? " or " : ", ") : "") + ("'" + c[i] + "'");
+  for (size_t i = 0; i < c.size(); ++i)
+    s += (i ? (i + 1 == c.size() ? " or " : ", ") : "") + ("'" + c[i] + "'");
   return s;
 }
 
 // Text without control characters (bytes below 0x20 and DEL); UTF-8 beyond ASCII is fine.
 bool printable(const std::string& s) {
-  return std::none_of(s.begin(), s.end(), [](char c) { return (unsigned char)c < 0x20 || c == 0x7f; });
+  return std::none_of(s.begin(), s.end(),
+                      [](char c) { return (unsigned char)c < 0x20 || c == 0x7f; });
 }
 std::string first_control(const std::string& s) {
   for (char c : s)
@@ -86,7 +87,7 @@ struct Checker {
 
   bool range(const SNode& v, const KeyDecl& k, const std::string& what) {
     if (v.number < k.min || v.number > k.max) {
-      std::string bound = k.min == k.max ? "be " + fmt(k.min)
+      std::string bound = k.min == k.max      ? "be " + fmt(k.min)
                           : std::isinf(k.max) ? "be >= " + fmt(k.min)
                           : std::isinf(k.min) ? "be <= " + fmt(k.max)
                                               : "be between " + fmt(k.min) + " and " + fmt(k.max);
@@ -103,12 +104,14 @@ struct Checker {
 
   void choice(const SNode& v, const KeyDecl& k, const std::string& what) {
     if (!v.is_string()) {
-      diags.error(v.loc, what + " must be one of " + choices_text(k.choices) + ", not " + v.type_name());
+      diags.error(v.loc,
+                  what + " must be one of " + choices_text(k.choices) + ", not " + v.type_name());
       return;
     }
     if (std::find(k.choices.begin(), k.choices.end(), v.str) != k.choices.end()) return;
     const std::string guess = suggest(v.str, k.choices);
-    diags.error(v.loc, what + " must be one of " + choices_text(k.choices) + ", not '" + shown(v.str) + "'" +
+    diags.error(v.loc, what + " must be one of " + choices_text(k.choices) + ", not '" +
+                           shown(v.str) + "'" +
                            (guess.empty() ? "" : "; did you mean '" + guess + "'?"));
   }
 
@@ -121,12 +124,15 @@ struct Checker {
       const SNode& p = v.items[i];
       if (!p.is_array() || p.items.size() != 2) {
         diags.error(p.loc, what + ": point " + std::to_string(i + 1) + " must be [x, y]" +
-                               (p.is_array() ? " (has " + std::to_string(p.items.size()) + (p.items.size() == 1 ? " value)" : " values)")
+                               (p.is_array() ? " (has " + std::to_string(p.items.size()) +
+                                                   (p.items.size() == 1 ? " value)" : " values)")
                                              : ", not " + std::string(p.type_name())));
         continue;
       }
       for (const SNode& c : p.items)
-        if (!c.is_number()) diags.error(c.loc, what + ": coordinates must be numbers, not " + std::string(c.type_name()));
+        if (!c.is_number())
+          diags.error(c.loc,
+                      what + ": coordinates must be numbers, not " + std::string(c.type_name()));
     }
   }
 
@@ -185,20 +191,27 @@ struct Checker {
         choice(v, k, what);
         break;
       case KeyType::kInteger:
-        if (v.type != SNode::Type::kInteger) diags.error(v.loc, what + " must be an integer, not " + v.type_name());
-        else range(v, k, what);
+        if (v.type != SNode::Type::kInteger)
+          diags.error(v.loc, what + " must be an integer, not " + v.type_name());
+        else
+          range(v, k, what);
         break;
       case KeyType::kNumber:
       case KeyType::kLength:
         if (finite_number(v, what)) range(v, k, what);
         break;
       case KeyType::kBool:
-        if (v.type != SNode::Type::kBool) diags.error(v.loc, what + " must be true or false, not " + v.type_name());
+        if (v.type != SNode::Type::kBool)
+          diags.error(v.loc, what + " must be true or false, not " + v.type_name());
         break;
       case KeyType::kHeight:
-        if (v.is_string()) choice(v, k, what);
-        else if (!v.is_number()) diags.error(v.loc, what + " must be a number or one of " + choices_text(k.choices) + ", not " + v.type_name());
-        else if (finite_number(v, what)) range(v, k, what);
+        if (v.is_string())
+          choice(v, k, what);
+        else if (!v.is_number())
+          diags.error(v.loc, what + " must be a number or one of " + choices_text(k.choices) +
+                                 ", not " + v.type_name());
+        else if (finite_number(v, what))
+          range(v, k, what);
         break;
       case KeyType::kPosition:
         position(v, k, what);
@@ -210,17 +223,22 @@ struct Checker {
         points(v, what);
         break;
       case KeyType::kRings:
-        if (!v.is_array()) diags.error(v.loc, what + " must be an array of rings, not " + v.type_name());
+        if (!v.is_array())
+          diags.error(v.loc, what + " must be an array of rings, not " + v.type_name());
         else
           for (const SNode& r : v.items) points(r, what);
         break;
       case KeyType::kTable:
-        if (!v.is_table()) diags.error(v.loc, what + " must be a table, not " + v.type_name());
-        else table(v, *k.table, where + "." + k.name);
+        if (!v.is_table())
+          diags.error(v.loc, what + " must be a table, not " + v.type_name());
+        else
+          table(v, *k.table, where + "." + k.name);
         break;
       case KeyType::kBoolOrTable:
-        if (v.is_table()) table(v, *k.table, where + "." + k.name);
-        else if (v.type != SNode::Type::kBool) diags.error(v.loc, what + " must be true, false or a table, not " + v.type_name());
+        if (v.is_table())
+          table(v, *k.table, where + "." + k.name);
+        else if (v.type != SNode::Type::kBool)
+          diags.error(v.loc, what + " must be true, false or a table, not " + v.type_name());
         break;
       case KeyType::kId:
         id(v, what);
@@ -240,13 +258,15 @@ struct Checker {
         const std::string guess = suggest(key, decl.names());
         suggested.push_back(guess);
         diags.error(v.key_loc, "unknown key '" + key + "' in " + where +
-                                   (guess.empty() ? "; known keys: " + join(decl.names()) : "; did you mean '" + guess + "'?"));
+                                   (guess.empty() ? "; known keys: " + join(decl.names())
+                                                  : "; did you mean '" + guess + "'?"));
         continue;
       }
       value(v, *k, where);
     }
     for (const KeyDecl& k : decl.keys)
-      if (k.required && !t.get(k.name) && std::find(suggested.begin(), suggested.end(), k.name) == suggested.end())
+      if (k.required && !t.get(k.name) &&
+          std::find(suggested.begin(), suggested.end(), k.name) == suggested.end())
         diags.error(t.key_loc, where + " is missing required key '" + k.name + "' (" + k.doc + ")");
   }
   static std::string join(const std::vector<std::string>& v) {
@@ -383,7 +403,8 @@ bool check_types(const SyntaxTree& tree, Diagnostics& diags) {
     const SNode* k = t.is_table() ? t.get("kind") : nullptr;
     const EditKind* kind = k && k->is_string() ? find_edit_kind(k->str) : nullptr;
     if (!kind) {
-      diags.error(t.key_loc, label + " needs a known 'kind' (one of flatten, offset, model, patch)");
+      diags.error(t.key_loc,
+                  label + " needs a known 'kind' (one of flatten, offset, model, patch)");
       continue;
     }
     ck.table(t, kind->table, label + " (" + kind->name + ")");
@@ -406,8 +427,8 @@ bool parse_manifest_file(const std::string& path, SyntaxTree& tree, Diagnostics&
   return false;
 }
 
-bool load_manifest(const std::string& path, const ValidateOptions& options, Diagnostics& diags, Manifest& out,
-                   SyntaxTree* tree_out) {
+bool load_manifest(const std::string& path, const ValidateOptions& options, Diagnostics& diags,
+                   Manifest& out, SyntaxTree* tree_out) {
   SyntaxTree tree;
   if (!parse_manifest_file(path, tree, diags)) return false;
   out = validate(tree, options, diags);

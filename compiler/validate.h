@@ -6,8 +6,8 @@
 
 #include "compiler/diagnostics.h"
 #include "compiler/keys.h"
-#include "compiler/manifest_decl.h"
 #include "compiler/manifest.h"
+#include "compiler/manifest_decl.h"
 #include "compiler/syntax.h"
 
 namespace r3dm {
@@ -30,7 +30,7 @@ bool check_types(const SyntaxTree& tree, Diagnostics& diags);
 bool parse_manifest_file(const std::string& path, SyntaxTree& tree, Diagnostics& diags);
 
 // Parses and validates; true when there are no errors.
-bool load_manifest(const std::string& path, const ValidateOptions& options, Diagnostics& diags, Manifest& out,
-                   SyntaxTree* tree = nullptr);
+bool load_manifest(const std::string& path, const ValidateOptions& options, Diagnostics& diags,
+                   Manifest& out, SyntaxTree* tree = nullptr);
 
 }  // namespace r3dm

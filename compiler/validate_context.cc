@@ -16,17 +16,20 @@ const SNode* ValidateContext::lookup(const SNode& t, const char* key, bool inher
   return nullptr;
 }
 
-double ValidateContext::number(const SNode& t, const char* key, double fallback, bool inherit) const {
+double ValidateContext::number(const SNode& t, const char* key, double fallback,
+                               bool inherit) const {
   const SNode* v = lookup(t, key, inherit);
   return v && v->is_number() ? v->number : fallback;
 }
 
-double ValidateContext::length(const SNode& t, const char* key, double fallback, bool inherit) const {
+double ValidateContext::length(const SNode& t, const char* key, double fallback,
+                               bool inherit) const {
   const SNode* v = lookup(t, key, inherit);
   return v && v->is_number() ? v->number * length_factor : fallback;
 }
 
-std::string ValidateContext::string(const SNode& t, const char* key, const std::string& fallback, bool inherit) const {
+std::string ValidateContext::string(const SNode& t, const char* key, const std::string& fallback,
+                                    bool inherit) const {
   const SNode* v = lookup(t, key, inherit);
   return v && v->is_string() ? v->str : fallback;
 }
@@ -40,7 +43,8 @@ std::filesystem::path ValidateContext::root() const {
   return real_path(manifest_dir.empty() ? fs::path(".") : fs::path(manifest_dir));
 }
 
-std::optional<std::string> ValidateContext::path(const SNode& t, const char* key, const char* what, InputKind kind) {
+std::optional<std::string> ValidateContext::path(const SNode& t, const char* key, const char* what,
+                                                 InputKind kind) {
   const SNode* v = t.get(key);
   if (!v || !v->is_string()) return std::nullopt;
   if (v->str.empty()) {
@@ -51,31 +55,37 @@ std::optional<std::string> ValidateContext::path(const SNode& t, const char* key
     diags.error(v->loc, std::string(what) + " path contains a NUL character");
     return std::nullopt;
   }
-  const fs::path base = fs::absolute(manifest_dir.empty() ? fs::path(".") : fs::path(manifest_dir)).lexically_normal();
+  const fs::path base = fs::absolute(manifest_dir.empty() ? fs::path(".") : fs::path(manifest_dir))
+                            .lexically_normal();
   const fs::path p = (base / v->str).lexically_normal();
   const fs::path rel = p.lexically_relative(base);
   if (!allow_outside_paths && (rel.empty() || *rel.begin() == "..")) {
-    diags.error(v->loc, std::string(what) + " '" + v->str +
-                            "' leaves the manifest's folder; keep inputs beside the manifest (so the edit is "
-                            "versioned with it) or pass --allow-outside-paths");
+    diags.error(
+        v->loc,
+        std::string(what) + " '" + v->str +
+            "' leaves the manifest's folder; keep inputs beside the manifest (so the edit is "
+            "versioned with it) or pass --allow-outside-paths");
     return std::nullopt;
   }
   const std::string shown = (fs::path(manifest_dir) / v->str).lexically_normal().string();
   std::error_code ec;
   if (!fs::exists(p, ec)) {
     if (fs::is_symlink(fs::symlink_status(p, ec)))
-      diags.error(v->loc, std::string(what) + " '" + v->str + "' is a symlink to " + fs::read_symlink(p, ec).string() +
-                              ", which does not exist");
+      diags.error(v->loc, std::string(what) + " '" + v->str + "' is a symlink to " +
+                              fs::read_symlink(p, ec).string() + ", which does not exist");
     else
-      diags.error(v->loc, std::string(what) + " '" + v->str + "' does not exist (looked for " + shown + ")");
+      diags.error(v->loc, std::string(what) + " '" + v->str + "' does not exist (looked for " +
+                              shown + ")");
     return std::nullopt;
   }
   // Containment by real path: a symlink (or a symlinked folder) must not lead outside.
   const fs::path real = real_path(p);
   if (!allow_outside_paths && !is_inside(real, root())) {
-    diags.error(v->loc, "'" + std::string(key) + "': " + what + " '" + v->str + "' resolves to " + real.string() +
-                            ", outside the manifest's folder " + root().string() +
-                            " (through a symlink); copy it beside the manifest or pass --allow-outside-paths");
+    diags.error(
+        v->loc,
+        "'" + std::string(key) + "': " + what + " '" + v->str + "' resolves to " + real.string() +
+            ", outside the manifest's folder " + root().string() +
+            " (through a symlink); copy it beside the manifest or pass --allow-outside-paths");
     return std::nullopt;
   }
   if (Status s = check_input_file(p.string(), kind); !s.ok()) {
@@ -95,7 +105,8 @@ std::optional<std::string> ValidateContext::path(const SNode& t, const char* key
 
 bool ValidateContext::obj_file(const SNode& key, const std::string& file) {
   ObjProblem where;
-  const Status s = check_obj_file(file, ObjCheckOptions{allow_outside_paths ? fs::path() : root()}, &where);
+  const Status s =
+      check_obj_file(file, ObjCheckOptions{allow_outside_paths ? fs::path() : root()}, &where);
   if (s.ok()) return true;
   if (where.line == 0) {
     diags.error(key.loc, s.message());
@@ -103,9 +114,13 @@ bool ValidateContext::obj_file(const SNode& key, const std::string& file) {
   }
   // Quote the offending line: show the OBJ (or MTL) file by the path the manifest gives it.
   auto src = std::make_shared<SourceFile>();
-  const fs::path base = fs::absolute(manifest_dir.empty() ? fs::path(".") : fs::path(manifest_dir)).lexically_normal();
-  src->path = (fs::path(manifest_dir) / fs::path(where.file).lexically_relative(base)).lexically_normal().string();
-  if (auto text = read_input_file(where.file, InputKind::kModel); text.ok()) src->text = std::move(*text);
+  const fs::path base = fs::absolute(manifest_dir.empty() ? fs::path(".") : fs::path(manifest_dir))
+                            .lexically_normal();
+  src->path = (fs::path(manifest_dir) / fs::path(where.file).lexically_relative(base))
+                  .lexically_normal()
+                  .string();
+  if (auto text = read_input_file(where.file, InputKind::kModel); text.ok())
+    src->text = std::move(*text);
   diags.error(Loc{src, where.line, where.col}, where.message);
   diags.note(key.loc, "in '" + key.str + "', named here");
   return false;

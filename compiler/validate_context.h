@@ -22,15 +22,17 @@ struct ValidateContext {
   std::string crs;             // manifest crs ("" if absent or invalid)
   bool crs_geographic = false;
   bool crs_valid = false;
-  bool crs_given = false;     // a crs key exists (even if invalid: no cascades)
+  bool crs_given = false;  // a crs key exists (even if invalid: no cascades)
   const SNode* defaults = nullptr;
 
   // The value of `key` in `t`, else in defaults when `inherit`; nullptr if absent.
   const SNode* lookup(const SNode& t, const char* key, bool inherit = false) const;
-  // Typed getters for keys that validation has already type-checked: the fallback when absent or bad.
+  // Typed getters for keys that validation has already type-checked: the fallback when absent or
+  // bad.
   double number(const SNode& t, const char* key, double fallback, bool inherit = false) const;
   double length(const SNode& t, const char* key, double fallback, bool inherit = false) const;
-  std::string string(const SNode& t, const char* key, const std::string& fallback, bool inherit = false) const;
+  std::string string(const SNode& t, const char* key, const std::string& fallback,
+                     bool inherit = false) const;
   bool boolean(const SNode& t, const char* key, bool fallback) const;
   // The same, by declaration: the fallback is the key's declared default.
   double number(const SNode& t, const KeyDecl& k, bool inherit = false) const {
@@ -51,7 +53,8 @@ struct ValidateContext {
   // A file named by a kPath key: resolved against the manifest folder, refused when it or its
   // real path (symlinks followed) leaves the folder (unless allowed), when it is not a regular
   // file, or when it is over the size limit of `kind`. nullopt (with an error) otherwise.
-  std::optional<std::string> path(const SNode& t, const char* key, const char* what, InputKind kind);
+  std::optional<std::string> path(const SNode& t, const char* key, const char* what,
+                                  InputKind kind);
   // For an .obj file named by `key`: its faces, material libraries and textures
   // (runtime/obj_check.h), each problem reported at its line in the OBJ or MTL file with a note
   // at the key. False on a problem.

@@ -35,8 +35,7 @@ void check_defaults(const TableDecl& t, const std::string& where) {
       EXPECT_FALSE(k.def.given()) << name << ": a required key has no default";
     }
     if (k.def.type == KeyDefault::Type::kWord && !k.choices.empty()) {
-      EXPECT_NE(std::find(k.choices.begin(), k.choices.end(), k.def.word), k.choices.end())
-          << name;
+      EXPECT_NE(std::find(k.choices.begin(), k.choices.end(), k.def.word), k.choices.end()) << name;
     }
     if (k.def.type == KeyDefault::Type::kNumber) {
       EXPECT_GE(k.def.number, k.min) << name;
@@ -71,9 +70,10 @@ TEST(Validate, KindsComeFromTheEditBodyTypes) {
 
 TEST(Validate, AbsentKeysTakeTheirDeclaredDefaults) {
   Diagnostics d;
-  const Manifest m = validate_text(std::string(kHead) + "[[edit]]\nid = \"a\"\nkind = \"flatten\"\n" +
-                                       "height = 3.0\n" + kSquare,
-                                   d);
+  const Manifest m =
+      validate_text(std::string(kHead) + "[[edit]]\nid = \"a\"\nkind = \"flatten\"\n" +
+                        "height = 3.0\n" + kSquare,
+                    d);
   ASSERT_FALSE(d.has_errors()) << d.render();
   const FlattenEdit& f = std::get<FlattenEdit>(m.edits.at(0).body);
   const TableDecl& decl = FlattenEdit::decl().table;
@@ -85,15 +85,14 @@ TEST(Validate, AbsentKeysTakeTheirDeclaredDefaults) {
 
 TEST(Validate, DefaultsTableIsInheritedAndAnEditsOwnKeyWins) {
   Diagnostics d;
-  const Manifest m =
-      validate_text(std::string(kHead) +
-                        "[defaults]\npropagate = \"nearest\"\nmode = \"fill\"\n\n"
-                        "[[edit]]\nid = \"a\"\nkind = \"flatten\"\nheight = 3.0\n" +
-                        kSquare +
-                        "\n[[edit]]\nid = \"b\"\nkind = \"flatten\"\nheight = 3.0\n"
-                        "propagate = \"linear\"\n" +
-                        kSquare,
-                    d);
+  const Manifest m = validate_text(std::string(kHead) +
+                                       "[defaults]\npropagate = \"nearest\"\nmode = \"fill\"\n\n"
+                                       "[[edit]]\nid = \"a\"\nkind = \"flatten\"\nheight = 3.0\n" +
+                                       kSquare +
+                                       "\n[[edit]]\nid = \"b\"\nkind = \"flatten\"\nheight = 3.0\n"
+                                       "propagate = \"linear\"\n" +
+                                       kSquare,
+                                   d);
   ASSERT_FALSE(d.has_errors()) << d.render();
   EXPECT_EQ(std::get<FlattenEdit>(m.edits[0].body).propagate, Propagation::kNearest);
   EXPECT_EQ(std::get<FlattenEdit>(m.edits[0].body).mode, FlattenMode::kFill);

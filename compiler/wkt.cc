@@ -36,7 +36,8 @@ struct Lexer {
       ++i;
       return true;
     }
-    return fail(std::string("expected '") + c + "'" + (i < s.size() ? std::string(", found '") + s[i] + "'" : ", found the end"));
+    return fail(std::string("expected '") + c + "'" +
+                (i < s.size() ? std::string(", found '") + s[i] + "'" : ", found the end"));
   }
   bool peek(char c) {
     skip();
@@ -45,8 +46,8 @@ struct Lexer {
   bool number(double& v) {
     skip();
     const size_t b = i;
-    while (i < s.size() && (std::isdigit(static_cast<unsigned char>(s[i])) || s[i] == '-' || s[i] == '+' ||
-                            s[i] == '.' || s[i] == 'e' || s[i] == 'E' ||
+    while (i < s.size() && (std::isdigit(static_cast<unsigned char>(s[i])) || s[i] == '-' ||
+                            s[i] == '+' || s[i] == '.' || s[i] == 'e' || s[i] == 'E' ||
                             std::isalpha(static_cast<unsigned char>(s[i]))))
       ++i;
     const std::string tok = s.substr(b, i - b);
@@ -85,24 +86,31 @@ bool polygon(Lexer& lx, int dims, WktPolygon& p) {
 
 }  // namespace
 
-bool parse_wkt(const std::string& text, std::vector<WktPolygon>& out, std::string& error, size_t& error_offset) {
+bool parse_wkt(const std::string& text, std::vector<WktPolygon>& out, std::string& error,
+               size_t& error_offset) {
   Lexer lx{text};
   std::string kind, mod;
   bool ok = lx.word(kind);
   if (!ok || (kind != "POLYGON" && kind != "MULTIPOLYGON")) {
     lx.i = 0;
     lx.skip();
-    lx.fail(kind.empty() ? "expected POLYGON or MULTIPOLYGON" : "'" + kind + "' is not supported: a footprint is a POLYGON or MULTIPOLYGON");
+    lx.fail(kind.empty()
+                ? "expected POLYGON or MULTIPOLYGON"
+                : "'" + kind + "' is not supported: a footprint is a POLYGON or MULTIPOLYGON");
     ok = false;
   }
   int dims = 2;
   if (ok) {
     const size_t save = lx.i;
     if (lx.word(mod)) {
-      if (mod == "Z" || mod == "M") dims = 3;
-      else if (mod == "ZM") dims = 4;
-      else if (mod == "EMPTY") ok = lx.fail("an EMPTY polygon has no area");
-      else lx.i = save, ok = lx.fail("unexpected '" + mod + "'");
+      if (mod == "Z" || mod == "M")
+        dims = 3;
+      else if (mod == "ZM")
+        dims = 4;
+      else if (mod == "EMPTY")
+        ok = lx.fail("an EMPTY polygon has no area");
+      else
+        lx.i = save, ok = lx.fail("unexpected '" + mod + "'");
     }
   }
   if (ok) {

@@ -34,7 +34,8 @@ const TableDecl* edit_decl(const SNode& edit) {
 
 bool is_float_key(const KeyDecl& k) {
   return k.type == KeyType::kNumber || k.type == KeyType::kLength || k.type == KeyType::kHeight ||
-         k.type == KeyType::kPosition || k.type == KeyType::kScale || k.type == KeyType::kPoints || k.type == KeyType::kRings;
+         k.type == KeyType::kPosition || k.type == KeyType::kScale || k.type == KeyType::kPoints ||
+         k.type == KeyType::kRings;
 }
 
 std::string number_text(const SNode& v, bool as_float) {
@@ -47,17 +48,23 @@ std::string toml_string(const std::string& s) { return JsonWriter::quote(s, true
 
 std::string toml_scalar(const SNode& v, bool as_float) {
   switch (v.type) {
-    case SNode::Type::kString: return toml_string(v.str);
-    case SNode::Type::kBool: return v.boolean ? "true" : "false";
+    case SNode::Type::kString:
+      return toml_string(v.str);
+    case SNode::Type::kBool:
+      return v.boolean ? "true" : "false";
     case SNode::Type::kInteger:
-    case SNode::Type::kFloat: return number_text(v, as_float);
+    case SNode::Type::kFloat:
+      return number_text(v, as_float);
     case SNode::Type::kArray: {
       std::string s = "[";
-      for (size_t i = 0; i < v.items.size(); ++i) s += (i ? ", " : "") + toml_scalar(v.items[i], as_float);
+      for (size_t i = 0; i < v.items.size(); ++i)
+        s += (i ? ", " : "") + toml_scalar(v.items[i], as_float);
       return s + "]";
     }
-    case SNode::Type::kTable: return "{}";
-    case SNode::Type::kDateTime: return v.str;
+    case SNode::Type::kTable:
+      return "{}";
+    case SNode::Type::kDateTime:
+      return v.str;
   }
   return "";
 }
@@ -79,7 +86,8 @@ void toml_table(std::string& out, const SNode& t, const TableDecl& decl, const s
       continue;
     }
     out += k.name + " = ";
-    if (k.type == KeyType::kPoints) out += toml_ring(*v, "");
+    if (k.type == KeyType::kPoints)
+      out += toml_ring(*v, "");
     else if (k.type == KeyType::kRings) {
       out += "[\n";
       for (const SNode& r : v->items) out += "  " + toml_ring(r, "  ") + ",\n";
@@ -117,20 +125,25 @@ using tinyxml2::XMLElement;
 std::string xml_scalar(const SNode& v, bool as_float) {
   switch (v.type) {
     case SNode::Type::kString:
-    case SNode::Type::kDateTime: return v.str;
-    case SNode::Type::kBool: return v.boolean ? "true" : "false";
+    case SNode::Type::kDateTime:
+      return v.str;
+    case SNode::Type::kBool:
+      return v.boolean ? "true" : "false";
     case SNode::Type::kArray: {
       std::string s;
-      for (size_t i = 0; i < v.items.size(); ++i) s += (i ? " " : "") + xml_scalar(v.items[i], as_float);
+      for (size_t i = 0; i < v.items.size(); ++i)
+        s += (i ? " " : "") + xml_scalar(v.items[i], as_float);
       return s;
     }
-    default: return number_text(v, as_float);
+    default:
+      return number_text(v, as_float);
   }
 }
 
 void xml_points(XMLElement* parent, const char* name, const SNode& ring) {
   XMLElement* e = parent->InsertNewChildElement(name);
-  for (const SNode& p : ring.items) e->InsertNewChildElement("point")->SetText(xml_scalar(p, true).c_str());
+  for (const SNode& p : ring.items)
+    e->InsertNewChildElement("point")->SetText(xml_scalar(p, true).c_str());
 }
 
 // Keys written as attributes rather than elements.

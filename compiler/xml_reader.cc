@@ -150,13 +150,15 @@ struct Reader {
     arr.loc = arr.key_loc = element_loc(e);
     for (const XMLElement* p = e->FirstChildElement(); p; p = p->NextSiblingElement()) {
       if (std::string(p->Name()) != "point") {
-        diags.error(element_loc(p), "<" + std::string(e->Name()) + "> holds <point> elements, not <" + p->Name() + ">");
+        diags.error(element_loc(p), "<" + std::string(e->Name()) +
+                                        "> holds <point> elements, not <" + p->Name() + ">");
         continue;
       }
       SNode pt;
       pt.type = SNode::Type::kArray;
       pt.loc = pt.key_loc = element_loc(p);
-      for (const std::string& w : words(p->GetText() ? p->GetText() : "")) pt.items.push_back(scalar_number(w, text_loc(p), false));
+      for (const std::string& w : words(p->GetText() ? p->GetText() : ""))
+        pt.items.push_back(scalar_number(w, text_loc(p), false));
       arr.items.push_back(std::move(pt));
     }
     return arr;
@@ -175,7 +177,8 @@ struct Reader {
 
   void collect_comments(const XMLElement* e) {
     for (const XMLNode* n = e->FirstChild(); n; n = n->NextSibling())
-      if (n->ToComment()) comments->push_back(Loc{src, n->GetLineNum(), column(n->GetLineNum(), "<!--")});
+      if (n->ToComment())
+        comments->push_back(Loc{src, n->GetLineNum(), column(n->GetLineNum(), "<!--")});
   }
 
   // Attributes and child elements of `e` as a table declared by `decl` (nullptr: undeclared).
@@ -215,7 +218,8 @@ struct Reader {
       SNode v;
       if (k && k->type == KeyType::kPoints) {
         v = points(c);
-      } else if ((k && (k->type == KeyType::kTable || (k->type == KeyType::kBoolOrTable && c->FirstChildElement()))) ||
+      } else if ((k && (k->type == KeyType::kTable ||
+                        (k->type == KeyType::kBoolOrTable && c->FirstChildElement()))) ||
                  (!k && c->FirstChildElement())) {
         v = table(c, k ? k->table : nullptr);
       } else {
@@ -247,14 +251,20 @@ bool control_references(const std::shared_ptr<const SourceFile>& source, Diagnos
     size_t j = i + (hex ? 3 : 2);
     unsigned long v = 0;
     const size_t digits = j;
-    while (j < t.size() && (hex ? std::isxdigit((unsigned char)t[j]) : std::isdigit((unsigned char)t[j])) && v < 0x110000)
-      v = v * (hex ? 16 : 10) + unsigned(std::isdigit((unsigned char)t[j]) ? t[j] - '0' : (std::tolower((unsigned char)t[j]) - 'a' + 10)), ++j;
+    while (j < t.size() &&
+           (hex ? std::isxdigit((unsigned char)t[j]) : std::isdigit((unsigned char)t[j])) &&
+           v < 0x110000)
+      v = v * (hex ? 16 : 10) + unsigned(std::isdigit((unsigned char)t[j])
+                                             ? t[j] - '0'
+                                             : (std::tolower((unsigned char)t[j]) - 'a' + 10)),
+      ++j;
     if (j == digits || j >= t.size() || t[j] != ';') continue;
     if ((v < 0x20 && v != 9 && v != 10 && v != 13) || v == 0x7f) {
       char code[16];
       std::snprintf(code, sizeof code, "U+%04lX", v);
-      diags.error(Loc{source, line, int(i - line_start) + 1}, "XML character reference '" + t.substr(i, j + 1 - i) + "' names the control character " + code +
-                                                            ", which XML 1.0 does not allow");
+      diags.error(Loc{source, line, int(i - line_start) + 1},
+                  "XML character reference '" + t.substr(i, j + 1 - i) +
+                      "' names the control character " + code + ", which XML 1.0 does not allow");
       return true;
     }
   }
@@ -271,13 +281,27 @@ bool read_xml(std::shared_ptr<const SourceFile> source, SyntaxTree& out, Diagnos
   if (doc.Parse(source->text.c_str(), source->text.size()) != tinyxml2::XML_SUCCESS) {
     std::string what;
     switch (doc.ErrorID()) {
-      case tinyxml2::XML_ERROR_MISMATCHED_ELEMENT: what = "an element is closed by the wrong end tag, or not closed"; break;
-      case tinyxml2::XML_ERROR_EMPTY_DOCUMENT: what = "the document is empty"; break;
-      case tinyxml2::XML_ERROR_PARSING_ATTRIBUTE: what = "malformed attribute (write name=\"value\")"; break;
-      case tinyxml2::XML_ERROR_PARSING_ELEMENT: what = "malformed element"; break;
-      case tinyxml2::XML_ERROR_PARSING_TEXT: what = "malformed text (escape < and & as &lt; and &amp;)"; break;
-      case tinyxml2::XML_ERROR_PARSING_COMMENT: what = "unterminated comment"; break;
-      default: what = doc.ErrorName(); break;
+      case tinyxml2::XML_ERROR_MISMATCHED_ELEMENT:
+        what = "an element is closed by the wrong end tag, or not closed";
+        break;
+      case tinyxml2::XML_ERROR_EMPTY_DOCUMENT:
+        what = "the document is empty";
+        break;
+      case tinyxml2::XML_ERROR_PARSING_ATTRIBUTE:
+        what = "malformed attribute (write name=\"value\")";
+        break;
+      case tinyxml2::XML_ERROR_PARSING_ELEMENT:
+        what = "malformed element";
+        break;
+      case tinyxml2::XML_ERROR_PARSING_TEXT:
+        what = "malformed text (escape < and & as &lt; and &amp;)";
+        break;
+      case tinyxml2::XML_ERROR_PARSING_COMMENT:
+        what = "unterminated comment";
+        break;
+      default:
+        what = doc.ErrorName();
+        break;
     }
     diags.error(Loc{source, std::max(doc.ErrorLineNum(), 1), 1}, "XML syntax: " + what);
     return false;
@@ -285,7 +309,8 @@ bool read_xml(std::shared_ptr<const SourceFile> source, SyntaxTree& out, Diagnos
   const XMLElement* root = doc.RootElement();
   if (!root || std::string(root->Name()) != "r3dm_edit") {
     diags.error(Loc{source, root ? root->GetLineNum() : 1, 1},
-                std::string("the root element of an XML manifest is <r3dm_edit>, not <") + (root ? root->Name() : "") + ">");
+                std::string("the root element of an XML manifest is <r3dm_edit>, not <") +
+                    (root ? root->Name() : "") + ">");
     return false;
   }
   Reader r{source, diags, &out.comments};

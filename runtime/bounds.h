@@ -30,8 +30,7 @@ struct Bounds2 {
 };
 
 struct Bounds3 {
-  double min[3] = {std::numeric_limits<double>::infinity(),
-                   std::numeric_limits<double>::infinity(),
+  double min[3] = {std::numeric_limits<double>::infinity(), std::numeric_limits<double>::infinity(),
                    std::numeric_limits<double>::infinity()};
   double max[3] = {-std::numeric_limits<double>::infinity(),
                    -std::numeric_limits<double>::infinity(),

@@ -1,14 +1,14 @@
 #include "runtime/dataset.h"
 
-#include "runtime/bounded_read.h"
-#include "runtime/fsutil.h"
-#include "runtime/safe_write.h"
-
 #include <tinyxml2.h>
 
 #include <cmath>
 #include <cstdio>
 #include <sstream>
+
+#include "runtime/bounded_read.h"
+#include "runtime/fsutil.h"
+#include "runtime/safe_write.h"
 
 namespace r3dm {
 
@@ -109,10 +109,12 @@ struct Reader {
 };
 
 Result<const XMLElement*> load(XMLDocument& doc, const fs::path& file, const char* root) {
-  auto text = read_file_bounded(file, uint64_t(64) << 20);  // (a FIFO or device would block tinyxml2)
+  auto text =
+      read_file_bounded(file, uint64_t(64) << 20);  // (a FIFO or device would block tinyxml2)
   if (!text.ok()) return text.status();
   if (doc.Parse(text->data(), text->size()) != tinyxml2::XML_SUCCESS)
-    return Status::input_error(file.string() + ": not valid XML (" + (doc.ErrorStr() ? doc.ErrorStr() : "unreadable") + ")");
+    return Status::input_error(file.string() + ": not valid XML (" +
+                               (doc.ErrorStr() ? doc.ErrorStr() : "unreadable") + ")");
   const XMLElement* r = doc.RootElement();
   if (!r || std::string(r->Name()) != root)
     return Status::input_error(file.string() + ": root element must be <" + root + ">");
@@ -153,7 +155,8 @@ Result<DatasetInfo> read_dataset_info(const fs::path& file) {
   if (fs::is_symlink(file, ec)) {
     const fs::path real = fs::canonical(file, ec), folder = fs::canonical(file.parent_path(), ec);
     if (!ec && !path_within(real, folder))
-      return Status::input_error(file.string() + ": a symbolic link to " + real.string() + ", outside the dataset");
+      return Status::input_error(file.string() + ": a symbolic link to " + real.string() +
+                                 ", outside the dataset");
   }
   XMLDocument doc;
   auto root = load(doc, file, "r3dm_dataset");
@@ -181,13 +184,15 @@ Result<DatasetInfo> read_dataset_info(const fs::path& file) {
   rd.box(r, info.extent, "extent");
   if (const XMLElement* s = r->FirstChildElement("synth")) {
     int64_t v = 0;
-    if (s->FirstChildElement("grid_cells") && rd.integer(s, "grid_cells", v)) info.grid_cells = int(v);
+    if (s->FirstChildElement("grid_cells") && rd.integer(s, "grid_cells", v))
+      info.grid_cells = int(v);
     if (s->FirstChildElement("texture_size") && rd.integer(s, "texture_size", v))
       info.texture_size = int(v);
     if (s->FirstChildElement("tin_error")) rd.nums(s, "tin_error", &info.tin_error, 1);
   }
   if (const XMLElement* roots = rd.need(r, "roots")) {
-    for (const XMLElement* t = roots->FirstChildElement("tile"); t; t = t->NextSiblingElement("tile")) {
+    for (const XMLElement* t = roots->FirstChildElement("tile"); t;
+         t = t->NextSiblingElement("tile")) {
       auto k = TileKey::parse(t->GetText() ? t->GetText() : "");
       if (!k || k->level != info.root_level) {
         if (rd.error.empty())
@@ -291,10 +296,11 @@ Result<Dataset> Dataset::open(const fs::path& root) {
   if (!fs::exists(root / "dataset.xml", ec)) {
     // A folder inside a dataset (a level, a column), or one holding a dataset: name the dataset.
     std::string guess;
-    for (fs::path p = fs::absolute(root, ec).lexically_normal(); guess.empty() && p.has_relative_path();
-         p = p.parent_path())
+    for (fs::path p = fs::absolute(root, ec).lexically_normal();
+         guess.empty() && p.has_relative_path(); p = p.parent_path())
       if (fs::exists(p / "dataset.xml", ec)) guess = p.string();
-    for (fs::directory_iterator it(root, ec), end; guess.empty() && !ec && it != end; it.increment(ec))
+    for (fs::directory_iterator it(root, ec), end; guess.empty() && !ec && it != end;
+         it.increment(ec))
       if (fs::exists(it->path() / "dataset.xml", ec)) guess = it->path().string();
     return Status::error(root.string() + ": not an R3DM dataset (no dataset.xml)" +
                          (guess.empty() ? std::string() : " \u2014 did you mean " + guess + "?"));

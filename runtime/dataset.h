@@ -18,17 +18,17 @@ struct Box3 {
 
 // dataset.xml: everything needed to address any tile without opening another file.
 struct DatasetInfo {
-  std::string software;          // e.g. "r3dm-edit 0.1.0"
-  std::string hcs;               // horizontal CRS as PROJ understands it (EPSG code or WKT)
-  std::string vcs;               // vertical CRS, or "" when unknown
+  std::string software;  // e.g. "r3dm-edit 0.1.0"
+  std::string hcs;       // horizontal CRS as PROJ understands it (EPSG code or WKT)
+  std::string vcs;       // vertical CRS, or "" when unknown
   TileGrid grid;
   int root_level = 11;
-  std::string format = "osgb";   // "osgb" or "ive": extension of every tile file
-  std::vector<TileKey> roots;    // tiles of root_level that exist, sorted
-  Box3 extent;                   // world bounds of all geometry
-  int grid_cells = 64;           // synth: height samples per tile side (informational)
-  int texture_size = 128;        // synth: texels per tile side (informational)
-  double tin_error = 0.25;       // synth: TIN vertical error as a fraction of the sample spacing
+  std::string format = "osgb";  // "osgb" or "ive": extension of every tile file
+  std::vector<TileKey> roots;   // tiles of root_level that exist, sorted
+  Box3 extent;                  // world bounds of all geometry
+  int grid_cells = 64;          // synth: height samples per tile side (informational)
+  int texture_size = 128;       // synth: texels per tile side (informational)
+  double tin_error = 0.25;      // synth: TIN vertical error as a fraction of the sample spacing
 
   int levels() const { return grid.leaf_level - root_level + 1; }
   // Relative path of the file that holds tile `k` (k.level < leaf_level): "L/X/map_L_X_Y.ext".
@@ -44,24 +44,24 @@ struct DatasetInfo {
 
 // One child entry of a descriptor's <lod>.
 struct DescriptorLevel {
-  std::string name;              // transform node name, map_L_X_Y
+  std::string name;  // transform node name, map_L_X_Y
   std::array<double, 3> translate{0, 0, 0};
   std::array<double, 3> rotate{0, 0, 0};
-  Box3 bbox;                     // relative to translate
+  Box3 bbox;  // relative to translate
   double resolution = 0;
-  std::string link;              // file holding the child transform, relative to this file
+  std::string link;  // file holding the child transform, relative to this file
 };
 
 // The s3d descriptor of one tile file (thesis Fig. 2.3).
 struct TileDescriptor {
-  std::string model_link;        // the tile file's name
+  std::string model_link;  // the tile file's name
   std::string version;
   std::string date;
   std::string hcs, vcs;
-  std::string name;              // the file's own transform node name
+  std::string name;  // the file's own transform node name
   std::array<double, 3> translate{0, 0, 0};
   std::array<double, 3> rotate{0, 0, 0};
-  Box3 bbox;                     // relative to translate
+  Box3 bbox;  // relative to translate
   double resolution = 0;
   std::vector<DescriptorLevel> children;
 };
@@ -77,7 +77,9 @@ struct Dataset {
   DatasetInfo info;
   static Result<Dataset> open(const std::filesystem::path& root);
   std::filesystem::path file(const TileKey& k) const { return root / info.file_path(k); }
-  std::filesystem::path descriptor(const TileKey& k) const { return root / info.descriptor_path(k); }
+  std::filesystem::path descriptor(const TileKey& k) const {
+    return root / info.descriptor_path(k);
+  }
 };
 
 // Fixed-precision number formatting shared by every XML writer (reproducible bytes).

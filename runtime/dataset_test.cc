@@ -80,14 +80,20 @@ TEST(Dataset, BadFilesGiveMessagesNotCrashes) {
   r = write("<other/>");
   ASSERT_FALSE(r.ok());
   EXPECT_NE(r.status().message().find("<r3dm_dataset>"), std::string::npos);
-  r = write("<r3dm_dataset version='1'><software>x</software><cs><hcs>EPSG:3006</hcs></cs><grid><origin>0 nan</origin>"
-            "<leaf_level>15</leaf_level><leaf_size>64</leaf_size><root_level>11</root_level></grid><format>osgb</format>"
-            "<extent>0 1 0 1 0 1</extent><roots/></r3dm_dataset>");
+  r = write(
+      "<r3dm_dataset "
+      "version='1'><software>x</software><cs><hcs>EPSG:3006</hcs></cs><grid><origin>0 nan</origin>"
+      "<leaf_level>15</leaf_level><leaf_size>64</leaf_size><root_level>11</root_level></"
+      "grid><format>osgb</format>"
+      "<extent>0 1 0 1 0 1</extent><roots/></r3dm_dataset>");
   ASSERT_FALSE(r.ok());
   EXPECT_NE(r.status().message().find("origin"), std::string::npos) << r.status().message();
-  r = write("<r3dm_dataset version='1'><software>x</software><cs><hcs>EPSG:3006</hcs></cs><grid><origin>0 0</origin>"
-            "<leaf_level>15</leaf_level><leaf_size>64</leaf_size><root_level>16</root_level></grid><format>osgb</format>"
-            "<extent>0 1 0 1 0 1</extent><roots/></r3dm_dataset>");
+  r = write(
+      "<r3dm_dataset "
+      "version='1'><software>x</software><cs><hcs>EPSG:3006</hcs></cs><grid><origin>0 0</origin>"
+      "<leaf_level>15</leaf_level><leaf_size>64</leaf_size><root_level>16</root_level></"
+      "grid><format>osgb</format>"
+      "<extent>0 1 0 1 0 1</extent><roots/></r3dm_dataset>");
   ASSERT_FALSE(r.ok());
   EXPECT_NE(r.status().message().find("root_level"), std::string::npos) << r.status().message();
 }

@@ -27,7 +27,8 @@ TEST(EditEnums, EveryWordRoundTrips) {
 TEST(EditEnums, WordsFromAValueSkipTheOnesBefore) {
   EXPECT_EQ(words(HeightRule::kMin),
             (std::vector<std::string>{"min", "max", "mean", "median", "plane"}));
-  EXPECT_EQ(words(Propagation::kRaycast), (std::vector<std::string>{"raycast", "nearest", "linear"}));
+  EXPECT_EQ(words(Propagation::kRaycast),
+            (std::vector<std::string>{"raycast", "nearest", "linear"}));
   EXPECT_EQ(word(Anchor::kBaseCenter), "base-center");
 }
 

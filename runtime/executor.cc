@@ -152,11 +152,15 @@ Result<Locked> open_locked(const Plan& plan, const BuildOptions& opt) {
   if (!resolved.ok()) return resolved.status();
   l.out = *resolved;
   if (path_within(l.out, l.src))
-    return Status::input_error(l.out.string() + ": the output must not be inside the source "
-                                                "dataset " + l.src.string());
+    return Status::input_error(l.out.string() +
+                               ": the output must not be inside the source "
+                               "dataset " +
+                               l.src.string());
   if (path_within(l.src, l.out))
-    return Status::input_error(l.out.string() + ": the output must not contain the source "
-                                                "dataset " + l.src.string());
+    return Status::input_error(l.out.string() +
+                               ": the output must not contain the source "
+                               "dataset " +
+                               l.src.string());
   OutputDirOptions dir_options;
   dir_options.wait = opt.wait;
   dir_options.note = opt.note;
@@ -213,8 +217,16 @@ Status write_files(exec::Executor& x, const std::map<std::string, exec::FileInpu
     rewritten.insert(plan.info.descriptor_path(f.key));
   }
   if (Status s = link_untouched(x.src, x.staging, rewritten, w.links); !s.ok()) return s;
-  Levels levels{x,   sum, w.links, w.hashes, inputs, w.records, out, plan.info.extent.min[2],
-                plan.info.extent.max[2], 0};
+  Levels levels{x,
+                sum,
+                w.links,
+                w.hashes,
+                inputs,
+                w.records,
+                out,
+                plan.info.extent.min[2],
+                plan.info.extent.max[2],
+                0};
   for (int L = plan.info.grid.leaf_level - 1; L >= plan.info.root_level; --L)
     if (Status s = levels.run(L); !s.ok()) return s;
   w.zlo = levels.zlo, w.zhi = levels.zhi;
@@ -225,8 +237,8 @@ Status write_files(exec::Executor& x, const std::map<std::string, exec::FileInpu
 
 // dataset.xml with the new height range, the root file viewers open, the lock file and the
 // explanation, all in staging.
-Status write_metadata(const exec::Executor& x, const std::map<std::string, exec::FileInputs>& inputs,
-                      const Written& w) {
+Status write_metadata(const exec::Executor& x,
+                      const std::map<std::string, exec::FileInputs>& inputs, const Written& w) {
   const Plan& plan = x.plan;
   DatasetInfo info = plan.info;
   info.extent.min[2] = w.zlo;

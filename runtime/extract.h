@@ -19,6 +19,7 @@ struct ExtractResult {
 // Writes `out` (.osgt, .osgb, .flt or .obj, by extension). The origin is a corner of the finest
 // grid near the selection's centre (so file coordinates stay small); it is written into the
 // root node's descriptions ("origin X Y Z", "tiles ...") where the format keeps them.
-Result<ExtractResult> extract(const Dataset& ds, const std::vector<TileKey>& leaves, const std::filesystem::path& out);
+Result<ExtractResult> extract(const Dataset& ds, const std::vector<TileKey>& leaves,
+                              const std::filesystem::path& out);
 
 }  // namespace r3dm

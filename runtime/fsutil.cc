@@ -19,7 +19,8 @@ bool path_within(const fs::path& inner, const fs::path& outer) {
 
 fs::path dataset_around(const fs::path& p) {
   std::error_code ec;
-  for (fs::path d = fs::weakly_canonical(fs::absolute(p), ec).parent_path(); !d.empty(); d = d.parent_path()) {
+  for (fs::path d = fs::weakly_canonical(fs::absolute(p), ec).parent_path(); !d.empty();
+       d = d.parent_path()) {
     if (fs::exists(d / "dataset.xml", ec)) return d;
     if (d == d.root_path()) break;
   }
@@ -35,8 +36,8 @@ std::string lowercase_extension(const fs::path& file) {
 uint64_t tree_size(const fs::path& dir) {
   uint64_t n = 0;
   std::error_code ec;
-  for (auto it = fs::recursive_directory_iterator(dir, ec); !ec && it != fs::recursive_directory_iterator();
-       it.increment(ec))
+  for (auto it = fs::recursive_directory_iterator(dir, ec);
+       !ec && it != fs::recursive_directory_iterator(); it.increment(ec))
     if (it->is_regular_file(ec)) n += it->file_size(ec);
   return n;
 }

@@ -1,7 +1,5 @@
 #include "runtime/input_file.h"
 
-#include "runtime/bounded_read.h"
-
 #include <fcntl.h>
 #include <sys/stat.h>
 #include <unistd.h>
@@ -10,6 +8,8 @@
 #include <cstdlib>
 #include <cstring>
 #include <new>
+
+#include "runtime/bounded_read.h"
 
 namespace r3dm {
 

@@ -1,12 +1,11 @@
 #include "runtime/inspect.h"
 
-#include <osg/Geometry>
-#include <osg/PagedLOD>
-
 #include <algorithm>
 #include <cfloat>
 #include <cmath>
 #include <deque>
+#include <osg/Geometry>
+#include <osg/PagedLOD>
 #include <set>
 #include <sstream>
 
@@ -49,15 +48,17 @@ Borders borders_of(const TileMesh& m, double s) {
 
 bool box_close(const Box3& a, const Box3& b) {
   for (int k = 0; k < 3; ++k)
-    if (std::fabs(a.min[k] - b.min[k]) > kBoxTolerance || std::fabs(a.max[k] - b.max[k]) > kBoxTolerance)
+    if (std::fabs(a.min[k] - b.min[k]) > kBoxTolerance ||
+        std::fabs(a.max[k] - b.max[k]) > kBoxTolerance)
       return false;
   return true;
 }
 
 std::string box_text(const Box3& b) {
   std::ostringstream o;
-  o << format_fixed(b.min[0], 3) << " " << format_fixed(b.max[0], 3) << " " << format_fixed(b.min[1], 3) << " "
-    << format_fixed(b.max[1], 3) << " " << format_fixed(b.min[2], 3) << " " << format_fixed(b.max[2], 3);
+  o << format_fixed(b.min[0], 3) << " " << format_fixed(b.max[0], 3) << " "
+    << format_fixed(b.min[1], 3) << " " << format_fixed(b.max[1], 3) << " "
+    << format_fixed(b.min[2], 3) << " " << format_fixed(b.max[2], 3);
   return o.str();
 }
 
@@ -90,17 +91,21 @@ struct Walker {
     }
     if (entry) {
       const osg::Vec3d a = t.getMatrix().getTrans();
-      if (std::fabs(a.x() - entry->translate[0]) > kBoxTolerance || std::fabs(a.y() - entry->translate[1]) > kBoxTolerance ||
+      if (std::fabs(a.x() - entry->translate[0]) > kBoxTolerance ||
+          std::fabs(a.y() - entry->translate[1]) > kBoxTolerance ||
           std::fabs(a.z() - entry->translate[2]) > kBoxTolerance)
         problem(file, t.getName(), "descriptor translate differs from the transform's translation");
       const Box3 geom = geometry_bounds(t);
       if (!box_close(geom, entry->bbox))
-        problem(file, t.getName(), "descriptor bbox " + box_text(entry->bbox) + " differs from the geometry's " + box_text(geom));
+        problem(file, t.getName(),
+                "descriptor bbox " + box_text(entry->bbox) + " differs from the geometry's " +
+                    box_text(geom));
     }
     borders[expect] = borders_of(*mesh, ds.info.grid.tile_size(expect.level));
   }
 
-  void file(const TileKey& k, const DescriptorLevel* parent_entry, std::deque<std::pair<TileKey, DescriptorLevel>>& queue) {
+  void file(const TileKey& k, const DescriptorLevel* parent_entry,
+            std::deque<std::pair<TileKey, DescriptorLevel>>& queue) {
     const std::string rel = ds.info.file_path(k), drel = ds.info.descriptor_path(k);
     auto desc = read_descriptor(ds.descriptor(k));
     if (!desc.ok()) {
@@ -121,13 +126,16 @@ struct Walker {
     const bool leaves_here = k.level == ds.info.grid.leaf_level - 1;
     std::map<std::string, const DescriptorLevel*> entries;
     for (const DescriptorLevel& e : desc->children) entries[e.name] = &e;
-    if (check && desc->name != k.name()) problem(drel, "", "descriptor <name> is '" + desc->name + "', expected " + k.name());
+    if (check && desc->name != k.name())
+      problem(drel, "", "descriptor <name> is '" + desc->name + "', expected " + k.name());
     // The file's own transform, then every other transform in it.
     DescriptorLevel own_entry;
     own_entry.translate = desc->translate;
     own_entry.bbox = desc->bbox;
     if (check && parent_entry && !box_close(parent_entry->bbox, desc->bbox))
-      problem(drel, k.name(), "bbox " + box_text(desc->bbox) + " differs from the parent descriptor's " + box_text(parent_entry->bbox));
+      problem(drel, k.name(),
+              "bbox " + box_text(desc->bbox) + " differs from the parent descriptor's " +
+                  box_text(parent_entry->bbox));
     bool own_found = false;
     std::set<std::string> names;
     for (osg::MatrixTransform* t : find_transforms_all(plod)) {
@@ -148,14 +156,18 @@ struct Walker {
         transform(*t, rel, k, check ? &own_entry : nullptr);
       } else if (leaves_here && tk->level == ds.info.grid.leaf_level && tk->parent() == k) {
         auto e = entries.find(name);
-        if (check && e == entries.end()) problem(drel, name, "leaf transform has no <lod><level> entry in the descriptor");
+        if (check && e == entries.end())
+          problem(drel, name, "leaf transform has no <lod><level> entry in the descriptor");
         transform(*t, rel, *tk, e == entries.end() ? nullptr : e->second);
         entries.erase(name);
       } else if (check) {
-        problem(rel, name, "transform belongs in " + ds.info.file_path(ds.info.file_key(*tk)) + ", not in this file");
+        problem(rel, name,
+                "transform belongs in " + ds.info.file_path(ds.info.file_key(*tk)) +
+                    ", not in this file");
       }
     }
-    if (check && !own_found) problem(rel, k.name(), "file lacks the tile's own transform " + k.name());
+    if (check && !own_found)
+      problem(rel, k.name(), "file lacks the tile's own transform " + k.name());
     // Child files linked by the PagedLOD.
     for (unsigned i = 0; i < plod->getNumFileNames(); ++i) {
       const std::string& f = plod->getFileName(i);
@@ -172,10 +184,12 @@ struct Walker {
         continue;
       }
       if (check && target != ds.file(*ck).lexically_normal())
-        problem(rel, "", "PagedLOD link '" + f + "' is not at the layout's path " + ds.info.file_path(*ck));
+        problem(rel, "",
+                "PagedLOD link '" + f + "' is not at the layout's path " + ds.info.file_path(*ck));
       auto e = entries.find(ck->name());
       if (e == entries.end()) {
-        if (check) problem(drel, ck->name(), "child file has no <lod><level> entry in the descriptor");
+        if (check)
+          problem(drel, ck->name(), "child file has no <lod><level> entry in the descriptor");
         queue.push_back({*ck, DescriptorLevel{}});  // no entry to compare against
       } else {
         queue.push_back({*ck, *e->second});
@@ -183,7 +197,8 @@ struct Walker {
       }
     }
     if (check)
-      for (const auto& [name, e] : entries) problem(drel, name, "descriptor lists a child that the file does not hold or link");
+      for (const auto& [name, e] : entries)
+        problem(drel, name, "descriptor lists a child that the file does not hold or link");
   }
 
   void cracks() {
@@ -202,16 +217,19 @@ struct Walker {
     while (i < pa.size() || j < pb.size()) {
       if (i < pa.size() && j < pb.size() && std::fabs(pa[i].t - pb[j].t) <= kCrackTolerance) {
         if (std::fabs(pa[i].z - pb[j].z) > kCrackTolerance) {
-          problem(file, a.name(), "crack with " + bk.name() + ": shared border vertex at " + format_fixed(pa[i].t, 3) +
-                                      " has z " + format_fixed(pa[i].z, 3) + " vs " + format_fixed(pb[j].z, 3));
+          problem(file, a.name(),
+                  "crack with " + bk.name() + ": shared border vertex at " +
+                      format_fixed(pa[i].t, 3) + " has z " + format_fixed(pa[i].z, 3) + " vs " +
+                      format_fixed(pb[j].z, 3));
           return;
         }
         ++i, ++j;
       } else {
         const bool only_a = j >= pb.size() || (i < pa.size() && pa[i].t < pb[j].t);
         const double t = only_a ? pa[i].t : pb[j].t;
-        problem(file, a.name(), "crack with " + bk.name() + ": border vertex at " + format_fixed(t, 3) + " exists only in " +
-                                    (only_a ? a.name() : bk.name()));
+        problem(file, a.name(),
+                "crack with " + bk.name() + ": border vertex at " + format_fixed(t, 3) +
+                    " exists only in " + (only_a ? a.name() : bk.name()));
         return;
       }
     }
@@ -227,11 +245,14 @@ void pager_problems(const fs::path& dir, const std::set<TileKey>& tiles, Inspect
     return;
   }
   for (const std::string& f : pr->opened_outside)
-    rep.problems.push_back({"", "", "a viewer paging this dataset opens " + f + ", outside the dataset"});
-  for (const std::string& p : pr->problems) rep.problems.push_back({"", "", "paging like a viewer: " + p});
+    rep.problems.push_back(
+        {"", "", "a viewer paging this dataset opens " + f + ", outside the dataset"});
+  for (const std::string& p : pr->problems)
+    rep.problems.push_back({"", "", "paging like a viewer: " + p});
   if (!pr->opened_outside.empty() || !pr->problems.empty()) return;
   for (const TileKey& k : tiles)
-    if (!pr->transforms.count(k.name())) rep.problems.push_back({"", k.name(), "not reached by a viewer paging from the roots"});
+    if (!pr->transforms.count(k.name()))
+      rep.problems.push_back({"", k.name(), "not reached by a viewer paging from the roots"});
 }
 
 }  // namespace
@@ -253,7 +274,8 @@ Result<InspectReport> inspect(const fs::path& dir, bool check, const ProgressFn&
     w.file(k, entry.name.empty() ? nullptr : &entry, queue);
     ++done;
     if (progress) progress("inspect", done, done + queue.size());
-    if (!check && rep.problems.size() > before) return Status::input_error(rep.problems.back().file + ": " + rep.problems.back().message);
+    if (!check && rep.problems.size() > before)
+      return Status::input_error(rep.problems.back().file + ": " + rep.problems.back().message);
   }
   if (check) {
     w.cracks();
@@ -267,24 +289,29 @@ std::string format_report(const InspectReport& r, const fs::path& dataset) {
   const DatasetInfo& i = r.info;
   o << "dataset   " << dataset.string() << "\n";
   o << "software  " << i.software << "\n";
-  o << "crs       " << crs_display_name(i.hcs) << (i.vcs.empty() ? "" : " + " + crs_display_name(i.vcs)) << "\n";
-  o << "format    " << i.format << ", leaf level " << i.grid.leaf_level << " (" << format_fixed(i.grid.leaf_size, 1)
-    << " m tiles), root level " << i.root_level << ", " << i.roots.size() << " root tile(s)\n";
-  o << "extent    x " << format_fixed(i.extent.min[0], 2) << " .. " << format_fixed(i.extent.max[0], 2) << ", y "
-    << format_fixed(i.extent.min[1], 2) << " .. " << format_fixed(i.extent.max[1], 2) << ", z "
-    << format_fixed(i.extent.min[2], 2) << " .. " << format_fixed(i.extent.max[2], 2) << "\n";
+  o << "crs       " << crs_display_name(i.hcs)
+    << (i.vcs.empty() ? "" : " + " + crs_display_name(i.vcs)) << "\n";
+  o << "format    " << i.format << ", leaf level " << i.grid.leaf_level << " ("
+    << format_fixed(i.grid.leaf_size, 1) << " m tiles), root level " << i.root_level << ", "
+    << i.roots.size() << " root tile(s)\n";
+  o << "extent    x " << format_fixed(i.extent.min[0], 2) << " .. "
+    << format_fixed(i.extent.max[0], 2) << ", y " << format_fixed(i.extent.min[1], 2) << " .. "
+    << format_fixed(i.extent.max[1], 2) << ", z " << format_fixed(i.extent.min[2], 2) << " .. "
+    << format_fixed(i.extent.max[2], 2) << "\n";
   o << "size      " << format_fixed(double(r.bytes) / (1024.0 * 1024.0), 1) << " MiB on disk\n";
   o << "level  tile size      tiles   files    vertices   triangles\n";
   InspectLevel tot;
   for (const auto& [L, lv] : r.levels) {
     char line[160];
-    std::snprintf(line, sizeof line, "%5d  %7.1f m  %9zu %7zu %11zu %11zu\n", L, i.grid.tile_size(L), lv.tiles, lv.files,
-                  lv.vertices, lv.triangles);
+    std::snprintf(line, sizeof line, "%5d  %7.1f m  %9zu %7zu %11zu %11zu\n", L,
+                  i.grid.tile_size(L), lv.tiles, lv.files, lv.vertices, lv.triangles);
     o << line;
-    tot.tiles += lv.tiles, tot.files += lv.files, tot.vertices += lv.vertices, tot.triangles += lv.triangles;
+    tot.tiles += lv.tiles, tot.files += lv.files, tot.vertices += lv.vertices,
+        tot.triangles += lv.triangles;
   }
   char line[160];
-  std::snprintf(line, sizeof line, "total             %9zu %7zu %11zu %11zu\n", tot.tiles, tot.files, tot.vertices, tot.triangles);
+  std::snprintf(line, sizeof line, "total             %9zu %7zu %11zu %11zu\n", tot.tiles,
+                tot.files, tot.vertices, tot.triangles);
   o << line;
   return o.str();
 }
@@ -301,7 +328,8 @@ std::string report_json(const InspectReport& r) {
   j.key("leaf_size").value(i.grid.leaf_size);
   j.key("root_level").value(i.root_level);
   j.key("extent").begin_array();
-  for (double v : {i.extent.min[0], i.extent.min[1], i.extent.min[2], i.extent.max[0], i.extent.max[1], i.extent.max[2]})
+  for (double v : {i.extent.min[0], i.extent.min[1], i.extent.min[2], i.extent.max[0],
+                   i.extent.max[1], i.extent.max[2]})
     j.value(v, 3);
   j.end_array();
   j.key("bytes").value(static_cast<long long>(r.bytes));

@@ -17,8 +17,8 @@ struct InspectLevel {
 };
 
 struct Problem {
-  std::string file;     // relative to the dataset root
-  std::string node;     // transform or node name, "" for the file itself
+  std::string file;  // relative to the dataset root
+  std::string node;  // transform or node name, "" for the file itself
   std::string message;
 };
 
@@ -31,7 +31,8 @@ struct InspectReport {
 
 // Walks the quadtree from the roots, reading every descriptor and tile file once.
 // With `check`, records every structural problem; otherwise stops at the first unreadable file.
-Result<InspectReport> inspect(const std::filesystem::path& dataset, bool check, const ProgressFn& progress = {});
+Result<InspectReport> inspect(const std::filesystem::path& dataset, bool check,
+                              const ProgressFn& progress = {});
 
 // Human-readable summary (and problems), and a stable JSON form (docs/dataset-format.md).
 std::string format_report(const InspectReport& r, const std::filesystem::path& dataset);

@@ -1,10 +1,10 @@
 #include "runtime/inspect.h"
 
 #include <gtest/gtest.h>
-#include <osg/Geode>
-#include <osg/Geometry>
 
 #include <functional>
+#include <osg/Geode>
+#include <osg/Geometry>
 
 #include "runtime/synth/synth.h"
 #include "runtime/tile_io.h"
@@ -87,7 +87,8 @@ TEST_F(InspectCheck, DescriptorBoxDisagrees) {
 
 TEST_F(InspectCheck, TwoGeodesUnderOneTransform) {
   const TileKey f = root.child(1);
-  modify(f, [&](osg::Node* n) { find_transforms(n).at(f.child(0).name())->addChild(new osg::Geode); });
+  modify(f,
+         [&](osg::Node* n) { find_transforms(n).at(f.child(0).name())->addChild(new osg::Geode); });
   const std::string m = check_messages();
   EXPECT_NE(m.find("exactly one child, a Geode"), std::string::npos) << m;
 }

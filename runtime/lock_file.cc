@@ -26,8 +26,7 @@ LockContents lock_contents(const Plan& plan, const fs::path& src, const fs::path
   std::error_code ec;
   const fs::path base = fs::weakly_canonical(fs::absolute(plan.manifest).parent_path(), ec);
   for (const PlanEdit& e : plan.edits) {
-    const std::string file =
-        std::visit([](const auto& op) { return ops::input_file(op); }, e.op);
+    const std::string file = std::visit([](const auto& op) { return ops::input_file(op); }, e.op);
     if (!file.empty())
       c.models[fs::weakly_canonical(file, ec).lexically_relative(base).generic_string()] =
           sha256_file(file);

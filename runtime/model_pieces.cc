@@ -1,12 +1,11 @@
 #include "runtime/model_pieces.h"
 
+#include <algorithm>
+#include <cmath>
 #include <osg/Geode>
 #include <osg/Image>
 #include <osg/MatrixTransform>
 #include <osg/Texture2D>
-
-#include <algorithm>
-#include <cmath>
 
 #include "runtime/kernels/simplify.h"
 #include "runtime/model_io.h"
@@ -18,7 +17,8 @@ namespace {
 
 class PieceVisitor : public osg::NodeVisitor {
  public:
-  explicit PieceVisitor(const osg::Matrixd& placement) : osg::NodeVisitor(TRAVERSE_ALL_CHILDREN), placement_(placement) {}
+  explicit PieceVisitor(const osg::Matrixd& placement)
+      : osg::NodeVisitor(TRAVERSE_ALL_CHILDREN), placement_(placement) {}
   void apply(osg::Geode& g) override {
     for (unsigned i = 0; i < g.getNumDrawables(); ++i)
       if (osg::Geometry* geom = g.getDrawable(i)->asGeometry()) add(*geom, g.getStateSet());
@@ -44,7 +44,8 @@ class PieceVisitor : public osg::NodeVisitor {
     if (n && n->size() == v->size()) {
       for (const osg::Vec3& q : *n) {
         // Normals transform with the inverse transpose: row vector n * (M^-1)^T = (M^-1) * n.
-        osg::Vec3d t(inv(0, 0) * q.x() + inv(0, 1) * q.y() + inv(0, 2) * q.z(), inv(1, 0) * q.x() + inv(1, 1) * q.y() + inv(1, 2) * q.z(),
+        osg::Vec3d t(inv(0, 0) * q.x() + inv(0, 1) * q.y() + inv(0, 2) * q.z(),
+                     inv(1, 0) * q.x() + inv(1, 1) * q.y() + inv(1, 2) * q.z(),
                      inv(2, 0) * q.x() + inv(2, 1) * q.y() + inv(2, 2) * q.z());
         t.normalize();
         p.normal.insert(p.normal.end(), {float(t.x()), float(t.y()), float(t.z())});
@@ -54,7 +55,8 @@ class PieceVisitor : public osg::NodeVisitor {
     if (col && col->size() == v->size())
       for (const osg::Vec4& q : *col) p.color.insert(p.color.end(), {q.r(), q.g(), q.b(), q.a()});
     else if (col && col->size() == 1)
-      for (size_t i = 0; i < v->size(); ++i) p.color.insert(p.color.end(), {(*col)[0].r(), (*col)[0].g(), (*col)[0].b(), (*col)[0].a()});
+      for (size_t i = 0; i < v->size(); ++i)
+        p.color.insert(p.color.end(), {(*col)[0].r(), (*col)[0].g(), (*col)[0].b(), (*col)[0].a()});
     const auto* uv = dynamic_cast<const osg::Vec2Array*>(g.getTexCoordArray(0));
     if (uv && uv->size() == v->size())
       for (const osg::Vec2& q : *uv) p.uv.insert(p.uv.end(), {q.x(), q.y()});
@@ -68,7 +70,8 @@ class PieceVisitor : public osg::NodeVisitor {
 osg::ref_ptr<osg::StateSet> halve_textures(const osg::StateSet* s) {
   osg::ref_ptr<osg::StateSet> copy = new osg::StateSet(*s, osg::CopyOp::SHALLOW_COPY);
   for (unsigned unit = 0; unit < s->getTextureAttributeList().size(); ++unit) {
-    const auto* tex = dynamic_cast<const osg::Texture2D*>(s->getTextureAttribute(unit, osg::StateAttribute::TEXTURE));
+    const auto* tex = dynamic_cast<const osg::Texture2D*>(
+        s->getTextureAttribute(unit, osg::StateAttribute::TEXTURE));
     if (!tex || !tex->getImage()) continue;
     const osg::Image* img = tex->getImage();
     osg::ref_ptr<osg::Image> small = new osg::Image(*img, osg::CopyOp::DEEP_COPY_ALL);
@@ -82,7 +85,8 @@ osg::ref_ptr<osg::StateSet> halve_textures(const osg::StateSet* s) {
 
 }  // namespace
 
-Result<std::vector<ModelPiece>> load_model_pieces(const std::string& file, const std::array<double, 16>& pl) {
+Result<std::vector<ModelPiece>> load_model_pieces(const std::string& file,
+                                                  const std::array<double, 16>& pl) {
   auto node = read_model(file);
   if (!node.ok()) return node.status();
   std::vector<ModelPiece> pieces = place_model_pieces(**node, pl);
@@ -105,7 +109,8 @@ size_t triangle_count(const std::vector<ModelPiece>& pieces) {
   return n;
 }
 
-std::vector<ModelPiece> simplify_pieces(const std::vector<ModelPiece>& prev, double ratio, double error) {
+std::vector<ModelPiece> simplify_pieces(const std::vector<ModelPiece>& prev, double ratio,
+                                        double error) {
   std::vector<ModelPiece> out;
   for (const ModelPiece& p : prev) {
     ModelPiece q = p;
@@ -114,7 +119,9 @@ std::vector<ModelPiece> simplify_pieces(const std::vector<ModelPiece>& prev, dou
     if (tris > floor_tris) {
       std::vector<float> f(p.xyz.size());
       double ox = p.xyz[0], oy = p.xyz[1], oz = p.xyz[2];
-      for (size_t i = 0; i < p.xyz.size(); i += 3) f[i] = float(p.xyz[i] - ox), f[i + 1] = float(p.xyz[i + 1] - oy), f[i + 2] = float(p.xyz[i + 2] - oz);
+      for (size_t i = 0; i < p.xyz.size(); i += 3)
+        f[i] = float(p.xyz[i] - ox), f[i + 1] = float(p.xyz[i + 1] - oy),
+        f[i + 2] = float(p.xyz[i + 2] - oz);
       const size_t target = std::max(floor_tris, size_t(std::floor(double(tris) * ratio)));
       q.tri = simplify_triangles(f, p.tri, target, float(error));
       // A copy that collapsed below the floor would make the model vanish: keep the finer one.
@@ -126,8 +133,10 @@ std::vector<ModelPiece> simplify_pieces(const std::vector<ModelPiece>& prev, dou
   return out;
 }
 
-std::vector<osg::ref_ptr<osg::Geometry>> pieces_in_tile(const std::vector<ModelPiece>& pieces, const TileKey& key, double x0,
-                                                        double y0, double x1, double y1, const std::array<double, 3>& anchor,
+std::vector<osg::ref_ptr<osg::Geometry>> pieces_in_tile(const std::vector<ModelPiece>& pieces,
+                                                        const TileKey& key, double x0, double y0,
+                                                        double x1, double y1,
+                                                        const std::array<double, 3>& anchor,
                                                         const std::string& name) {
   std::vector<osg::ref_ptr<osg::Geometry>> out;
   for (const ModelPiece& p : pieces) {
@@ -135,9 +144,11 @@ std::vector<osg::ref_ptr<osg::Geometry>> pieces_in_tile(const std::vector<ModelP
     std::vector<uint32_t> used;
     for (size_t t = 0; t + 2 < p.tri.size(); t += 3) {
       double cx = 0, cy = 0;
-      for (int k = 0; k < 3; ++k) cx += p.xyz[3 * p.tri[t + size_t(k)]], cy += p.xyz[3 * p.tri[t + size_t(k)] + 1];
+      for (int k = 0; k < 3; ++k)
+        cx += p.xyz[3 * p.tri[t + size_t(k)]], cy += p.xyz[3 * p.tri[t + size_t(k)] + 1];
       cx /= 3, cy /= 3;
-      if (!p.owner.empty() ? p.owner[t / 3] != key : (cx < x0 || cx >= x1 || cy < y0 || cy >= y1)) continue;
+      if (!p.owner.empty() ? p.owner[t / 3] != key : (cx < x0 || cx >= x1 || cy < y0 || cy >= y1))
+        continue;
       for (int k = 0; k < 3; ++k) {
         const uint32_t v = p.tri[t + size_t(k)];
         if (remap[v] == UINT32_MAX) remap[v] = uint32_t(used.size()), used.push_back(v);
@@ -149,21 +160,26 @@ std::vector<osg::ref_ptr<osg::Geometry>> pieces_in_tile(const std::vector<ModelP
     g->setName(name);
     auto* va = new osg::Vec3Array(unsigned(used.size()));
     for (size_t i = 0; i < used.size(); ++i)
-      (*va)[i].set(float(p.xyz[3 * used[i]] - anchor[0]), float(p.xyz[3 * used[i] + 1] - anchor[1]), float(p.xyz[3 * used[i] + 2] - anchor[2]));
+      (*va)[i].set(float(p.xyz[3 * used[i]] - anchor[0]), float(p.xyz[3 * used[i] + 1] - anchor[1]),
+                   float(p.xyz[3 * used[i] + 2] - anchor[2]));
     g->setVertexArray(va);
     if (!p.normal.empty()) {
       auto* na = new osg::Vec3Array(unsigned(used.size()));
-      for (size_t i = 0; i < used.size(); ++i) (*na)[i].set(p.normal[3 * used[i]], p.normal[3 * used[i] + 1], p.normal[3 * used[i] + 2]);
+      for (size_t i = 0; i < used.size(); ++i)
+        (*na)[i].set(p.normal[3 * used[i]], p.normal[3 * used[i] + 1], p.normal[3 * used[i] + 2]);
       g->setNormalArray(na, osg::Array::BIND_PER_VERTEX);
     }
     if (!p.color.empty()) {
       auto* ca = new osg::Vec4Array(unsigned(used.size()));
-      for (size_t i = 0; i < used.size(); ++i) (*ca)[i].set(p.color[4 * used[i]], p.color[4 * used[i] + 1], p.color[4 * used[i] + 2], p.color[4 * used[i] + 3]);
+      for (size_t i = 0; i < used.size(); ++i)
+        (*ca)[i].set(p.color[4 * used[i]], p.color[4 * used[i] + 1], p.color[4 * used[i] + 2],
+                     p.color[4 * used[i] + 3]);
       g->setColorArray(ca, osg::Array::BIND_PER_VERTEX);
     }
     if (!p.uv.empty()) {
       auto* ta = new osg::Vec2Array(unsigned(used.size()));
-      for (size_t i = 0; i < used.size(); ++i) (*ta)[i].set(p.uv[2 * used[i]], p.uv[2 * used[i] + 1]);
+      for (size_t i = 0; i < used.size(); ++i)
+        (*ta)[i].set(p.uv[2 * used[i]], p.uv[2 * used[i] + 1]);
       g->setTexCoordArray(0, ta, osg::Array::BIND_PER_VERTEX);
     }
     g->addPrimitiveSet(new osg::DrawElementsUInt(GL_TRIANGLES, tri.begin(), tri.end()));

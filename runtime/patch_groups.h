@@ -1,10 +1,9 @@
 #pragma once
 // Which finest tile each part of a sculpted patch belongs to: the one rule that resolving (which
 // tiles a patch replaces) and building (which mesh each Geometry joins) share.
+#include <optional>
 #include <osg/Geometry>
 #include <osg/Node>
-
-#include <optional>
 #include <set>
 
 #include "runtime/tile_key.h"

@@ -61,7 +61,13 @@ std::string plan_json(const Plan& p) {
   j.key("manifest").value(p.manifest);
   j.key("manifest_sha256").value(p.manifest_hash);
   j.key("plan_sha256").value(p.hash);
-  j.key("crs").begin_object().key("hcs").value(p.info.hcs).key("vcs").value(p.info.vcs).end_object();
+  j.key("crs")
+      .begin_object()
+      .key("hcs")
+      .value(p.info.hcs)
+      .key("vcs")
+      .value(p.info.vcs)
+      .end_object();
   j.key("edits").begin_array();
   for (const PlanEdit& e : p.edits) edit_json(j, e, true, p.info.root_level);
   j.end_array();

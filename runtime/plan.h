@@ -32,8 +32,8 @@ using EditOp = std::variant<FlattenOp, OffsetOp, ModelOp, PatchOp>;
 
 struct PlanEdit {
   std::string id;
-  std::string source;                 // "file:line:col" of the edit in the manifest
-  std::vector<PlanPolygon> polygons;  // the ground it covers, in dataset coordinates
+  std::string source;                      // "file:line:col" of the edit in the manifest
+  std::vector<PlanPolygon> polygons;       // the ground it covers, in dataset coordinates
   std::array<double, 4> bbox{0, 0, 0, 0};  // xmin ymin xmax ymax of polygons + reach
   std::vector<std::vector<TileKey>> tiles_per_level;  // index = level - root_level, sorted
   EditOp op;
@@ -55,25 +55,25 @@ inline bool reads_finest(const PlanEdit& e) {
 // The operations on one transform (a tile) inside one file, in application order.
 struct PlanTile {
   TileKey key;
-  std::string node;                 // "map_L_X_Y"
-  std::vector<size_t> edits;        // indices into Plan::edits, in application order
-  std::string hash;                 // SHA-256 of the tile's operations (hex)
+  std::string node;           // "map_L_X_Y"
+  std::vector<size_t> edits;  // indices into Plan::edits, in application order
+  std::string hash;           // SHA-256 of the tile's operations (hex)
 };
 
 struct PlanFile {
-  TileKey key;                      // the tile that owns the file
-  std::string path;                 // relative to the dataset root
-  std::vector<PlanTile> tiles;      // sorted by key
+  TileKey key;                  // the tile that owns the file
+  std::string path;             // relative to the dataset root
+  std::vector<PlanTile> tiles;  // sorted by key
 };
 
 struct Plan {
-  std::string dataset;              // dataset folder as given
+  std::string dataset;  // dataset folder as given
   DatasetInfo info;
-  std::string manifest;             // manifest path
-  std::string manifest_hash;        // SHA-256 of the manifest's canonical form (comments aside)
-  std::vector<PlanEdit> edits;      // application order; disabled edits are absent
-  std::vector<PlanFile> files;      // sorted by path
-  std::string hash;                 // SHA-256 over all tile hashes
+  std::string manifest;         // manifest path
+  std::string manifest_hash;    // SHA-256 of the manifest's canonical form (comments aside)
+  std::vector<PlanEdit> edits;  // application order; disabled edits are absent
+  std::vector<PlanFile> files;  // sorted by path
+  std::string hash;             // SHA-256 over all tile hashes
 };
 
 // The canonical text of one edit's parameters (what tile hashes are made of): content only, no

@@ -1,12 +1,11 @@
 #include "runtime/texture_atlas.h"
 
+#include <algorithm>
+#include <array>
+#include <cstring>
+#include <map>
 #include <osg/Image>
 #include <osg/Texture2D>
-
-#include <algorithm>
-#include <cstring>
-#include <array>
-#include <map>
 #include <set>
 
 namespace r3dm {
@@ -17,9 +16,11 @@ constexpr int kPad = 2;
 
 const osg::Texture2D* single_texture(const osg::StateSet* s) {
   if (!s || s->getTextureAttributeList().size() != 1) return nullptr;
-  const auto* t = dynamic_cast<const osg::Texture2D*>(s->getTextureAttribute(0, osg::StateAttribute::TEXTURE));
+  const auto* t =
+      dynamic_cast<const osg::Texture2D*>(s->getTextureAttribute(0, osg::StateAttribute::TEXTURE));
   const osg::Image* img = t ? t->getImage() : nullptr;
-  if (!img || !img->data() || img->getDataType() != GL_UNSIGNED_BYTE || img->r() != 1) return nullptr;
+  if (!img || !img->data() || img->getDataType() != GL_UNSIGNED_BYTE || img->r() != 1)
+    return nullptr;
   if (img->getPixelFormat() != GL_RGB && img->getPixelFormat() != GL_RGBA) return nullptr;
   return t;
 }
@@ -55,7 +56,8 @@ size_t pack_texture_atlas(std::vector<osg::ref_ptr<osg::Geometry>>& geoms, int m
     osg::ref_ptr<osg::StateSet> rest = without_texture(g->getStateSet());
     bool placed = false;
     for (auto& [key, items] : groups)
-      if (key->compare(*rest, true) == 0 && items[0].img->getPixelFormat() == t->getImage()->getPixelFormat()) {
+      if (key->compare(*rest, true) == 0 &&
+          items[0].img->getPixelFormat() == t->getImage()->getPixelFormat()) {
         items.push_back({g.get(), t->getImage()});
         placed = true;
         break;
@@ -74,7 +76,8 @@ size_t pack_texture_atlas(std::vector<osg::ref_ptr<osg::Geometry>>& geoms, int m
     // Shelf packing, tallest first (ties by first use: deterministic).
     std::vector<size_t> order(images.size());
     for (size_t i = 0; i < order.size(); ++i) order[i] = i;
-    std::stable_sort(order.begin(), order.end(), [&](size_t a, size_t b) { return images[a]->t() > images[b]->t(); });
+    std::stable_sort(order.begin(), order.end(),
+                     [&](size_t a, size_t b) { return images[a]->t() > images[b]->t(); });
     int width = 1;
     for (const osg::Image* im : images) width = std::max(width, im->s() + 2 * kPad);
     int total = 0;
@@ -120,7 +123,8 @@ size_t pack_texture_atlas(std::vector<osg::ref_ptr<osg::Geometry>>& geoms, int m
       auto* uv = static_cast<osg::Vec2Array*>(it.g->getTexCoordArray(0));
       auto* out = new osg::Vec2Array(unsigned(uv->size()));
       for (size_t k = 0; k < uv->size(); ++k)
-        (*out)[k].set(float((at[i][0] + double((*uv)[k].x()) * it.img->s()) / w), float((at[i][1] + double((*uv)[k].y()) * it.img->t()) / h));
+        (*out)[k].set(float((at[i][0] + double((*uv)[k].x()) * it.img->s()) / w),
+                      float((at[i][1] + double((*uv)[k].y()) * it.img->t()) / h));
       it.g->setTexCoordArray(0, out, osg::Array::BIND_PER_VERTEX);
       it.g->setStateSet(shared.get());
     }

@@ -3,7 +3,6 @@
 // packed into one image, so the tile draws them with one state set instead of several.
 #include <osg/Geometry>
 #include <osg/ref_ptr>
-
 #include <vector>
 
 namespace r3dm {

@@ -1,17 +1,18 @@
 #include "runtime/texture_atlas.h"
 
 #include <gtest/gtest.h>
+
+#include <cstring>
 #include <osg/Image>
 #include <osg/Material>
 #include <osg/Texture2D>
-
-#include <cstring>
 #include <set>
 
 namespace r3dm {
 namespace {
 
-osg::ref_ptr<osg::Geometry> textured_quad(int size, uint8_t r, uint8_t g, uint8_t b, float umax = 1.0f) {
+osg::ref_ptr<osg::Geometry> textured_quad(int size, uint8_t r, uint8_t g, uint8_t b,
+                                          float umax = 1.0f) {
   osg::ref_ptr<osg::Image> img = new osg::Image;
   img->allocateImage(size, size, 1, GL_RGB, GL_UNSIGNED_BYTE);
   for (int y = 0; y < size; ++y)
@@ -27,20 +28,23 @@ osg::ref_ptr<osg::Geometry> textured_quad(int size, uint8_t r, uint8_t g, uint8_
   uv->push_back({0, 0}), uv->push_back({umax, 0}), uv->push_back({umax, 1});
   geom->setTexCoordArray(0, uv, osg::Array::BIND_PER_VERTEX);
   geom->addPrimitiveSet(new osg::DrawArrays(GL_TRIANGLES, 0, 3));
-  geom->getOrCreateStateSet()->setTextureAttributeAndModes(0, new osg::Texture2D(img.get()), osg::StateAttribute::ON);
+  geom->getOrCreateStateSet()->setTextureAttributeAndModes(0, new osg::Texture2D(img.get()),
+                                                           osg::StateAttribute::ON);
   return geom;
 }
 
 // The atlas texel a remapped coordinate points at (nearest).
 const uint8_t* sample(const osg::Geometry& g, size_t vertex, float du, float dv) {
-  const auto* tex = static_cast<const osg::Texture2D*>(g.getStateSet()->getTextureAttribute(0, osg::StateAttribute::TEXTURE));
+  const auto* tex = static_cast<const osg::Texture2D*>(
+      g.getStateSet()->getTextureAttribute(0, osg::StateAttribute::TEXTURE));
   const osg::Image* img = tex->getImage();
   const osg::Vec2 uv = (*static_cast<const osg::Vec2Array*>(g.getTexCoordArray(0)))[vertex];
   return img->data(int(uv.x() * float(img->s()) + du), int(uv.y() * float(img->t()) + dv));
 }
 
 TEST(TextureAtlas, PacksTexturesIntoOneStateSetAndRemapsCoordinates) {
-  std::vector<osg::ref_ptr<osg::Geometry>> g = {textured_quad(8, 200, 10, 20), textured_quad(16, 50, 100, 30), textured_quad(4, 90, 0, 0)};
+  std::vector<osg::ref_ptr<osg::Geometry>> g = {
+      textured_quad(8, 200, 10, 20), textured_quad(16, 50, 100, 30), textured_quad(4, 90, 0, 0)};
   EXPECT_EQ(pack_texture_atlas(g), 2u);
   std::set<const osg::StateSet*> states;
   for (auto& x : g) states.insert(x->getStateSet());
@@ -58,9 +62,11 @@ TEST(TextureAtlas, PacksTexturesIntoOneStateSetAndRemapsCoordinates) {
 }
 
 TEST(TextureAtlas, LeavesRepeatingAndDifferentlyLitGeometriesAlone) {
-  std::vector<osg::ref_ptr<osg::Geometry>> g = {textured_quad(8, 1, 2, 3), textured_quad(8, 4, 5, 6, 3.0f)};  // second repeats
+  std::vector<osg::ref_ptr<osg::Geometry>> g = {textured_quad(8, 1, 2, 3),
+                                                textured_quad(8, 4, 5, 6, 3.0f)};  // second repeats
   EXPECT_EQ(pack_texture_atlas(g), 0u);
-  std::vector<osg::ref_ptr<osg::Geometry>> h = {textured_quad(8, 1, 2, 3), textured_quad(8, 4, 5, 6)};
+  std::vector<osg::ref_ptr<osg::Geometry>> h = {textured_quad(8, 1, 2, 3),
+                                                textured_quad(8, 4, 5, 6)};
   h[1]->getStateSet()->setAttribute(new osg::Material);  // a different material: not the same state
   EXPECT_EQ(pack_texture_atlas(h), 0u);
   EXPECT_NE(h[0]->getStateSet(), h[1]->getStateSet());

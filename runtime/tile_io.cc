@@ -1,5 +1,11 @@
 #include "runtime/tile_io.h"
 
+#include <algorithm>
+#include <cctype>
+#include <cfloat>
+#include <cmath>
+#include <limits>
+#include <mutex>
 #include <osg/Geode>
 #include <osg/Geometry>
 #include <osg/Image>
@@ -10,16 +16,9 @@
 #include <osgDB/ReadFile>
 #include <osgDB/Registry>
 #include <osgDB/WriteFile>
-
-#include <algorithm>
-#include <cctype>
-#include <mutex>
 #include <sstream>
 #include <stdexcept>
 #include <streambuf>
-#include <cfloat>
-#include <cmath>
-#include <limits>
 
 #include "runtime/alloc_guard.h"
 #include "runtime/bounded_read.h"
@@ -181,10 +180,12 @@ struct LocationScrubber : osg::NodeVisitor {
   void scrub(osg::StateSet* ss) {
     if (!ss) return;
     for (unsigned u = 0; u < ss->getTextureAttributeList().size(); ++u) {
-      auto* tex = dynamic_cast<osg::Texture*>(ss->getTextureAttribute(u, osg::StateAttribute::TEXTURE));
+      auto* tex =
+          dynamic_cast<osg::Texture*>(ss->getTextureAttribute(u, osg::StateAttribute::TEXTURE));
       if (!tex) continue;
       for (unsigned i = 0; i < tex->getNumImages(); ++i)
-        if (osg::Image* img = tex->getImage(i)) img->setFileName(fs::path(img->getFileName()).filename().string());
+        if (osg::Image* img = tex->getImage(i))
+          img->setFileName(fs::path(img->getFileName()).filename().string());
     }
   }
 };
@@ -207,7 +208,9 @@ class BoundedBuf : public std::streambuf {
     return traits_type::eof();
   }
   pos_type seekoff(off_type off, std::ios_base::seekdir dir, std::ios_base::openmode) override {
-    const off_type base = dir == std::ios_base::beg ? 0 : dir == std::ios_base::cur ? gptr() - eback() : egptr() - eback();
+    const off_type base = dir == std::ios_base::beg   ? 0
+                          : dir == std::ios_base::cur ? gptr() - eback()
+                                                      : egptr() - eback();
     return seekpos(pos_type(base + off), std::ios_base::in);
   }
   pos_type seekpos(pos_type pos, std::ios_base::openmode) override {
@@ -238,7 +241,9 @@ Result<std::string> serialize_node(osg::Node& node, const std::string& ext) {
   out.imbue(std::locale::classic());
   out.precision(9);  // .osgt: every float exactly (9 significant digits round-trip a float)
   osgDB::ReaderWriter::WriteResult r = rw->writeNode(node, out, write_options_for(ext).get());
-  if (!r.success() || !out) return Status::error("osgDB cannot write ." + ext + (r.message().empty() ? "" : " (" + r.message() + ")"));
+  if (!r.success() || !out)
+    return Status::error("osgDB cannot write ." + ext +
+                         (r.message().empty() ? "" : " (" + r.message() + ")"));
   return out.str();
 }
 
@@ -252,7 +257,8 @@ Result<osg::ref_ptr<osg::Node>> read_node(const fs::path& file) {
   preload_plugins();
   auto bytes = read_file_bounded(file, kMaxTileFileBytes);
   if (!bytes.ok()) return bytes.status();
-  osgDB::ReaderWriter* rw = osgDB::Registry::instance()->getReaderWriterForExtension(extension_of(file));
+  osgDB::ReaderWriter* rw =
+      osgDB::Registry::instance()->getReaderWriterForExtension(extension_of(file));
   if (!rw) return Status::input_error(file.string() + ": no osgDB plugin reads this format");
   // From memory, with the file's folder as the database path (as osgDB's own file reading
   // does): a corrupt file cannot make osgDB open other files, and its size bounds what it holds.
@@ -273,9 +279,11 @@ Result<osg::ref_ptr<osg::Node>> read_node(const fs::path& file) {
     return Status::input_error(file.string() + ": corrupt tile file (" + e.what() + ")");
   }
   if (!r.validNode())
-    return Status::input_error(file.string() + ": osgDB cannot read it" + (r.message().empty() ? std::string() : " (" + r.message() + ")"));
+    return Status::input_error(file.string() + ": osgDB cannot read it" +
+                               (r.message().empty() ? std::string() : " (" + r.message() + ")"));
   osg::ref_ptr<osg::Node> node = r.getNode();
-  if (Status s = check_geometries(*node, bytes->size()); !s.ok()) return Status::input_error(file.string() + ": " + s.message());
+  if (Status s = check_geometries(*node, bytes->size()); !s.ok())
+    return Status::input_error(file.string() + ": " + s.message());
   return node;
 }
 
@@ -332,7 +340,9 @@ Box3 geometry_bounds(osg::Node& node) {
     void apply(osg::Geometry& g) override {
       if (const auto* v = dynamic_cast<const osg::Vec3Array*>(g.getVertexArray()))
         for (const osg::Vec3& p : *v)
-          for (size_t k = 0; k < 3; ++k) b.min[k] = std::min(b.min[k], double(p[int(k)])), b.max[k] = std::max(b.max[k], double(p[int(k)]));
+          for (size_t k = 0; k < 3; ++k)
+            b.min[k] = std::min(b.min[k], double(p[int(k)])),
+            b.max[k] = std::max(b.max[k], double(p[int(k)]));
     }
     Box3 b{{DBL_MAX, DBL_MAX, DBL_MAX}, {-DBL_MAX, -DBL_MAX, -DBL_MAX}};
   } v;
@@ -356,98 +366,6 @@ MeshCounts count_meshes(osg::Node* root) {
   MeshCounter c;
   if (root) root->accept(c);
   return c.counts;
-}
-
-namespace {
-// The first inconsistency of one Geometry, or "".
-std::string geometry_problem(const osg::Geometry& g) {
-  const osg::Array* va = g.getVertexArray();
-  if (!va) return "has no vertex array";
-  const auto* v = dynamic_cast<const osg::Vec3Array*>(va);
-  if (!v) return "vertices are not a float Vec3Array";
-  const size_t n = v->size();
-  for (const osg::Vec3& p : *v)
-    if (!std::isfinite(p.x()) || !std::isfinite(p.y()) || !std::isfinite(p.z())) return "has a non-finite vertex";
-  auto per_vertex = [n](const osg::Array* a) { return !a || a->getBinding() != osg::Array::BIND_PER_VERTEX || a->getNumElements() == n; };
-  if (!per_vertex(g.getNormalArray())) return "normal array length differs from the vertex count";
-  if (!per_vertex(g.getColorArray())) return "colour array length differs from the vertex count";
-  for (unsigned u = 0; u < g.getNumTexCoordArrays(); ++u)
-    if (!per_vertex(g.getTexCoordArray(u))) return "texture coordinate array length differs from the vertex count";
-  for (unsigned i = 0; i < g.getNumPrimitiveSets(); ++i) {
-    const osg::PrimitiveSet* ps = g.getPrimitiveSet(i);
-    if (const auto* da = dynamic_cast<const osg::DrawArrays*>(ps)) {
-      if (da->getFirst() < 0 || da->getCount() < 0 || size_t(da->getFirst()) + size_t(da->getCount()) > n)
-        return "draw range beyond the vertex array";
-      continue;
-    }
-    if (const auto* dl = dynamic_cast<const osg::DrawArrayLengths*>(ps)) {
-      size_t total = size_t(std::max(0, dl->getFirst()));
-      for (int len : *dl) total += size_t(std::max(0, len));
-      if (dl->getFirst() < 0 || total > n) return "draw range beyond the vertex array";
-      continue;
-    }
-    if (const auto* de = dynamic_cast<const osg::DrawElements*>(ps)) {
-      for (unsigned k = 0; k < de->getNumIndices(); ++k)
-        if (de->index(k) >= n) return "triangle index out of range";
-      continue;
-    }
-    return "has a primitive set of an unknown type";
-  }
-  return "";
-}
-
-// The first inconsistency of the images of a state set: a size its data cannot hold.
-std::string image_problem(const osg::StateSet* ss, uint64_t file_bytes) {
-  if (!ss) return "";
-  for (unsigned u = 0; u < ss->getTextureAttributeList().size(); ++u) {
-    const auto* tex = dynamic_cast<const osg::Texture*>(ss->getTextureAttribute(u, osg::StateAttribute::TEXTURE));
-    if (!tex) continue;
-    for (unsigned i = 0; i < tex->getNumImages(); ++i) {
-      const osg::Image* img = tex->getImage(i);
-      if (!img) continue;
-      if (img->s() < 1 || img->t() < 1 || img->r() < 1 || img->s() > 65536 || img->t() > 65536 || img->r() > 65536 || !img->data())
-        return "has a texture image of impossible size";
-      // The pixels came from the file: an image larger than the file is a corrupt header.
-      if (uint64_t(img->getTotalSizeInBytesIncludingMipmaps()) > file_bytes) return "has a texture image larger than the file";
-    }
-  }
-  return "";
-}
-}  // namespace
-
-Status check_geometries(osg::Node& root, uint64_t file_bytes) {
-  struct V : osg::NodeVisitor {
-    V() : osg::NodeVisitor(TRAVERSE_ALL_CHILDREN) {}
-    void apply(osg::Node& n) override {
-      if (problem.empty()) {
-        const std::string p = image_problem(n.getStateSet(), file_bytes);
-        if (!p.empty()) problem = "node '" + n.getName() + "' " + p;
-      }
-      traverse(n);
-    }
-    void apply(osg::Geometry& g) override {
-      if (!problem.empty()) return;
-      if (const std::string p = image_problem(g.getStateSet(), file_bytes); !p.empty()) {
-        problem = "geometry '" + g.getName() + "' " + p;
-        return;
-      }
-      const std::string p = geometry_problem(g);
-      if (p.empty()) return;
-      std::string where = g.getName().empty() ? "a geometry" : "geometry '" + g.getName() + "'";
-      for (auto it = getNodePath().rbegin(); it != getNodePath().rend(); ++it)
-        if (dynamic_cast<osg::MatrixTransform*>(*it)) {
-          where += " of transform '" + (*it)->getName() + "'";
-          break;
-        }
-      problem = where + " " + p;
-    }
-    std::string problem;
-    uint64_t file_bytes = 0;
-  } v;
-  v.file_bytes = file_bytes;
-  root.accept(v);
-  if (!v.problem.empty()) return Status::error("corrupt tile file: " + v.problem);
-  return {};
 }
 
 Result<TileMesh> read_tile_mesh(const osg::MatrixTransform& t) {

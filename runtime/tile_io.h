@@ -1,14 +1,13 @@
 #pragma once
 // Tile files in and out: the OSG scene graph of one R3DM tile file (docs/dataset-format.md),
 // built from plain arrays and read back into them. Both .osgb and .ive go through osgDB.
+#include <array>
+#include <filesystem>
+#include <map>
 #include <osg/Geometry>
 #include <osg/MatrixTransform>
 #include <osg/Node>
 #include <osg/ref_ptr>
-
-#include <array>
-#include <filesystem>
-#include <map>
 #include <string>
 #include <vector>
 
@@ -41,10 +40,10 @@ osg::ref_ptr<osg::MatrixTransform> make_tile_transform(const TileMesh& mesh);
 // One child of a tile file's PagedLOD: either a file link or in-file leaf transforms.
 struct TileFileLayout {
   TileKey key;
-  osg::ref_ptr<osg::MatrixTransform> own;                // shown far
-  std::vector<std::string> child_files;                  // near, relative paths (L < leaf-1)
+  osg::ref_ptr<osg::MatrixTransform> own;                  // shown far
+  std::vector<std::string> child_files;                    // near, relative paths (L < leaf-1)
   std::vector<osg::ref_ptr<osg::MatrixTransform>> leaves;  // near, stored in this file
-  std::array<double, 3> center{0, 0, 0};                 // world bounding sphere of the tile
+  std::array<double, 3> center{0, 0, 0};                   // world bounding sphere of the tile
   double radius = 0;
 };
 

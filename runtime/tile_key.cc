@@ -2,8 +2,8 @@
 
 #include <cctype>
 #include <charconv>
-#include <string>
 #include <cmath>
+#include <string>
 
 namespace r3dm {
 
@@ -21,7 +21,9 @@ TileKey TileKey::ancestor(int coarser_level) const {
   return k;
 }
 
-int TileKey::child_index() const { return int(x - 2 * floor_div2(x)) + 2 * int(y - 2 * floor_div2(y)); }
+int TileKey::child_index() const {
+  return int(x - 2 * floor_div2(x)) + 2 * int(y - 2 * floor_div2(y));
+}
 
 std::string TileKey::name() const {
   return "map_" + std::to_string(level) + "_" + std::to_string(x) + "_" + std::to_string(y);

@@ -28,7 +28,8 @@ TEST(TileKey, NameAndParse) {
   EXPECT_EQ(TileKey::parse("map_15_12871_16246"), k);
   EXPECT_EQ(TileKey::parse("../../15/12871/map_15_12871_16246.osgb"), k);
   EXPECT_EQ(TileKey::parse("map_3_-1_-2"), (TileKey{3, -1, -2}));
-  for (const char* bad : {"", "map_", "map_1_2", "map_1_2_3_4", "tile_1_2_3", "map_a_2_3", "map_1__3", "map_99_1_1"})
+  for (const char* bad :
+       {"", "map_", "map_1_2", "map_1_2_3_4", "tile_1_2_3", "map_a_2_3", "map_1__3", "map_99_1_1"})
     EXPECT_FALSE(TileKey::parse(bad).has_value()) << bad;
 }
 
@@ -56,7 +57,8 @@ namespace r3dm {
 namespace {
 
 TEST(TileKey, FindInDecoratedNames) {
-  EXPECT_EQ(TileKey::find_in("r3dm-extract_map_15_8389_101173_map_15_8389_101173_0", 15), (TileKey{15, 8389, 101173}));
+  EXPECT_EQ(TileKey::find_in("r3dm-extract_map_15_8389_101173_map_15_8389_101173_0", 15),
+            (TileKey{15, 8389, 101173}));
   EXPECT_EQ(TileKey::find_in("map_15_-3_7", 15), (TileKey{15, -3, 7}));
   EXPECT_FALSE(TileKey::find_in("map_14_1_2", 15).has_value());
   EXPECT_FALSE(TileKey::find_in("map_15_1", 15).has_value());

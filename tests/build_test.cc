@@ -86,7 +86,8 @@ TEST_F(Build, FinestLevelHeightsAndBitIdentityOutside) {
     const TileMesh& b = before.at(k);
     ASSERT_GE(a.vertex_count(), b.vertex_count());
     for (size_t v = 0; v < a.vertex_count(); ++v) {
-      const double x = a.anchor[0] + a.xyz[3 * v], y = a.anchor[1] + a.xyz[3 * v + 1], z = a.anchor[2] + a.xyz[3 * v + 2];
+      const double x = a.anchor[0] + a.xyz[3 * v], y = a.anchor[1] + a.xyz[3 * v + 1],
+                   z = a.anchor[2] + a.xyz[3 * v + 2];
       if (pad.weight(x, y) == 1.0) {
         EXPECT_LE(std::fabs(z - 70.0), 1e-3) << k.name() << " vertex " << v;
         ++inside;
@@ -96,10 +97,12 @@ TEST_F(Build, FinestLevelHeightsAndBitIdentityOutside) {
       EXPECT_EQ(std::memcmp(&a.xyz[3 * v], &b.xyz[3 * v], 2 * sizeof(float)), 0);
       EXPECT_EQ(std::memcmp(&a.uv[2 * v], &b.uv[2 * v], 2 * sizeof(float)), 0);
       if (dyke.weight(x, y) == 1.0) {
-        EXPECT_EQ(a.xyz[3 * v + 2], float(double(b.xyz[3 * v + 2]) + 2.5)) << "offset adds exactly dz";
+        EXPECT_EQ(a.xyz[3 * v + 2], float(double(b.xyz[3 * v + 2]) + 2.5))
+            << "offset adds exactly dz";
         ++raised;
       } else if (pad.weight(x, y) == 0.0 && dyke.weight(x, y) == 0.0) {
-        EXPECT_EQ(std::memcmp(&a.xyz[3 * v + 2], &b.xyz[3 * v + 2], sizeof(float)), 0) << k.name() << " vertex " << v;
+        EXPECT_EQ(std::memcmp(&a.xyz[3 * v + 2], &b.xyz[3 * v + 2], sizeof(float)), 0)
+            << k.name() << " vertex " << v;
         ++outside;
       }
     }
@@ -110,7 +113,8 @@ TEST_F(Build, FinestLevelHeightsAndBitIdentityOutside) {
   // Files of tiles outside every influence region are byte-identical (hard links).
   const auto src = test::read_tree(*dir_ / "src"), dst = test::read_tree(out);
   std::set<std::string> rewritten;
-  for (const PlanFile& f : p.files) rewritten.insert(f.path), rewritten.insert(p.info.descriptor_path(f.key));
+  for (const PlanFile& f : p.files)
+    rewritten.insert(f.path), rewritten.insert(p.info.descriptor_path(f.key));
   size_t same = 0;
   for (const auto& [path, bytes] : src) {
     if (rewritten.count(path) || path == "dataset.xml") continue;
@@ -133,8 +137,9 @@ TEST_F(Build, EveryLevelFollowsAndModesAgree) {
     coarse[mode] = level_meshes(out, 14);
   }
   auto info = Dataset::open(*dir_ / "src");
-  const double d14 = info->info.grid.tile_size(14) / info->info.grid_cells;  // level 14 sample spacing
-  const double tol = info->info.tin_error * d14 * 2;                          // that level's TIN error, both surfaces
+  const double d14 =
+      info->info.grid.tile_size(14) / info->info.grid_cells;  // level 14 sample spacing
+  const double tol = info->info.tin_error * d14 * 2;  // that level's TIN error, both surfaces
   HeightOp pad;
   pad.outers = {make_plan(kManifest).edits[0].polygons[0].outer};
   pad.holes = {{}};
@@ -159,7 +164,8 @@ TEST_F(Build, EveryLevelFollowsAndModesAgree) {
 
 TEST_F(Build, DeterministicForAnyJobCount) {
   const Plan p = make_plan(kManifest);
-  const auto a = test::read_tree(run(p, "j1", 1)), b = test::read_tree(run(p, "j2", 2)), c = test::read_tree(run(p, "j2b", 2));
+  const auto a = test::read_tree(run(p, "j1", 1)), b = test::read_tree(run(p, "j2", 2)),
+             c = test::read_tree(run(p, "j2b", 2));
   ASSERT_EQ(a.size(), b.size());
   for (const auto& [path, bytes] : a) {
     EXPECT_TRUE(b.at(path) == bytes) << path << " differs between -j1 and -j2";
@@ -170,15 +176,20 @@ TEST_F(Build, DeterministicForAnyJobCount) {
 TEST_F(Build, KilledBuildLeavesThePreviousOutputAndRerunMatches) {
   const fs::path m = *dir_ / "kill.toml";
   std::ofstream(m) << kManifest;
-  const std::string cli = std::string(R3DM_CLI) + " build -q " + m.string() + " --dataset " + (*dir_ / "src").string();
+  const std::string cli =
+      std::string(R3DM_CLI) + " build -q " + m.string() + " --dataset " + (*dir_ / "src").string();
   std::string out;
   ASSERT_EQ(test::run(cli + " --out " + (*dir_ / "whole").string(), &out), 0) << out;
   // A previous output at --out, then a build killed after two files.
   ASSERT_EQ(test::run(cli + " --out " + (*dir_ / "killed").string(), &out), 0) << out;
   const auto previous = test::read_tree(*dir_ / "killed");
   // (--clean: an incremental build would keep every file, and reach no second file to be killed at)
-  EXPECT_NE(test::run("R3DM_TEST_ABORT_AFTER_FILES=2 " + cli + " --clean --out " + (*dir_ / "killed").string(), &out), 0);
-  EXPECT_TRUE(test::read_tree(*dir_ / "killed") == previous) << "the killed build touched the previous output";
+  EXPECT_NE(test::run("R3DM_TEST_ABORT_AFTER_FILES=2 " + cli + " --clean --out " +
+                          (*dir_ / "killed").string(),
+                      &out),
+            0);
+  EXPECT_TRUE(test::read_tree(*dir_ / "killed") == previous)
+      << "the killed build touched the previous output";
   ASSERT_EQ(test::run(cli + " --out " + (*dir_ / "killed").string(), &out), 0) << out;
   auto killed = test::read_tree(*dir_ / "killed"), whole = test::read_tree(*dir_ / "whole");
   killed.erase("r3dm-edit.explain.json"), whole.erase("r3dm-edit.explain.json");  // how, not what
@@ -218,11 +229,12 @@ TEST(BuildReal, AutzenFeetFlatten) {
   o.jobs = 2;
   ASSERT_TRUE(synth(o).ok());
   Diagnostics d;
-  auto p = test::plan_manifest(dir / "m.toml",
-                               "schema_version = 1\ncrs = \"EPSG:2994\"\n\n[[edit]]\nid = \"field\"\nkind = \"flatten\"\n"
-                               "height = \"median\"\nblend = 3.0\n\n[edit.footprint]\npolygon = [[636500.0, 849150.0], "
-                               "[636700.0, 849150.0], [636700.0, 849300.0], [636500.0, 849300.0]]\n",
-                               o.out, d);
+  auto p = test::plan_manifest(
+      dir / "m.toml",
+      "schema_version = 1\ncrs = \"EPSG:2994\"\n\n[[edit]]\nid = \"field\"\nkind = \"flatten\"\n"
+      "height = \"median\"\nblend = 3.0\n\n[edit.footprint]\npolygon = [[636500.0, 849150.0], "
+      "[636700.0, 849150.0], [636700.0, 849300.0], [636500.0, 849300.0]]\n",
+      o.out, d);
   ASSERT_TRUE(p) << d.render();
   // 200 ft = 60.96 m: the footprint arrives in metres.
   const auto& ring = p->edits[0].polygons[0].outer;
@@ -250,7 +262,8 @@ TEST(BuildReal, AutzenFeetFlatten) {
       if (!k || k->level != 15) continue;
       auto mesh = read_tile_mesh(*t);
       for (size_t v = 0; v < mesh->vertex_count(); ++v)
-        if (op.weight(mesh->anchor[0] + mesh->xyz[3 * v], mesh->anchor[1] + mesh->xyz[3 * v + 1]) == 1.0) {
+        if (op.weight(mesh->anchor[0] + mesh->xyz[3 * v], mesh->anchor[1] + mesh->xyz[3 * v + 1]) ==
+            1.0) {
           EXPECT_NEAR(mesh->xyz[3 * v + 2], std::get<FlattenOp>(p->edits[0].op).c, 1e-3);
           ++inside;
         }

@@ -24,7 +24,8 @@ void write_l_model(const fs::path& file, double z0 = 0) {
   int base = 0;
   auto box = [&](double x0, double y0, double x1, double y1) {
     for (int c = 0; c < 8; ++c)
-      o << "v " << (c & 1 ? x1 : x0) << " " << (c & 2 ? y1 : y0) << " " << (c & 4 ? z0 + 10 : z0) << "\n";
+      o << "v " << (c & 1 ? x1 : x0) << " " << (c & 2 ? y1 : y0) << " " << (c & 4 ? z0 + 10 : z0)
+        << "\n";
     const int f[12][3] = {{0, 2, 1}, {1, 2, 3}, {4, 5, 6}, {5, 7, 6}, {0, 1, 4}, {1, 5, 4},
                           {2, 6, 3}, {3, 6, 7}, {0, 4, 2}, {2, 4, 6}, {1, 3, 5}, {3, 7, 5}};
     for (const auto& t : f)

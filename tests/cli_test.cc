@@ -17,7 +17,8 @@ const std::string kEdits = std::string(R3DM_SOURCE_DIR) + "/edits";
 TEST(Cli, UnknownCommandSuggests) {
   std::string out;
   EXPECT_EQ(test::run(kCli + " valdate x.toml", &out), 2);
-  EXPECT_NE(out.find("unknown command 'valdate', did you mean 'validate'?"), std::string::npos) << out;
+  EXPECT_NE(out.find("unknown command 'valdate', did you mean 'validate'?"), std::string::npos)
+      << out;
   EXPECT_EQ(test::run(kCli, &out), 2);
   EXPECT_EQ(test::run(kCli + " --help", &out), 0);
   EXPECT_NE(out.find("synth"), std::string::npos);
@@ -26,11 +27,16 @@ TEST(Cli, UnknownCommandSuggests) {
 
 TEST(Cli, ValidateExitCodes) {
   std::string out;
-  EXPECT_EQ(test::run(kCli + " validate " + kEdits + "/airfield.toml " + kEdits + "/airfield.xml", &out), 0) << out;
+  EXPECT_EQ(
+      test::run(kCli + " validate " + kEdits + "/airfield.toml " + kEdits + "/airfield.xml", &out),
+      0)
+      << out;
   EXPECT_NE(out.find("airfield.toml: ok (5 edit(s))"), std::string::npos) << out;
-  const std::string bad = std::string(R3DM_SOURCE_DIR) + "/tests/manifests/invalid/unknown_key.toml";
+  const std::string bad =
+      std::string(R3DM_SOURCE_DIR) + "/tests/manifests/invalid/unknown_key.toml";
   EXPECT_EQ(test::run(kCli + " validate " + bad, &out), 1);
-  EXPECT_NE(out.find("unknown_key.toml:7:1: error: unknown key 'hieght'"), std::string::npos) << out;
+  EXPECT_NE(out.find("unknown_key.toml:7:1: error: unknown key 'hieght'"), std::string::npos)
+      << out;
   EXPECT_EQ(test::run(kCli + " validate", &out), 2);
 }
 
@@ -49,7 +55,8 @@ TEST(Cli, FmtCheckAndInPlace) {
   // A non-canonical file fails the check and is fixed by -i.
   {
     std::ofstream f(dir / "edits/messy.toml");
-    f << "crs='EPSG:3006'\nschema_version=1\n[[edit]]\nkind='offset'\nid='x'\ndz=1\nfootprint={polygon=[[0,0],[10,0],[10,10]]}\n";
+    f << "crs='EPSG:3006'\nschema_version=1\n[[edit]]\nkind='offset'\nid='x'\ndz=1\nfootprint={"
+         "polygon=[[0,0],[10,0],[10,10]]}\n";
   }
   const std::string messy = (dir / "edits/messy.toml").string();
   EXPECT_EQ(test::run(kCli + " fmt --check " + messy, &out), 1);
@@ -64,14 +71,25 @@ TEST(Cli, FmtCheckAndInPlace) {
 TEST(Cli, ValidateAgainstADataset) {
   const fs::path dir = test::temp_dir("validate_ds");
   ASSERT_TRUE(synth(test::small_options(dir / "ds")).ok());
-  std::ofstream(dir / "in.toml") << "schema_version = 1\ncrs = \"EPSG:3006+5613\"\n\n[[edit]]\nid = \"in\"\nkind = \"offset\"\n"
-                                    "dz = 1.0\n\n[edit.footprint]\npolygon = [[536850.0, 6475020.0], [536900.0, 6475020.0], [536900.0, 6475060.0]]\n";
+  std::ofstream(dir / "in.toml") << "schema_version = 1\ncrs = \"EPSG:3006+5613\"\n\n[[edit]]\nid "
+                                    "= \"in\"\nkind = \"offset\"\n"
+                                    "dz = 1.0\n\n[edit.footprint]\npolygon = [[536850.0, "
+                                    "6475020.0], [536900.0, 6475020.0], [536900.0, 6475060.0]]\n";
   // Far outside, given in RT90: the transformation to the dataset's SWEREF 99 TM must happen.
-  std::ofstream(dir / "out.toml") << "schema_version = 1\ncrs = \"EPSG:3021\"\n\n[[edit]]\nid = \"far\"\nkind = \"offset\"\n"
-                                     "dz = 1.0\n\n[edit.footprint]\npolygon = [[1490000.0, 7000000.0], [1490100.0, 7000000.0], [1490100.0, 7000100.0]]\n";
+  std::ofstream(dir / "out.toml")
+      << "schema_version = 1\ncrs = \"EPSG:3021\"\n\n[[edit]]\nid = \"far\"\nkind = \"offset\"\n"
+         "dz = 1.0\n\n[edit.footprint]\npolygon = [[1490000.0, 7000000.0], [1490100.0, 7000000.0], "
+         "[1490100.0, 7000100.0]]\n";
   std::string out;
-  EXPECT_EQ(test::run(kCli + " validate --dataset " + (dir / "ds").string() + " " + (dir / "in.toml").string(), &out), 0) << out;
-  EXPECT_EQ(test::run(kCli + " validate --dataset " + (dir / "ds").string() + " " + (dir / "out.toml").string(), &out), 1);
+  EXPECT_EQ(test::run(kCli + " validate --dataset " + (dir / "ds").string() + " " +
+                          (dir / "in.toml").string(),
+                      &out),
+            0)
+      << out;
+  EXPECT_EQ(test::run(kCli + " validate --dataset " + (dir / "ds").string() + " " +
+                          (dir / "out.toml").string(),
+                      &out),
+            1);
   EXPECT_NE(out.find("lies wholly outside the dataset"), std::string::npos) << out;
 }
 

@@ -15,7 +15,6 @@ namespace {
 
 namespace fs = std::filesystem;
 
-
 TEST(GoldenDiagnostics, InvalidManifests) {
   const fs::path dir = fs::path(R3DM_SOURCE_DIR) / "tests/manifests/invalid";
   const fs::path old = fs::current_path();

@@ -1,14 +1,14 @@
 // Model insertion: placement, orientation, per-level simplified copies, terrain untouched,
 // models across tile corners, bounds that contain them.
 #include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
 #include <osg/Geode>
 #include <osg/Geometry>
 #include <osg/PagedLOD>
-
-#include <cmath>
-#include <filesystem>
-#include <fstream>
-#include <cstring>
 #include <sstream>
 
 #include "compiler/resolve.h"
@@ -27,7 +27,8 @@ namespace fs = std::filesystem;
 struct Placed {
   std::map<int, size_t> triangles;  // per level, summed over tiles
   std::map<int, size_t> tiles;      // tiles holding a piece, per level
-  double x0 = 1e300, y0 = 1e300, z0 = 1e300, x1 = -1e300, y1 = -1e300, z1 = -1e300;  // finest level, world
+  double x0 = 1e300, y0 = 1e300, z0 = 1e300, x1 = -1e300, y1 = -1e300,
+         z1 = -1e300;                         // finest level, world
   std::vector<std::array<double, 3>> finest;  // world vertices at the finest level
   double max_normal_error = 0;
 };
@@ -49,12 +50,14 @@ Placed collect(const fs::path& ds, const std::string& id) {
         any = true;
         p.triangles[k->level] += geom->getPrimitiveSet(0)->getNumIndices() / 3;
         if (const auto* nv = dynamic_cast<const osg::Vec3Array*>(geom->getNormalArray()))
-          for (const osg::Vec3& q : *nv) p.max_normal_error = std::max(p.max_normal_error, std::fabs(double(q.length()) - 1));
+          for (const osg::Vec3& q : *nv)
+            p.max_normal_error = std::max(p.max_normal_error, std::fabs(double(q.length()) - 1));
         if (k->level != info->info.grid.leaf_level) continue;
         for (const osg::Vec3& q : *static_cast<const osg::Vec3Array*>(geom->getVertexArray())) {
           const double x = a.x() + q.x(), y = a.y() + q.y(), z = a.z() + q.z();
           p.finest.push_back({x, y, z});
-          p.x0 = std::min(p.x0, x), p.x1 = std::max(p.x1, x), p.y0 = std::min(p.y0, y), p.y1 = std::max(p.y1, y);
+          p.x0 = std::min(p.x0, x), p.x1 = std::max(p.x1, x), p.y0 = std::min(p.y0, y),
+          p.y1 = std::max(p.y1, y);
           p.z0 = std::min(p.z0, z), p.z1 = std::max(p.z1, z);
         }
       }
@@ -89,7 +92,9 @@ class Models : public ::testing::Test {
 
   static Plan plan(const std::string& edit) {
     Diagnostics d;
-    auto p = test::plan_manifest(*dir_ / "m.toml", "schema_version = 1\ncrs = \"EPSG:3006+5613\"\n\n" + edit, *dir_ / "src", d);
+    auto p = test::plan_manifest(*dir_ / "m.toml",
+                                 "schema_version = 1\ncrs = \"EPSG:3006+5613\"\n\n" + edit,
+                                 *dir_ / "src", d);
     EXPECT_TRUE(p) << d.render();
     return *p;
   }
@@ -101,11 +106,14 @@ class Models : public ::testing::Test {
     EXPECT_TRUE(r.ok()) << r.status().message();
     return o.out;
   }
-  static std::string tower(const std::string& id, double x, double y, double heading, const std::string& extra = "") {
+  static std::string tower(const std::string& id, double x, double y, double heading,
+                           const std::string& extra = "") {
     std::ostringstream s;
     s.precision(12);
-    s << "[[edit]]\nid = \"" << id << "\"\nkind = \"model\"\nsource = \"arrow_tower.obj\"\nposition = [" << x << ", " << y
-      << ", 80.0]\nheading = " << heading << "\nanchor = \"base-center\"\n" << extra;
+    s << "[[edit]]\nid = \"" << id
+      << "\"\nkind = \"model\"\nsource = \"arrow_tower.obj\"\nposition = [" << x << ", " << y
+      << ", 80.0]\nheading = " << heading << "\nanchor = \"base-center\"\n"
+      << extra;
     return s.str();
   }
   static fs::path* dir_;
@@ -113,7 +121,8 @@ class Models : public ::testing::Test {
 fs::path* Models::dir_ = nullptr;
 
 TEST_F(Models, PlacementAndHeading) {
-  const Plan p = plan(tower("east", 536900.0, 6475100.0, 90.0) + "\n" + tower("north", 537000.0, 6475200.0, 0.0));
+  const Plan p = plan(tower("east", 536900.0, 6475100.0, 90.0) + "\n" +
+                      tower("north", 537000.0, 6475200.0, 0.0));
   const fs::path out = run(p, "heading");
   // The tower spans x -6..16, y -6..6, z 0..30; base-center moves x by -5. At heading 90 the
   // model's +x (its wing) points grid east, at 0 grid north.
@@ -207,11 +216,13 @@ TEST(ModelsReal, PartDieuLevelsHalveDownToMinLevel) {
   ASSERT_TRUE(synth(o).ok());
   fs::copy_file(obj, dir / "tower.obj");
   Diagnostics d;
-  auto p = test::plan_manifest(dir / "m.toml",
-                               "schema_version = 1\ncrs = \"EPSG:3006+5613\"\n\n[[edit]]\nid = \"pd\"\nkind = \"model\"\n"
-                               "source = \"tower.obj\"\nposition = [536830.0, 6475010.0, \"terrain\"]\nanchor = \"base-center\"\n"
-                               "min_level = 13\n",
-                               o.out, d);
+  auto p = test::plan_manifest(
+      dir / "m.toml",
+      "schema_version = 1\ncrs = \"EPSG:3006+5613\"\n\n[[edit]]\nid = \"pd\"\nkind = \"model\"\n"
+      "source = \"tower.obj\"\nposition = [536830.0, 6475010.0, \"terrain\"]\nanchor = "
+      "\"base-center\"\n"
+      "min_level = 13\n",
+      o.out, d);
   ASSERT_TRUE(p) << d.render();
   BuildOptions bo;
   bo.out = dir / "out";
@@ -262,21 +273,25 @@ TEST(ModelsTextured, AtlasPerTileAndTexturesHalvePerLevel) {
     osg::ref_ptr<osg::Geometry> g = new osg::Geometry;
     auto* v = new osg::Vec3Array;
     const float x = float(part) * 12.0f;
-    v->push_back({x, 0, 0}), v->push_back({x + 10, 0, 0}), v->push_back({x + 10, 0, 10}), v->push_back({x, 0, 10});
+    v->push_back({x, 0, 0}), v->push_back({x + 10, 0, 0}), v->push_back({x + 10, 0, 10}),
+        v->push_back({x, 0, 10});
     g->setVertexArray(v);
     auto* uv = new osg::Vec2Array;
     uv->push_back({0, 0}), uv->push_back({1, 0}), uv->push_back({1, 1}), uv->push_back({0, 1});
     g->setTexCoordArray(0, uv, osg::Array::BIND_PER_VERTEX);
     g->addPrimitiveSet(new osg::DrawArrays(GL_QUADS, 0, 4));
-    g->getOrCreateStateSet()->setTextureAttributeAndModes(0, new osg::Texture2D(img.get()), osg::StateAttribute::ON);
+    g->getOrCreateStateSet()->setTextureAttributeAndModes(0, new osg::Texture2D(img.get()),
+                                                          osg::StateAttribute::ON);
     geode->addDrawable(g.get());
   }
-  ASSERT_TRUE(osgDB::writeNodeFile(*geode, (dir / "sign.osgt").string(), new osgDB::Options("WriteImageHint=IncludeData")));
+  ASSERT_TRUE(osgDB::writeNodeFile(*geode, (dir / "sign.osgt").string(),
+                                   new osgDB::Options("WriteImageHint=IncludeData")));
   Diagnostics d;
-  auto p = test::plan_manifest(dir / "m.toml",
-                               "schema_version = 1\ncrs = \"EPSG:3006+5613\"\n\n[[edit]]\nid = \"sign\"\nkind = \"model\"\n"
-                               "source = \"sign.osgt\"\nposition = [536900.0, 6475100.0, 80.0]\nmin_level = 13\n",
-                               dir / "src", d);
+  auto p = test::plan_manifest(
+      dir / "m.toml",
+      "schema_version = 1\ncrs = \"EPSG:3006+5613\"\n\n[[edit]]\nid = \"sign\"\nkind = \"model\"\n"
+      "source = \"sign.osgt\"\nposition = [536900.0, 6475100.0, 80.0]\nmin_level = 13\n",
+      dir / "src", d);
   ASSERT_TRUE(p) << d.render();
   BuildOptions o;
   o.out = dir / "out";
@@ -293,7 +308,8 @@ TEST(ModelsTextured, AtlasPerTileAndTexturesHalvePerLevel) {
         osg::Geometry* geom = g->getDrawable(i)->asGeometry();
         if (geom->getName() != "r3dm-edit:sign") continue;
         states.insert(geom->getStateSet());
-        const auto* tex = dynamic_cast<const osg::Texture2D*>(geom->getStateSet()->getTextureAttribute(0, osg::StateAttribute::TEXTURE));
+        const auto* tex = dynamic_cast<const osg::Texture2D*>(
+            geom->getStateSet()->getTextureAttribute(0, osg::StateAttribute::TEXTURE));
         ASSERT_NE(tex, nullptr);
         ASSERT_NE(tex->getImage(), nullptr);
         texture_size[k->level] = std::max(texture_size[k->level], tex->getImage()->s());

@@ -126,17 +126,18 @@ TEST_F(ReviewedPlan, AppliesFromAnyWorkingFolder) {
   ASSERT_EQ(cli("plan m.toml --dataset src --out review/plan.json", &out), 0) << out;
   const fs::path elsewhere = test::temp_dir("reviewed-plan-cwd");
   const fs::path built = *dir_ / "from-elsewhere";
-  ASSERT_EQ(test::run("cd '" + elsewhere.string() + "' && " + kCli + " build --plan '" +
-                          (*dir_ / "review/plan.json").string() + "' --out '" + built.string() +
-                          "'",
-                      &out),
-            0)
+  ASSERT_EQ(
+      test::run("cd '" + elsewhere.string() + "' && " + kCli + " build --plan '" +
+                    (*dir_ / "review/plan.json").string() + "' --out '" + built.string() + "'",
+                &out),
+      0)
       << out;
   EXPECT_TRUE(fs::exists(built / "r3dm-edit.lock"));
   std::ifstream f(*dir_ / "review/plan.json");
   std::stringstream s;
   s << f.rdbuf();
-  EXPECT_NE(s.str().find("\"manifest\": \"../m.toml\""), std::string::npos) << s.str().substr(0, 400);
+  EXPECT_NE(s.str().find("\"manifest\": \"../m.toml\""), std::string::npos)
+      << s.str().substr(0, 400);
 }
 
 }  // namespace

@@ -1,13 +1,13 @@
 // The sculpt workflow: select, extract, a scripted "modelling tool", patch, propagate.
 #include <gtest/gtest.h>
-#include <osg/Geode>
-#include <osg/Geometry>
-#include <osgDB/ReadFile>
-#include <osgDB/WriteFile>
 
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <osg/Geode>
+#include <osg/Geometry>
+#include <osgDB/ReadFile>
+#include <osgDB/WriteFile>
 #include <sstream>
 
 #include "compiler/resolve.h"
@@ -27,8 +27,10 @@ namespace fs = std::filesystem;
 
 // The modelling tool: lowers everything within `radius` of (cx, cy) (file coordinates) by up
 // to `depth` with a smooth bowl, optionally also moving `border_x` vertices, then saves.
-void sculpt(const fs::path& in, const fs::path& out, double cx, double cy, double radius, double depth, double border_x = NAN) {
-  osg::ref_ptr<osgDB::Options> opt = new osgDB::Options(in.extension() == ".obj" ? "noRotation" : "");
+void sculpt(const fs::path& in, const fs::path& out, double cx, double cy, double radius,
+            double depth, double border_x = NAN) {
+  osg::ref_ptr<osgDB::Options> opt =
+      new osgDB::Options(in.extension() == ".obj" ? "noRotation" : "");
   osg::ref_ptr<osg::Node> n = osgDB::readRefNodeFile(in.string(), opt.get());
   ASSERT_TRUE(n);
   struct V : osg::NodeVisitor {
@@ -49,7 +51,9 @@ void sculpt(const fs::path& in, const fs::path& out, double cx, double cy, doubl
   } v;
   v.cx = cx, v.cy = cy, v.radius = radius, v.depth = depth, v.bx = border_x;
   n->accept(v);
-  ASSERT_TRUE(osgDB::writeNodeFile(*n, out.string(), new osgDB::Options(out.extension() == ".osgt" ? "WriteImageHint=IncludeData" : "")));
+  ASSERT_TRUE(osgDB::writeNodeFile(
+      *n, out.string(),
+      new osgDB::Options(out.extension() == ".osgt" ? "WriteImageHint=IncludeData" : "")));
 }
 
 class Sculpt : public ::testing::Test {
@@ -64,7 +68,8 @@ class Sculpt : public ::testing::Test {
     auto ds = Dataset::open(*dir_ / "src");
     Diagnostics d;
     std::vector<PlanPolygon> area;
-    EXPECT_TRUE(selection_area({536900, 6475100, 537020, 6475170}, "", "", ds->info, area, d)) << d.render();
+    EXPECT_TRUE(selection_area({536900, 6475100, 537020, 6475170}, "", "", ds->info, area, d))
+        << d.render();
     std::vector<TileKey> leaves;
     for (const TileChain& c : select_tiles(*ds, area)) leaves.push_back(c.leaf);
     EXPECT_EQ(leaves.size(), 4u);
@@ -72,11 +77,14 @@ class Sculpt : public ::testing::Test {
     EXPECT_TRUE(r.ok()) << r.status().message();
     return r->origin;
   }
-  static std::optional<Plan> plan(const std::string& source, const std::array<double, 3>& origin, Diagnostics& d) {
+  static std::optional<Plan> plan(const std::string& source, const std::array<double, 3>& origin,
+                                  Diagnostics& d) {
     std::ostringstream f;
     f.precision(17);
-    f << "schema_version = 1\ncrs = \"EPSG:3006+5613\"\n\n[[edit]]\nid = \"sculpt\"\nkind = \"patch\"\n"
-      << "source = \"" << source << "\"\norigin = [" << origin[0] << ", " << origin[1] << ", " << origin[2] << "]\n";
+    f << "schema_version = 1\ncrs = \"EPSG:3006+5613\"\n\n[[edit]]\nid = \"sculpt\"\nkind = "
+         "\"patch\"\n"
+      << "source = \"" << source << "\"\norigin = [" << origin[0] << ", " << origin[1] << ", "
+      << origin[2] << "]\n";
     return test::plan_manifest(*dir_ / "p.toml", f.str(), *dir_ / "src", d);
   }
   static fs::path* dir_;
@@ -91,7 +99,8 @@ TEST_F(Sculpt, SelectListsEveryLevel) {
   const auto chains = select_tiles(*ds, area);
   ASSERT_EQ(chains.size(), 1u);
   EXPECT_EQ(chains_text(chains),
-            "map_15_8388_101172:  14/4194/map_14_4194_50586.osgb#map_15_8388_101172  14/4194/map_14_4194_50586.osgb#map_14_4194_50586  "
+            "map_15_8388_101172:  14/4194/map_14_4194_50586.osgb#map_15_8388_101172  "
+            "14/4194/map_14_4194_50586.osgb#map_14_4194_50586  "
             "13/2097/map_13_2097_25293.osgb#map_13_2097_25293\n1 finest tile(s)\n");
 }
 
@@ -106,7 +115,7 @@ TEST_F(Sculpt, RoundTripOfAnUnmodifiedExtractIsIdentity) {
     ASSERT_TRUE(build(*p, o).ok());
     auto a = test::read_tree(*dir_ / "src"), b = test::read_tree(o.out);
     b.erase("r3dm-edit.lock");
-  b.erase("r3dm-edit.explain.json");
+    b.erase("r3dm-edit.explain.json");
     b.erase("r3dm-edit.explain.json");
     EXPECT_TRUE(a == b) << ext << ": the round trip changed the dataset";
   }
@@ -128,7 +137,8 @@ TEST_F(Sculpt, SculptPropagatesToEveryLevelWithoutCracks) {
     ASSERT_TRUE(r.ok()) << r.status().message();
     auto rep = inspect(o.out, true);
     ASSERT_TRUE(rep.ok());
-    EXPECT_TRUE(rep->problems.empty()) << ext << ": " << rep->problems[0].file << " " << rep->problems[0].message;
+    EXPECT_TRUE(rep->problems.empty())
+        << ext << ": " << rep->problems[0].file << " " << rep->problems[0].message;
     // Every level is lower at the bowl's centre than before.
     auto before = Dataset::open(*dir_ / "src"), after = Dataset::open(o.out);
     const double x = origin[0], y = origin[1];
@@ -141,7 +151,8 @@ TEST_F(Sculpt, SculptPropagatesToEveryLevelWithoutCracks) {
         // The vertex nearest the bowl's centre.
         double best = 1e300, z = 0;
         for (size_t v = 0; v < m->vertex_count(); ++v) {
-          const double dd = std::hypot(m->anchor[0] + m->xyz[3 * v] - x, m->anchor[1] + m->xyz[3 * v + 1] - y);
+          const double dd =
+              std::hypot(m->anchor[0] + m->xyz[3 * v] - x, m->anchor[1] + m->xyz[3 * v + 1] - y);
           if (dd < best) best = dd, z = m->xyz[3 * v + 2];
         }
         return std::make_pair(best, z);
@@ -168,7 +179,8 @@ TEST_F(Sculpt, MovedBorderIsRefused) {
   o.out = *dir_ / "refused";
   auto r = build(*p, o);
   ASSERT_FALSE(r.ok());
-  EXPECT_NE(r.status().message().find("patch moves border vertices of"), std::string::npos) << r.status().message();
+  EXPECT_NE(r.status().message().find("patch moves border vertices of"), std::string::npos)
+      << r.status().message();
   EXPECT_FALSE(fs::exists(o.out));
 }
 
@@ -193,21 +205,25 @@ TEST_F(Sculpt, ExporterDamageIsRepaired) {
       osg::ref_ptr<osg::Geometry> piece = new osg::Geometry(*g, osg::CopyOp::SHALLOW_COPY);
       piece->setName("");
       piece->removePrimitiveSet(0, piece->getNumPrimitiveSets());
-      piece->addPrimitiveSet(new osg::DrawElementsUInt(GL_TRIANGLES, idx->begin() + long(part ? half : 0), part ? idx->end() : idx->begin() + long(half)));
+      piece->addPrimitiveSet(
+          new osg::DrawElementsUInt(GL_TRIANGLES, idx->begin() + long(part ? half : 0),
+                                    part ? idx->end() : idx->begin() + long(half)));
       osg::ref_ptr<osg::Geode> geode = new osg::Geode;
       geode->addDrawable(piece.get());
       inner->addChild(geode.get());
     }
     damaged->addChild(extra.get());
   }
-  ASSERT_TRUE(osgDB::writeNodeFile(*damaged, (*dir_ / "damaged.osgt").string(), new osgDB::Options("WriteImageHint=IncludeData")));
+  ASSERT_TRUE(osgDB::writeNodeFile(*damaged, (*dir_ / "damaged.osgt").string(),
+                                   new osgDB::Options("WriteImageHint=IncludeData")));
   Diagnostics d;
   auto p = plan("damaged.osgt", origin, d);
   ASSERT_TRUE(p) << d.render();
   BuildOptions o;
   o.out = *dir_ / "repaired";
   ASSERT_TRUE(build(*p, o).ok());
-  auto rep = inspect(o.out, true);  // one transform per tile, named, one Geode, right file, no cracks
+  auto rep =
+      inspect(o.out, true);  // one transform per tile, named, one Geode, right file, no cracks
   ASSERT_TRUE(rep.ok());
   EXPECT_TRUE(rep->problems.empty()) << rep->problems[0].file << " " << rep->problems[0].message;
   for (const PlanFile& f : p->files) {
@@ -227,7 +243,9 @@ TEST_F(Sculpt, UnknownAndMissingGroupsAreErrors) {
   Diagnostics d;
   EXPECT_FALSE(plan("g2.osgt", origin, d));
   const std::string r = d.render();
-  EXPECT_NE(r.find("group 'map_15_1_1' names map_15_1_1, a tile the dataset does not have"), std::string::npos) << r;
+  EXPECT_NE(r.find("group 'map_15_1_1' names map_15_1_1, a tile the dataset does not have"),
+            std::string::npos)
+      << r;
 }
 
 }  // namespace
@@ -252,19 +270,23 @@ TEST(SculptNewGeometry, ModelledBuildingBecomesAModel) {
   osg::ref_ptr<osg::Geometry> box = new osg::Geometry;
   auto* v = new osg::Vec3Array;
   const float x0 = -8, y0 = 20, x1 = 4, y1 = 32, z0 = 60, z1 = 90;
-  const float c[8][3] = {{x0, y0, z0}, {x1, y0, z0}, {x1, y1, z0}, {x0, y1, z0}, {x0, y0, z1}, {x1, y0, z1}, {x1, y1, z1}, {x0, y1, z1}};
+  const float c[8][3] = {{x0, y0, z0}, {x1, y0, z0}, {x1, y1, z0}, {x0, y1, z0},
+                         {x0, y0, z1}, {x1, y0, z1}, {x1, y1, z1}, {x0, y1, z1}};
   for (const auto& p : c) v->push_back(osg::Vec3(p[0], p[1], p[2]));
   box->setVertexArray(v);
-  const unsigned q[6][4] = {{0, 3, 2, 1}, {4, 5, 6, 7}, {0, 1, 5, 4}, {1, 2, 6, 5}, {2, 3, 7, 6}, {3, 0, 4, 7}};
+  const unsigned q[6][4] = {{0, 3, 2, 1}, {4, 5, 6, 7}, {0, 1, 5, 4},
+                            {1, 2, 6, 5}, {2, 3, 7, 6}, {3, 0, 4, 7}};
   auto* idx = new osg::DrawElementsUInt(GL_TRIANGLES);
   for (const auto& f : q)
     for (unsigned i : {f[0], f[1], f[2], f[0], f[2], f[3]}) idx->push_back(i);
   box->addPrimitiveSet(idx);
   geode->addDrawable(box.get());
-  ASSERT_TRUE(osgDB::writeNodeFile(*n, (dir / "built.osgt").string(), new osgDB::Options("WriteImageHint=IncludeData")));
+  ASSERT_TRUE(osgDB::writeNodeFile(*n, (dir / "built.osgt").string(),
+                                   new osgDB::Options("WriteImageHint=IncludeData")));
   Diagnostics d;
   auto p = test::plan_manifest(dir / "p.toml",
-                               "schema_version = 1\ncrs = \"EPSG:3006+5613\"\n\n[[edit]]\nid = \"hall\"\nkind = \"patch\"\nsource = \"built.osgt\"\n",
+                               "schema_version = 1\ncrs = \"EPSG:3006+5613\"\n\n[[edit]]\nid = "
+                               "\"hall\"\nkind = \"patch\"\nsource = \"built.osgt\"\n",
                                dir / "src", d);
   ASSERT_TRUE(p) << d.render();
   BuildOptions o;
@@ -280,11 +302,13 @@ TEST(SculptNewGeometry, ModelledBuildingBecomesAModel) {
     osg::MatrixTransform* mt = find_transforms(node->get()).at(t.name());
     osg::Geode* g = mt->getChild(0)->asGeode();
     for (unsigned i = 0; i < g->getNumDrawables(); ++i)
-      if (g->getDrawable(i)->getName() == "r3dm-edit:hall") tris[L] += g->getDrawable(i)->asGeometry()->getPrimitiveSet(0)->getNumIndices() / 3;
+      if (g->getDrawable(i)->getName() == "r3dm-edit:hall")
+        tris[L] += g->getDrawable(i)->asGeometry()->getPrimitiveSet(0)->getNumIndices() / 3;
     if (L == 15) {
       // The terrain of the tile is what it was.
       auto before = read_node(dir / "src" / ds->info.file_path(ds->info.file_key(t)));
-      EXPECT_EQ(read_tile_mesh(*mt)->xyz, read_tile_mesh(*find_transforms(before->get()).at(t.name()))->xyz);
+      EXPECT_EQ(read_tile_mesh(*mt)->xyz,
+                read_tile_mesh(*find_transforms(before->get()).at(t.name()))->xyz);
     }
   }
   EXPECT_EQ(tris[15], 12u);
@@ -309,10 +333,12 @@ TEST(SculptReal, IgnLidarRoundTripAndSculpt) {
   so.jobs = 2;
   ASSERT_TRUE(synth(so).ok());
   auto ds = Dataset::open(so.out);
-  const double cx = 0.5 * (ds->info.extent.min[0] + ds->info.extent.max[0]), cy = 0.5 * (ds->info.extent.min[1] + ds->info.extent.max[1]);
+  const double cx = 0.5 * (ds->info.extent.min[0] + ds->info.extent.max[0]),
+               cy = 0.5 * (ds->info.extent.min[1] + ds->info.extent.max[1]);
   Diagnostics d;
   std::vector<PlanPolygon> area;
-  ASSERT_TRUE(selection_area({cx - 60, cy - 60, cx + 60, cy + 60}, "", "", ds->info, area, d)) << d.render();
+  ASSERT_TRUE(selection_area({cx - 60, cy - 60, cx + 60, cy + 60}, "", "", ds->info, area, d))
+      << d.render();
   std::vector<TileKey> leaves;
   for (const TileChain& c : select_tiles(*ds, area)) leaves.push_back(c.leaf);
   ASSERT_EQ(leaves.size(), 4u);
@@ -321,8 +347,10 @@ TEST(SculptReal, IgnLidarRoundTripAndSculpt) {
   auto run = [&](const std::string& file, const fs::path& out) {
     std::ostringstream f;
     f.precision(17);
-    f << "schema_version = 1\ncrs = \"EPSG:2154\"\n\n[[edit]]\nid = \"s\"\nkind = \"patch\"\nsource = \"" << file << "\"\norigin = ["
-      << ex->origin[0] << ", " << ex->origin[1] << ", " << ex->origin[2] << "]\n";
+    f << "schema_version = 1\ncrs = \"EPSG:2154\"\n\n[[edit]]\nid = \"s\"\nkind = "
+         "\"patch\"\nsource = \""
+      << file << "\"\norigin = [" << ex->origin[0] << ", " << ex->origin[1] << ", " << ex->origin[2]
+      << "]\n";
     Diagnostics dd;
     auto p = test::plan_manifest(dir / "p.toml", f.str(), so.out, dd);
     ASSERT_TRUE(p) << dd.render();
@@ -341,8 +369,10 @@ TEST(SculptReal, IgnLidarRoundTripAndSculpt) {
     auto a = test::read_tree(so.out), b = test::read_tree(dir / ("same" + ext));
     b.erase("r3dm-edit.lock");
     b.erase("r3dm-edit.explain.json");
-    for (const auto& [path, bytes] : a) EXPECT_TRUE(b.count(path) && b[path] == bytes) << ext << ": " << path << " differs";
-    for (const auto& [path, bytes] : b) EXPECT_TRUE(a.count(path)) << ext << ": " << path << " is new";
+    for (const auto& [path, bytes] : a)
+      EXPECT_TRUE(b.count(path) && b[path] == bytes) << ext << ": " << path << " differs";
+    for (const auto& [path, bytes] : b)
+      EXPECT_TRUE(a.count(path)) << ext << ": " << path << " is new";
   }
   sculpt(dir / "ign.flt", dir / "bowl.flt", 0, 0, 50, 3);
   run("bowl.flt", dir / "bowl");

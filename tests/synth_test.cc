@@ -1,17 +1,18 @@
 // synth + inspect end to end: structure, determinism, formats, real rasters, osgDB loading.
+#include "runtime/synth/synth.h"
+
 #include <gtest/gtest.h>
-#include <osg/PagedLOD>
-#include <osgDB/ReadFile>
 
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <osg/PagedLOD>
+#include <osgDB/ReadFile>
 
-#include "runtime/dataset.h"
 #include "runtime/crs_name.h"
+#include "runtime/dataset.h"
 #include "runtime/inspect.h"
 #include "runtime/synth/height_source.h"
-#include "runtime/synth/synth.h"
 #include "runtime/tile_io.h"
 #include "tests/test_util.h"
 
@@ -138,10 +139,15 @@ TEST_F(SmallDataset, DeterministicForAnyJobCount) {
 TEST_F(SmallDataset, DescriptorsValidateAgainstTheXsd) {
   const std::string schemas = std::string(R3DM_SOURCE_DIR) + "/schemas/";
   std::string out;
-  EXPECT_EQ(test::run("xmllint --noout --schema " + schemas + "dataset.xsd " + (*dir_ / "dataset.xml").string(), &out), 0) << out;
+  EXPECT_EQ(test::run("xmllint --noout --schema " + schemas + "dataset.xsd " +
+                          (*dir_ / "dataset.xml").string(),
+                      &out),
+            0)
+      << out;
   std::string files;
   for (const auto& e : fs::recursive_directory_iterator(*dir_))
-    if (e.path().extension() == ".xml" && e.path().filename() != "dataset.xml") files += " " + e.path().string();
+    if (e.path().extension() == ".xml" && e.path().filename() != "dataset.xml")
+      files += " " + e.path().string();
   EXPECT_EQ(test::run("xmllint --noout --schema " + schemas + "tile.xsd" + files, &out), 0) << out;
 }
 
@@ -195,7 +201,8 @@ TEST(Synth, BadOptionsAreErrors) {
   EXPECT_FALSE(fs::exists(o.out));
 }
 
-void synth_real(const std::string& dem, const std::string& ortho, const std::string& name, InspectReport& out) {
+void synth_real(const std::string& dem, const std::string& ortho, const std::string& name,
+                InspectReport& out) {
   SynthOptions o;
   o.out = test::temp_dir(name) / "ds";
   o.dem = dem;
@@ -209,7 +216,8 @@ void synth_real(const std::string& dem, const std::string& ortho, const std::str
   EXPECT_TRUE(r->problems.empty()) << problems_text(*r);
   std::string errors;
   size_t files = 0;
-  for (const TileKey& k : r->info.roots) files += load_recursively(o.out / r->info.file_path(k), errors);
+  for (const TileKey& k : r->info.roots)
+    files += load_recursively(o.out / r->info.file_path(k), errors);
   EXPECT_EQ(errors, "");
   size_t expect_files = 0;
   for (const auto& [L, lv] : r->levels) expect_files += lv.files;
@@ -226,7 +234,8 @@ TEST(SynthReal, AutzenFeetWithNodataAndOrtho) {
   EXPECT_NE(r.info.hcs.find("LENGTHUNIT[\"metre\",1"), std::string::npos);
   EXPECT_EQ(r.info.hcs.find("LENGTHUNIT[\"foot\""), std::string::npos);
   // ... and its name says so, and where it came from.
-  EXPECT_EQ(crs_display_name(r.info.hcs), "NAD83(HARN) / Oregon GIC Lambert (metre, converted from EPSG:2994 in foot)");
+  EXPECT_EQ(crs_display_name(r.info.hcs),
+            "NAD83(HARN) / Oregon GIC Lambert (metre, converted from EPSG:2994 in foot)");
   // 394 x 188 cells of 3 ft = 360 m x 172 m; coordinates are feet * 0.3048.
   EXPECT_NEAR(r.info.extent.min[0], std::floor(636000 * 0.3048 / 64) * 64, 64.0);
   EXPECT_GE(r.levels.at(15).tiles, 6u * 3u);
@@ -244,7 +253,8 @@ TEST(SynthReal, IgnLidarCircularNodata) {
   EXPECT_EQ(r.info.hcs, "EPSG:2154");
   EXPECT_EQ(r.info.grid_cells, 128);  // 64 m / 0.5 m
   // The data is a disc of radius ~175 m: tiles wholly outside it are skipped.
-  const double w = (r.info.extent.max[0] - r.info.extent.min[0]) / 64, h = (r.info.extent.max[1] - r.info.extent.min[1]) / 64;
+  const double w = (r.info.extent.max[0] - r.info.extent.min[0]) / 64,
+               h = (r.info.extent.max[1] - r.info.extent.min[1]) / 64;
   EXPECT_LT(double(r.levels.at(15).tiles), w * h);
   EXPECT_GT(r.info.extent.min[2], 95.0);
   EXPECT_LT(r.info.extent.max[2], 125.0);

@@ -1,11 +1,8 @@
 #include "tests/test_util.h"
 
-#include "runtime/sha256.h"
-
+#include <gtest/gtest.h>
 #include <sys/wait.h>
 #include <unistd.h>
-
-#include <gtest/gtest.h>
 
 #include <cstdio>
 #include <cstdlib>
@@ -14,6 +11,7 @@
 
 #include "compiler/resolve.h"
 #include "compiler/validate.h"
+#include "runtime/sha256.h"
 
 namespace r3dm::test {
 
@@ -47,13 +45,15 @@ std::map<std::string, std::string> read_tree(const fs::path& dir) {
 SynthOptions small_options(const fs::path& out) {
   SynthOptions o;
   o.out = out;
-  o.extent = std::array<double, 4>{536576.0 + 256, 6474752.0 + 256, 536576.0 + 512, 6474752.0 + 512};
+  o.extent =
+      std::array<double, 4>{536576.0 + 256, 6474752.0 + 256, 536576.0 + 512, 6474752.0 + 512};
   o.levels = 3;
   o.texture_size = 32;
   return o;
 }
 
-std::optional<Plan> plan_manifest(const fs::path& file, const std::string& text, const fs::path& dataset, Diagnostics& diags) {
+std::optional<Plan> plan_manifest(const fs::path& file, const std::string& text,
+                                  const fs::path& dataset, Diagnostics& diags) {
   {
     std::ofstream f(file, std::ios::binary);
     f << text;

@@ -2,10 +2,9 @@
 // Helpers shared by the integration tests: temporary folders, small datasets, file bytes.
 #include <filesystem>
 #include <map>
-#include <string>
-
 #include <optional>
 #include <set>
+#include <string>
 
 #include "compiler/diagnostics.h"
 #include "runtime/plan.h"

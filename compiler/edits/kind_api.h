@@ -25,8 +25,8 @@ struct Resolver;
 }  // namespace r3dm
 
 // Declares the kind_api functions for one manifest type.
-#define R3DM_DECLARE_EDIT_KIND(XEdit)                                                           \
-  namespace r3dm {                                                                              \
-  bool resolve_edit(Resolver& r, const Edit& ed, const XEdit& x, std::vector<PlanEdit>& out);  \
-  GroundPoints ground(const XEdit& x);                                                          \
+#define R3DM_DECLARE_EDIT_KIND(XEdit)                                                         \
+  namespace r3dm {                                                                            \
+  bool resolve_edit(Resolver& r, const Edit& ed, const XEdit& x, std::vector<PlanEdit>& out); \
+  GroundPoints ground(const XEdit& x);                                                        \
   }

@@ -13,9 +13,8 @@ namespace {
 
 // Model formats read through osgDB plugins packaged with Debian's OpenSceneGraph.
 // glTF 2.0 (.gltf, .glb) is read with tinygltf (runtime/gltf_io.h).
-const std::vector<std::string> kModelFormats = {".osgb", ".osgt", ".osg", ".ive",
-                                                ".obj",  ".3ds",  ".flt", ".dae",
-                                                ".ply",  ".stl",  ".gltf", ".glb"};
+const std::vector<std::string> kModelFormats = {".osgb", ".osgt", ".osg", ".ive", ".obj",  ".3ds",
+                                                ".flt",  ".dae",  ".ply", ".stl", ".gltf", ".glb"};
 
 const KeyDecl& key(const char* name) { return ModelEdit::decl().table.key(name); }
 
@@ -47,7 +46,8 @@ void lower_position(const SNode& t, ValidateContext& ctx, ModelEdit& m) {
     ctx.diags.error(p->loc,
                     "position is out of range for the geographic manifest CRS (longitude "
                     "-180..180, latitude -90..90)");
-  else if (!ctx.crs_geographic && (std::fabs(m.position[0]) > 1e8 || std::fabs(m.position[1]) > 1e8))
+  else if (!ctx.crs_geographic &&
+           (std::fabs(m.position[0]) > 1e8 || std::fabs(m.position[1]) > 1e8))
     ctx.diags.error(p->loc, "position is out of range for a projected CRS (|x|, |y| <= 1e8 m)");
 }
 

@@ -32,9 +32,9 @@ struct ModelEdit {
   UpAxis up_axis = UpAxis::kZ;
   Anchor anchor = Anchor::kOrigin;
   std::optional<ClearFootprint> clear;
-  int min_level = -1;            // -1: automatic
-  double simplify_ratio = 0.5;   // triangle ratio per coarser level
-  double simplify_error = 0;     // 0: from each level's resolution
+  int min_level = -1;           // -1: automatic
+  double simplify_ratio = 0.5;  // triangle ratio per coarser level
+  double simplify_error = 0;    // 0: from each level's resolution
 };
 
 // The keys of a model's clear_footprint and simplify tables.

@@ -1,11 +1,10 @@
 // Resolving a model edit: its position and heading into the dataset's CRS, z from the terrain
 // or the vertical datum, the placement matrix, its ground footprint, its levels, and the
 // clear_footprint flatten that precedes it.
-#include <osg/Matrixd>
-
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <osg/Matrixd>
 
 #include "compiler/edits/model.h"
 #include "compiler/model_outline.h"
@@ -81,11 +80,10 @@ osg::Matrixd placement(const ModelEdit& mo, const ModelOp& op, const Box3& bound
   osg::Matrixd pre = up * scale;  // OSG multiplies row vectors: v * up * scale
   Bounds3 b;
   for (const osg::Vec3d& v : corners(bounds, pre)) b.add(v.x(), v.y(), v.z());
-  osg::Matrixd anchor =
-      mo.anchor == Anchor::kBaseCenter
-          ? osg::Matrixd::translate(-0.5 * (b.min[0] + b.max[0]), -0.5 * (b.min[1] + b.max[1]),
-                                    -b.min[2])
-          : osg::Matrixd::identity();
+  osg::Matrixd anchor = mo.anchor == Anchor::kBaseCenter
+                            ? osg::Matrixd::translate(-0.5 * (b.min[0] + b.max[0]),
+                                                      -0.5 * (b.min[1] + b.max[1]), -b.min[2])
+                            : osg::Matrixd::identity();
   const double deg = kPi / 180;
   osg::Matrixd rot = osg::Matrixd::rotate(mo.roll * deg, osg::Vec3d(1, 0, 0)) *
                      osg::Matrixd::rotate(-mo.pitch * deg, osg::Vec3d(0, 1, 0)) *

@@ -1,15 +1,14 @@
 #include "compiler/edits/patch.h"
 
-#include <osg/Geode>
-
 #include <algorithm>
+#include <osg/Geode>
 #include <set>
 #include <sstream>
 
 #include "compiler/edits/edit_kind.h"
 #include "compiler/resolver.h"
-#include "runtime/patch_groups.h"
 #include "runtime/fsutil.h"
+#include "runtime/patch_groups.h"
 
 namespace r3dm {
 
@@ -89,8 +88,8 @@ std::set<TileKey> patched_tiles(Resolver& r, const Edit& ed, const PatchEdit& pa
     if (r.view.exists(k)) leaves.insert(k);
   for (const std::string& t : listed)
     if (auto k = TileKey::parse(t); k && !leaves.count(*k)) {
-      r.diags.error(ed.loc, who + "group '" + t + "' of the extract is missing from " +
-                                pa.source_text);
+      r.diags.error(ed.loc,
+                    who + "group '" + t + "' of the extract is missing from " + pa.source_text);
       ok = false;
     }
   if (ok && leaves.empty())
@@ -128,11 +127,10 @@ const EditKind& PatchEdit::decl() {
                   {"edit (patch)", common_edit_keys()},
                   lower};
     auto& keys = kind.table.keys;
-    keys.push_back(
-        {.name = "source",
-         .type = KeyType::kPath,
-         .required = true,
-         .doc = "the edited file made by r3dm-edit extract (.osgt .osgb .flt .obj)"});
+    keys.push_back({.name = "source",
+                    .type = KeyType::kPath,
+                    .required = true,
+                    .doc = "the edited file made by r3dm-edit extract (.osgt .osgb .flt .obj)"});
     keys.push_back({.name = "origin",
                     .type = KeyType::kPosition,
                     .doc = "[x, y, z] that extract printed (default: read from the file)",

@@ -9,8 +9,8 @@ namespace r3dm::exec {
 
 Status prepare_edits(Executor& x) {
   for (size_t i = 0; i < x.plan.edits.size(); ++i) {
-    const Status s = std::visit([&](const auto& op) { return ops::prepare(x, i, op); },
-                                x.plan.edits[i].op);
+    const Status s =
+        std::visit([&](const auto& op) { return ops::prepare(x, i, op); }, x.plan.edits[i].op);
     if (!s.ok()) return s;
   }
   return {};

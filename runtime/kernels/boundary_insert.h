@@ -30,6 +30,7 @@ void insert_segment(WorldMesh& m, std::array<double, 2> p, std::array<double, 2>
 // The curves an edit's edge follows: its rings, and for blend > 0 the outer edge of the blend
 // band (each edge moved out by `blend`, with arcs of `arc_step` radians around convex corners).
 std::vector<std::array<std::array<double, 2>, 2>> boundary_segments(
-    const std::vector<std::vector<std::array<double, 2>>>& rings, double blend, double arc_step = 0.3);
+    const std::vector<std::vector<std::array<double, 2>>>& rings, double blend,
+    double arc_step = 0.3);
 
 }  // namespace r3dm

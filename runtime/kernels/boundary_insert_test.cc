@@ -66,13 +66,15 @@ TEST(BoundaryInsert, SharedEdgeSplitsIdenticallyInNeighbours) {
 }
 
 TEST(BoundaryInsert, BlendCurveStaysOutsideAtConvexCorners) {
-  const std::vector<std::vector<std::array<double, 2>>> ring = {{{0, 0}, {10, 0}, {10, 10}, {0, 10}}};
+  const std::vector<std::vector<std::array<double, 2>>> ring = {
+      {{0, 0}, {10, 0}, {10, 10}, {0, 10}}};
   const auto segs = boundary_segments(ring, 2.0);
   ASSERT_GT(segs.size(), 8u);
   for (size_t i = 4; i < segs.size(); ++i)
     for (const auto& p : segs[i]) {
       // Every point of the band's edge is 2 m from the square (outside it).
-      const double dx = std::max({0.0 - p[0], 0.0, p[0] - 10}), dy = std::max({0.0 - p[1], 0.0, p[1] - 10});
+      const double dx = std::max({0.0 - p[0], 0.0, p[0] - 10}),
+                   dy = std::max({0.0 - p[1], 0.0, p[1] - 10});
       EXPECT_NEAR(std::hypot(dx, dy), 2.0, 1e-9) << p[0] << "," << p[1];
     }
 }

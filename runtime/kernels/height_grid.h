@@ -10,8 +10,8 @@ namespace r3dm {
 struct HeightGrid {
   double origin_x = 0, origin_y = 0;  // world position of node (0, 0) of the lattice
   double spacing = 1;
-  int64_t i0 = 0, j0 = 0;             // lattice index of the first stored node
-  int width = 0, height = 0;          // stored nodes
+  int64_t i0 = 0, j0 = 0;     // lattice index of the first stored node
+  int width = 0, height = 0;  // stored nodes
   std::vector<float> z;
 
   float at(int64_t I, int64_t J) const {

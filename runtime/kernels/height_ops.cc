@@ -11,7 +11,9 @@ using Ring = std::vector<std::array<double, 2>>;
 bool in_ring(double x, double y, const Ring& r) {
   bool in = false;
   for (size_t i = 0, j = r.size() - 1; i < r.size(); j = i++)
-    if ((r[i][1] > y) != (r[j][1] > y) && x < (r[j][0] - r[i][0]) * (y - r[i][1]) / (r[j][1] - r[i][1]) + r[i][0]) in = !in;
+    if ((r[i][1] > y) != (r[j][1] > y) &&
+        x < (r[j][0] - r[i][0]) * (y - r[i][1]) / (r[j][1] - r[i][1]) + r[i][0])
+      in = !in;
   return in;
 }
 double dist2_ring(double x, double y, const Ring& r) {
@@ -56,7 +58,8 @@ double HeightOp::apply(double x, double y, double z) const {
 std::array<double, 4> HeightOp::bounds() const {
   std::array<double, 4> r{1e300, 1e300, -1e300, -1e300};
   for (const Ring& o : outers)
-    for (const auto& p : o) r = {std::min(r[0], p[0]), std::min(r[1], p[1]), std::max(r[2], p[0]), std::max(r[3], p[1])};
+    for (const auto& p : o)
+      r = {std::min(r[0], p[0]), std::min(r[1], p[1]), std::max(r[2], p[0]), std::max(r[3], p[1])};
   return {r[0] - blend, r[1] - blend, r[2] + blend, r[3] + blend};
 }
 

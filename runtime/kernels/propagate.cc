@@ -1,8 +1,7 @@
 #include "runtime/kernels/propagate.h"
 
-#include <nanoflann.hpp>
-
 #include <cmath>
+#include <nanoflann.hpp>
 
 namespace r3dm {
 
@@ -17,8 +16,11 @@ struct DeltaField::Cloud {
   size_t kdtree_get_point_count() const { return x.size(); }
   double kdtree_get_pt(size_t i, size_t dim) const { return dim == 0 ? x[i] : y[i]; }
   template <class B>
-  bool kdtree_get_bbox(B&) const { return false; }
-  using Tree = nanoflann::KDTreeSingleIndexAdaptor<nanoflann::L2_Simple_Adaptor<double, Cloud>, Cloud, 2>;
+  bool kdtree_get_bbox(B&) const {
+    return false;
+  }
+  using Tree =
+      nanoflann::KDTreeSingleIndexAdaptor<nanoflann::L2_Simple_Adaptor<double, Cloud>, Cloud, 2>;
   std::unique_ptr<Tree> tree;
 };
 
@@ -47,12 +49,14 @@ void DeltaField::add_tile(int64_t tx, int64_t ty, const WorldMesh& before, const
 
 void DeltaField::finish(double tile_size, double origin_x, double origin_y) {
   size_ = tile_size, ox_ = origin_x, oy_ = origin_y;
-  cloud_->tree = std::make_unique<Cloud::Tree>(2, *cloud_, nanoflann::KDTreeSingleIndexAdaptorParams(16));
+  cloud_->tree =
+      std::make_unique<Cloud::Tree>(2, *cloud_, nanoflann::KDTreeSingleIndexAdaptorParams(16));
   cloud_->tree->buildIndex();
 }
 
 double DeltaField::raycast(double x, double y) const {
-  const int64_t tx = int64_t(std::floor((x - ox_) / size_)), ty = int64_t(std::floor((y - oy_) / size_));
+  const int64_t tx = int64_t(std::floor((x - ox_) / size_)),
+                ty = int64_t(std::floor((y - oy_) / size_));
   // A point on a tile border belongs to the east / north tile; try the neighbours when that
   // tile is not part of the edit.
   for (int64_t dy = 0; dy >= -1; --dy)
@@ -79,7 +83,8 @@ double DeltaField::nearest(double x, double y) const {
 double DeltaField::linear(double x, double y) const {
   double best = 1e300, d = 0.0;
   for (size_t i = 0; i < cloud_->x.size(); ++i) {
-    const double e = (cloud_->x[i] - x) * (cloud_->x[i] - x) + (cloud_->y[i] - y) * (cloud_->y[i] - y);
+    const double e =
+        (cloud_->x[i] - x) * (cloud_->x[i] - x) + (cloud_->y[i] - y) * (cloud_->y[i] - y);
     if (e < best) best = e, d = cloud_->d[i];
   }
   return d;
@@ -87,10 +92,14 @@ double DeltaField::linear(double x, double y) const {
 
 double DeltaField::sample(Propagation how, double x, double y) const {
   switch (how) {
-    case Propagation::kDirect: return 0;
-    case Propagation::kRaycast: return raycast(x, y);
-    case Propagation::kNearest: return nearest(x, y);
-    case Propagation::kLinear: return linear(x, y);
+    case Propagation::kDirect:
+      return 0;
+    case Propagation::kRaycast:
+      return raycast(x, y);
+    case Propagation::kNearest:
+      return nearest(x, y);
+    case Propagation::kLinear:
+      return linear(x, y);
   }
   return 0;
 }

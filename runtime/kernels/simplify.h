@@ -11,7 +11,8 @@ namespace r3dm {
 // most `max_error` metres of geometric error where the topology allows; when that does not reach
 // the target (e.g. flat-shaded models whose faces share no vertices), a position-only ("sloppy")
 // pass does. Never returns more triangles than it was given. Vertices are shared by position.
-std::vector<uint32_t> simplify_triangles(const std::vector<float>& xyz, const std::vector<uint32_t>& indices,
+std::vector<uint32_t> simplify_triangles(const std::vector<float>& xyz,
+                                         const std::vector<uint32_t>& indices,
                                          size_t target_triangles, float max_error);
 
 // The representative vertex of each position (the first with it): a position-welding remap.

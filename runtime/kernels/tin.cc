@@ -25,10 +25,10 @@ class Builder {
     tris_.push_back({{c0, c2, c3}, {0, -1, -1}});
     stamp_.assign(2, 0);
     // Borders first, each in a canonical direction so that neighbours agree.
-    border(0, 0, 1, 0);    // south, increasing i
-    border(0, n_, 1, 0);   // north
-    border(0, 0, 0, 1);    // west, increasing j
-    border(n_, 0, 0, 1);   // east
+    border(0, 0, 1, 0);   // south, increasing i
+    border(0, n_, 1, 0);  // north
+    border(0, 0, 0, 1);   // west, increasing j
+    border(n_, 0, 0, 1);  // east
     queue_ = {};
     for (int t = 0; t < int(tris_.size()); ++t) scan(t);
     while (!queue_.empty()) {
@@ -77,8 +77,8 @@ class Builder {
     const int64_t cdx = vi_[c] - vi_[d], cdy = vj_[c] - vj_[d];
     const int64_t ad = adx * adx + ady * ady, bd = bdx * bdx + bdy * bdy,
                   cd = cdx * cdx + cdy * cdy;
-    const int64_t det = adx * (bdy * cd - bd * cdy) - ady * (bdx * cd - bd * cdx) +
-                        ad * (bdx * cdy - bdy * cdx);
+    const int64_t det =
+        adx * (bdy * cd - bd * cdy) - ady * (bdx * cd - bd * cdx) + ad * (bdx * cdy - bdy * cdx);
     return det > 0;
   }
 
@@ -238,8 +238,7 @@ class Builder {
         if (e > worst) worst = e, wi = i, wj = j;
       }
     }
-    if (wi >= 0)
-      queue_.push({worst, int64_t(wj) * (n_ + 1) + wi, t, wi, wj, stamp_[t]});
+    if (wi >= 0) queue_.push({worst, int64_t(wj) * (n_ + 1) + wi, t, wi, wj, stamp_[t]});
   }
 
   const std::vector<float>& z_;

@@ -5,7 +5,8 @@
 
 namespace r3dm {
 
-TinLocator::TinLocator(const std::vector<double>& xyz, const std::vector<uint32_t>& indices) : xyz_(xyz), idx_(indices) {
+TinLocator::TinLocator(const std::vector<double>& xyz, const std::vector<uint32_t>& indices)
+    : xyz_(xyz), idx_(indices) {
   const size_t nt = indices.size() / 3;
   if (nt == 0) return;
   double x1 = -1e300, y1 = -1e300;
@@ -27,8 +28,10 @@ TinLocator::TinLocator(const std::vector<double>& xyz, const std::vector<uint32_
       a = std::min(a, xyz[3 * v]), b = std::max(b, xyz[3 * v]);
       c = std::min(c, xyz[3 * v + 1]), d = std::max(d, xyz[3 * v + 1]);
     }
-    ia = std::clamp(int((a - x0_) / cell_), 0, nx_ - 1), ib = std::clamp(int((b - x0_) / cell_), 0, nx_ - 1);
-    ja = std::clamp(int((c - y0_) / cell_), 0, ny_ - 1), jb = std::clamp(int((d - y0_) / cell_), 0, ny_ - 1);
+    ia = std::clamp(int((a - x0_) / cell_), 0, nx_ - 1),
+    ib = std::clamp(int((b - x0_) / cell_), 0, nx_ - 1);
+    ja = std::clamp(int((c - y0_) / cell_), 0, ny_ - 1),
+    jb = std::clamp(int((d - y0_) / cell_), 0, ny_ - 1);
   };
   for (size_t t = 0; t < nt; ++t) {
     int ia, ib, ja, jb;
@@ -43,7 +46,8 @@ TinLocator::TinLocator(const std::vector<double>& xyz, const std::vector<uint32_
     int ia, ib, ja, jb;
     range(t, ia, ib, ja, jb);
     for (int j = ja; j <= jb; ++j)
-      for (int i = ia; i <= ib; ++i) items_[count[size_t(j) * size_t(nx_) + size_t(i)]++] = uint32_t(t);
+      for (int i = ia; i <= ib; ++i)
+        items_[count[size_t(j) * size_t(nx_) + size_t(i)]++] = uint32_t(t);
   }
 }
 
@@ -64,7 +68,9 @@ int64_t TinLocator::locate(double x, double y) const {
     const double w0 = s * ((b[0] - x) * (d[1] - y) - (b[1] - y) * (d[0] - x));
     const double w1 = s * ((d[0] - x) * (a[1] - y) - (d[1] - y) * (a[0] - x));
     const double w2 = s * ((a[0] - x) * (b[1] - y) - (a[1] - y) * (b[0] - x));
-    if (w0 >= -eps * std::fabs(area) && w1 >= -eps * std::fabs(area) && w2 >= -eps * std::fabs(area)) return int64_t(t);
+    if (w0 >= -eps * std::fabs(area) && w1 >= -eps * std::fabs(area) &&
+        w2 >= -eps * std::fabs(area))
+      return int64_t(t);
   }
   return -1;
 }

@@ -13,10 +13,13 @@ TEST(TinLocator, InterpolatesAPlaneExactlyAndRejectsOutside) {
   const int n = 32;
   std::vector<float> z(size_t(n + 1) * (n + 1));
   for (int j = 0; j <= n; ++j)
-    for (int i = 0; i <= n; ++i) z[size_t(j) * (n + 1) + i] = float(std::sin(i * 0.4) * 3 + j * 0.1);
+    for (int i = 0; i <= n; ++i)
+      z[size_t(j) * (n + 1) + i] = float(std::sin(i * 0.4) * 3 + j * 0.1);
   const GridTin t = build_grid_tin(z, n, 0.05);
   std::vector<double> xyz;
-  for (size_t v = 0; v < t.vi.size(); ++v) xyz.insert(xyz.end(), {double(t.vi[v]), double(t.vj[v]), double(z[size_t(t.vj[v]) * (n + 1) + t.vi[v]])});
+  for (size_t v = 0; v < t.vi.size(); ++v)
+    xyz.insert(xyz.end(),
+               {double(t.vi[v]), double(t.vj[v]), double(z[size_t(t.vj[v]) * (n + 1) + t.vi[v]])});
   TinLocator loc(xyz, t.triangles);
   // At every sample the TIN is within its error of the sample.
   for (int j = 0; j <= n; ++j)

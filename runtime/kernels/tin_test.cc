@@ -14,8 +14,8 @@ std::vector<float> terrain(int n, double freq, uint32_t seed) {
   for (int j = 0; j <= n; ++j)
     for (int i = 0; i <= n; ++i) {
       s = s * 1664525u + 1013904223u;
-      z[size_t(j) * (n + 1) + i] = float(10 * std::sin(i * freq) * std::cos(j * freq * 0.7) + 3 * std::sin(i * 0.9 + j * 1.3) +
-                                         (s >> 24) / 255.0 * 0.4);
+      z[size_t(j) * (n + 1) + i] = float(10 * std::sin(i * freq) * std::cos(j * freq * 0.7) +
+                                         3 * std::sin(i * 0.9 + j * 1.3) + (s >> 24) / 255.0 * 0.4);
     }
   return z;
 }

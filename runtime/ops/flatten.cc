@@ -58,8 +58,7 @@ Status prepare(exec::Executor& x, size_t i, const FlattenOp& op) {
   return {};
 }
 
-void edit_leaf(exec::Executor& x, const TileKey& k, size_t i, const FlattenOp&,
-               exec::TileWork& w) {
+void edit_leaf(exec::Executor& x, const TileKey& k, size_t i, const FlattenOp&, exec::TileWork& w) {
   edit_height_leaf(x, k, i, w);
 }
 

@@ -11,10 +11,10 @@ namespace r3dm {
 
 struct ModelOp {
   static constexpr const char* kKind = "model";
-  std::string file;                     // absolute path
-  std::array<double, 16> placement{};   // column-major 4x4, model -> dataset coordinates
+  std::string file;                         // absolute path
+  std::array<double, 16> placement{};       // column-major 4x4, model -> dataset coordinates
   std::array<double, 3> position{0, 0, 0};  // dataset coordinates of the anchor
-  double grid_heading = 0;  // degrees clockwise from grid north, after convergence
+  double grid_heading = 0;                  // degrees clockwise from grid north, after convergence
   bool z_from_terrain = false;
   int min_level = -1;  // coarsest level with a copy
   double simplify_ratio = 0.5, simplify_error = 0;

@@ -37,8 +37,7 @@ Status prepare(exec::Executor& x, size_t i, const OffsetOp& op) {
   return {};
 }
 
-void edit_leaf(exec::Executor& x, const TileKey& k, size_t i, const OffsetOp&,
-               exec::TileWork& w) {
+void edit_leaf(exec::Executor& x, const TileKey& k, size_t i, const OffsetOp&, exec::TileWork& w) {
   edit_height_leaf(x, k, i, w);
 }
 

@@ -56,19 +56,18 @@ struct TileWork;
 }  // namespace r3dm
 
 // Declares the op_api functions for one op type.
-#define R3DM_DECLARE_EDIT_OPS(XOp)                                                           \
-  namespace r3dm::ops {                                                                    \
-  void write_json(JsonWriter& j, const PlanEdit& e, const XOp& op, bool for_hash);         \
-  void write_text(std::ostream& o, const PlanEdit& e, const XOp& op, const DatasetInfo& info); \
-  std::string input_file(const XOp& op);                                                   \
-  double reach(const XOp& op);                                                             \
-  std::optional<double> target_height(const XOp& op, double x, double y);                  \
-  std::optional<std::array<double, 2>> stands_at(const XOp& op);                           \
-  bool reads_finest(const XOp& op);                                                        \
-  bool leaves_checked_together(const XOp& op);                                             \
-  Status prepare(exec::Executor& x, size_t i, const XOp& op);                              \
-  void edit_leaf(exec::Executor& x, const TileKey& k, size_t i, const XOp& op,             \
-                 exec::TileWork& w);                                                       \
-  void edit_coarse(exec::Executor& x, const TileKey& k, size_t i, const XOp& op,           \
-                   exec::TileWork& w);                                                     \
+#define R3DM_DECLARE_EDIT_OPS(XOp)                                                                 \
+  namespace r3dm::ops {                                                                            \
+  void write_json(JsonWriter& j, const PlanEdit& e, const XOp& op, bool for_hash);                 \
+  void write_text(std::ostream& o, const PlanEdit& e, const XOp& op, const DatasetInfo& info);     \
+  std::string input_file(const XOp& op);                                                           \
+  double reach(const XOp& op);                                                                     \
+  std::optional<double> target_height(const XOp& op, double x, double y);                          \
+  std::optional<std::array<double, 2>> stands_at(const XOp& op);                                   \
+  bool reads_finest(const XOp& op);                                                                \
+  bool leaves_checked_together(const XOp& op);                                                     \
+  Status prepare(exec::Executor& x, size_t i, const XOp& op);                                      \
+  void edit_leaf(exec::Executor& x, const TileKey& k, size_t i, const XOp& op, exec::TileWork& w); \
+  void edit_coarse(exec::Executor& x, const TileKey& k, size_t i, const XOp& op,                   \
+                   exec::TileWork& w);                                                             \
   }

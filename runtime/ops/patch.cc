@@ -4,11 +4,11 @@
 #include <filesystem>
 #include <ostream>
 
+#include "runtime/bounds.h"
 #include "runtime/exec/executor_state.h"
 #include "runtime/exec/patch_input.h"
 #include "runtime/json.h"
 #include "runtime/ops/height_edit.h"
-#include "runtime/bounds.h"
 #include "runtime/ops/op_util.h"
 
 namespace r3dm::ops {

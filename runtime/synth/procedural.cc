@@ -30,13 +30,22 @@ double value_noise(uint64_t seed, double x, double y) {
   return (a + (b - a) * tx) * (1 - ty) + (c + (d - c) * tx) * ty - 0.5;
 }
 
-struct Hill { double x, y, h, sigma; };
-struct Blob { double x, y, w, l, angle, h; };  // a badly reconstructed building
-struct Spike { double x, y, r, amp; };          // a noisy distorted landmark
+struct Hill {
+  double x, y, h, sigma;
+};
+struct Blob {
+  double x, y, w, l, angle, h;
+};  // a badly reconstructed building
+struct Spike {
+  double x, y, r, amp;
+};  // a noisy distorted landmark
 
 // Positions in metres from the south-west corner of a 1024 m block.
-constexpr Hill kHills[] = {{220, 760, 28, 90}, {780, 820, 18, 120}, {600, 330, 34, 70},
-                           {880, 220, 12, 140}, {140, 300, 9, 60}};
+constexpr Hill kHills[] = {{220, 760, 28, 90},
+                           {780, 820, 18, 120},
+                           {600, 330, 34, 70},
+                           {880, 220, 12, 140},
+                           {140, 300, 9, 60}};
 constexpr Blob kBlobs[] = {{430, 610, 24, 36, 0.3, 12}, {470, 660, 18, 18, 0.3, 9},
                            {520, 585, 30, 16, 0.3, 15}, {300, 180, 40, 22, -0.2, 8},
                            {700, 610, 20, 20, 0.0, 18}, {740, 560, 16, 28, 0.8, 7},
@@ -71,7 +80,9 @@ class Procedural final : public HeightSource {
   }
 
  private:
-  struct Parts { double ground, building, stream; };
+  struct Parts {
+    double ground, building, stream;
+  };
 
   Parts parts(double x, double y) const {
     const double ox = kDemoExtent[0], oy = kDemoExtent[1];
@@ -79,7 +90,8 @@ class Procedural final : public HeightSource {
     // Regional slope and large-scale undulation.
     p.ground = 62 + 0.006 * (x - ox) - 0.004 * (y - oy) +
                6 * value_noise(seed_, (x - ox) / 400, (y - oy) / 400);
-    const int64_t bx0 = int64_t(std::floor((x - ox) / 1024)), by0 = int64_t(std::floor((y - oy) / 1024));
+    const int64_t bx0 = int64_t(std::floor((x - ox) / 1024)),
+                  by0 = int64_t(std::floor((y - oy) / 1024));
     for (int64_t by = by0 - 1; by <= by0 + 1; ++by)
       for (int64_t bx = bx0 - 1; bx <= bx0 + 1; ++bx) add_block(p, x, y, bx, by);
     // A stream valley running west-east through every block.
@@ -91,7 +103,8 @@ class Procedural final : public HeightSource {
     p.ground -= 11 * valley;
     p.stream = valley;
     // Small-scale roughness (photogrammetric noise).
-    p.ground += 0.35 * value_noise(seed_ + 1, u / 7, v / 7) + 0.15 * value_noise(seed_ + 2, u / 2, v / 2);
+    p.ground +=
+        0.35 * value_noise(seed_ + 1, u / 7, v / 7) + 0.15 * value_noise(seed_ + 2, u / 2, v / 2);
     return p;
   }
 
@@ -109,7 +122,8 @@ class Procedural final : public HeightSource {
     for (const Blob& b : kBlobs) {
       const double ca = std::cos(b.angle), sa = std::sin(b.angle);
       const double du = u - b.x, dv = v - b.y;
-      const double a = std::fabs(ca * du + sa * dv) - b.w / 2, c = std::fabs(-sa * du + ca * dv) - b.l / 2;
+      const double a = std::fabs(ca * du + sa * dv) - b.w / 2,
+                   c = std::fabs(-sa * du + ca * dv) - b.l / 2;
       const double outside = std::max(a, c);  // < 0 inside the rectangle
       if (outside > 6) continue;
       // Soft walls, a lumpy roof: how photogrammetry renders a building it did not resolve.
@@ -120,7 +134,9 @@ class Procedural final : public HeightSource {
     for (const Spike& s : kSpikes) {
       const double dx = u - s.x, dy = v - s.y, r2 = (dx * dx + dy * dy) / (s.r * s.r);
       if (r2 >= 1) continue;
-      p.building = std::max(p.building, s.amp * (1 - r2) * (0.5 + hash01(seed_ + 9, int64_t(std::floor(u / 1.5)), int64_t(std::floor(v / 1.5)))));
+      p.building = std::max(p.building, s.amp * (1 - r2) *
+                                            (0.5 + hash01(seed_ + 9, int64_t(std::floor(u / 1.5)),
+                                                          int64_t(std::floor(v / 1.5)))));
     }
   }
 

@@ -31,7 +31,8 @@ std::string last_gdal_error() {
 
 // Metres per unit of a vertical unit name from GDALRasterBand::GetUnitType; 0 if unknown.
 double vertical_unit(std::string u) {
-  std::transform(u.begin(), u.end(), u.begin(), [](unsigned char c) { return char(std::tolower(c)); });
+  std::transform(u.begin(), u.end(), u.begin(),
+                 [](unsigned char c) { return char(std::tolower(c)); });
   if (u == "m" || u == "metre" || u == "meter" || u == "metres" || u == "meters") return 1.0;
   if (u == "ft" || u == "foot" || u == "feet" || u == "international foot") return 0.3048;
   if (u == "us-ft" || u == "us survey foot" || u == "ftus") return 1200.0 / 3937.0;
@@ -58,7 +59,8 @@ class RasterSource final : public HeightSource {
     // Bilinear between pixel centres; nodata if any contributing pixel is nodata.
     const double fx = px - 0.5, fy = py - 0.5;
     if (fx < -0.5 || fy < -0.5 || fx > g_.w - 0.5 || fy > g_.h - 0.5) return std::nullopt;
-    const int x0 = std::clamp(int(std::floor(fx)), 0, g_.w - 1), y0 = std::clamp(int(std::floor(fy)), 0, g_.h - 1);
+    const int x0 = std::clamp(int(std::floor(fx)), 0, g_.w - 1),
+              y0 = std::clamp(int(std::floor(fy)), 0, g_.h - 1);
     const int x1 = std::min(x0 + 1, g_.w - 1), y1 = std::min(y0 + 1, g_.h - 1);
     const double tx = std::clamp(fx - x0, 0.0, 1.0), ty = std::clamp(fy - y0, 0.0, 1.0);
     const float a = z(x0, y0), b = z(x1, y0), c = z(x0, y1), d = z(x1, y1);
@@ -85,11 +87,14 @@ class RasterSource final : public HeightSource {
 // The raster's CRS in metres: its EPSG code where it already is metric, else WKT of the same
 // CRS with the linear unit changed to metre (false easting/northing converted), renamed so that
 // its name says so: "NAD83(HARN) / Oregon GIC Lambert (metre, converted from EPSG:2994 in foot)".
-Result<std::string> metric_crs(const OGRSpatialReference* srs, double& to_m, std::string& unit, std::string& source,
-                               const std::string& path) {
-  if (!srs || srs->IsEmpty()) return Status::error(path + ": raster has no CRS; assign one with gdal_edit.py -a_srs");
+Result<std::string> metric_crs(const OGRSpatialReference* srs, double& to_m, std::string& unit,
+                               std::string& source, const std::string& path) {
+  if (!srs || srs->IsEmpty())
+    return Status::error(path + ": raster has no CRS; assign one with gdal_edit.py -a_srs");
   if (!srs->IsProjected())
-    return Status::error(path + ": raster CRS is not projected; reproject with gdalwarp -t_srs to a metric projected CRS");
+    return Status::error(
+        path +
+        ": raster CRS is not projected; reproject with gdalwarp -t_srs to a metric projected CRS");
   OGRSpatialReference s(*srs);
   s.SetAxisMappingStrategy(OAMS_TRADITIONAL_GIS_ORDER);
   const char* unit_name = nullptr;
@@ -97,7 +102,8 @@ Result<std::string> metric_crs(const OGRSpatialReference* srs, double& to_m, std
   if (unit_name) unit = unit_name;
   const char* auth = s.GetAuthorityName(nullptr);
   const char* code = s.GetAuthorityCode(nullptr);
-  if (to_m == 1.0 && auth && code && std::string(auth) == "EPSG") return std::string("EPSG:") + code;
+  if (to_m == 1.0 && auth && code && std::string(auth) == "EPSG")
+    return std::string("EPSG:") + code;
   const std::string src_code = auth && code ? std::string(auth) + ":" + code : "";
   char* wkt = nullptr;
   if (to_m != 1.0) {
@@ -111,11 +117,15 @@ Result<std::string> metric_crs(const OGRSpatialReference* srs, double& to_m, std
     // Drop the old unit from the name: "... Lambert (ft)" -> "... Lambert".
     if (const size_t p = name.rfind(" ("); p != std::string::npos && name.back() == ')') {
       std::string u = name.substr(p + 2, name.size() - p - 3);
-      std::transform(u.begin(), u.end(), u.begin(), [](unsigned char c) { return char(std::tolower(c)); });
-      if (u.find("ft") != std::string::npos || u.find("foot") != std::string::npos || u.find("feet") != std::string::npos)
+      std::transform(u.begin(), u.end(), u.begin(),
+                     [](unsigned char c) { return char(std::tolower(c)); });
+      if (u.find("ft") != std::string::npos || u.find("foot") != std::string::npos ||
+          u.find("feet") != std::string::npos)
         name.erase(p);
     }
-    s.SetProjCS((name + " (metre, converted from " + (src_code.empty() ? source : src_code) + " in " + unit + ")").c_str());
+    s.SetProjCS((name + " (metre, converted from " + (src_code.empty() ? source : src_code) +
+                 " in " + unit + ")")
+                    .c_str());
   }
   const char* opts[] = {"FORMAT=WKT2_2019", "MULTILINE=NO", nullptr};
   if (s.exportToWkt(&wkt, opts) != OGRERR_NONE) return Status::error(path + ": cannot export CRS");
@@ -128,7 +138,8 @@ Result<std::string> metric_crs(const OGRSpatialReference* srs, double& to_m, std
 
 Result<std::unique_ptr<HeightSource>> open_raster_source(const std::string& path) {
   register_gdal();
-  std::unique_ptr<GDALDataset> ds(GDALDataset::Open(path.c_str(), GDAL_OF_RASTER | GDAL_OF_READONLY));
+  std::unique_ptr<GDALDataset> ds(
+      GDALDataset::Open(path.c_str(), GDAL_OF_RASTER | GDAL_OF_READONLY));
   if (!ds) return Status::error(path + ": GDAL cannot open it as a raster" + last_gdal_error());
   auto src = std::make_unique<RasterSource>();
   Georef& g = src->g_;
@@ -143,12 +154,14 @@ Result<std::unique_ptr<HeightSource>> open_raster_source(const std::string& path
   g.h = ds->GetRasterYSize();
   if (g.w < 2 || g.h < 2) return Status::error(path + ": raster is smaller than 2 x 2 cells");
   if (size_t(g.w) * size_t(g.h) > (size_t(1) << 31))
-    return Status::error(path + ": raster too large for synth (cut it with gdal_translate -srcwin)");
+    return Status::error(path +
+                         ": raster too large for synth (cut it with gdal_translate -srcwin)");
   GDALRasterBand* band = ds->GetRasterBand(1);
   const double zunit = vertical_unit(band->GetUnitType());
   src->zscale_ = zunit > 0 ? zunit : g.to_m;  // no vertical unit given: same as horizontal
   src->data_.resize(size_t(g.w) * size_t(g.h));
-  if (band->RasterIO(GF_Read, 0, 0, g.w, g.h, src->data_.data(), g.w, g.h, GDT_Float32, 0, 0) != CE_None)
+  if (band->RasterIO(GF_Read, 0, 0, g.w, g.h, src->data_.data(), g.w, g.h, GDT_Float32, 0, 0) !=
+      CE_None)
     return Status::error(path + ": cannot read band 1" + last_gdal_error());
   int has_nodata = 0;
   const double nodata = band->GetNoDataValue(&has_nodata);
@@ -156,11 +169,13 @@ Result<std::unique_ptr<HeightSource>> open_raster_source(const std::string& path
   for (int y = 0; y < g.h; ++y)
     for (int x = 0; x < g.w; ++x) {
       float& v = src->data_[size_t(y) * size_t(g.w) + size_t(x)];
-      if ((has_nodata && (v == float(nodata) || (std::isnan(nodata) && std::isnan(v)))) || !std::isfinite(v)) {
+      if ((has_nodata && (v == float(nodata) || (std::isnan(nodata) && std::isnan(v)))) ||
+          !std::isfinite(v)) {
         v = NAN;
         continue;
       }
-      const double cx = (g.gt[0] + (x + 0.5) * g.gt[1]) * g.to_m, cy = (g.gt[3] + (y + 0.5) * g.gt[5]) * g.to_m;
+      const double cx = (g.gt[0] + (x + 0.5) * g.gt[1]) * g.to_m,
+                   cy = (g.gt[3] + (y + 0.5) * g.gt[5]) * g.to_m;
       valid.add(cx, cy);
     }
   if (valid.empty()) return Status::error(path + ": raster holds no valid height (all nodata)");
@@ -209,11 +224,15 @@ class Ortho final : public OrthoSource {
     const double fx = px - 0.5, fy = py - 0.5;
     if (fx < 0 || fy < 0 || fx > w_ - 1 || fy > h_ - 1) return false;
     const int x0 = std::min(int(fx), w_ - 2), y0 = std::min(int(fy), h_ - 2);
-    if (!valid(x0, y0) || !valid(x0 + 1, y0) || !valid(x0, y0 + 1) || !valid(x0 + 1, y0 + 1)) return false;
+    if (!valid(x0, y0) || !valid(x0 + 1, y0) || !valid(x0, y0 + 1) || !valid(x0 + 1, y0 + 1))
+      return false;
     const double tx = fx - x0, ty = fy - y0;
     for (int i = 0; i < 3; ++i) {
-      auto p = [&](int xx, int yy) { return double(rgb_[(size_t(yy) * size_t(w_) + size_t(xx)) * 3 + size_t(i)]); };
-      c[i] = (p(x0, y0) * (1 - tx) + p(x0 + 1, y0) * tx) * (1 - ty) + (p(x0, y0 + 1) * (1 - tx) + p(x0 + 1, y0 + 1) * tx) * ty;
+      auto p = [&](int xx, int yy) {
+        return double(rgb_[(size_t(yy) * size_t(w_) + size_t(xx)) * 3 + size_t(i)]);
+      };
+      c[i] = (p(x0, y0) * (1 - tx) + p(x0 + 1, y0) * tx) * (1 - ty) +
+             (p(x0, y0 + 1) * (1 - tx) + p(x0 + 1, y0 + 1) * tx) * ty;
     }
     return true;
   }
@@ -227,13 +246,16 @@ class Ortho final : public OrthoSource {
 
 }  // namespace
 
-Result<std::unique_ptr<OrthoSource>> open_ortho_source(const std::string& path, const std::string& dataset_hcs) {
+Result<std::unique_ptr<OrthoSource>> open_ortho_source(const std::string& path,
+                                                       const std::string& dataset_hcs) {
   register_gdal();
-  std::unique_ptr<GDALDataset> ds(GDALDataset::Open(path.c_str(), GDAL_OF_RASTER | GDAL_OF_READONLY));
+  std::unique_ptr<GDALDataset> ds(
+      GDALDataset::Open(path.c_str(), GDAL_OF_RASTER | GDAL_OF_READONLY));
   if (!ds) return Status::error(path + ": GDAL cannot open it as a raster" + last_gdal_error());
   if (ds->GetRasterCount() < 3) return Status::error(path + ": orthophoto needs 3 bands (RGB)");
   auto o = std::make_unique<Ortho>();
-  if (ds->GetGeoTransform(o->gt_) != CE_None || o->gt_[2] != 0 || o->gt_[4] != 0 || o->gt_[1] <= 0 || o->gt_[5] >= 0)
+  if (ds->GetGeoTransform(o->gt_) != CE_None || o->gt_[2] != 0 || o->gt_[4] != 0 ||
+      o->gt_[1] <= 0 || o->gt_[5] >= 0)
     return Status::error(path + ": orthophoto must be georeferenced north-up without rotation");
   const OGRSpatialReference* srs = ds->GetSpatialRef();
   if (!srs || srs->IsEmpty()) return Status::error(path + ": orthophoto has no CRS");
@@ -245,16 +267,19 @@ Result<std::unique_ptr<OrthoSource>> open_ortho_source(const std::string& path, 
   o->pixel_m_ = o->gt_[1] * target.GetLinearUnits();
   if (!source.IsSame(&target)) {
     o->ct_.reset(OGRCreateCoordinateTransformation(&source, &target));
-    if (!o->ct_) return Status::error(path + ": no transformation from the dataset CRS to the orthophoto CRS");
+    if (!o->ct_)
+      return Status::error(path + ": no transformation from the dataset CRS to the orthophoto CRS");
   }
   o->w_ = ds->GetRasterXSize();
   o->h_ = ds->GetRasterYSize();
   if (o->w_ < 2 || o->h_ < 2) return Status::error(path + ": orthophoto smaller than 2 x 2 pixels");
-  if (size_t(o->w_) * size_t(o->h_) > (size_t(1) << 30)) return Status::error(path + ": orthophoto too large");
+  if (size_t(o->w_) * size_t(o->h_) > (size_t(1) << 30))
+    return Status::error(path + ": orthophoto too large");
   const size_t n = size_t(o->w_) * size_t(o->h_);
   o->rgb_.resize(n * 3);
   int bands[3] = {1, 2, 3};
-  if (ds->RasterIO(GF_Read, 0, 0, o->w_, o->h_, o->rgb_.data(), o->w_, o->h_, GDT_Byte, 3, bands, 3, int(o->w_) * 3, 1, nullptr) != CE_None)
+  if (ds->RasterIO(GF_Read, 0, 0, o->w_, o->h_, o->rgb_.data(), o->w_, o->h_, GDT_Byte, 3, bands, 3,
+                   int(o->w_) * 3, 1, nullptr) != CE_None)
     return Status::error(path + ": cannot read RGB bands" + last_gdal_error());
   o->mask_.assign(n, 1);
   int has_nodata = 0;

@@ -41,14 +41,17 @@ Status check_options(const SynthOptions& o) {
   if (o.format != "osgb" && o.format != "ive")
     return Status::error("--format must be osgb or ive, not '" + o.format + "'");
   if (o.levels != 0 && (o.levels < 2 || o.levels > 12))
-    return Status::error("--levels must be between 2 and 12 (a leaf level and its file level at least)");
+    return Status::error(
+        "--levels must be between 2 and 12 (a leaf level and its file level at least)");
   if (o.leaf_level < 1 || o.leaf_level > 30) return Status::error("leaf level must be 1..30");
-  if (!(o.leaf_size > 0) || !std::isfinite(o.leaf_size)) return Status::error("leaf size must be positive");
+  if (!(o.leaf_size > 0) || !std::isfinite(o.leaf_size))
+    return Status::error("leaf size must be positive");
   if (o.texture_size < 8 || o.texture_size > 4096 || (o.texture_size & (o.texture_size - 1)))
     return Status::error("--texture-size must be a power of two in 8..4096");
   if (o.grid_cells != 0 && (o.grid_cells < 2 || o.grid_cells > 1024))
     return Status::error("--grid-cells must be in 2..1024");
-  if (!(o.tin_error > 0) || !std::isfinite(o.tin_error)) return Status::error("--tin-error must be positive");
+  if (!(o.tin_error > 0) || !std::isfinite(o.tin_error))
+    return Status::error("--tin-error must be positive");
   if (o.buildings < 0 || o.buildings > 1000000)
     return Status::error("--buildings must be in 0..1000000");
   if (o.jobs < 1 || o.jobs > 256) return Status::error("-j must be in 1..256");
@@ -56,7 +59,8 @@ Status check_options(const SynthOptions& o) {
     const auto& e = *o.extent;
     for (double v : e)
       if (!std::isfinite(v)) return Status::error("--extent values must be finite");
-    if (!(e[2] > e[0] && e[3] > e[1])) return Status::error("--extent needs xmin < xmax and ymin < ymax");
+    if (!(e[2] > e[0] && e[3] > e[1]))
+      return Status::error("--extent needs xmin < xmax and ymin < ymax");
   }
   return {};
 }
@@ -67,8 +71,8 @@ std::string describe_extent(const std::array<double, 4>& e, const HeightSource& 
   std::snprintf(buf, sizeof buf, "x %.1f..%.1f, y %.1f..%.1f m", e[0], e[2], e[1], e[3]);
   std::string s = buf;
   if (const double u = src.unit_to_metre(); u != 1.0) {
-    std::snprintf(buf, sizeof buf, " (x %.1f..%.1f, y %.1f..%.1f %s, the raster's own unit)", e[0] / u, e[2] / u, e[1] / u,
-                  e[3] / u, src.unit_name().c_str());
+    std::snprintf(buf, sizeof buf, " (x %.1f..%.1f, y %.1f..%.1f %s, the raster's own unit)",
+                  e[0] / u, e[2] / u, e[1] / u, e[3] / u, src.unit_name().c_str());
     s += buf;
   }
   return s;
@@ -78,7 +82,8 @@ std::string describe_extent(const std::array<double, 4>& e, const HeightSource& 
 std::vector<float> tile_samples(const HeightGrid& g, const TileKey& k, int n) {
   std::vector<float> z(size_t(n + 1) * size_t(n + 1));
   for (int j = 0; j <= n; ++j)
-    for (int i = 0; i <= n; ++i) z[size_t(j) * size_t(n + 1) + size_t(i)] = g.at(k.x * n + i, k.y * n + j);
+    for (int i = 0; i <= n; ++i)
+      z[size_t(j) * size_t(n + 1) + size_t(i)] = g.at(k.x * n + i, k.y * n + j);
   return z;
 }
 
@@ -119,7 +124,8 @@ TileMesh make_mesh(const Context& c, const Level& lv, const TileKey& k) {
   return m;
 }
 
-DescriptorLevel level_entry(const DatasetInfo& info, const TileKey& k, const Box3& b, std::string link) {
+DescriptorLevel level_entry(const DatasetInfo& info, const TileKey& k, const Box3& b,
+                            std::string link) {
   DescriptorLevel e;
   e.name = k.name();
   e.translate = {info.grid.center_x(k), info.grid.center_y(k), 0.0};
@@ -131,7 +137,7 @@ DescriptorLevel level_entry(const DatasetInfo& info, const TileKey& k, const Box
 
 struct FileResult {
   Status status;
-  Box3 own;                 // local bounds of the file's own transform
+  Box3 own;  // local bounds of the file's own transform
   std::vector<std::pair<TileKey, Box3>> leaves;
   LevelStats own_stats, leaf_stats;
   double zlo = 0, zhi = 0;  // world z range of everything in the file
@@ -217,10 +223,13 @@ Result<SynthSummary> synth(const SynthOptions& given) {
   std::error_code ec;
   if (fs::exists(o.out, ec)) {
     if (!o.force)
-      return Status::error(o.out.string() + ": already exists; remove it, choose another --out, or pass --force");
+      return Status::error(o.out.string() +
+                           ": already exists; remove it, choose another --out, or pass --force");
     // --force replaces a dataset, never an arbitrary folder.
     if (!fs::exists(o.out / "dataset.xml", ec))
-      return Status::error(o.out.string() + ": exists and is not an R3DM dataset (no dataset.xml); --force only replaces datasets");
+      return Status::error(
+          o.out.string() +
+          ": exists and is not an R3DM dataset (no dataset.xml); --force only replaces datasets");
   }
 
   std::unique_ptr<HeightSource> source;
@@ -237,8 +246,8 @@ Result<SynthSummary> synth(const SynthOptions& given) {
            std::min(ext[2], (*o.extent)[2]), std::min(ext[3], (*o.extent)[3])};
     if (!(ext[2] > ext[0] && ext[3] > ext[1]))
       return Status::error("--extent (metres, in the dataset CRS) does not overlap the data of " +
-                           (o.dem.empty() ? std::string("the procedural terrain") : o.dem) + ", which covers " +
-                           describe_extent(source->extent(), *source));
+                           (o.dem.empty() ? std::string("the procedural terrain") : o.dem) +
+                           ", which covers " + describe_extent(source->extent(), *source));
   }
   std::vector<BuildingBlob> blobs;
   if (o.buildings > 0) {
@@ -264,17 +273,20 @@ Result<SynthSummary> synth(const SynthOptions& given) {
   info.format = o.format;
   info.texture_size = o.texture_size;
   info.tin_error = o.tin_error;
-  c.n = o.grid_cells ? o.grid_cells : std::clamp(int(std::lround(o.leaf_size / source->resolution())), 8, 256);
+  c.n = o.grid_cells ? o.grid_cells
+                     : std::clamp(int(std::lround(o.leaf_size / source->resolution())), 8, 256);
   info.grid_cells = c.n;
   const int n = c.n;
   const double s_leaf = o.leaf_size, d_leaf = s_leaf / n;
 
   // Leaf level: sample the source on the global node lattice of the tiles that touch the data.
-  const int64_t kx0 = int64_t(std::floor(ext[0] / s_leaf)), ky0 = int64_t(std::floor(ext[1] / s_leaf));
+  const int64_t kx0 = int64_t(std::floor(ext[0] / s_leaf)),
+                ky0 = int64_t(std::floor(ext[1] / s_leaf));
   const int64_t kx1 = std::max(kx0, int64_t(std::ceil(ext[2] / s_leaf)) - 1);
   const int64_t ky1 = std::max(ky0, int64_t(std::ceil(ext[3] / s_leaf)) - 1);
   const int64_t W = (kx1 - kx0 + 1) * n + 1, H = (ky1 - ky0 + 1) * n + 1;
-  if (W * H > (int64_t(1) << 31)) return Status::error("extent too large for one synth run; split it with --extent");
+  if (W * H > (int64_t(1) << 31))
+    return Status::error("extent too large for one synth run; split it with --extent");
   std::vector<Level> levels(1);
   Level& leaf = levels[0];
   leaf.level = o.leaf_level;
@@ -288,20 +300,24 @@ Result<SynthSummary> synth(const SynthOptions& given) {
     for (int64_t x = 0; x < W; ++x) {
       const double wx = leaf.grid.x(leaf.grid.i0 + x), wy = leaf.grid.y(leaf.grid.j0 + y);
       if (wx < ext[0] || wx > ext[2] || wy < ext[1] || wy > ext[3]) continue;
-      if (auto z = source->height(wx, wy)) leaf.grid.z[size_t(y) * size_t(W) + size_t(x)] = float(*z);
+      if (auto z = source->height(wx, wy))
+        leaf.grid.z[size_t(y) * size_t(W) + size_t(x)] = float(*z);
     }
   for (int64_t ty = ky0; ty <= ky1; ++ty)
     for (int64_t tx = kx0; tx <= kx1; ++tx) {
       bool any = false;
       for (int j = 0; j <= n && !any; ++j)
-        for (int i = 0; i <= n && !any; ++i) any = !std::isnan(leaf.grid.at(tx * n + i, ty * n + j));
+        for (int i = 0; i <= n && !any; ++i)
+          any = !std::isnan(leaf.grid.at(tx * n + i, ty * n + j));
       if (any) leaf.tiles.insert({o.leaf_level, tx, ty});
     }
-  if (leaf.tiles.empty()) return Status::error("no valid height inside the extent: nothing to synthesize");
+  if (leaf.tiles.empty())
+    return Status::error("no valid height inside the extent: nothing to synthesize");
   size_t samples = 0, missing = 0;  // over the n x n own samples of each existing leaf tile
   for (const TileKey& k : leaf.tiles)
     for (int j = 0; j < n; ++j)
-      for (int i = 0; i < n; ++i) ++samples, missing += std::isnan(leaf.grid.at(k.x * n + i, k.y * n + j));
+      for (int i = 0; i < n; ++i)
+        ++samples, missing += std::isnan(leaf.grid.at(k.x * n + i, k.y * n + j));
   // Every nodata sample of an existing tile lies within n * sqrt(2) samples of a valid one of the
   // same tile, so a search of 2n reaches them all; beyond it (outside the tiles) the ring fill.
   if (auto filled = gdal_fill_nodata(leaf.grid, 2.0 * n); !filled.ok()) return filled.status();
@@ -318,7 +334,8 @@ Result<SynthSummary> synth(const SynthOptions& given) {
       int64_t xmin = a.x, xmax = a.x, ymin = a.y, ymax = a.y;
       for (const TileKey& k : leaf.tiles) {
         const TileKey p = k.ancestor(L);
-        xmin = std::min(xmin, p.x), xmax = std::max(xmax, p.x), ymin = std::min(ymin, p.y), ymax = std::max(ymax, p.y);
+        xmin = std::min(xmin, p.x), xmax = std::max(xmax, p.x), ymin = std::min(ymin, p.y),
+        ymax = std::max(ymax, p.y);
       }
       if (xmax - xmin < 2 && ymax - ymin < 2) break;
       ++nlevels;
@@ -333,8 +350,10 @@ Result<SynthSummary> synth(const SynthOptions& given) {
     for (const TileKey& k : fine.tiles) lv.tiles.insert(k.parent());
     int64_t x0 = INT64_MAX, y0 = INT64_MAX, x1 = INT64_MIN, y1 = INT64_MIN;
     for (const TileKey& k : lv.tiles)
-      x0 = std::min(x0, k.x), y0 = std::min(y0, k.y), x1 = std::max(x1, k.x), y1 = std::max(y1, k.y);
-    lv.grid = downsample(fine.grid, x0 * n, y0 * n, int((x1 - x0 + 1) * n + 1), int((y1 - y0 + 1) * n + 1));
+      x0 = std::min(x0, k.x), y0 = std::min(y0, k.y), x1 = std::max(x1, k.x),
+      y1 = std::max(y1, k.y);
+    lv.grid = downsample(fine.grid, x0 * n, y0 * n, int((x1 - x0 + 1) * n + 1),
+                         int((y1 - y0 + 1) * n + 1));
     if (auto filled = gdal_fill_nodata(lv.grid, 2.0 * n); !filled.ok()) return filled.status();
     levels.push_back(std::move(lv));
   }
@@ -347,8 +366,8 @@ Result<SynthSummary> synth(const SynthOptions& given) {
   SynthSummary sum;
   size_t total_files = 0, done_files = 0;
   for (size_t li = 1; li < levels.size(); ++li) total_files += levels[li].tiles.size();
-  std::map<TileKey, Box3> boxes;                       // local bounds of every written tile
-  std::map<TileKey, std::pair<double, double>> zr;     // world z range of each file's subtree
+  std::map<TileKey, Box3> boxes;                    // local bounds of every written tile
+  std::map<TileKey, std::pair<double, double>> zr;  // world z range of each file's subtree
   std::mutex mu;
   Status failure;
   Box3 world;
@@ -381,12 +400,16 @@ Result<SynthSummary> synth(const SynthOptions& given) {
       boxes[k] = r.own;
       zr[k] = {r.zlo, r.zhi};
       LevelStats& ls = sum.levels[k.level];
-      ls.tiles += 1, ls.files += 1, ls.vertices += r.own_stats.vertices, ls.triangles += r.own_stats.triangles;
+      ls.tiles += 1, ls.files += 1, ls.vertices += r.own_stats.vertices,
+          ls.triangles += r.own_stats.triangles;
       LevelStats& lf = sum.levels[info.grid.leaf_level];
-      lf.tiles += r.leaf_stats.tiles, lf.vertices += r.leaf_stats.vertices, lf.triangles += r.leaf_stats.triangles;
+      lf.tiles += r.leaf_stats.tiles, lf.vertices += r.leaf_stats.vertices,
+          lf.triangles += r.leaf_stats.triangles;
       const double s = info.grid.tile_size(k.level);
-      world.min = {std::min(world.min[0], info.grid.min_x(k)), std::min(world.min[1], info.grid.min_y(k)), std::min(world.min[2], r.zlo)};
-      world.max = {std::max(world.max[0], info.grid.min_x(k) + s), std::max(world.max[1], info.grid.min_y(k) + s), std::max(world.max[2], r.zhi)};
+      world.min = {std::min(world.min[0], info.grid.min_x(k)),
+                   std::min(world.min[1], info.grid.min_y(k)), std::min(world.min[2], r.zlo)};
+      world.max = {std::max(world.max[0], info.grid.min_x(k) + s),
+                   std::max(world.max[1], info.grid.min_y(k) + s), std::max(world.max[2], r.zhi)};
     }
   }
   if (!failure.ok()) return failure;  // (the staging folder goes with `outdir`)

@@ -10,8 +10,8 @@ namespace {
 
 // Low ground green, mid ochre, high grey-white.
 std::array<double, 3> ramp(double t) {
-  static const double stops[4][3] = {{0.36, 0.50, 0.28}, {0.55, 0.60, 0.35}, {0.65, 0.55, 0.40},
-                                     {0.85, 0.84, 0.82}};
+  static const double stops[4][3] = {
+      {0.36, 0.50, 0.28}, {0.55, 0.60, 0.35}, {0.65, 0.55, 0.40}, {0.85, 0.84, 0.82}};
   t = std::clamp(t, 0.0, 1.0) * 3;
   const int i = std::min(int(t), 2);
   const double f = t - i;
@@ -46,7 +46,8 @@ std::vector<uint8_t> make_texture(const TileGrid& tiles, const TileKey& key, int
       if (!in.source || !in.source->albedo(x, y, c))
         c = ramp((z - in.zmin) / std::max(1e-6, in.zmax - in.zmin));
       const double f = 0.35 + 0.75 * shade;
-      for (int k = 0; k < 3; ++k) out[k] = uint8_t(std::clamp(std::lround(c[k] * f * 255), 0L, 255L));
+      for (int k = 0; k < 3; ++k)
+        out[k] = uint8_t(std::clamp(std::lround(c[k] * f * 255), 0L, 255L));
     }
   }
   return rgb;

@@ -38,11 +38,21 @@ int main(int argc, char** argv) {
       for (int k = 0; k < edits && !s.empty(); ++k) {
         const size_t at = rng() % s.size();
         switch (rng() % 5) {
-          case 0: s[at] = char(rng() % 256); break;
-          case 1: s.insert(at, 1, kTokens[rng() % (sizeof kTokens - 1)]); break;
-          case 2: s.erase(at, 1 + rng() % 8); break;
-          case 3: s.insert(at, corpus[rng() % corpus.size()].substr(0, 1 + rng() % 64)); break;
-          default: s = s.substr(0, at); break;
+          case 0:
+            s[at] = char(rng() % 256);
+            break;
+          case 1:
+            s.insert(at, 1, kTokens[rng() % (sizeof kTokens - 1)]);
+            break;
+          case 2:
+            s.erase(at, 1 + rng() % 8);
+            break;
+          case 3:
+            s.insert(at, corpus[rng() % corpus.size()].substr(0, 1 + rng() % 64));
+            break;
+          default:
+            s = s.substr(0, at);
+            break;
         }
       }
       LLVMFuzzerTestOneInput(reinterpret_cast<const uint8_t*>(s.data()), s.size());
