@@ -6,6 +6,7 @@
 namespace r3dm {
 struct Manifest;
 struct Plan;
+struct SyntaxTree;
 }  // namespace r3dm
 
 namespace r3dm::cli {
@@ -37,6 +38,13 @@ int write_reviewed_plan(const std::string& file, const std::string& dataset, boo
 // from exactly the reviewed inputs; else prints what changed and returns the exit status.
 int load_reviewed_plan(const std::string& plan_file, std::string file, std::string dataset,
                        bool outside, std::optional<Plan>& plan);
+
+// Loads and validates a manifest and resolves it against its dataset, printing diagnostics; -1
+// with `plan` set, or the exit status. With `tree`, the manifest's syntax tree is kept there and
+// `*dataset_used` is the dataset folder it was resolved against.
+int load_and_resolve(const char* command, const std::string& file, const std::string& dataset,
+                     bool outside, std::optional<Plan>& plan, SyntaxTree* tree = nullptr,
+                     std::string* dataset_used = nullptr);
 
 // Opens `dir` as a dataset; -1 when it is one, else prints why and returns kRuntime: a missing
 // or wrong dataset is the same exit status from every command.

@@ -172,13 +172,12 @@ int schema(int argc, char** argv) {
   return exit_code::kOk;
 }
 
-// Loads and validates a manifest and resolves it against its dataset, printing diagnostics;
-// -1 with the plan set, or the exit status.
 int load_and_resolve(const char* command, const std::string& file, const std::string& dataset,
-                     bool outside, std::optional<Plan>& plan) {
+                     bool outside, std::optional<Plan>& plan, SyntaxTree* tree,
+                     std::string* dataset_used) {
   Diagnostics d;
   Manifest m;
-  if (!load_manifest(file, ValidateOptions{outside}, d, m)) {
+  if (!load_manifest(file, ValidateOptions{outside}, d, m, tree)) {
     std::fputs(rendered(d).c_str(), stderr);
     return exit_code::kFailed;
   }
@@ -190,6 +189,7 @@ int load_and_resolve(const char* command, const std::string& file, const std::st
   }
   if (int rc = check_dataset(command, ds); rc >= 0) return rc;
   detail("%s: %s against %s\n", command, file.c_str(), ds.c_str());
+  if (dataset_used) *dataset_used = ds;
   plan = resolve(m, ds, d);
   std::fputs(rendered(d).c_str(), stderr);
   return plan ? -1 : exit_code::kFailed;

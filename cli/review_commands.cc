@@ -11,6 +11,7 @@
 #include "compiler/diff/manifest_diff.h"
 #include "compiler/resolve.h"
 #include "compiler/validate.h"
+#include "runtime/bounded_read.h"
 #include "runtime/exec/plan_inputs.h"
 #include "runtime/safe_write.h"
 
@@ -20,40 +21,23 @@ namespace fs = std::filesystem;
 
 namespace {
 
-// Loads, validates and resolves like plan, keeping the syntax tree for the manifest's files.
+// Loads, validates and resolves like plan, then hashes every input the plan is made from.
 int resolve_with_inputs(const char* command, const std::string& file, const std::string& dataset,
                         bool outside, std::optional<Plan>& plan, exec::PlanInputs& inputs) {
-  Diagnostics d;
-  Manifest m;
   SyntaxTree tree;
-  if (!load_manifest(file, ValidateOptions{outside}, d, m, &tree)) {
-    std::fputs(rendered(d).c_str(), stderr);
-    return exit_code::kFailed;
-  }
-  const std::string ds = dataset_for(m, dataset);
-  if (ds.empty()) {
-    std::fprintf(stderr, "r3dm-edit %s: no dataset: pass --dataset DIR or set 'dataset' in %s\n",
-                 command, file.c_str());
-    return exit_code::kUsage;
-  }
-  if (int rc = check_dataset(command, ds); rc >= 0) return rc;
-  plan = resolve(m, ds, d);
-  std::fputs(rendered(d).c_str(), stderr);
-  if (!plan) return exit_code::kFailed;
+  std::string ds;
+  if (int rc = load_and_resolve(command, file, dataset, outside, plan, &tree, &ds); rc >= 0)
+    return rc;
   inputs = exec::plan_inputs(*plan, manifest_input_files(tree), ds);
   return -1;
 }
 
+// The reviewed plan file: a regular file (a FIFO is refused, not waited on), at most 1 GiB.
 Result<std::string> read_plan_file(const std::string& path) {
-  std::error_code ec;
-  if (!fs::is_regular_file(path, ec))
-    return Status::input_error(path + ": not a regular file (a reviewed plan from 'plan --out')");
-  if (fs::file_size(path, ec) > (1ull << 30)) return Status::input_error(path + ": over 1 GiB");
-  std::ifstream f(path, std::ios::binary);
-  std::ostringstream s;
-  s << f.rdbuf();
-  if (!f && !f.eof()) return Status::error("cannot read " + path);
-  return s.str();
+  auto text = read_file_bounded(path, uint64_t(1) << 30);
+  if (!text.ok() && text.status().input())
+    return Status::input_error(text.status().message() + " (a reviewed plan from 'plan --out')");
+  return text;
 }
 
 // The reviewed plan names the manifest and the dataset relative to its own folder, so that it
