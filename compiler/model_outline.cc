@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "compiler/footprint.h"
 #include "compiler/geos_handle.h"
 
 namespace r3dm {
@@ -29,13 +30,7 @@ std::vector<PlanPoint> ring_points(const GEOSGeometry* ring, bool ccw) {
     GEOSCoordSeq_getXY_r(geos(), s, i, &x, &y);
     out.push_back({x, y});
   }
-  double area2 = 0;
-  for (size_t i = 0; i < out.size(); ++i) {
-    const PlanPoint& p = out[i];
-    const PlanPoint& q = out[(i + 1) % out.size()];
-    area2 += p[0] * q[1] - q[0] * p[1];
-  }
-  if ((area2 > 0) != ccw) std::reverse(out.begin(), out.end());
+  if ((signed_area(out) > 0) != ccw) std::reverse(out.begin(), out.end());
   return out;
 }
 
@@ -46,16 +41,6 @@ PlanPolygon plan_polygon(const GEOSGeometry* poly) {
   for (int h = 0; h < holes; ++h)
     p.holes.push_back(ring_points(GEOSGetInteriorRingN_r(geos(), poly, h), false));
   return p;
-}
-
-double area(const PlanPolygon& p) {
-  double a = 0;
-  for (size_t i = 0; i < p.outer.size(); ++i) {
-    const PlanPoint& u = p.outer[i];
-    const PlanPoint& v = p.outer[(i + 1) % p.outer.size()];
-    a += u[0] * v[1] - v[0] * u[1];
-  }
-  return 0.5 * a;
 }
 
 }  // namespace
@@ -87,7 +72,7 @@ std::vector<PlanPolygon> model_outline(const std::vector<ModelPiece>& pieces, do
   }
   // Largest first, then by position: the same order whatever order GEOS returned them in.
   std::sort(out.begin(), out.end(), [](const PlanPolygon& a, const PlanPolygon& b) {
-    const double x = area(a), y = area(b);
+    const double x = signed_area(a.outer), y = signed_area(b.outer);
     return x != y ? x > y : a.outer < b.outer;
   });
   return out;
