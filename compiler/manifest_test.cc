@@ -20,12 +20,7 @@ namespace fs = std::filesystem;
 
 const fs::path kEdits = fs::path(R3DM_SOURCE_DIR) / "edits";
 
-std::string slurp(const fs::path& p) {
-  std::ifstream f(p, std::ios::binary);
-  std::ostringstream s;
-  s << f.rdbuf();
-  return s.str();
-}
+using test::slurp;
 
 std::vector<fs::path> examples(const std::string& ext) {
   std::vector<fs::path> v;

@@ -298,10 +298,7 @@ TEST(ResolveRoots, RootsInAnyOrder) {
   ASSERT_TRUE(ds.ok());
   ASSERT_GE(ds->info.roots.size(), 2u);
   // The roots written in reverse.
-  std::ifstream in(dir / "ds/dataset.xml");
-  std::stringstream text;
-  text << in.rdbuf();
-  std::string xml = text.str();
+  std::string xml = test::slurp(dir / "ds/dataset.xml");
   std::vector<std::string> lines;
   for (const TileKey& k : ds->info.roots) lines.push_back("<tile>" + k.name() + "</tile>");
   for (size_t i = 0; i < lines.size(); ++i) {
@@ -314,7 +311,7 @@ TEST(ResolveRoots, RootsInAnyOrder) {
     xml.replace(xml.find(mark), mark.size(), lines[lines.size() - 1 - i]);
   }
   fs::remove(dir / "ds/dataset.xml");
-  std::ofstream(dir / "ds/dataset.xml") << xml;
+  test::spit(dir / "ds/dataset.xml", xml);
   // One small flatten in the last root's square (the first one listed now).
   const TileKey last = ds->info.roots.back();
   const TileGrid& g = ds->info.grid;

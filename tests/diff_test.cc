@@ -19,17 +19,9 @@ namespace fs = std::filesystem;
 const std::string kCli = R3DM_CLI;
 const fs::path kCases = fs::path(R3DM_SOURCE_DIR) / "tests/diff";
 
-std::string slurp(const fs::path& p) {
-  std::ifstream f(p, std::ios::binary);
-  std::ostringstream s;
-  s << f.rdbuf();
-  return s.str();
-}
+using test::slurp;
 
-void spit(const fs::path& p, const std::string& text) {
-  fs::create_directories(p.parent_path());
-  std::ofstream(p, std::ios::binary) << text;
-}
+using test::spit;
 
 // The city case, read from tests/diff with short relative labels.
 ManifestDiff city_diff() {

@@ -23,12 +23,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-std::string slurp(const fs::path& p) {
-  std::ifstream f(p, std::ios::binary);
-  std::ostringstream s;
-  s << f.rdbuf();
-  return s.str();
-}
+using test::slurp;
 
 // The first line r3dm-edit wrote about the case: OSG plugins print their own warnings to
 // stderr before it ("Error reading file ..."), so lines with "error: ", "warning: " or ": ok ("

@@ -17,12 +17,7 @@ namespace {
 namespace fs = std::filesystem;
 const std::string kCli = R3DM_CLI;
 
-std::string slurp(const fs::path& p) {
-  std::ifstream f(p, std::ios::binary);
-  std::ostringstream s;
-  s << f.rdbuf();
-  return s.str();
-}
+using test::slurp;
 
 // RGB of pixel (x, y) of a picture, read back through GDAL.
 std::array<int, 3> pixel(const fs::path& file, int x, int y) {

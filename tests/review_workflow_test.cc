@@ -16,17 +16,9 @@ namespace {
 namespace fs = std::filesystem;
 const std::string kCli = R3DM_CLI;
 
-std::string slurp(const fs::path& p) {
-  std::ifstream f(p, std::ios::binary);
-  std::ostringstream s;
-  s << f.rdbuf();
-  return s.str();
-}
+using test::slurp;
 
-void spit(const fs::path& p, const std::string& text) {
-  fs::create_directories(p.parent_path());
-  std::ofstream(p, std::ios::binary) << text;
-}
+using test::spit;
 
 // The fenced block after "<!-- recipe: NAME -->" in the page.
 std::string recipe(const std::string& name) {

@@ -33,9 +33,7 @@ dz = 2.5
 geojson = "dyke.geojson"
 )";
 
-void spit(const fs::path& p, const std::string& text) {
-  std::ofstream(p, std::ios::binary) << text;
-}
+using test::spit;
 
 class ReviewedPlan : public ::testing::Test {
  protected:
@@ -58,10 +56,7 @@ fs::path* ReviewedPlan::dir_ = nullptr;
 TEST_F(ReviewedPlan, AppliesExactlyTheReviewedPlanAndTheSameBytes) {
   std::string out;
   ASSERT_EQ(cli("plan m.toml --dataset src --out plan.json", &out), 0) << out;
-  std::ifstream f(*dir_ / "plan.json");
-  std::stringstream s;
-  s << f.rdbuf();
-  const std::string plan = s.str();
+  const std::string plan = test::slurp(*dir_ / "plan.json");
   EXPECT_NE(plan.find("\"format\": \"r3dm-edit reviewed plan\""), std::string::npos);
   EXPECT_NE(plan.find("\"dyke.geojson\": \""), std::string::npos) << plan.substr(0, 2000);
   EXPECT_NE(plan.find("\"dataset.xml\": \""), std::string::npos);
@@ -133,11 +128,8 @@ TEST_F(ReviewedPlan, AppliesFromAnyWorkingFolder) {
       0)
       << out;
   EXPECT_TRUE(fs::exists(built / "r3dm-edit.lock"));
-  std::ifstream f(*dir_ / "review/plan.json");
-  std::stringstream s;
-  s << f.rdbuf();
-  EXPECT_NE(s.str().find("\"manifest\": \"../m.toml\""), std::string::npos)
-      << s.str().substr(0, 400);
+  const std::string plan = test::slurp(*dir_ / "review/plan.json");
+  EXPECT_NE(plan.find("\"manifest\": \"../m.toml\""), std::string::npos) << plan.substr(0, 400);
 }
 
 }  // namespace

@@ -112,6 +112,18 @@ int run(const std::string& command, std::string* output) {
   return WIFEXITED(st) ? WEXITSTATUS(st) : -1;
 }
 
+std::string slurp(const fs::path& file) {
+  std::ifstream f(file, std::ios::binary);
+  std::ostringstream s;
+  s << f.rdbuf();
+  return s.str();
+}
+
+void spit(const fs::path& file, const std::string& text) {
+  fs::create_directories(file.parent_path());
+  std::ofstream(file, std::ios::binary) << text;
+}
+
 void expect_golden(const fs::path& golden, const std::string& got, const std::string& what) {
   if (std::getenv("R3DM_UPDATE_GOLDEN")) {
     fs::create_directories(golden.parent_path());

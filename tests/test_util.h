@@ -15,6 +15,11 @@ namespace r3dm::test {
 // A fresh empty folder under the build's temp area, removed at exit of the test binary.
 std::filesystem::path temp_dir(const std::string& name);
 
+// A whole file's bytes ("" when it cannot be read).
+std::string slurp(const std::filesystem::path& file);
+// Writes `text` as the whole file, creating its folder.
+void spit(const std::filesystem::path& file, const std::string& text);
+
 // Golden files (what a user reads: diagnostics, plans, diffs, output digests): `got` must equal
 // the file `golden`. With R3DM_UPDATE_GOLDEN=1 the file is written instead, for the change to be
 // reviewed as its diff. `what` names the case in the failure message.
