@@ -47,9 +47,7 @@ std::optional<Plan> plan_of(const fs::path& file, const std::string& text,
                             const fs::path& dataset) {
   std::ofstream(file) << text;
   Diagnostics d;
-  Manifest m;
-  std::optional<Plan> p;
-  if (load_manifest(file.string(), ValidateOptions{}, d, m)) p = resolve(m, dataset.string(), d);
+  auto p = plan_manifest_file(file.string(), dataset.string(), d);
   if (!p) std::fputs(d.render().c_str(), stderr);
   return p;
 }

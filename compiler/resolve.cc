@@ -4,6 +4,7 @@
 #include <map>
 
 #include "compiler/resolver.h"
+#include "compiler/validate.h"
 #include "runtime/dataset.h"
 
 namespace r3dm {
@@ -36,6 +37,13 @@ void add_files(Plan& plan) {
 }
 
 }  // namespace
+
+std::optional<Plan> plan_manifest_file(const std::string& manifest, const std::string& dataset_dir,
+                                       Diagnostics& diags) {
+  Manifest m;
+  if (!load_manifest(manifest, ValidateOptions{}, diags, m)) return std::nullopt;
+  return resolve(m, dataset_dir, diags);
+}
 
 std::optional<Plan> resolve(const Manifest& m, const std::string& dataset_dir, Diagnostics& diags) {
   auto ds = Dataset::open(dataset_dir);

@@ -17,6 +17,11 @@ namespace r3dm {
 // conflicting overlaps, assumed vertical datums) go to diags as well.
 std::optional<Plan> resolve(const Manifest& m, const std::string& dataset_dir, Diagnostics& diags);
 
+// load_manifest, then resolve: the plan of a manifest file, or nullopt when either reported an
+// error (in diags).
+std::optional<Plan> plan_manifest_file(const std::string& manifest, const std::string& dataset_dir,
+                                       Diagnostics& diags);
+
 // The human-readable plan (what `r3dm-edit plan` prints).
 std::string plan_text(const Plan& p);
 

@@ -54,13 +54,8 @@ SynthOptions small_options(const fs::path& out) {
 
 std::optional<Plan> plan_manifest(const fs::path& file, const std::string& text,
                                   const fs::path& dataset, Diagnostics& diags) {
-  {
-    std::ofstream f(file, std::ios::binary);
-    f << text;
-  }
-  Manifest m;
-  if (!load_manifest(file.string(), {}, diags, m)) return std::nullopt;
-  return resolve(m, dataset.string(), diags);
+  spit(file, text);
+  return plan_manifest_file(file.string(), dataset.string(), diags);
 }
 
 const char* const kPadManifest = R"(schema_version = 1
