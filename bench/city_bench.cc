@@ -43,8 +43,9 @@ std::string manifest(const std::vector<Ring>& rings, size_t n) {
   std::ostringstream o;
   o << "schema_version = 1\ncrs = \"EPSG:3006+5613\"\n";
   for (size_t i = 0; i < n && i < rings.size(); ++i) {
-    o << "\n[[edit]]\nid = \"b" << i
-      << "\"\nkind = \"flatten\"\nheight = \"min\"\nblend = 2.0\n\n[edit.footprint]\npolygon = [";
+    o << "\n[[edit]]\nid = \"b" << i << "\"\nkind = \"flatten\"\nheight = \"min\"\nblend = "
+      << (std::getenv("R3DM_CITY_BLEND") ? std::getenv("R3DM_CITY_BLEND") : "2.0")
+      << "\n\n[edit.footprint]\npolygon = [";
     for (size_t v = 0; v < rings[i].size(); ++v)
       o << (v ? ", [" : "[") << format_fixed(rings[i][v][0], 3) << ", "
         << format_fixed(rings[i][v][1], 3) << "]";
@@ -199,6 +200,6 @@ int main(int argc, char** argv) {
     }
     std::fflush(stdout);
   }
-  fs::remove_all(dir);
+  if (!std::getenv("R3DM_BENCH_KEEP")) fs::remove_all(dir);  // kept: to profile a build by hand
   return 0;
 }

@@ -40,6 +40,9 @@ struct DatasetInfo {
   TileKey file_key(const TileKey& k) const { return k.level == grid.leaf_level ? k.parent() : k; }
   // Nominal ground resolution (metres per texel) of a level's textures.
   double resolution(int level) const { return grid.tile_size(level) / texture_size; }
+  // Spacing of a level's height samples (metres): what its TIN stands for, and the horizontal
+  // tolerance an edit's outline is followed to there.
+  double sample_spacing(int level) const { return grid.tile_size(level) / grid_cells; }
 };
 
 // One child entry of a descriptor's <lod>.

@@ -6,6 +6,8 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <map>
+#include <optional>
 
 #include "compiler/resolve.h"
 #include "compiler/validate.h"
@@ -82,9 +84,9 @@ TEST_F(Build, FinestLevelHeightsAndBitIdentityOutside) {
   dyke.holes = {{}};
   const auto before = level_meshes(*dir_ / "src", 15), after = level_meshes(out, 15);
   size_t inside = 0, raised = 0, outside = 0;
+  size_t thinned = 0;
   for (const auto& [k, a] : after) {
     const TileMesh& b = before.at(k);
-    ASSERT_GE(a.vertex_count(), b.vertex_count());
     for (size_t v = 0; v < a.vertex_count(); ++v) {
       const double x = a.anchor[0] + a.xyz[3 * v], y = a.anchor[1] + a.xyz[3 * v + 1],
                    z = a.anchor[2] + a.xyz[3 * v + 2];
@@ -92,21 +94,33 @@ TEST_F(Build, FinestLevelHeightsAndBitIdentityOutside) {
         EXPECT_LE(std::fabs(z - 70.0), 1e-3) << k.name() << " vertex " << v;
         ++inside;
       }
-      if (v >= b.vertex_count()) continue;  // vertices added on the boundaries
-      // Original vertices keep their x, y, u, v; outside every edit, their z bit for bit.
-      EXPECT_EQ(std::memcmp(&a.xyz[3 * v], &b.xyz[3 * v], 2 * sizeof(float)), 0);
-      EXPECT_EQ(std::memcmp(&a.uv[2 * v], &b.uv[2 * v], 2 * sizeof(float)), 0);
+    }
+    // Original vertices by their exact x, y: they keep x, y, u, v; outside every edit, z bit for
+    // bit. Only moved vertices on a flat neighbourhood may be gone (thin_flat), never others.
+    std::map<std::pair<float, float>, size_t> at;
+    for (size_t v = 0; v < a.vertex_count(); ++v) at[{a.xyz[3 * v], a.xyz[3 * v + 1]}] = v;
+    for (size_t u = 0; u < b.vertex_count(); ++u) {
+      const double x = b.anchor[0] + b.xyz[3 * u], y = b.anchor[1] + b.xyz[3 * u + 1];
+      auto it = at.find({b.xyz[3 * u], b.xyz[3 * u + 1]});
+      if (it == at.end()) {
+        EXPECT_TRUE(pad.weight(x, y) > 0 || dyke.weight(x, y) > 0) << k.name() << " vertex " << u;
+        ++thinned;
+        continue;
+      }
+      const size_t v = it->second;
+      EXPECT_EQ(std::memcmp(&a.uv[2 * v], &b.uv[2 * u], 2 * sizeof(float)), 0);
       if (dyke.weight(x, y) == 1.0) {
-        EXPECT_EQ(a.xyz[3 * v + 2], float(double(b.xyz[3 * v + 2]) + 2.5))
+        EXPECT_EQ(a.xyz[3 * v + 2], float(double(b.xyz[3 * u + 2]) + 2.5))
             << "offset adds exactly dz";
         ++raised;
       } else if (pad.weight(x, y) == 0.0 && dyke.weight(x, y) == 0.0) {
-        EXPECT_EQ(std::memcmp(&a.xyz[3 * v + 2], &b.xyz[3 * v + 2], sizeof(float)), 0)
-            << k.name() << " vertex " << v;
+        EXPECT_EQ(std::memcmp(&a.xyz[3 * v + 2], &b.xyz[3 * u + 2], sizeof(float)), 0)
+            << k.name() << " vertex " << u;
         ++outside;
       }
     }
   }
+  EXPECT_GT(thinned, 0u) << "the flattened pad's inside is thinned";
   EXPECT_GT(inside, 20u);
   EXPECT_GT(raised, 0u);
   EXPECT_GT(outside, 100u);
@@ -143,21 +157,45 @@ TEST_F(Build, EveryLevelFollowsAndModesAgree) {
   HeightOp pad;
   pad.outers = {make_plan(kManifest).edits[0].polygons[0].outer};
   pad.holes = {{}};
-  size_t checked = 0;
-  for (const auto& [k, m] : coarse["direct"])
-    for (size_t v = 0; v < m.vertex_count(); ++v) {
-      const double x = m.anchor[0] + m.xyz[3 * v], y = m.anchor[1] + m.xyz[3 * v + 1];
-      if (pad.weight(x, y) < 1.0) continue;
-      EXPECT_NEAR(m.xyz[3 * v + 2], 70.0, 1e-3) << "direct: the operator itself at level 14";
-      for (const std::string mode : {"raycast", "nearest", "linear"}) {
-        const TileMesh& o = coarse[mode].at(k);
-        // Same boundaries inserted: same vertex order at this level.
-        ASSERT_EQ(o.vertex_count(), m.vertex_count()) << mode;
-        EXPECT_NEAR(o.xyz[3 * v + 2], 70.0, tol) << mode << " at " << x << ", " << y;
-      }
-      ++checked;
+  // The level-14 surface inside the pad, at least one sample spacing from its edge (a coarse
+  // level follows the outline only at its corners, runtime/kernels/point_insert.h).
+  auto surface_at = [](const TileMesh& m, double x, double y) -> std::optional<double> {
+    const double px = x - m.anchor[0], py = y - m.anchor[1];
+    for (size_t t = 0; t + 2 < m.indices.size(); t += 3) {
+      const float* p[3];
+      for (int c = 0; c < 3; ++c) p[c] = &m.xyz[3 * m.indices[t + size_t(c)]];
+      auto o = [&](const float* a, const float* b) {
+        return (b[0] - a[0]) * (py - a[1]) - (b[1] - a[1]) * (px - a[0]);
+      };
+      const double w0 = o(p[1], p[2]), w1 = o(p[2], p[0]), w2 = o(p[0], p[1]);
+      if (w0 < 0 || w1 < 0 || w2 < 0 || w0 + w1 + w2 <= 0) continue;
+      return m.anchor[2] + (w0 * p[0][2] + w1 * p[1][2] + w2 * p[2][2]) / (w0 + w1 + w2);
     }
-  EXPECT_GT(checked, 4u);
+    return std::nullopt;
+  };
+  size_t checked = 0;
+  for (const auto& [k, m] : coarse["direct"]) {
+    const double x0 = m.anchor[0] - 0.5 * info->info.grid.tile_size(14),
+                 y0 = m.anchor[1] - 0.5 * info->info.grid.tile_size(14);
+    for (double x = x0 + 0.5; x < x0 + info->info.grid.tile_size(14); x += 1.0)
+      for (double y = y0 + 0.5; y < y0 + info->info.grid.tile_size(14); y += 1.0) {
+        bool deep = true;
+        for (double dx : {-d14, d14})
+          for (double dy : {-d14, d14}) deep = deep && pad.weight(x + dx, y + dy) == 1.0;
+        if (!deep) continue;
+        auto z = surface_at(m, x, y);
+        ASSERT_TRUE(z.has_value()) << x << ", " << y;
+        EXPECT_NEAR(*z, 70.0, info->info.tin_error * d14)
+            << "direct: the operator, followed within level 14's bound";
+        for (const std::string mode : {"raycast", "nearest", "linear"}) {
+          auto zm = surface_at(coarse[mode].at(k), x, y);
+          ASSERT_TRUE(zm.has_value());
+          EXPECT_NEAR(*zm, 70.0, tol) << mode << " at " << x << ", " << y;
+        }
+        ++checked;
+      }
+  }
+  EXPECT_GT(checked, 50u);
   // nearest and linear are the same method (the kd-tree is only faster).
   for (const auto& [k, m] : coarse["nearest"]) EXPECT_EQ(m.xyz, coarse["linear"].at(k).xyz);
 }

@@ -94,6 +94,8 @@ struct Executor {
   Status check_patched_borders() const;
   Status edit_transform(const PlanTile& t, osg::MatrixTransform& mt, FileResult& r,
                         const std::string& path);
+  // A coarse tile's edits (coarse_tile.cc): each outline followed to the level's error bound.
+  void edit_coarse_tile(const PlanTile& t, TileWork& w);
   void insert_models(const PlanTile& t, osg::MatrixTransform& mt, const TileWork& w, FileResult& r);
   Result<TileDescriptor> update_descriptor(const PlanFile& f, FileResult& r);
 };

@@ -95,13 +95,8 @@ Status Executor::edit_transform(const PlanTile& t, osg::MatrixTransform& mt, Fil
     if (Status s = check_anchor(plan.info.grid, t.key, mesh->anchor, path); !s.ok()) return s;
     local = load_work(*mesh);
     w = &local;
-    std::vector<const Segments*> boundaries;  // all in one pass, then the edits in order
-    for (size_t e : t.edits)
-      if (auto h = heights.find(e); h != heights.end()) boundaries.push_back(&h->second.coarse);
-    insert_ahead(local, boundaries, tile_box(t.key, 1e-9));
-    for (size_t e : t.edits)
-      std::visit([&](const auto& op) { ops::edit_coarse(*this, t.key, e, op, local); },
-                 plan.edits[e].op);
+    edit_coarse_tile(t, local);
+    thin_flat(local);
   }
   TileWork copy = *w;  // leaves are shared read-only between jobs
   if (!unchanged(copy)) r.unchanged = false;

@@ -46,7 +46,7 @@ Result<Surfaces> preview_leaves(const Plan& plan, const std::set<TileKey>& leave
   Surfaces out;
   for (const TileKey& k : leaves) {
     if (auto it = x.leaves.find(k); it != x.leaves.end()) {
-      out.tiles[k] = it->second.mesh;
+      out.tiles[k] = live_mesh(it->second);
       continue;
     }
     if (!fs::exists(src / plan.info.file_path(plan.info.file_key(k)), ec)) continue;

@@ -6,6 +6,9 @@
 #include <osg/Geode>
 #include <osg/Geometry>
 
+#include "runtime/kernels/flat_merge.h"
+#include "runtime/kernels/point_insert.h"
+
 namespace r3dm::exec {
 
 std::vector<std::array<int64_t, 9>> triangle_set(const WorldMesh& m,
@@ -77,6 +80,33 @@ TileWork load_work(const TileMesh& m) {
   return w;
 }
 
+void insert_level_points(TileWork& w, const std::vector<std::array<double, 2>>& points,
+                         const std::array<double, 4>& tile_box) {
+  const double side = std::max(tile_box[2] - tile_box[0], tile_box[3] - tile_box[1]);
+  insert_points(w.mesh, points, tile_box, std::max(2 * kBoundarySnap, 3e-6 * side));
+}
+
+WorldMesh live_mesh(const TileWork& w) {
+  WorldMesh out;
+  std::vector<uint32_t> index(w.mesh.size());
+  for (size_t i = 0; i < w.mesh.size(); ++i)
+    if (i >= w.removed.size() || !w.removed[i])
+      index[i] = out.add(w.mesh.x[i], w.mesh.y[i], w.mesh.z[i], w.mesh.u[i], w.mesh.v[i]);
+  out.tri.reserve(w.mesh.tri.size());
+  for (uint32_t i : w.mesh.tri) out.tri.push_back(index[i]);
+  return out;
+}
+
+void thin_flat(TileWork& w) {
+  if (w.replaced) return;
+  const TileMesh& o = w.original;
+  const size_t n0 = o.vertex_count();
+  std::vector<uint8_t> candidate(w.mesh.size(), 1);
+  for (size_t v = 0; v < n0; ++v)
+    candidate[v] = w.mesh.z[v] != o.anchor[2] + double(o.xyz[3 * v + 2]);
+  merge_flat(w.mesh, candidate, w.removed);
+}
+
 void store(TileWork& w, osg::MatrixTransform& t) {
   const TileMesh& o = w.original;
   osg::Geometry* g = nullptr;
@@ -86,24 +116,33 @@ void store(TileWork& w, osg::MatrixTransform& t) {
       g = geode->getDrawable(i)->asGeometry();
   if (!g) g = geode->getDrawable(0)->asGeometry();
   const size_t n = w.mesh.size(), n0 = w.replaced ? 0 : o.vertex_count();
-  auto* v = new osg::Vec3Array(unsigned(n));
-  auto* uv = new osg::Vec2Array(unsigned(n));
+  std::vector<uint32_t> index(n);  // old index -> index in the file
+  uint32_t kept = 0;
+  for (size_t i = 0; i < n; ++i)
+    if (i >= w.removed.size() || !w.removed[i]) index[i] = kept++;
+  auto* v = new osg::Vec3Array(kept);
+  auto* uv = new osg::Vec2Array(kept);
   for (size_t i = 0; i < n; ++i) {
+    if (i < w.removed.size() && w.removed[i]) continue;
+    osg::Vec3& p = (*v)[index[i]];
     if (i < n0) {
       const float z = float(w.mesh.z[i] - o.anchor[2]);
-      (*v)[i].set(o.xyz[3 * i], o.xyz[3 * i + 1],
-                  w.mesh.z[i] == o.anchor[2] + double(o.xyz[3 * i + 2]) ? o.xyz[3 * i + 2] : z);
-      if ((*v)[i].z() != o.xyz[3 * i + 2]) ++w.moved;
+      p.set(o.xyz[3 * i], o.xyz[3 * i + 1],
+            w.mesh.z[i] == o.anchor[2] + double(o.xyz[3 * i + 2]) ? o.xyz[3 * i + 2] : z);
+      if (p.z() != o.xyz[3 * i + 2]) ++w.moved;
     } else {
-      (*v)[i].set(float(w.mesh.x[i] - o.anchor[0]), float(w.mesh.y[i] - o.anchor[1]),
-                  float(w.mesh.z[i] - o.anchor[2]));
+      p.set(float(w.mesh.x[i] - o.anchor[0]), float(w.mesh.y[i] - o.anchor[1]),
+            float(w.mesh.z[i] - o.anchor[2]));
     }
-    (*uv)[i].set(w.mesh.u[i], w.mesh.v[i]);
+    (*uv)[index[i]].set(w.mesh.u[i], w.mesh.v[i]);
   }
   g->setVertexArray(v);
   if (!o.uv.empty()) g->setTexCoordArray(0, uv, osg::Array::BIND_PER_VERTEX);
   g->removePrimitiveSet(0, g->getNumPrimitiveSets());
-  g->addPrimitiveSet(new osg::DrawElementsUInt(GL_TRIANGLES, w.mesh.tri.begin(), w.mesh.tri.end()));
+  auto* de = new osg::DrawElementsUInt(GL_TRIANGLES);
+  de->reserve(w.mesh.tri.size());
+  for (uint32_t i : w.mesh.tri) de->push_back(index[i]);
+  g->addPrimitiveSet(de);
   g->dirtyBound();
   w.added_triangles = w.mesh.tri.size() / 3 > o.indices.size() / 3
                           ? w.mesh.tri.size() / 3 - o.indices.size() / 3

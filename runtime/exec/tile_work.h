@@ -26,6 +26,8 @@ struct TileWork {
   bool replaced = false;  // a patch replaced the whole mesh
   // Boundaries already in `mesh` (insert_ahead): edit_tile does not insert them again.
   std::vector<const Segments*> inserted;
+  // Vertices thin_flat took out (unreferenced now); store() leaves them out of the file.
+  std::vector<uint8_t> removed;
 };
 
 // The triangles of a mesh as position triplets rounded to 0.1 mm, each rotated to start at its
@@ -79,8 +81,23 @@ void edit_tile(TileWork& w, const Segments& segments, const HeightOp& op,
   apply_heights(w, op, z_of);
 }
 
+// After a tile's edits: the vertices the edits moved or added whose neighbourhood is one plane
+// (a flattened footprint's inside) are removed and their holes filled again (merge_flat,
+// runtime/kernels/flat_merge.h). The surface stays the same; untouched vertices stay. Not for a
+// patched tile: a sculpted mesh is the user's.
+void thin_flat(TileWork& w);
+
+// w.mesh without the vertices thin_flat took out (indices remapped, order kept): the mesh the
+// tile file gets.
+WorldMesh live_mesh(const TileWork& w);
+
+// Inserts points as vertices of a coarse tile (insert_points, runtime/kernels/point_insert.h),
+// clear of the border band.
+void insert_level_points(TileWork& w, const std::vector<std::array<double, 2>>& points,
+                         const std::array<double, 4>& tile_box);
+
 // Writes the edited arrays back into the transform's terrain Geometry. Original vertices keep
-// their exact float values unless their height changed.
+// their exact float values unless their height changed; vertices in `removed` are left out.
 void store(TileWork& w, osg::MatrixTransform& t);
 
 }  // namespace r3dm::exec

@@ -1,0 +1,152 @@
+// A coarse tile's edits, within the level's own error budget (issue 13). A coarse TIN stands for
+// its level's sample spacing s and was built within tin_error x s of its samples, so an edit's
+// outline is followed there only as far as that bound needs:
+//  1. each ring is simplified to s / 2 (a ring smaller than s adds nothing: simplify_ring), and
+//     its corners become vertices;
+//  2. the edits are applied to that mesh (the trial), and separately to a probe mesh that also
+//     has vertices at points every s along each simplified edge: the probe's heights there are
+//     exactly what the edits ask for;
+//  3. an edge along which the trial's surface misses the probe's by more than the bound is
+//     inserted as a constraint (insert_boundaries: split at its crossings), and the edits are
+//     applied again. Edges the bound does not need add no vertex at every crossing of the coarse
+//     TIN, which is what made coarse levels heavier than the source.
+// Everything depends only on the tile's mesh and its edits, in plan order: deterministic.
+#include <cmath>
+#include <optional>
+
+#include "runtime/exec/executor_state.h"
+#include "runtime/kernels/point_insert.h"
+#include "runtime/kernels/tin_locator.h"
+#include "runtime/ops/height_edit.h"
+
+namespace r3dm::exec {
+namespace {
+
+using P2 = std::array<double, 2>;
+
+struct Outline {
+  std::vector<P2> corners;
+  Segments edges;
+};
+
+Outline level_outline(const PlanEdit& e, double spacing) {
+  Outline o;
+  auto add = [&](const std::vector<PlanPoint>& ring) {
+    const std::vector<P2> r = simplify_ring(ring, 0.5 * spacing, spacing);
+    for (size_t i = 0; i < r.size(); ++i) {
+      o.corners.push_back(r[i]);
+      o.edges.push_back({r[i], r[(i + 1) % r.size()]});
+    }
+  };
+  for (const PlanPolygon& p : e.polygons) {
+    add(p.outer);
+    for (const auto& h : p.holes) add(h);
+  }
+  return o;
+}
+
+// Points every `spacing` along each edge, moved `spacing` / 2 to its left (the polygon's inside:
+// outer rings run counter-clockwise, holes clockwise), with the edge's index: where the level's
+// surface should already be the edit's, one half sample from its edge.
+void edge_samples(const Segments& edges, double spacing, std::vector<P2>& pts,
+                  std::vector<size_t>& edge_of) {
+  for (size_t i = 0; i < edges.size(); ++i) {
+    const P2 a = edges[i][0], b = edges[i][1];
+    const double len = std::hypot(b[0] - a[0], b[1] - a[1]);
+    if (!(len > 0)) continue;
+    const double nx = -(b[1] - a[1]) / len * 0.5 * spacing, ny = (b[0] - a[0]) / len * 0.5 * spacing;
+    const int n = std::max(1, int(std::ceil(len / spacing)));
+    for (int j = 1; j <= n; ++j) {
+      const double s = double(j) / double(n + 1);
+      pts.push_back({a[0] + s * (b[0] - a[0]) + nx, a[1] + s * (b[1] - a[1]) + ny});
+      edge_of.push_back(i);
+    }
+  }
+}
+
+// The part of segment s inside box `b` (Liang-Barsky), or nothing. An edge the bound needs is
+// kept off the tile's border this way: whether a neighbour needs it too is its own decision,
+// and a border split on one side only would crack the tiles apart.
+std::optional<Segment2> clip(const Segment2& s, const std::array<double, 4>& b) {
+  double t0 = 0, t1 = 1;
+  const double dx = s[1][0] - s[0][0], dy = s[1][1] - s[0][1];
+  const double p[4] = {-dx, dx, -dy, dy};
+  const double q[4] = {s[0][0] - b[0], b[2] - s[0][0], s[0][1] - b[1], b[3] - s[0][1]};
+  for (int k = 0; k < 4; ++k) {
+    if (p[k] == 0) {
+      if (q[k] < 0) return std::nullopt;
+      continue;
+    }
+    const double r = q[k] / p[k];
+    if (p[k] < 0) t0 = std::max(t0, r);
+    else t1 = std::min(t1, r);
+  }
+  if (!(t0 < t1)) return std::nullopt;
+  return Segment2{P2{s[0][0] + t0 * dx, s[0][1] + t0 * dy}, P2{s[0][0] + t1 * dx, s[0][1] + t1 * dy}};
+}
+
+std::vector<double> xyz_of(const WorldMesh& m) {
+  std::vector<double> xyz;
+  xyz.reserve(3 * m.size());
+  for (size_t v = 0; v < m.size(); ++v) xyz.insert(xyz.end(), {m.x[v], m.y[v], m.z[v]});
+  return xyz;
+}
+
+}  // namespace
+
+void Executor::edit_coarse_tile(const PlanTile& t, TileWork& w) {
+  const double spacing = plan.info.sample_spacing(t.key.level);
+  const double bound = plan.info.tin_error * spacing;
+  const auto box = tile_box(t.key, 1e-9);
+  Outline all;
+  std::vector<const Segments*> own;  // the edits' exact boundaries: never inserted here
+  for (size_t e : t.edits)
+    if (auto h = heights.find(e); h != heights.end()) {
+      own.push_back(&h->second.coarse);
+      if (h->second.coarse.empty()) continue;  // a patch's region: no outline of its own
+      Outline o = level_outline(plan.edits[e], spacing);
+      all.corners.insert(all.corners.end(), o.corners.begin(), o.corners.end());
+      all.edges.insert(all.edges.end(), o.edges.begin(), o.edges.end());
+    }
+  auto apply = [&](TileWork& x) {
+    x.inserted = own;
+    for (size_t e : t.edits)
+      std::visit([&](const auto& op) { ops::edit_coarse(*this, t.key, e, op, x); },
+                 plan.edits[e].op);
+  };
+  const TileWork base = w;
+  insert_level_points(w, all.corners, box);
+  apply(w);
+  if (all.edges.empty()) return;
+  std::vector<P2> samples;
+  std::vector<size_t> edge_of;
+  edge_samples(all.edges, spacing, samples, edge_of);
+  TileWork probe = base;
+  std::vector<P2> probe_pts = all.corners;
+  probe_pts.insert(probe_pts.end(), samples.begin(), samples.end());
+  insert_level_points(probe, probe_pts, box);
+  apply(probe);
+  const std::vector<double> wx = xyz_of(w.mesh), px = xyz_of(probe.mesh);
+  const TinLocator trial_at(wx, w.mesh.tri), probe_at(px, probe.mesh.tri);
+  Segments needed;
+  for (size_t i = 0; i < samples.size(); ++i) {
+    if (!needed.empty() && needed.back() == all.edges[edge_of[i]]) continue;
+    const auto zt = trial_at.height(samples[i][0], samples[i][1]);
+    const auto zp = probe_at.height(samples[i][0], samples[i][1]);
+    if (zt && zp && std::fabs(*zt - *zp) > bound) needed.push_back(all.edges[edge_of[i]]);
+  }
+  // Off the border by 1 % of the spacing (and the border band), so that neighbours agree.
+  const double off = std::max(0.01 * spacing, 1e-3);
+  const std::array<double, 4> inner{box[0] + off, box[1] + off, box[2] - off, box[3] - off};
+  Segments clipped;
+  for (const Segment2& e : needed)
+    if (auto c = clip(e, inner)) clipped.push_back(*c);
+  needed.swap(clipped);
+  if (needed.empty()) return;
+  w = base;
+  insert_level_points(w, all.corners, box);
+  insert_edit_boundaries(w, {&needed}, box);
+  apply(w);
+}
+
+}  // namespace r3dm::exec

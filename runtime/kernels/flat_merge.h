@@ -1,0 +1,38 @@
+#pragma once
+// Lossless thinning of a TIN after edits (issue 13): a flattened footprint is one plane, but the
+// boundary insertion and the source's own detail leave hundreds of vertices on it. A vertex whose
+// whole neighbourhood lies on one plane in height and in texture coordinates adds nothing to the
+// surface, so it is removed and its hole triangulated again from its neighbours. The surface and
+// the texture mapping stay the same (within `tol`), which is what keeps two builds comparable:
+// a review diff of two builds sees no cut or fill from the thinning, unlike a lossy
+// simplification whose error would depend on the rest of the tile.
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+#include "runtime/kernels/boundary_insert.h"
+
+namespace r3dm {
+
+struct FlatMergeStats {
+  size_t removed = 0;  // vertices removed
+  size_t tried = 0;    // candidates whose neighbourhood was flat
+};
+
+// Removes every candidate vertex (candidate[v] != 0) that
+//  - is interior: its triangles form a closed fan (a vertex on the mesh's outline, e.g. a tile
+//    border, is never removed, so neighbouring tiles keep matching vertices);
+//  - lies with all its neighbours on one affine function of (x, y) for z within `tol` metres,
+//    and for u and v within `uv_tol`;
+//  - leaves a hole that ear clipping fills with triangles of height >= `min_height` metres each
+//    (so that float storage cannot flip them) and with no neighbour on a new edge (no
+//    T-junctions). Otherwise the vertex stays.
+// Candidates are visited in index order, each removal seeing the mesh as the previous ones left
+// it: deterministic for a given mesh and mask. Vertices keep their indices and values; removed
+// ones become unreferenced and removed[v] is set (m.tri keeps only live triangles, in an order
+// that depends only on the input). Triangles stay counter-clockwise.
+FlatMergeStats merge_flat(WorldMesh& m, const std::vector<uint8_t>& candidate,
+                          std::vector<uint8_t>& removed, double tol = 1e-6, double uv_tol = 1e-5,
+                          double min_height = 1e-4);
+
+}  // namespace r3dm

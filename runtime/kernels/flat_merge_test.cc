@@ -1,0 +1,136 @@
+#include "runtime/kernels/flat_merge.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+#include "runtime/kernels/point_insert.h"
+#include "runtime/kernels/tin_locator.h"
+
+namespace r3dm {
+namespace {
+
+// An n x n grid of squares over [0, n]^2, two triangles each, heights and uv from `z`.
+template <class Z>
+WorldMesh grid(int n, Z z) {
+  WorldMesh m;
+  for (int j = 0; j <= n; ++j)
+    for (int i = 0; i <= n; ++i) m.add(i, j, z(i, j), float(i) / float(n), float(j) / float(n));
+  auto at = [&](int i, int j) { return uint32_t(j * (n + 1) + i); };
+  for (int j = 0; j < n; ++j)
+    for (int i = 0; i < n; ++i)
+      m.tri.insert(m.tri.end(), {at(i, j), at(i + 1, j), at(i + 1, j + 1), at(i, j), at(i + 1, j + 1),
+                                 at(i, j + 1)});
+  return m;
+}
+
+std::vector<double> xyz(const WorldMesh& m) {
+  std::vector<double> out;
+  for (size_t v = 0; v < m.size(); ++v) out.insert(out.end(), {m.x[v], m.y[v], m.z[v]});
+  return out;
+}
+
+double area(const WorldMesh& m, size_t t) {
+  const uint32_t a = m.tri[t], b = m.tri[t + 1], c = m.tri[t + 2];
+  return 0.5 * ((m.x[b] - m.x[a]) * (m.y[c] - m.y[a]) - (m.y[b] - m.y[a]) * (m.x[c] - m.x[a]));
+}
+
+// The surface at random points, before and after, and the triangles' total area.
+void expect_same_surface(const WorldMesh& before, const WorldMesh& after, double n) {
+  const std::vector<double> a = xyz(before), b = xyz(after);
+  TinLocator la(a, before.tri), lb(b, after.tri);
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> u(0.01, n - 0.01);
+  for (int k = 0; k < 2000; ++k) {
+    const double x = u(rng), y = u(rng);
+    auto za = la.height(x, y), zb = lb.height(x, y);
+    ASSERT_TRUE(za && zb) << x << ", " << y;
+    EXPECT_NEAR(*za, *zb, 1e-6) << x << ", " << y;
+  }
+  double sum = 0;
+  for (size_t t = 0; t < after.tri.size(); t += 3) {
+    EXPECT_GT(area(after, t), 0) << "counter-clockwise, not degenerate";
+    sum += area(after, t);
+  }
+  EXPECT_NEAR(sum, n * n, 1e-9) << "the square stays covered once";
+}
+
+TEST(FlatMerge, APlaneKeepsOnlyItsOutlineAndTheSurface) {
+  const int n = 12;
+  WorldMesh m = grid(n, [](int i, int j) { return 5 + 0.3 * i - 0.2 * j; });
+  const WorldMesh before = m;
+  std::vector<uint8_t> removed;
+  const FlatMergeStats st = merge_flat(m, std::vector<uint8_t>(m.size(), 1), removed);
+  EXPECT_EQ(st.removed, size_t((n - 1) * (n - 1))) << "every interior vertex";
+  for (size_t v = 0; v < m.size(); ++v) {
+    const bool border = m.x[v] == 0 || m.y[v] == 0 || m.x[v] == n || m.y[v] == n;
+    EXPECT_EQ(removed[v] != 0, !border) << m.x[v] << ", " << m.y[v];
+    EXPECT_EQ(m.z[v], before.z[v]) << "no vertex moves";
+  }
+  for (uint32_t i : m.tri) EXPECT_FALSE(removed[i]) << "removed vertices are unreferenced";
+  EXPECT_EQ(m.tri.size() / 3, size_t(4 * n - 2)) << "a fan-free triangulation of 4n boundary vertices";
+  expect_same_surface(before, m, n);
+}
+
+TEST(FlatMerge, KeepsBumpsCreasesNonCandidatesAndTextureSeams) {
+  const int n = 10;
+  // A bump at (3, 3), a crease along x = 7; flat elsewhere.
+  WorldMesh m = grid(n, [](int i, int j) { return (i == 3 && j == 3 ? 1.0 : 0.0) + (i > 7 ? 0.5 * (i - 7) : 0.0); });
+  m.u[size_t(5 * (n + 1) + 5)] += 0.01f;  // a texture seam at (5, 5)
+  std::vector<uint8_t> candidate(m.size(), 1), removed;
+  candidate[size_t(2 * (n + 1) + 2)] = 0;  // (2, 2): not moved by an edit
+  const WorldMesh before = m;
+  merge_flat(m, candidate, removed);
+  auto gone = [&](int i, int j) { return removed[size_t(j * (n + 1) + i)] != 0; };
+  EXPECT_FALSE(gone(3, 3)) << "the bump";
+  EXPECT_FALSE(gone(7, 4)) << "on the crease";
+  EXPECT_FALSE(gone(5, 5)) << "the texture seam";
+  EXPECT_FALSE(gone(2, 2)) << "not a candidate";
+  EXPECT_TRUE(gone(5, 8)) << "flat around";
+  EXPECT_TRUE(gone(9, 5)) << "on the sloped plane beyond the crease";
+  expect_same_surface(before, m, n);
+}
+
+TEST(FlatMerge, DeterministicAndLocal) {
+  const int n = 16;
+  auto z = [](int i, int j) { return i < 8 ? 2.0 : 2.0 + 0.1 * (i - 8) * (j % 3); };
+  WorldMesh a = grid(n, z), b = grid(n, z);
+  std::vector<uint8_t> ra, rb;
+  merge_flat(a, std::vector<uint8_t>(a.size(), 1), ra);
+  merge_flat(b, std::vector<uint8_t>(b.size(), 1), rb);
+  EXPECT_EQ(a.tri, b.tri);
+  EXPECT_EQ(ra, rb);
+}
+
+TEST(SimplifyRing, KeepsCornersDropsNoiseAndSmallRings) {
+  std::vector<std::array<double, 2>> ring;
+  for (int k = 0; k < 40; ++k) {  // a 20 m square, 10 points a side, 2 cm of noise
+    const double t = (k % 10) * 2.0, e = (k % 3) * 0.01;
+    const int side = k / 10;
+    ring.push_back(side == 0 ? std::array<double, 2>{t, e}
+                   : side == 1 ? std::array<double, 2>{20 + e, t}
+                   : side == 2 ? std::array<double, 2>{20 - t, 20 + e}
+                               : std::array<double, 2>{e, 20 - t});
+  }
+  const auto s = simplify_ring(ring, 0.5, 1.0);
+  EXPECT_EQ(s.size(), 4u);
+  EXPECT_TRUE(simplify_ring(ring, 0.5, 25.0).empty()) << "smaller than the spacing";
+  EXPECT_GT(simplify_ring(ring, 0.005, 1.0).size(), 20u) << "a tolerance below the noise keeps it";
+}
+
+TEST(InsertPoints, SurfaceUnchangedBorderUntouched) {
+  const int n = 8;
+  WorldMesh m = grid(n, [](int i, int j) { return std::sin(i) + 0.5 * j; });
+  const WorldMesh before = m;
+  const size_t added = insert_points(m, {{2.5, 3.25}, {4.0, 4.5}, {3.0, 3.0}, {0.0, 4.2}, {8.0, 1.5},
+                                         {-1.0, 2.0}, {0.05, 2.0}},
+                                     {0, 0, double(n), double(n)}, 0.1);
+  EXPECT_EQ(added, 2u) << "inside, on an edge; not on a vertex, the border, the band or outside";
+  for (size_t v = before.size(); v < m.size(); ++v)
+    EXPECT_TRUE(m.x[v] > 0 && m.x[v] < n && m.y[v] > 0 && m.y[v] < n);
+  expect_same_surface(before, m, n);
+}
+
+}  // namespace
+}  // namespace r3dm

@@ -1,0 +1,91 @@
+#include "runtime/kernels/point_insert.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "runtime/kernels/boundary_pass.h"
+#include "runtime/kernels/tri_mesh.h"
+
+namespace r3dm {
+namespace {
+
+using P = std::array<double, 2>;
+
+double seg_dist(const P& p, const P& a, const P& b) {
+  const double dx = b[0] - a[0], dy = b[1] - a[1], l2 = dx * dx + dy * dy;
+  double t = l2 > 0 ? ((p[0] - a[0]) * dx + (p[1] - a[1]) * dy) / l2 : 0;
+  t = std::clamp(t, 0.0, 1.0);
+  return std::hypot(p[0] - a[0] - t * dx, p[1] - a[1] - t * dy);
+}
+
+// Marks the vertices of ring[i..j] (indices modulo n) that Douglas-Peucker keeps.
+void keep_between(const std::vector<P>& r, size_t i, size_t j, double tol,
+                  std::vector<uint8_t>& keep) {
+  const size_t n = r.size();
+  size_t best = 0;
+  double far = tol;
+  for (size_t k = (i + 1) % n; k != j; k = (k + 1) % n) {
+    const double d = seg_dist(r[k], r[i], r[j]);
+    if (d > far) far = d, best = k;
+  }
+  if (far <= tol) return;
+  keep[best] = 1;
+  keep_between(r, i, best, tol, keep);
+  keep_between(r, best, j, tol, keep);
+}
+
+}  // namespace
+
+std::vector<P> simplify_ring(const std::vector<P>& ring, double tol, double min_extent) {
+  std::vector<P> r = ring;
+  if (r.size() > 1 && r.front() == r.back()) r.pop_back();
+  if (r.size() < 3) return {};
+  double x0 = r[0][0], x1 = x0, y0 = r[0][1], y1 = y0;
+  for (const P& p : r)
+    x0 = std::min(x0, p[0]), x1 = std::max(x1, p[0]), y0 = std::min(y0, p[1]),
+    y1 = std::max(y1, p[1]);
+  if (x1 - x0 < min_extent && y1 - y0 < min_extent) return {};
+  size_t a = 0, b = 0;  // the two vertices farthest apart anchor the recursion
+  double far = -1;
+  for (size_t i = 0; i < r.size(); ++i)
+    for (size_t j = i + 1; j < r.size(); ++j)
+      if (double d = std::hypot(r[i][0] - r[j][0], r[i][1] - r[j][1]); d > far)
+        far = d, a = i, b = j;
+  std::vector<uint8_t> keep(r.size(), 0);
+  keep[a] = keep[b] = 1;
+  keep_between(r, a, b, tol, keep);
+  keep_between(r, b, a, tol, keep);
+  std::vector<P> out;
+  for (size_t i = 0; i < r.size(); ++i)
+    if (keep[i]) out.push_back(r[i]);
+  return out;
+}
+
+size_t insert_points(WorldMesh& m, const std::vector<P>& points, const std::array<double, 4>& sq,
+                     double band) {
+  if (m.tri.empty()) return 0;
+  const size_t before = m.size();
+  TriMesh t(m);
+  for (const P& p : points) {
+    if (!(p[0] > sq[0] + band && p[0] < sq[2] - band && p[1] > sq[1] + band &&
+          p[1] < sq[3] - band))
+      continue;
+    const TriMesh::Location at = t.locate(p, kBoundarySnap);
+    if (at.tri < 0 || at.vertex >= 0) continue;
+    if (at.edge < 0) {
+      t.split_triangle(at.tri, p);
+      continue;
+    }
+    const TriMesh::Tri& T = t.tri(at.tri);
+    if (T.n[size_t(at.edge)] < 0) continue;  // on the mesh's outline: never split
+    P a = t.pt(T.v[size_t(at.edge)]), b = t.pt(T.v[size_t((at.edge + 1) % 3)]);
+    if (lex_less2(b, a)) std::swap(a, b);
+    const double dx = b[0] - a[0], dy = b[1] - a[1];
+    const double s = ((p[0] - a[0]) * dx + (p[1] - a[1]) * dy) / (dx * dx + dy * dy);
+    if (s > 0 && s < 1) t.split_edge(at.tri, at.edge, s);
+  }
+  t.finish();
+  return m.size() - before;
+}
+
+}  // namespace r3dm

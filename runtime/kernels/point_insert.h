@@ -1,0 +1,31 @@
+#pragma once
+// What a coarse level takes of an edit's outline (issue 13: each level keeps its own error
+// budget). A coarse TIN stands for its level's sample spacing, so an edit's edge is followed
+// there only to that spacing: the outline is simplified to the level's tolerance and only its
+// corners become vertices (no constraint segments, so no vertex at every crossing with the
+// coarse TIN's edges, which made a coarse level heavier than the finest). An outline smaller
+// than the spacing adds nothing: the level's existing vertices only move.
+#include <array>
+#include <cstddef>
+#include <vector>
+
+#include "runtime/kernels/boundary_insert.h"
+
+namespace r3dm {
+
+// Douglas-Peucker on a closed ring (no repeated first point): the vertices that keep every
+// dropped one within `tol` of the simplified ring. The two vertices farthest apart always stay;
+// a ring whose bounding box is smaller than `min_extent` on both axes gives nothing.
+std::vector<std::array<double, 2>> simplify_ring(const std::vector<std::array<double, 2>>& ring,
+                                                 double tol, double min_extent);
+
+// Inserts each point strictly inside the square `sq` less a band of `band` metres as a vertex:
+// it splits the triangle or the interior edge it lies in (z, u, v interpolated linearly, so the
+// surface does not change until heights are applied). A point within kBoundarySnap of a vertex,
+// or in the band, is skipped: border edges are never split, so neighbouring tiles keep their
+// matching border vertices. Existing vertices keep their index and values; deterministic for a
+// given mesh and point list. Returns the number of vertices added.
+size_t insert_points(WorldMesh& m, const std::vector<std::array<double, 2>>& points,
+                     const std::array<double, 4>& sq, double band);
+
+}  // namespace r3dm
