@@ -2,6 +2,7 @@
 
 #include <tinyxml2.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <sstream>
@@ -185,10 +186,16 @@ Result<DatasetInfo> read_dataset_info(const fs::path& file) {
   if (const XMLElement* s = r->FirstChildElement("synth")) {
     int64_t v = 0;
     if (s->FirstChildElement("grid_cells") && rd.integer(s, "grid_cells", v))
-      info.grid_cells = int(v);
+      info.grid_cells = int(std::clamp<int64_t>(v, -1, int64_t(1) << 30));
     if (s->FirstChildElement("texture_size") && rd.integer(s, "texture_size", v))
       info.texture_size = int(v);
     if (s->FirstChildElement("tin_error")) rd.nums(s, "tin_error", &info.tin_error, 1);
+    // The build takes each level's sample spacing and error bound from these two: a value out of
+    // range would make it sample an outline billions of times or never.
+    if (rd.error.empty() && (info.grid_cells < 1 || info.grid_cells > 65536 ||
+                             !(info.tin_error >= 0 && info.tin_error <= 100)))
+      rd.error = file.string() + ":" + std::to_string(s->GetLineNum()) +
+                 ": <synth> needs grid_cells in 1..65536 and tin_error in 0..100";
   }
   if (const XMLElement* roots = rd.need(r, "roots")) {
     for (const XMLElement* t = roots->FirstChildElement("tile"); t;

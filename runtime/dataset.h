@@ -26,7 +26,7 @@ struct DatasetInfo {
   std::string format = "osgb";  // "osgb" or "ive": extension of every tile file
   std::vector<TileKey> roots;   // tiles of root_level that exist, sorted
   Box3 extent;                  // world bounds of all geometry
-  int grid_cells = 64;          // synth: height samples per tile side (informational)
+  int grid_cells = 64;          // synth: height samples per tile side (sets sample_spacing)
   int texture_size = 128;       // synth: texels per tile side (informational)
   double tin_error = 0.25;      // synth: TIN vertical error as a fraction of the sample spacing
 

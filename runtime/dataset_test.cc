@@ -96,6 +96,20 @@ TEST(Dataset, BadFilesGiveMessagesNotCrashes) {
       "<extent>0 1 0 1 0 1</extent><roots/></r3dm_dataset>");
   ASSERT_FALSE(r.ok());
   EXPECT_NE(r.status().message().find("root_level"), std::string::npos) << r.status().message();
+  // The build samples outlines at the spacing <synth> gives: out of range is an error.
+  for (const std::string synth :
+       {"<grid_cells>0</grid_cells>", "<grid_cells>99999999999</grid_cells>",
+        "<tin_error>-1</tin_error>", "<tin_error>1e300</tin_error>"}) {
+    r = write(
+        "<r3dm_dataset "
+        "version='1'><software>x</software><cs><hcs>EPSG:3006</hcs></cs><grid><origin>0 0</origin>"
+        "<leaf_level>15</leaf_level><leaf_size>64</leaf_size><root_level>12</root_level></"
+        "grid><format>osgb</format><extent>0 1 0 1 0 1</extent><synth>" +
+        synth + "</synth><roots/></r3dm_dataset>");
+    ASSERT_FALSE(r.ok()) << synth;
+    EXPECT_NE(r.status().message().find("<synth> needs"), std::string::npos)
+        << r.status().message();
+  }
 }
 
 TEST(Dataset, FormatFixedIsStable) {

@@ -11,6 +11,7 @@
 //     applied again. Edges the bound does not need add no vertex at every crossing of the coarse
 //     TIN, which is what made coarse levels heavier than the source.
 // Everything depends only on the tile's mesh and its edits, in plan order: deterministic.
+#include <algorithm>
 #include <cmath>
 #include <optional>
 
@@ -54,8 +55,10 @@ void edge_samples(const Segments& edges, double spacing, std::vector<P2>& pts,
     const P2 a = edges[i][0], b = edges[i][1];
     const double len = std::hypot(b[0] - a[0], b[1] - a[1]);
     if (!(len > 0)) continue;
-    const double nx = -(b[1] - a[1]) / len * 0.5 * spacing, ny = (b[0] - a[0]) / len * 0.5 * spacing;
-    const int n = std::max(1, int(std::ceil(len / spacing)));
+    const double nx = -(b[1] - a[1]) / len * 0.5 * spacing,
+                 ny = (b[0] - a[0]) / len * 0.5 * spacing;
+    // At most 4096 a edge: an edge longer than that many samples is far beyond a tile anyway.
+    const int n = int(std::clamp(std::ceil(len / spacing), 1.0, 4096.0));
     for (int j = 1; j <= n; ++j) {
       const double s = double(j) / double(n + 1);
       pts.push_back({a[0] + s * (b[0] - a[0]) + nx, a[1] + s * (b[1] - a[1]) + ny});
@@ -78,11 +81,14 @@ std::optional<Segment2> clip(const Segment2& s, const std::array<double, 4>& b) 
       continue;
     }
     const double r = q[k] / p[k];
-    if (p[k] < 0) t0 = std::max(t0, r);
-    else t1 = std::min(t1, r);
+    if (p[k] < 0)
+      t0 = std::max(t0, r);
+    else
+      t1 = std::min(t1, r);
   }
   if (!(t0 < t1)) return std::nullopt;
-  return Segment2{P2{s[0][0] + t0 * dx, s[0][1] + t0 * dy}, P2{s[0][0] + t1 * dx, s[0][1] + t1 * dy}};
+  return Segment2{P2{s[0][0] + t0 * dx, s[0][1] + t0 * dy},
+                  P2{s[0][0] + t1 * dx, s[0][1] + t1 * dy}};
 }
 
 std::vector<double> xyz_of(const WorldMesh& m) {

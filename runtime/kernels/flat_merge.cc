@@ -24,7 +24,8 @@ struct Work {
   std::vector<uint32_t> star;  // scratch: the live triangles at the vertex being looked at
 
   explicit Work(WorldMesh& mesh) : m(mesh), first(mesh.size() + 1, 0), extra(mesh.size()) {
-    for (size_t i = 0; i + 2 < m.tri.size(); i += 3) t.push_back({m.tri[i], m.tri[i + 1], m.tri[i + 2]});
+    for (size_t i = 0; i + 2 < m.tri.size(); i += 3)
+      t.push_back({m.tri[i], m.tri[i + 1], m.tri[i + 2]});
     for (const Tri& tr : t)
       for (uint32_t v : tr) ++first[v + 1];
     for (size_t v = 0; v < m.size(); ++v) first[v + 1] += first[v];

@@ -20,8 +20,8 @@ WorldMesh grid(int n, Z z) {
   auto at = [&](int i, int j) { return uint32_t(j * (n + 1) + i); };
   for (int j = 0; j < n; ++j)
     for (int i = 0; i < n; ++i)
-      m.tri.insert(m.tri.end(), {at(i, j), at(i + 1, j), at(i + 1, j + 1), at(i, j), at(i + 1, j + 1),
-                                 at(i, j + 1)});
+      m.tri.insert(m.tri.end(), {at(i, j), at(i + 1, j), at(i + 1, j + 1), at(i, j),
+                                 at(i + 1, j + 1), at(i, j + 1)});
   return m;
 }
 
@@ -69,14 +69,17 @@ TEST(FlatMerge, APlaneKeepsOnlyItsOutlineAndTheSurface) {
     EXPECT_EQ(m.z[v], before.z[v]) << "no vertex moves";
   }
   for (uint32_t i : m.tri) EXPECT_FALSE(removed[i]) << "removed vertices are unreferenced";
-  EXPECT_EQ(m.tri.size() / 3, size_t(4 * n - 2)) << "a fan-free triangulation of 4n boundary vertices";
+  EXPECT_EQ(m.tri.size() / 3, size_t(4 * n - 2))
+      << "a fan-free triangulation of 4n boundary vertices";
   expect_same_surface(before, m, n);
 }
 
 TEST(FlatMerge, KeepsBumpsCreasesNonCandidatesAndTextureSeams) {
   const int n = 10;
   // A bump at (3, 3), a crease along x = 7; flat elsewhere.
-  WorldMesh m = grid(n, [](int i, int j) { return (i == 3 && j == 3 ? 1.0 : 0.0) + (i > 7 ? 0.5 * (i - 7) : 0.0); });
+  WorldMesh m = grid(n, [](int i, int j) {
+    return (i == 3 && j == 3 ? 1.0 : 0.0) + (i > 7 ? 0.5 * (i - 7) : 0.0);
+  });
   m.u[size_t(5 * (n + 1) + 5)] += 0.01f;  // a texture seam at (5, 5)
   std::vector<uint8_t> candidate(m.size(), 1), removed;
   candidate[size_t(2 * (n + 1) + 2)] = 0;  // (2, 2): not moved by an edit
@@ -108,7 +111,7 @@ TEST(SimplifyRing, KeepsCornersDropsNoiseAndSmallRings) {
   for (int k = 0; k < 40; ++k) {  // a 20 m square, 10 points a side, 2 cm of noise
     const double t = (k % 10) * 2.0, e = (k % 3) * 0.01;
     const int side = k / 10;
-    ring.push_back(side == 0 ? std::array<double, 2>{t, e}
+    ring.push_back(side == 0   ? std::array<double, 2>{t, e}
                    : side == 1 ? std::array<double, 2>{20 + e, t}
                    : side == 2 ? std::array<double, 2>{20 - t, 20 + e}
                                : std::array<double, 2>{e, 20 - t});
@@ -123,9 +126,9 @@ TEST(InsertPoints, SurfaceUnchangedBorderUntouched) {
   const int n = 8;
   WorldMesh m = grid(n, [](int i, int j) { return std::sin(i) + 0.5 * j; });
   const WorldMesh before = m;
-  const size_t added = insert_points(m, {{2.5, 3.25}, {4.0, 4.5}, {3.0, 3.0}, {0.0, 4.2}, {8.0, 1.5},
-                                         {-1.0, 2.0}, {0.05, 2.0}},
-                                     {0, 0, double(n), double(n)}, 0.1);
+  const size_t added = insert_points(
+      m, {{2.5, 3.25}, {4.0, 4.5}, {3.0, 3.0}, {0.0, 4.2}, {8.0, 1.5}, {-1.0, 2.0}, {0.05, 2.0}},
+      {0, 0, double(n), double(n)}, 0.1);
   EXPECT_EQ(added, 2u) << "inside, on an edge; not on a vertex, the border, the band or outside";
   for (size_t v = before.size(); v < m.size(); ++v)
     EXPECT_TRUE(m.x[v] > 0 && m.x[v] < n && m.y[v] > 0 && m.y[v] < n);
