@@ -6,6 +6,7 @@
 #include <osg/Geode>
 #include <osg/Geometry>
 
+#include "runtime/bounds.h"
 #include "runtime/kernels/flat_merge.h"
 #include "runtime/kernels/point_insert.h"
 
@@ -104,7 +105,12 @@ void thin_flat(TileWork& w) {
   std::vector<uint8_t> candidate(w.mesh.size(), 1);
   for (size_t v = 0; v < n0; ++v)
     candidate[v] = w.mesh.z[v] != o.anchor[2] + double(o.xyz[3 * v + 2]);
-  merge_flat(w.mesh, candidate, w.removed);
+  // No new triangle thinner than float storage can hold at this tile's size (about 6e-8 of the
+  // coordinates' magnitude, local to the anchor), or than the boundary snap.
+  Bounds2 b;
+  for (size_t v = 0; v < w.mesh.size(); ++v) b.add(w.mesh.x[v], w.mesh.y[v]);
+  const double side = w.mesh.size() ? std::max(b.max[0] - b.min[0], b.max[1] - b.min[1]) : 0.0;
+  merge_flat(w.mesh, candidate, w.removed, 1e-6, 1e-5, std::max(kBoundarySnap, 1e-6 * side));
 }
 
 void store(TileWork& w, osg::MatrixTransform& t) {

@@ -91,7 +91,9 @@ bool flat(const Work& w, uint32_t v, double tol, double uv_tol) {
     const Tri& tr = w.t[i];
     const int k = tr[0] == v ? 0 : tr[1] == v ? 1 : 2;
     const Tri r{v, tr[(k + 1) % 3], tr[(k + 2) % 3]};
-    if (const double a = w.orient(r[0], r[1], r[2], v); a > area) area = a, ref = r;
+    const double a = w.orient(r[0], r[1], r[2], v);
+    if (!(a > 0)) return false;  // an inverted or degenerate triangle: the link may not be simple
+    if (a > area) area = a, ref = r;
   }
   if (!(area > 0)) return false;
   const uint32_t a = ref[1], b = ref[2];
@@ -101,7 +103,8 @@ bool flat(const Work& w, uint32_t v, double tol, double uv_tol) {
     const double gx = (fa * yb - fb * ya) / area, gy = (xa * fb - xb * fa) / area;
     for (uint32_t i : w.star)
       for (uint32_t q : w.t[i])
-        if (std::fabs(value(v) + gx * w.x(q, v) + gy * w.y(q, v) - value(q)) > t) return false;
+        if (!(std::fabs(value(v) + gx * w.x(q, v) + gy * w.y(q, v) - value(q)) <= t))
+          return false;  // (NaN is not flat)
     return true;
   };
   const WorldMesh& m = w.m;
@@ -120,8 +123,8 @@ std::vector<Tri> fill(const Work& w, uint32_t o, std::vector<uint32_t> poly, dou
     const double ab = w.len(a, b, o), bc = w.len(b, c, o), ca = w.len(c, a, o);
     for (uint32_t q : poly) {
       if (q == a || q == b || q == c) continue;
-      if (w.orient(a, b, q, o) > -min_height * ab && w.orient(b, c, q, o) > -min_height * bc &&
-          w.orient(c, a, q, o) > -min_height * ca)
+      if (!(w.orient(a, b, q, o) <= -min_height * ab || w.orient(b, c, q, o) <= -min_height * bc ||
+            w.orient(c, a, q, o) <= -min_height * ca))
         return false;
     }
     return true;
@@ -133,7 +136,7 @@ std::vector<Tri> fill(const Work& w, uint32_t o, std::vector<uint32_t> poly, dou
       const uint32_t a = poly[(i + n - 1) % n], b = poly[i], c = poly[(i + 1) % n];
       const double la = w.len(a, b, o), lb = w.len(b, c, o), lc = w.len(c, a, o);
       const double area2 = w.orient(a, b, c, o);
-      if (area2 < min_height * std::max({la, lb, lc})) continue;  // thinner than min_height
+      if (!(area2 >= min_height * std::max({la, lb, lc}))) continue;  // thinner than min_height
       ears.push_back({-area2 / (la * la + lb * lb + lc * lc), i});
       if (n == 3) break;
     }

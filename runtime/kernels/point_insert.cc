@@ -18,20 +18,26 @@ double seg_dist(const P& p, const P& a, const P& b) {
   return std::hypot(p[0] - a[0] - t * dx, p[1] - a[1] - t * dy);
 }
 
-// Marks the vertices of ring[i..j] (indices modulo n) that Douglas-Peucker keeps.
-void keep_between(const std::vector<P>& r, size_t i, size_t j, double tol,
+// Marks the vertices Douglas-Peucker keeps between ring[i] and ring[j] (indices modulo n), with
+// an explicit stack: a ring of many kept vertices must not exhaust the call stack.
+void keep_between(const std::vector<P>& r, size_t i0, size_t j0, double tol,
                   std::vector<uint8_t>& keep) {
   const size_t n = r.size();
-  size_t best = 0;
-  double far = tol;
-  for (size_t k = (i + 1) % n; k != j; k = (k + 1) % n) {
-    const double d = seg_dist(r[k], r[i], r[j]);
-    if (d > far) far = d, best = k;
+  std::vector<std::pair<size_t, size_t>> todo{{i0, j0}};
+  while (!todo.empty()) {
+    const auto [i, j] = todo.back();
+    todo.pop_back();
+    size_t best = 0;
+    double far = tol;
+    for (size_t k = (i + 1) % n; k != j; k = (k + 1) % n) {
+      const double d = seg_dist(r[k], r[i], r[j]);
+      if (d > far) far = d, best = k;
+    }
+    if (!(far > tol)) continue;
+    keep[best] = 1;
+    todo.push_back({i, best});
+    todo.push_back({best, j});
   }
-  if (far <= tol) return;
-  keep[best] = 1;
-  keep_between(r, i, best, tol, keep);
-  keep_between(r, best, j, tol, keep);
 }
 
 }  // namespace
@@ -45,19 +51,29 @@ std::vector<P> simplify_ring(const std::vector<P>& ring, double tol, double min_
     x0 = std::min(x0, p[0]), x1 = std::max(x1, p[0]), y0 = std::min(y0, p[1]),
     y1 = std::max(y1, p[1]);
   if (x1 - x0 < min_extent && y1 - y0 < min_extent) return {};
-  size_t a = 0, b = 0;  // the two vertices farthest apart anchor the recursion
-  double far = -1;
+  // Anchors: the lexicographically first vertex (a corner of the ring's hull) and the vertex
+  // farthest from it, found in O(n); the first is dropped again below when the tolerance allows.
+  size_t a = 0, b = 0;
+  for (size_t i = 1; i < r.size(); ++i)
+    if (r[i] < r[a]) a = i;
+  double far = 0;
   for (size_t i = 0; i < r.size(); ++i)
-    for (size_t j = i + 1; j < r.size(); ++j)
-      if (double d = std::hypot(r[i][0] - r[j][0], r[i][1] - r[j][1]); d > far)
-        far = d, a = i, b = j;
+    if (double d = std::hypot(r[i][0] - r[a][0], r[i][1] - r[a][1]); d > far) far = d, b = i;
+  if (a == b) return {};
   std::vector<uint8_t> keep(r.size(), 0);
   keep[a] = keep[b] = 1;
   keep_between(r, a, b, tol, keep);
   keep_between(r, b, a, tol, keep);
   std::vector<P> out;
+  size_t at_a = 0;
   for (size_t i = 0; i < r.size(); ++i)
-    if (keep[i]) out.push_back(r[i]);
+    if (keep[i]) {
+      if (i == a) at_a = out.size();
+      out.push_back(r[i]);
+    }
+  const size_t k = out.size();
+  if (k > 3 && seg_dist(out[at_a], out[(at_a + k - 1) % k], out[(at_a + 1) % k]) <= tol)
+    out.erase(out.begin() + long(at_a));
   return out;
 }
 

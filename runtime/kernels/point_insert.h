@@ -14,7 +14,7 @@
 namespace r3dm {
 
 // Douglas-Peucker on a closed ring (no repeated first point): the vertices that keep every
-// dropped one within `tol` of the simplified ring. The two vertices farthest apart always stay;
+// dropped one within `tol` of the simplified ring (at least 3 vertices);
 // a ring whose bounding box is smaller than `min_extent` on both axes gives nothing.
 std::vector<std::array<double, 2>> simplify_ring(const std::vector<std::array<double, 2>>& ring,
                                                  double tol, double min_extent);
