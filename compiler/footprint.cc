@@ -42,16 +42,6 @@ double signed_area(const Ring& r) {
   return 0.5 * a;
 }
 
-bool point_in_ring(const Point2& p, const Ring& r) {
-  bool in = false;
-  for (size_t i = 0, j = r.size() - 1; i < r.size(); j = i++) {
-    if ((r[i][1] > p[1]) != (r[j][1] > p[1]) &&
-        p[0] < (r[j][0] - r[i][0]) * (p[1] - r[i][1]) / (r[j][1] - r[i][1]) + r[i][0])
-      in = !in;
-  }
-  return in;
-}
-
 namespace {
 
 // A ring as read, with where each vertex came from.

@@ -5,6 +5,7 @@
 #include "compiler/manifest.h"
 #include "compiler/syntax.h"
 #include "compiler/validate_context.h"
+#include "runtime/kernels/geom2.h"
 
 namespace r3dm {
 
@@ -19,6 +20,6 @@ bool read_footprint(const SNode& table, ValidateContext& ctx, Footprint& out);
 double signed_area(const Ring& r);
 // The footprint's outer rings' points in its CRS: where it is on the ground.
 GroundPoints footprint_ground(const Footprint& fp);
-bool point_in_ring(const Point2& p, const Ring& r);
+// point_in_ring: runtime/kernels/geom2.h.
 
 }  // namespace r3dm

@@ -14,15 +14,6 @@ bool in_polygon(const PlanPoint& p, const PlanPolygon& poly) {
   return true;
 }
 
-double seg_dist2(const PlanPoint& p, const PlanPoint& a, const PlanPoint& b) {
-  const double dx = b[0] - a[0], dy = b[1] - a[1];
-  const double l2 = dx * dx + dy * dy;
-  double t = l2 > 0 ? ((p[0] - a[0]) * dx + (p[1] - a[1]) * dy) / l2 : 0;
-  t = std::clamp(t, 0.0, 1.0);
-  const double ex = a[0] + t * dx - p[0], ey = a[1] + t * dy - p[1];
-  return ex * ex + ey * ey;
-}
-
 // Does the square [x0,x1]x[y0,y1] come within `blend` of the polygons (or overlap them)?
 bool square_touches(const std::vector<PlanPolygon>& polys, double x0, double y0, double x1,
                     double y1, double blend) {

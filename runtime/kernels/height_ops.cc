@@ -3,28 +3,17 @@
 #include <algorithm>
 #include <cmath>
 
+#include "runtime/kernels/geom2.h"
+
 namespace r3dm {
 
 namespace {
 using Ring = std::vector<std::array<double, 2>>;
 
-bool in_ring(double x, double y, const Ring& r) {
-  bool in = false;
-  for (size_t i = 0, j = r.size() - 1; i < r.size(); j = i++)
-    if ((r[i][1] > y) != (r[j][1] > y) &&
-        x < (r[j][0] - r[i][0]) * (y - r[i][1]) / (r[j][1] - r[i][1]) + r[i][0])
-      in = !in;
-  return in;
-}
 double dist2_ring(double x, double y, const Ring& r) {
   double best = 1e300;
   for (size_t i = 0; i < r.size(); ++i) {
-    const auto& p = r[i];
-    const auto& q = r[(i + 1) % r.size()];
-    const double dx = q[0] - p[0], dy = q[1] - p[1], l2 = dx * dx + dy * dy;
-    const double t = l2 > 0 ? std::clamp(((x - p[0]) * dx + (y - p[1]) * dy) / l2, 0.0, 1.0) : 0.0;
-    const double ex = p[0] + t * dx - x, ey = p[1] + t * dy - y;
-    best = std::min(best, ex * ex + ey * ey);
+    best = std::min(best, seg_dist2({x, y}, r[i], r[(i + 1) % r.size()]));
   }
   return best;
 }
@@ -33,8 +22,8 @@ double dist2_ring(double x, double y, const Ring& r) {
 double HeightOp::weight(double x, double y) const {
   double d2 = 1e300;
   for (size_t p = 0; p < outers.size(); ++p) {
-    bool inside = in_ring(x, y, outers[p]);
-    for (const Ring& h : holes[p]) inside = inside && !in_ring(x, y, h);
+    bool inside = point_in_ring({x, y}, outers[p]);
+    for (const Ring& h : holes[p]) inside = inside && !point_in_ring({x, y}, h);
     if (inside) return 1.0;
     if (blend > 0) {
       d2 = std::min(d2, dist2_ring(x, y, outers[p]));

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "runtime/bounds.h"
 #include "runtime/kernels/boundary_pass.h"
 #include "runtime/kernels/tri_mesh.h"
 
@@ -10,13 +11,6 @@ namespace r3dm {
 namespace {
 
 using P = std::array<double, 2>;
-
-double seg_dist(const P& p, const P& a, const P& b) {
-  const double dx = b[0] - a[0], dy = b[1] - a[1], l2 = dx * dx + dy * dy;
-  double t = l2 > 0 ? ((p[0] - a[0]) * dx + (p[1] - a[1]) * dy) / l2 : 0;
-  t = std::clamp(t, 0.0, 1.0);
-  return std::hypot(p[0] - a[0] - t * dx, p[1] - a[1] - t * dy);
-}
 
 // Marks the vertices Douglas-Peucker keeps between ring[i] and ring[j] (indices modulo n), with
 // an explicit stack: a ring of many kept vertices must not exhaust the call stack.
@@ -28,12 +22,12 @@ void keep_between(const std::vector<P>& r, size_t i0, size_t j0, double tol,
     const auto [i, j] = todo.back();
     todo.pop_back();
     size_t best = 0;
-    double far = tol;
+    double far = tol * tol;  // squared distances
     for (size_t k = (i + 1) % n; k != j; k = (k + 1) % n) {
-      const double d = seg_dist(r[k], r[i], r[j]);
+      const double d = seg_dist2(r[k], r[i], r[j]);
       if (d > far) far = d, best = k;
     }
-    if (!(far > tol)) continue;
+    if (!(far > tol * tol)) continue;
     keep[best] = 1;
     todo.push_back({i, best});
     todo.push_back({best, j});
@@ -46,11 +40,9 @@ std::vector<P> simplify_ring(const std::vector<P>& ring, double tol, double min_
   std::vector<P> r = ring;
   if (r.size() > 1 && r.front() == r.back()) r.pop_back();
   if (r.size() < 3) return {};
-  double x0 = r[0][0], x1 = x0, y0 = r[0][1], y1 = y0;
-  for (const P& p : r)
-    x0 = std::min(x0, p[0]), x1 = std::max(x1, p[0]), y0 = std::min(y0, p[1]),
-    y1 = std::max(y1, p[1]);
-  if (x1 - x0 < min_extent && y1 - y0 < min_extent) return {};
+  Bounds2 box;
+  box.add_all(r);
+  if (box.max[0] - box.min[0] < min_extent && box.max[1] - box.min[1] < min_extent) return {};
   // Anchors: the lexicographically first vertex (a corner of the ring's hull) and the vertex
   // farthest from it, found in O(n); the first is dropped again below when the tolerance allows.
   size_t a = 0, b = 0;
@@ -72,7 +64,7 @@ std::vector<P> simplify_ring(const std::vector<P>& ring, double tol, double min_
       out.push_back(r[i]);
     }
   const size_t k = out.size();
-  if (k > 3 && seg_dist(out[at_a], out[(at_a + k - 1) % k], out[(at_a + 1) % k]) <= tol)
+  if (k > 3 && seg_dist2(out[at_a], out[(at_a + k - 1) % k], out[(at_a + 1) % k]) <= tol * tol)
     out.erase(out.begin() + long(at_a));
   return out;
 }

@@ -6,15 +6,9 @@
 #include <vector>
 
 #include "runtime/kernels/boundary_insert.h"
+#include "runtime/kernels/geom2.h"
 
 namespace r3dm {
-
-using P2 = std::array<double, 2>;
-
-inline double orient2(const P2& a, const P2& b, const P2& c) {
-  return (b[0] - a[0]) * (c[1] - a[1]) - (b[1] - a[1]) * (c[0] - a[0]);
-}
-inline bool lex_less2(const P2& a, const P2& b) { return a[0] != b[0] ? a[0] < b[0] : a[1] < b[1]; }
 
 class TriMesh {
  public:
