@@ -19,6 +19,7 @@
 #include "runtime/kernels/point_insert.h"
 #include "runtime/kernels/tin_locator.h"
 #include "runtime/ops/height_edit.h"
+#include "runtime/ops/op_util.h"
 
 namespace r3dm::exec {
 namespace {
@@ -32,16 +33,12 @@ struct Outline {
 
 Outline level_outline(const PlanEdit& e, double spacing) {
   Outline o;
-  auto add = [&](const std::vector<PlanPoint>& ring) {
+  for (const auto& ring : ops::rings_of(e.polygons)) {
     const std::vector<P2> r = simplify_ring(ring, 0.5 * spacing, spacing);
     for (size_t i = 0; i < r.size(); ++i) {
       o.corners.push_back(r[i]);
       o.edges.push_back({r[i], r[(i + 1) % r.size()]});
     }
-  };
-  for (const PlanPolygon& p : e.polygons) {
-    add(p.outer);
-    for (const auto& h : p.holes) add(h);
   }
   return o;
 }
@@ -91,13 +88,6 @@ std::optional<Segment2> clip(const Segment2& s, const std::array<double, 4>& b) 
                   P2{s[0][0] + t1 * dx, s[0][1] + t1 * dy}};
 }
 
-std::vector<double> xyz_of(const WorldMesh& m) {
-  std::vector<double> xyz;
-  xyz.reserve(3 * m.size());
-  for (size_t v = 0; v < m.size(); ++v) xyz.insert(xyz.end(), {m.x[v], m.y[v], m.z[v]});
-  return xyz;
-}
-
 }  // namespace
 
 void Executor::edit_coarse_tile(const PlanTile& t, TileWork& w) {
@@ -120,26 +110,28 @@ void Executor::edit_coarse_tile(const PlanTile& t, TileWork& w) {
       std::visit([&](const auto& op) { ops::edit_coarse(*this, t.key, e, op, x); },
                  plan.edits[e].op);
   };
-  const TileWork base = w;
+  std::optional<TileWork> probe;  // the tile as read, when there are edges to check
+  if (!all.edges.empty()) probe = w;
   insert_level_points(w, all.corners, box);
+  WorldMesh cornered = w.mesh;  // the trial before the edits, for step 3
   apply(w);
-  if (all.edges.empty()) return;
+  if (!probe) return;
   std::vector<P2> samples;
   std::vector<size_t> edge_of;
   edge_samples(all.edges, spacing, samples, edge_of);
-  TileWork probe = base;
   std::vector<P2> probe_pts = all.corners;
   probe_pts.insert(probe_pts.end(), samples.begin(), samples.end());
-  insert_level_points(probe, probe_pts, box);
-  apply(probe);
-  const std::vector<double> wx = xyz_of(w.mesh), px = xyz_of(probe.mesh);
-  const TinLocator trial_at(wx, w.mesh.tri), probe_at(px, probe.mesh.tri);
+  insert_level_points(*probe, probe_pts, box);
+  apply(*probe);
+  const MeshSurface trial_at(w.mesh), probe_at(probe->mesh);
   Segments needed;
+  size_t last = all.edges.size();  // the edge last found needed: its other samples are skipped
   for (size_t i = 0; i < samples.size(); ++i) {
-    if (!needed.empty() && needed.back() == all.edges[edge_of[i]]) continue;
+    if (edge_of[i] == last) continue;
     const auto zt = trial_at.height(samples[i][0], samples[i][1]);
     const auto zp = probe_at.height(samples[i][0], samples[i][1]);
-    if (zt && zp && std::fabs(*zt - *zp) > bound) needed.push_back(all.edges[edge_of[i]]);
+    if (zt && zp && std::fabs(*zt - *zp) > bound)
+      needed.push_back(all.edges[edge_of[i]]), last = edge_of[i];
   }
   // Off the border by 1 % of the spacing (and the border band), so that neighbours agree.
   const double off = std::max(0.01 * spacing, 1e-3);
@@ -149,8 +141,7 @@ void Executor::edit_coarse_tile(const PlanTile& t, TileWork& w) {
     if (auto c = clip(e, inner)) clipped.push_back(*c);
   needed.swap(clipped);
   if (needed.empty()) return;
-  w = base;
-  insert_level_points(w, all.corners, box);
+  w.mesh = std::move(cornered);  // (the edits change nothing else in w that apply() does not set)
   insert_edit_boundaries(w, {&needed}, box);
   apply(w);
 }

@@ -94,20 +94,6 @@ double sample_step(const DatasetInfo& info) {
   return info.grid.tile_size(info.grid.leaf_level) / std::max(1, info.grid_cells);
 }
 
-namespace {
-
-struct Surface {
-  std::vector<double> xyz;
-  std::vector<uint32_t> tri;
-  std::unique_ptr<TinLocator> locator;
-  explicit Surface(const WorldMesh& m) : tri(m.tri) {
-    for (size_t i = 0; i < m.size(); ++i) xyz.insert(xyz.end(), {m.x[i], m.y[i], m.z[i]});
-    locator = std::make_unique<TinLocator>(xyz, tri);
-  }
-};
-
-}  // namespace
-
 GroundEffect measure_ground(const std::map<TileKey, WorldMesh>& before,
                             const std::map<TileKey, WorldMesh>& after, const TileGrid& grid,
                             double step) {
@@ -118,12 +104,12 @@ GroundEffect measure_ground(const std::map<TileKey, WorldMesh>& before,
     const auto it = after.find(k);
     if (it == after.end()) continue;
     ++g.tiles;
-    const Surface a(old_mesh), b(it->second);
+    const MeshSurface a(old_mesh), b(it->second);
     const int n = std::max(1, int(std::lround(grid.tile_size(k.level) / step)));
     for (int j = 0; j < n; ++j)
       for (int i = 0; i < n; ++i) {
         const double x = grid.min_x(k) + (i + 0.5) * step, y = grid.min_y(k) + (j + 0.5) * step;
-        const auto za = a.locator->height(x, y), zb = b.locator->height(x, y);
+        const auto za = a.height(x, y), zb = b.height(x, y);
         if (!za || !zb) continue;
         const double dz = *zb - *za;
         if (std::fabs(dz) <= 1e-3) continue;

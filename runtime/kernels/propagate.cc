@@ -6,9 +6,8 @@
 namespace r3dm {
 
 struct DeltaField::Tile {
-  std::vector<double> bxyz, axyz;
-  std::vector<uint32_t> bidx, aidx;
-  std::unique_ptr<TinLocator> before, after;
+  Tile(const WorldMesh& b, const WorldMesh& a) : before(b), after(a) {}
+  MeshSurface before, after;
 };
 
 struct DeltaField::Cloud {
@@ -28,18 +27,9 @@ DeltaField::DeltaField() : cloud_(std::make_unique<Cloud>()) {}
 DeltaField::~DeltaField() = default;
 
 void DeltaField::add_tile(int64_t tx, int64_t ty, const WorldMesh& before, const WorldMesh& after) {
-  auto t = std::make_unique<Tile>();
-  auto pack = [](const WorldMesh& m, std::vector<double>& xyz) {
-    for (size_t i = 0; i < m.size(); ++i) xyz.insert(xyz.end(), {m.x[i], m.y[i], m.z[i]});
-  };
-  pack(before, t->bxyz);
-  pack(after, t->axyz);
-  t->bidx = before.tri;
-  t->aidx = after.tri;
-  t->before = std::make_unique<TinLocator>(t->bxyz, t->bidx);
-  t->after = std::make_unique<TinLocator>(t->axyz, t->aidx);
+  auto t = std::make_unique<Tile>(before, after);
   for (size_t i = 0; i < after.size(); ++i) {
-    const auto zb = t->before->height(after.x[i], after.y[i]);
+    const auto zb = t->before.height(after.x[i], after.y[i]);
     cloud_->x.push_back(after.x[i]);
     cloud_->y.push_back(after.y[i]);
     cloud_->d.push_back(zb ? after.z[i] - *zb : 0.0);
@@ -63,7 +53,7 @@ double DeltaField::raycast(double x, double y) const {
     for (int64_t dx = 0; dx >= -1; --dx) {
       auto it = tiles_.find({tx + dx, ty + dy});
       if (it == tiles_.end()) continue;
-      const auto zb = it->second->before->height(x, y), za = it->second->after->height(x, y);
+      const auto zb = it->second->before.height(x, y), za = it->second->after.height(x, y);
       if (zb && za) return *za - *zb;
     }
   return 0.0;

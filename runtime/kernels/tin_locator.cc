@@ -88,4 +88,13 @@ std::optional<double> TinLocator::height(double x, double y) const {
   return w0 * a[2] + w1 * b[2] + w2 * d[2];
 }
 
+std::vector<double> MeshSurface::xyz_of(const WorldMesh& m) {
+  std::vector<double> xyz;
+  xyz.reserve(3 * m.size());
+  for (size_t v = 0; v < m.size(); ++v) xyz.insert(xyz.end(), {m.x[v], m.y[v], m.z[v]});
+  return xyz;
+}
+
+MeshSurface::MeshSurface(const WorldMesh& m) : xyz_(xyz_of(m)), tri_(m.tri), at_(xyz_, tri_) {}
+
 }  // namespace r3dm

@@ -5,6 +5,8 @@
 #include <optional>
 #include <vector>
 
+#include "runtime/kernels/boundary_insert.h"
+
 namespace r3dm {
 
 class TinLocator {
@@ -24,6 +26,22 @@ class TinLocator {
   double x0_ = 0, y0_ = 0, cell_ = 1;
   int nx_ = 0, ny_ = 0;
   std::vector<uint32_t> start_, items_;  // CSR buckets
+};
+
+// A WorldMesh's surface for height queries: its own copy of the arrays a TinLocator refers to,
+// so it can neither move nor be copied.
+class MeshSurface {
+ public:
+  explicit MeshSurface(const WorldMesh& m);
+  MeshSurface(const MeshSurface&) = delete;
+  MeshSurface& operator=(const MeshSurface&) = delete;
+  std::optional<double> height(double x, double y) const { return at_.height(x, y); }
+
+ private:
+  static std::vector<double> xyz_of(const WorldMesh& m);
+  std::vector<double> xyz_;
+  std::vector<uint32_t> tri_;
+  TinLocator at_;  // after the arrays it refers to
 };
 
 }  // namespace r3dm
