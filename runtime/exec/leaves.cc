@@ -51,7 +51,7 @@ Status Executor::leaves_phase() {
     if (Status s = check_anchor(plan.info.grid, k, mesh->anchor, leaf_file[k]); !s.ok()) return s;
     TileWork w = load_work(*mesh);
     edit_leaf(k, edits, w);
-    thin_flat(w);
+    thin_flat(w, tile_box(k, 1e-9));
     leaves.emplace(k, std::move(w));
   }
   const TileGrid& g = plan.info.grid;

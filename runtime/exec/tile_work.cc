@@ -6,7 +6,6 @@
 #include <osg/Geode>
 #include <osg/Geometry>
 
-#include "runtime/bounds.h"
 #include "runtime/kernels/flat_merge.h"
 #include "runtime/kernels/point_insert.h"
 
@@ -87,29 +86,37 @@ void insert_level_points(TileWork& w, const std::vector<std::array<double, 2>>& 
   insert_points(w.mesh, points, tile_box, std::max(2 * kBoundarySnap, 3e-6 * side));
 }
 
+namespace {
+
+// Each vertex's index in the file (kept ones, in order); `count` gets how many there are.
+std::vector<uint32_t> file_index(const TileWork& w, uint32_t& count) {
+  std::vector<uint32_t> index(w.mesh.size());
+  count = 0;
+  for (size_t i = 0; i < w.mesh.size(); ++i)
+    if (w.kept(i)) index[i] = count++;
+  return index;
+}
+
+}  // namespace
+
 WorldMesh live_mesh(const TileWork& w) {
   WorldMesh out;
-  std::vector<uint32_t> index(w.mesh.size());
+  uint32_t count = 0;
+  const std::vector<uint32_t> index = file_index(w, count);
   for (size_t i = 0; i < w.mesh.size(); ++i)
-    if (i >= w.removed.size() || !w.removed[i])
-      index[i] = out.add(w.mesh.x[i], w.mesh.y[i], w.mesh.z[i], w.mesh.u[i], w.mesh.v[i]);
+    if (w.kept(i)) out.add(w.mesh.x[i], w.mesh.y[i], w.mesh.z[i], w.mesh.u[i], w.mesh.v[i]);
   out.tri.reserve(w.mesh.tri.size());
   for (uint32_t i : w.mesh.tri) out.tri.push_back(index[i]);
   return out;
 }
 
-void thin_flat(TileWork& w) {
+void thin_flat(TileWork& w, const std::array<double, 4>& tile_box) {
   if (w.replaced) return;
-  const TileMesh& o = w.original;
-  const size_t n0 = o.vertex_count();
   std::vector<uint8_t> candidate(w.mesh.size(), 1);
-  for (size_t v = 0; v < n0; ++v)
-    candidate[v] = w.mesh.z[v] != o.anchor[2] + double(o.xyz[3 * v + 2]);
+  for (size_t v = 0; v < w.original.vertex_count(); ++v) candidate[v] = !w.z_as_read(v);
   // No new triangle thinner than float storage can hold at this tile's size (about 6e-8 of the
   // coordinates' magnitude, local to the anchor), or than the boundary snap.
-  Bounds2 b;
-  for (size_t v = 0; v < w.mesh.size(); ++v) b.add(w.mesh.x[v], w.mesh.y[v]);
-  const double side = w.mesh.size() ? std::max(b.max[0] - b.min[0], b.max[1] - b.min[1]) : 0.0;
+  const double side = std::max(tile_box[2] - tile_box[0], tile_box[3] - tile_box[1]);
   merge_flat(w.mesh, candidate, w.removed, 1e-6, 1e-5, std::max(kBoundarySnap, 1e-6 * side));
 }
 
@@ -122,19 +129,16 @@ void store(TileWork& w, osg::MatrixTransform& t) {
       g = geode->getDrawable(i)->asGeometry();
   if (!g) g = geode->getDrawable(0)->asGeometry();
   const size_t n = w.mesh.size(), n0 = w.replaced ? 0 : o.vertex_count();
-  std::vector<uint32_t> index(n);  // old index -> index in the file
   uint32_t kept = 0;
-  for (size_t i = 0; i < n; ++i)
-    if (i >= w.removed.size() || !w.removed[i]) index[i] = kept++;
+  const std::vector<uint32_t> index = file_index(w, kept);
   auto* v = new osg::Vec3Array(kept);
   auto* uv = new osg::Vec2Array(kept);
   for (size_t i = 0; i < n; ++i) {
-    if (i < w.removed.size() && w.removed[i]) continue;
+    if (!w.kept(i)) continue;
     osg::Vec3& p = (*v)[index[i]];
     if (i < n0) {
       const float z = float(w.mesh.z[i] - o.anchor[2]);
-      p.set(o.xyz[3 * i], o.xyz[3 * i + 1],
-            w.mesh.z[i] == o.anchor[2] + double(o.xyz[3 * i + 2]) ? o.xyz[3 * i + 2] : z);
+      p.set(o.xyz[3 * i], o.xyz[3 * i + 1], w.z_as_read(i) ? o.xyz[3 * i + 2] : z);
       if (p.z() != o.xyz[3 * i + 2]) ++w.moved;
     } else {
       p.set(float(w.mesh.x[i] - o.anchor[0]), float(w.mesh.y[i] - o.anchor[1]),
@@ -173,7 +177,7 @@ bool unchanged(const TileWork& w) {
   if (w.replaced || w.mesh.size() != w.original.vertex_count() || w.mesh.tri != w.original.indices)
     return false;
   for (size_t v = 0; v < w.mesh.size(); ++v)
-    if (w.mesh.z[v] != w.original.anchor[2] + double(w.original.xyz[3 * v + 2])) return false;
+    if (!w.z_as_read(v)) return false;
   return true;
 }
 

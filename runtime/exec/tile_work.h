@@ -28,6 +28,13 @@ struct TileWork {
   std::vector<const Segments*> inserted;
   // Vertices thin_flat took out (unreferenced now); store() leaves them out of the file.
   std::vector<uint8_t> removed;
+
+  // Original vertex v (< original.vertex_count()) has the height it was read with.
+  bool z_as_read(size_t v) const {
+    return mesh.z[v] == original.anchor[2] + double(original.xyz[3 * v + 2]);
+  }
+  // Vertex v goes into the file: thin_flat did not take it out.
+  bool kept(size_t v) const { return v >= removed.size() || !removed[v]; }
 };
 
 // The triangles of a mesh as position triplets rounded to 0.1 mm, each rotated to start at its
@@ -85,7 +92,7 @@ void edit_tile(TileWork& w, const Segments& segments, const HeightOp& op,
 // (a flattened footprint's inside) are removed and their holes filled again (merge_flat,
 // runtime/kernels/flat_merge.h). The surface stays the same; untouched vertices stay. Not for a
 // patched tile: a sculpted mesh is the user's.
-void thin_flat(TileWork& w);
+void thin_flat(TileWork& w, const std::array<double, 4>& tile_box);
 
 // w.mesh without the vertices thin_flat took out (indices remapped, order kept): the mesh the
 // tile file gets.
