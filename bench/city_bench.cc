@@ -18,9 +18,9 @@
 #include <memory>
 #include <sstream>
 
-#include "compiler/resolve.h"
-#include "compiler/validate.h"
+#include "bench/bench_util.h"
 #include "runtime/dataset.h"
+#include "runtime/exec/tile_work.h"
 #include "runtime/executor.h"
 #include "runtime/inspect.h"
 #include "runtime/kernels/tin_locator.h"
@@ -29,13 +29,11 @@
 
 using namespace r3dm;
 namespace fs = std::filesystem;
-using Clock = std::chrono::steady_clock;
+using bench::Clock;
+using bench::plan_of;
+using bench::since;
 
 namespace {
-
-double since(Clock::time_point t0) {
-  return std::chrono::duration<double>(Clock::now() - t0).count();
-}
 
 using Ring = std::vector<std::array<double, 2>>;
 
@@ -54,20 +52,10 @@ std::string manifest(const std::vector<Ring>& rings, size_t n) {
   return o.str();
 }
 
-std::optional<Plan> plan_of(const fs::path& file, const std::string& text,
-                            const fs::path& dataset) {
-  std::ofstream(file) << text;
-  Diagnostics d;
-  auto p = plan_manifest_file(file.string(), dataset.string(), d);
-  if (!p) std::fputs(d.render().c_str(), stderr);
-  return p;
-}
-
-// One tile's terrain in world coordinates (xyz interleaved), as TinLocator takes it.
+// One tile's terrain in world coordinates, and its surface.
 struct WorldTin {
-  std::vector<double> xyz;
-  std::vector<uint32_t> tri;
-  std::unique_ptr<TinLocator> locator;
+  WorldMesh mesh;
+  std::unique_ptr<MeshSurface> surface;
 };
 
 // Every terrain transform the plan rewrites, read from `root` (the source or the output).
@@ -83,10 +71,8 @@ std::map<TileKey, std::unique_ptr<WorldTin>> read_tiles(const Plan& p, const fs:
       auto m = read_tile_mesh(*it->second);
       if (!m.ok()) continue;
       auto w = std::make_unique<WorldTin>();
-      for (size_t v = 0; v < m->vertex_count(); ++v)
-        for (size_t k = 0; k < 3; ++k) w->xyz.push_back(m->anchor[k] + double(m->xyz[3 * v + k]));
-      w->tri = m->indices;
-      w->locator = std::make_unique<TinLocator>(w->xyz, w->tri);
+      w->mesh = exec::load_work(*m).mesh;
+      w->surface = std::make_unique<MeshSurface>(w->mesh);
       out[t.key] = std::move(w);
     }
   }
@@ -106,18 +92,18 @@ struct LevelFigures {
 std::map<int, LevelFigures> figures(const Plan& p, const fs::path& root) {
   const auto tiles = read_tiles(p, root);
   std::map<int, LevelFigures> f;
-  for (const auto& [k, w] : tiles) f[k.level].tris += w->tri.size() / 3;
+  for (const auto& [k, w] : tiles) f[k.level].tris += w->mesh.tri.size() / 3;
   const int leaf = p.info.grid.leaf_level;
   for (const auto& [k, w] : tiles) {
     if (k.level != leaf) continue;
-    for (size_t v = 0; v < w->xyz.size(); v += 3) {
+    for (size_t v = 0; v < w->mesh.size(); ++v) {
       TileKey a = k;
       while (a.level > p.info.root_level) {
         a = a.parent();
         auto c = tiles.find(a);
         if (c == tiles.end()) continue;
-        if (auto z = c->second->locator->height(w->xyz[v], w->xyz[v + 1])) {
-          const double d = std::fabs(*z - w->xyz[v + 2]);
+        if (auto z = c->second->surface->height(w->mesh.x[v], w->mesh.y[v])) {
+          const double d = std::fabs(*z - w->mesh.z[v]);
           LevelFigures& l = f[a.level];
           l.worst = std::max(l.worst, d), l.sq += d * d, ++l.n;
         }

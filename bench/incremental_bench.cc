@@ -16,13 +16,13 @@
 #include <random>
 #include <sstream>
 
-#include "compiler/resolve.h"
-#include "compiler/validate.h"
+#include "bench/bench_util.h"
 #include "runtime/executor.h"
 #include "runtime/synth/synth.h"
 
 using namespace r3dm;
 namespace fs = std::filesystem;
+using bench::plan_of;
 
 namespace {
 
@@ -41,15 +41,6 @@ std::string manifest(size_t n, double blend_of_first) {
       << "], [" << x0 + w << ", " << y0 + w * 0.8 << "], [" << x0 << ", " << y0 + w << "]]\n";
   }
   return o.str();
-}
-
-std::optional<Plan> plan_of(const fs::path& file, const std::string& text,
-                            const fs::path& dataset) {
-  std::ofstream(file) << text;
-  Diagnostics d;
-  auto p = plan_manifest_file(file.string(), dataset.string(), d);
-  if (!p) std::fputs(d.render().c_str(), stderr);
-  return p;
 }
 
 struct Times {

@@ -16,6 +16,7 @@
 #include <osgUtil/Simplifier>
 #include <set>
 
+#include "bench/bench_util.h"
 #include "compiler/resolve.h"
 #include "compiler/validate.h"
 #include "runtime/executor.h"
@@ -26,7 +27,7 @@
 
 using namespace r3dm;
 namespace fs = std::filesystem;
-using Clock = std::chrono::steady_clock;
+using bench::Clock;
 
 struct TableRow {
   size_t triangles = 0, vertices = 0, drawables = 0;
@@ -133,7 +134,7 @@ void compare_simplifiers(const char* name, const std::vector<float>& xyz,
     const size_t target = std::max<size_t>(4, size_t(double(idx.size() / 3) * ratio));
     auto t0 = Clock::now();
     const auto mo = simplify_triangles(xyz, idx, target, 1e3f);
-    const double tm = std::chrono::duration<double>(Clock::now() - t0).count();
+    const double tm = bench::since(t0);
     osg::ref_ptr<osg::Geometry> g = new osg::Geometry;
     auto* v = new osg::Vec3Array;
     for (size_t i = 0; i < xyz.size(); i += 3)
@@ -145,7 +146,7 @@ void compare_simplifiers(const char* name, const std::vector<float>& xyz,
     osgUtil::Simplifier s(ratio);
     t0 = Clock::now();
     geode->accept(s);
-    const double to = std::chrono::duration<double>(Clock::now() - t0).count();
+    const double to = bench::since(t0);
     const MeshCounts oc = count_meshes(geode.get());
     // The OSG result has its own vertex array: measure against the original vertices.
     std::vector<float> oxyz;

@@ -12,6 +12,7 @@
 #include <osgUtil/LineSegmentIntersector>
 #include <random>
 
+#include "bench/bench_util.h"
 #include "compiler/resolve.h"
 #include "compiler/validate.h"
 #include "runtime/executor.h"
@@ -21,11 +22,7 @@
 
 using namespace r3dm;
 namespace fs = std::filesystem;
-using Clock = std::chrono::steady_clock;
-
-static double seconds(Clock::time_point t0) {
-  return std::chrono::duration<double>(Clock::now() - t0).count();
-}
+using bench::Clock;
 
 int main(int argc, char** argv) {
   const fs::path tmp = fs::temp_directory_path() / "r3dm-prop-bench";
@@ -84,7 +81,7 @@ int main(int argc, char** argv) {
     double sink = 0;
     const auto t0 = Clock::now();
     for (size_t i = 0; i < n; ++i) sink += fn(q[i][0], q[i][1]);
-    const double s = seconds(t0), r = double(n) / s;
+    const double s = bench::since(t0), r = double(n) / s;
     std::printf("  %-34s %12.0f queries/s  (checksum %.3f)\n", name, r, sink / double(n));
     return r;
   };
@@ -120,7 +117,7 @@ int main(int argc, char** argv) {
   bo.jobs = 1;
   auto t0 = Clock::now();
   if (!build(*plan, bo).ok()) return 1;
-  const double tb = seconds(t0);
+  const double tb = bench::since(t0);
   fs::create_directories(tmp / "bare");
   t0 = Clock::now();
   for (const PlanFile& f : plan->files) {
@@ -128,7 +125,7 @@ int main(int argc, char** argv) {
     write_node(**n,
                tmp / "bare" / (std::to_string(&f - plan->files.data()) + "." + plan->info.format));
   }
-  const double tr = seconds(t0);
+  const double tr = bench::since(t0);
   std::printf(
       "airfield build (-j1, %zu files rewritten): %.3f s; bare osgDB read + write of those files: "
       "%.3f s; ratio %.2f\n",

@@ -20,6 +20,7 @@
 #include <set>
 #include <sstream>
 
+#include "bench/bench_util.h"
 #include "compiler/resolve.h"
 #include "compiler/validate.h"
 #include "runtime/dataset.h"
@@ -31,10 +32,8 @@ namespace fs = std::filesystem;
 
 namespace {
 
-using Clock = std::chrono::steady_clock;
-double since(Clock::time_point t) {
-  return std::chrono::duration<double>(Clock::now() - t).count();
-}
+using bench::Clock;
+using bench::since;
 double peak_mib() {
   struct rusage u {};
   getrusage(RUSAGE_SELF, &u);
