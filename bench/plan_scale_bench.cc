@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <fstream>
 
+#include "bench/bench_util.h"
 #include "compiler/resolve.h"
 #include "compiler/validate.h"
 #include "runtime/dataset.h"
@@ -32,27 +33,18 @@ int main(int argc, char** argv) {
   }
   // The country: same grid, root level 5 (65.5 km tiles) over SWEREF 99 TM's Sweden.
   auto small = Dataset::open(o.out);
-  DatasetInfo country = small->info;
-  country.root_level = 5;
-  country.roots.clear();
-  const double s5 = country.grid.tile_size(5);
-  for (double y = 6100000; y < 7700000; y += s5)
-    for (double x = 200000; x < 1000000; x += s5)
-      country.roots.push_back(country.grid.key_at(5, x, y));
-  country.extent.min = {200000, 6100000, -10};
-  country.extent.max = {1000000, 7700000, 2100};
+  const DatasetInfo country = bench::country_index(small->info);
   const fs::path big = dir / "country";
   fs::copy(o.out, big, fs::copy_options::recursive);
   write_dataset_info(big / "dataset.xml", country);
-  // Descriptors of the ancestors of the small dataset's root (levels 5..12): what an index holds.
+  // Descriptors of the ancestors of the small dataset's root (levels 5..11), each listing the
+  // next one down as its child: what an index holds, and what the plan walks to reach the tiles.
   const TileKey root = small->info.roots[0];
   for (int L = 5; L < root.level; ++L) {
     const TileKey a = root.ancestor(L);
-    TileDescriptor d;
-    d.model_link = a.name() + ".osgb";
-    d.name = a.name();
-    fs::create_directories((big / country.descriptor_path(a)).parent_path());
-    write_descriptor(big / country.descriptor_path(a), d);
+    const fs::path file = big / country.descriptor_path(a);
+    fs::create_directories(file.parent_path());
+    bench::write_fixture_descriptor(file, country, a, {root.ancestor(L + 1)});
   }
   size_t leaf_tiles = country.roots.size() << (2 * (country.grid.leaf_level - 5));
   const fs::path m = dir / "m.toml";

@@ -82,35 +82,6 @@ std::string manifest_text(const std::vector<Edit>& edits) {
   return o.str();
 }
 
-// A descriptor as synth writes it, with the children that exist; written plainly (no fsync:
-// this is the bench's fixture, not a dataset r3dm-edit publishes).
-void write_fixture_descriptor(const fs::path& file, const DatasetInfo& info, const TileKey& k,
-                              const std::vector<TileKey>& children) {
-  const TileGrid& g = info.grid;
-  auto level = [&](const TileKey& c, bool child) {
-    const double h = g.tile_size(c.level) / 2;
-    std::ostringstream o;
-    o.setf(std::ios::fixed);
-    o.precision(6);
-    o << (child ? "<level>" : "") << "<name>" << c.name() << "</name><translate>" << g.min_x(c) + h
-      << " " << g.min_y(c) + h << " 0</translate><rotate>0 0 0</rotate><bbox>" << -h << " " << h
-      << " " << -h << " " << h << " 0 100</bbox><resolution>" << info.resolution(c.level)
-      << "</resolution>";
-    if (child)  // a leaf lives in its parent's file
-      o << "<link>" << (c.level < g.leaf_level ? "../../" + info.file_path(c) : k.name() + ".osgb")
-        << "</link>";
-    o << (child ? "</level>" : "");
-    return o.str();
-  };
-  std::ofstream f(file);
-  f << "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<s3d version=\"0.91\"><model link=\""
-    << k.name() << ".osgb\"><meta><version>r3dm-edit 0.1.0</version><date>2000-01-01T00:00:00"
-    << "</date><cs><hcs>EPSG:3006</hcs><vcs>EPSG:5613</vcs></cs></meta>" << level(k, false)
-    << "<lod>";
-  for (const TileKey& c : children) f << level(c, true);
-  f << "</lod></model></s3d>\n";
-}
-
 // Descriptors of every file from the root down to each edit's leaf; each lists the children the
 // edits reach (a finest file: all four leaves).
 size_t write_descriptors(const fs::path& dir, const DatasetInfo& info,
@@ -131,7 +102,7 @@ size_t write_descriptors(const fs::path& dir, const DatasetInfo& info,
   for (const auto& [k, c] : children) {
     const fs::path p = dir / info.descriptor_path(k);
     fs::create_directories(p.parent_path());
-    write_fixture_descriptor(p, info, k, std::vector<TileKey>(c.begin(), c.end()));
+    bench::write_fixture_descriptor(p, info, k, std::vector<TileKey>(c.begin(), c.end()));
   }
   return children.size();
 }
@@ -181,16 +152,7 @@ int main(int argc, char** argv) {
   o.texture_size = 32;
   if (auto s = synth(o); !s.ok())
     return std::fprintf(stderr, "synth: %s\n", s.status().message().c_str()), 1;
-  DatasetInfo country = Dataset::open(o.out)->info;
-  country.root_level = 5;
-  country.roots.clear();
-  const double s5 = country.grid.tile_size(5);
-  for (double y = 6100000; y < 7700000; y += s5)
-    for (double x = 200000; x < 1000000; x += s5)
-      country.roots.push_back(country.grid.key_at(5, x, y));
-  std::sort(country.roots.begin(), country.roots.end());  // DatasetView looks roots up in order
-  country.extent.min = {200000, 6100000, -10};
-  country.extent.max = {1000000, 7700000, 2100};
+  const DatasetInfo country = bench::country_index(Dataset::open(o.out)->info);
   std::printf("country index: %zu roots, %.2e leaf tiles\n", country.roots.size(),
               double(country.roots.size() << (2 * (country.grid.leaf_level - 5))));
   for (bool zipf : {false, true}) {
