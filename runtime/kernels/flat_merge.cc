@@ -3,11 +3,20 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <optional>
+
+#include "runtime/kernels/geom2.h"
 
 namespace r3dm {
 namespace {
 
 using Tri = std::array<uint32_t, 3>;
+
+// The triangle's corners starting at v (one of them), in the same (counter-clockwise) order.
+Tri from(const Tri& t, uint32_t v) {
+  const int k = t[0] == v ? 0 : t[1] == v ? 1 : 2;
+  return {v, t[(k + 1) % 3], t[(k + 2) % 3]};
+}
 
 // A vertex's link above this size is left alone: ear clipping is cubic in it, and such a vertex
 // is rare (the last vertex inside a large flat polygon).
@@ -50,9 +59,10 @@ struct Work {
   }
   double x(uint32_t v, uint32_t o) const { return m.x[v] - m.x[o]; }
   double y(uint32_t v, uint32_t o) const { return m.y[v] - m.y[o]; }
+  P2 rel(uint32_t v, uint32_t o) const { return {x(v, o), y(v, o)}; }
   // Twice the signed area of (a, b, c), in coordinates relative to `o` (no cancellation).
   double orient(uint32_t a, uint32_t b, uint32_t c, uint32_t o) const {
-    return (x(b, o) - x(a, o)) * (y(c, o) - y(a, o)) - (y(b, o) - y(a, o)) * (x(c, o) - x(a, o));
+    return orient2(rel(a, o), rel(b, o), rel(c, o));
   }
   double len(uint32_t a, uint32_t b, uint32_t o) const {
     const double dx = x(b, o) - x(a, o), dy = y(b, o) - y(a, o);
@@ -65,9 +75,8 @@ struct Work {
 std::vector<uint32_t> link_of(const Work& w, uint32_t v) {
   std::vector<std::pair<uint32_t, uint32_t>> next;  // (a, b) of each triangle (v, a, b)
   for (uint32_t i : w.star) {
-    const Tri& tr = w.t[i];
-    const int k = tr[0] == v ? 0 : tr[1] == v ? 1 : 2;
-    next.push_back({tr[(k + 1) % 3], tr[(k + 2) % 3]});
+    const Tri r = from(w.t[i], v);
+    next.push_back({r[1], r[2]});
   }
   std::sort(next.begin(), next.end());
   for (size_t i = 1; i < next.size(); ++i)
@@ -88,9 +97,7 @@ bool flat(const Work& w, uint32_t v, double tol, double uv_tol) {
   Tri ref{};
   double area = 0;
   for (uint32_t i : w.star) {
-    const Tri& tr = w.t[i];
-    const int k = tr[0] == v ? 0 : tr[1] == v ? 1 : 2;
-    const Tri r{v, tr[(k + 1) % 3], tr[(k + 2) % 3]};
+    const Tri r = from(w.t[i], v);
     const double a = w.orient(r[0], r[1], r[2], v);
     if (!(a > 0)) return false;  // an inverted or degenerate triangle: the link may not be simple
     if (a > area) area = a, ref = r;
@@ -129,29 +136,32 @@ std::vector<Tri> fill(const Work& w, uint32_t o, std::vector<uint32_t> poly, dou
     }
     return true;
   };
-  while (poly.size() >= 3) {
+  // The ear's shape (lower is better), or nullopt when it is thinner than min_height.
+  auto shape = [&](uint32_t a, uint32_t b, uint32_t c) -> std::optional<double> {
+    const double la = w.len(a, b, o), lb = w.len(b, c, o), lc = w.len(c, a, o);
+    const double area2 = w.orient(a, b, c, o);
+    if (!(area2 >= min_height * std::max({la, lb, lc}))) return std::nullopt;  // (NaN too)
+    return -area2 / (la * la + lb * lb + lc * lc);
+  };
+  while (poly.size() > 3) {
     const size_t n = poly.size();
     ears.clear();
-    for (size_t i = 0; i < n; ++i) {
-      const uint32_t a = poly[(i + n - 1) % n], b = poly[i], c = poly[(i + 1) % n];
-      const double la = w.len(a, b, o), lb = w.len(b, c, o), lc = w.len(c, a, o);
-      const double area2 = w.orient(a, b, c, o);
-      if (!(area2 >= min_height * std::max({la, lb, lc}))) continue;  // thinner than min_height
-      ears.push_back({-area2 / (la * la + lb * lb + lc * lc), i});
-      if (n == 3) break;
-    }
+    for (size_t i = 0; i < n; ++i)
+      if (auto q = shape(poly[(i + n - 1) % n], poly[i], poly[(i + 1) % n]))
+        ears.push_back({*q, i});
     std::sort(ears.begin(), ears.end());
     size_t pick = n;
     for (const auto& [q, i] : ears)
-      if (n == 3 || clear(poly[(i + n - 1) % n], poly[i], poly[(i + 1) % n])) {
+      if (clear(poly[(i + n - 1) % n], poly[i], poly[(i + 1) % n])) {
         pick = i;
         break;
       }
     if (pick == n) return {};
     out.push_back({poly[(pick + n - 1) % n], poly[pick], poly[(pick + 1) % n]});
-    if (n == 3) break;
     poly.erase(poly.begin() + long(pick));
   }
+  if (!shape(poly[2], poly[0], poly[1])) return {};
+  out.push_back({poly[2], poly[0], poly[1]});  // (the last ear, as the loop would list it)
   return out;
 }
 
@@ -169,7 +179,6 @@ FlatMergeStats merge_flat(WorldMesh& m, const std::vector<uint8_t>& candidate,
     if (w.star.size() < 3 || w.star.size() > kMaxLink || !flat(w, v, tol, uv_tol)) continue;
     const std::vector<uint32_t> link = link_of(w, v);
     if (link.empty()) continue;
-    ++st.tried;
     const std::vector<Tri> filled = fill(w, v, link, min_height);
     if (filled.empty()) continue;
     for (uint32_t i : w.star) w.dead[i] = 1;

@@ -16,7 +16,6 @@ namespace r3dm {
 
 struct FlatMergeStats {
   size_t removed = 0;  // vertices removed
-  size_t tried = 0;    // candidates whose neighbourhood was flat
 };
 
 // Removes every candidate vertex (candidate[v] != 0) that
