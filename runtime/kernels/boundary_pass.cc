@@ -192,10 +192,7 @@ class Pass {
       if (std::fabs(orient2(pa, pb, p)) / dist(pa, pb) > 1e-6) return tm_.split_triangle(l.tri, p);
       return dist(p, pa) <= dist(p, pb) ? a : b;
     }
-    const P2 lo = lex_less2(pb, pa) ? pb : pa, hi = lex_less2(pb, pa) ? pa : pb;
-    const double s = ((p[0] - lo[0]) * (hi[0] - lo[0]) + (p[1] - lo[1]) * (hi[1] - lo[1])) /
-                     ((hi[0] - lo[0]) * (hi[0] - lo[0]) + (hi[1] - lo[1]) * (hi[1] - lo[1]));
-    return tm_.split_edge(l.tri, l.edge, s);
+    return tm_.split_edge(l.tri, l.edge, tm_.edge_param(l.tri, l.edge, p));
   }
 
   // The line a walk follows, U to V.

@@ -83,12 +83,8 @@ size_t insert_points(WorldMesh& m, const std::vector<P>& points, const std::arra
       t.split_triangle(at.tri, p);
       continue;
     }
-    const TriMesh::Tri& T = t.tri(at.tri);
-    if (T.n[size_t(at.edge)] < 0) continue;  // on the mesh's outline: never split
-    P a = t.pt(T.v[size_t(at.edge)]), b = t.pt(T.v[size_t((at.edge + 1) % 3)]);
-    if (lex_less2(b, a)) std::swap(a, b);
-    const double dx = b[0] - a[0], dy = b[1] - a[1];
-    const double s = ((p[0] - a[0]) * dx + (p[1] - a[1]) * dy) / (dx * dx + dy * dy);
+    if (t.tri(at.tri).n[size_t(at.edge)] < 0) continue;  // on the mesh's outline: never split
+    const double s = t.edge_param(at.tri, at.edge, p);
     if (s > 0 && s < 1) t.split_edge(at.tri, at.edge, s);
   }
   t.finish();

@@ -60,6 +60,14 @@ void TriMesh::relink(int32_t t, int32_t from, int32_t to) {
     if (x == from) x = to;
 }
 
+double TriMesh::edge_param(int32_t t, int k, const P2& p) const {
+  const Tri& T = t_[size_t(t)];
+  const P2 pa = pt(T.v[size_t(k)]), pb = pt(T.v[size_t((k + 1) % 3)]);
+  const P2 lo = lex_less2(pb, pa) ? pb : pa, hi = lex_less2(pb, pa) ? pa : pb;
+  return ((p[0] - lo[0]) * (hi[0] - lo[0]) + (p[1] - lo[1]) * (hi[1] - lo[1])) /
+         ((hi[0] - lo[0]) * (hi[0] - lo[0]) + (hi[1] - lo[1]) * (hi[1] - lo[1]));
+}
+
 uint32_t TriMesh::split_edge(int32_t t, int k, double s) {
   const Tri T = t_[size_t(t)];
   const uint32_t a = T.v[size_t(k)], b = T.v[size_t((k + 1) % 3)], c = T.v[size_t((k + 2) % 3)];

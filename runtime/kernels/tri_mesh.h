@@ -38,6 +38,8 @@ class TriMesh {
   // Splits edge k of triangle t at parameter s from the edge's lexicographically smaller vertex
   // (both triangles at the edge, or one on the boundary); returns the new vertex.
   uint32_t split_edge(int32_t t, int k, double s);
+  // The parameter split_edge takes for p's projection on edge k of t.
+  double edge_param(int32_t t, int k, const P2& p) const;
   // Splits edge k of t at several parameters at once (sorted, in (0, 1), from the smaller
   // vertex as above): the triangle becomes a fan. Only for boundary edges. Returns the new
   // vertices in parameter order.
