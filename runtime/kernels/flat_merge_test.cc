@@ -6,53 +6,33 @@
 #include <random>
 
 #include "runtime/kernels/point_insert.h"
+#include "runtime/kernels/test_meshes.h"
 #include "runtime/kernels/tin_locator.h"
 
 namespace r3dm {
 namespace {
 
-// An n x n grid of squares over [0, n]^2, two triangles each, heights and uv from `z`.
+// An n x n grid of unit squares over [0, n]^2, z from the grid indices.
 template <class Z>
 WorldMesh grid(int n, Z z) {
-  WorldMesh m;
-  for (int j = 0; j <= n; ++j)
-    for (int i = 0; i <= n; ++i) m.add(i, j, z(i, j), float(i) / float(n), float(j) / float(n));
-  auto at = [&](int i, int j) { return uint32_t(j * (n + 1) + i); };
-  for (int j = 0; j < n; ++j)
-    for (int i = 0; i < n; ++i)
-      m.tri.insert(m.tri.end(), {at(i, j), at(i + 1, j), at(i + 1, j + 1), at(i, j),
-                                 at(i + 1, j + 1), at(i, j + 1)});
-  return m;
+  return test::grid(0, 0, n, 1.0, [&](double x, double y) { return z(int(x), int(y)); });
 }
 
-std::vector<double> xyz(const WorldMesh& m) {
-  std::vector<double> out;
-  for (size_t v = 0; v < m.size(); ++v) out.insert(out.end(), {m.x[v], m.y[v], m.z[v]});
-  return out;
-}
-
-double area(const WorldMesh& m, size_t t) {
-  const uint32_t a = m.tri[t], b = m.tri[t + 1], c = m.tri[t + 2];
-  return 0.5 * ((m.x[b] - m.x[a]) * (m.y[c] - m.y[a]) - (m.y[b] - m.y[a]) * (m.x[c] - m.x[a]));
-}
-
-// The surface at random points, before and after, and the triangles' total area.
+// The surface at random points is the same before and after; the result is a valid
+// triangulation (test::expect_valid) that covers the square exactly once.
 void expect_same_surface(const WorldMesh& before, const WorldMesh& after, double n) {
-  const std::vector<double> a = xyz(before), b = xyz(after);
-  TinLocator la(a, before.tri), lb(b, after.tri);
+  const MeshSurface a(before), b(after);
   std::mt19937 rng(7);
   std::uniform_real_distribution<double> u(0.01, n - 0.01);
   for (int k = 0; k < 2000; ++k) {
     const double x = u(rng), y = u(rng);
-    auto za = la.height(x, y), zb = lb.height(x, y);
+    auto za = a.height(x, y), zb = b.height(x, y);
     ASSERT_TRUE(za && zb) << x << ", " << y;
     EXPECT_NEAR(*za, *zb, 1e-6) << x << ", " << y;
   }
+  test::expect_valid(after, n * n);
   double sum = 0;
-  for (size_t t = 0; t < after.tri.size(); t += 3) {
-    EXPECT_GT(area(after, t), 0) << "counter-clockwise, not degenerate";
-    sum += area(after, t);
-  }
+  for (size_t t = 0; t < after.tri.size(); t += 3) sum += test::signed_area(after, t);
   EXPECT_NEAR(sum, n * n, 1e-9) << "the square stays covered once";
 }
 
