@@ -7,13 +7,15 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
-#include <optional>
+#include <memory>
 
 #include "compiler/resolve.h"
 #include "compiler/validate.h"
+#include "runtime/exec/tile_work.h"
 #include "runtime/executor.h"
 #include "runtime/inspect.h"
 #include "runtime/kernels/height_ops.h"
+#include "runtime/kernels/tin_locator.h"
 #include "runtime/synth/synth.h"
 #include "runtime/tile_io.h"
 #include "tests/test_util.h"
@@ -159,22 +161,15 @@ TEST_F(Build, EveryLevelFollowsAndModesAgree) {
   pad.holes = {{}};
   // The level-14 surface inside the pad, at least one sample spacing from its edge (a coarse
   // level follows the outline only at its corners, runtime/kernels/point_insert.h).
-  auto surface_at = [](const TileMesh& m, double x, double y) -> std::optional<double> {
-    const double px = x - m.anchor[0], py = y - m.anchor[1];
-    for (size_t t = 0; t + 2 < m.indices.size(); t += 3) {
-      const float* p[3];
-      for (int c = 0; c < 3; ++c) p[c] = &m.xyz[3 * m.indices[t + size_t(c)]];
-      auto o = [&](const float* a, const float* b) {
-        return (b[0] - a[0]) * (py - a[1]) - (b[1] - a[1]) * (px - a[0]);
-      };
-      const double w0 = o(p[1], p[2]), w1 = o(p[2], p[0]), w2 = o(p[0], p[1]);
-      if (w0 < 0 || w1 < 0 || w2 < 0 || w0 + w1 + w2 <= 0) continue;
-      return m.anchor[2] + (w0 * p[0][2] + w1 * p[1][2] + w2 * p[2][2]) / (w0 + w1 + w2);
-    }
-    return std::nullopt;
+  auto surface = [](const TileMesh& m) {
+    return std::make_unique<MeshSurface>(exec::load_work(m).mesh);
   };
   size_t checked = 0;
   for (const auto& [k, m] : coarse["direct"]) {
+    const auto direct = surface(m);
+    std::map<std::string, std::unique_ptr<MeshSurface>> others;
+    for (const std::string mode : {"raycast", "nearest", "linear"})
+      others[mode] = surface(coarse[mode].at(k));
     const double x0 = m.anchor[0] - 0.5 * info->info.grid.tile_size(14),
                  y0 = m.anchor[1] - 0.5 * info->info.grid.tile_size(14);
     for (double x = x0 + 0.5; x < x0 + info->info.grid.tile_size(14); x += 1.0)
@@ -183,12 +178,12 @@ TEST_F(Build, EveryLevelFollowsAndModesAgree) {
         for (double dx : {-d14, d14})
           for (double dy : {-d14, d14}) deep = deep && pad.weight(x + dx, y + dy) == 1.0;
         if (!deep) continue;
-        auto z = surface_at(m, x, y);
+        auto z = direct->height(x, y);
         ASSERT_TRUE(z.has_value()) << x << ", " << y;
         EXPECT_NEAR(*z, 70.0, info->info.tin_error * d14)
             << "direct: the operator, followed within level 14's bound";
         for (const std::string mode : {"raycast", "nearest", "linear"}) {
-          auto zm = surface_at(coarse[mode].at(k), x, y);
+          auto zm = others[mode]->height(x, y);
           ASSERT_TRUE(zm.has_value());
           EXPECT_NEAR(*zm, 70.0, tol) << mode << " at " << x << ", " << y;
         }
