@@ -19,29 +19,11 @@
 #include "runtime/kernels/point_insert.h"
 #include "runtime/kernels/tin_locator.h"
 #include "runtime/ops/height_edit.h"
-#include "runtime/ops/op_util.h"
 
 namespace r3dm::exec {
 namespace {
 
 using P2 = std::array<double, 2>;
-
-struct Outline {
-  std::vector<P2> corners;
-  Segments edges;
-};
-
-Outline level_outline(const PlanEdit& e, double spacing) {
-  Outline o;
-  for (const auto& ring : ops::rings_of(e.polygons)) {
-    const std::vector<P2> r = simplify_ring(ring, 0.5 * spacing, spacing);
-    for (size_t i = 0; i < r.size(); ++i) {
-      o.corners.push_back(r[i]);
-      o.edges.push_back({r[i], r[(i + 1) % r.size()]});
-    }
-  }
-  return o;
-}
 
 // Points every `spacing` along each edge, moved `spacing` / 2 to its left (the polygon's inside:
 // outer rings run counter-clockwise, holes clockwise), with the edge's index: where the level's
@@ -94,15 +76,15 @@ void Executor::edit_coarse_tile(const PlanTile& t, TileWork& w) {
   const double spacing = plan.info.sample_spacing(t.key.level);
   const double bound = plan.info.tin_error * spacing;
   const auto box = tile_box(t.key, 1e-9);
-  Outline all;
+  LevelOutline all;
   std::vector<const Segments*> own;  // the edits' exact boundaries: never inserted here
   for (size_t e : t.edits)
     if (auto h = heights.find(e); h != heights.end()) {
       own.push_back(&h->second.coarse);
-      if (h->second.coarse.empty()) continue;  // a patch's region: no outline of its own
-      Outline o = level_outline(plan.edits[e], spacing);
-      all.corners.insert(all.corners.end(), o.corners.begin(), o.corners.end());
-      all.edges.insert(all.edges.end(), o.edges.begin(), o.edges.end());
+      auto o = h->second.outlines.find(t.key.level);  // none for a patch's region
+      if (o == h->second.outlines.end()) continue;
+      all.corners.insert(all.corners.end(), o->second.corners.begin(), o->second.corners.end());
+      all.edges.insert(all.edges.end(), o->second.edges.begin(), o->second.edges.end());
     }
   auto apply = [&](TileWork& x) {
     x.inserted = own;

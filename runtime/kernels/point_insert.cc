@@ -69,6 +69,18 @@ std::vector<P> simplify_ring(const std::vector<P>& ring, double tol, double min_
   return out;
 }
 
+LevelOutline level_outline(const std::vector<std::vector<P>>& rings, double spacing) {
+  LevelOutline o;
+  for (const auto& ring : rings) {
+    const std::vector<P> r = simplify_ring(ring, 0.5 * spacing, spacing);
+    for (size_t i = 0; i < r.size(); ++i) {
+      o.corners.push_back(r[i]);
+      o.edges.push_back({r[i], r[(i + 1) % r.size()]});
+    }
+  }
+  return o;
+}
+
 size_t insert_points(WorldMesh& m, const std::vector<P>& points, const std::array<double, 4>& sq,
                      double band) {
   if (m.tri.empty()) return 0;

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "runtime/kernels/boundary_insert.h"
+#include "runtime/kernels/boundary_pass.h"
 
 namespace r3dm {
 
@@ -18,6 +19,15 @@ namespace r3dm {
 // a ring whose bounding box is smaller than `min_extent` on both axes gives nothing.
 std::vector<std::array<double, 2>> simplify_ring(const std::vector<std::array<double, 2>>& ring,
                                                  double tol, double min_extent);
+
+// An outline as a coarse level of sample spacing `spacing` takes it: each ring simplified to
+// half the spacing (nothing for a ring smaller than the spacing), its corners and its edges.
+struct LevelOutline {
+  std::vector<std::array<double, 2>> corners;
+  std::vector<Segment2> edges;
+};
+LevelOutline level_outline(const std::vector<std::vector<std::array<double, 2>>>& rings,
+                           double spacing);
 
 // Inserts each point strictly inside the square `sq` less a band of `band` metres as a vertex:
 // it splits the triangle or the interior edge it lies in (z, u, v interpolated linearly, so the

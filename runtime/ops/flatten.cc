@@ -54,7 +54,7 @@ Status prepare(exec::Executor& x, size_t i, const FlattenOp& op) {
   h.mode = op.mode == FlattenMode::kCut    ? HeightOp::Mode::kCut
            : op.mode == FlattenMode::kFill ? HeightOp::Mode::kFill
                                            : HeightOp::Mode::kBoth;
-  x.heights.emplace(i, make_height_edit(x.plan.edits[i], std::move(h), op.blend));
+  x.heights.emplace(i, make_height_edit(x.plan.edits[i], x.plan.info, std::move(h), op.blend));
   return {};
 }
 

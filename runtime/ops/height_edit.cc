@@ -5,7 +5,7 @@
 
 namespace r3dm::ops {
 
-HeightEdit make_height_edit(const PlanEdit& e, HeightOp op, double blend) {
+HeightEdit make_height_edit(const PlanEdit& e, const DatasetInfo& info, HeightOp op, double blend) {
   for (const PlanPolygon& p : e.polygons) {
     op.outers.push_back(p.outer);
     op.holes.push_back(p.holes);
@@ -14,6 +14,11 @@ HeightEdit make_height_edit(const PlanEdit& e, HeightOp op, double blend) {
   HeightEdit h{std::move(op), {}, {}};
   h.finest = boundary_segments(rings_of(e.polygons), blend);
   h.coarse = boundary_segments(rings_of(e.polygons), 0.0);
+  for (int L = info.root_level; L < info.grid.leaf_level; ++L) {
+    const size_t i = size_t(L - info.root_level);
+    if (i < e.tiles_per_level.size() && !e.tiles_per_level[i].empty())
+      h.outlines[L] = level_outline(rings_of(e.polygons), info.sample_spacing(L));
+  }
   return h;
 }
 

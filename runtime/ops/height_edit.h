@@ -5,6 +5,7 @@
 
 #include "runtime/exec/tile_work.h"
 #include "runtime/kernels/height_ops.h"
+#include "runtime/kernels/point_insert.h"
 
 namespace r3dm::ops {
 
@@ -15,11 +16,15 @@ namespace r3dm::ops {
 struct HeightEdit {
   HeightOp op;
   exec::Segments finest, coarse;
+  // What each coarse level the edit reaches follows of its outline (runtime/exec/coarse_tile.cc),
+  // made once here rather than in every tile.
+  std::map<int, LevelOutline> outlines;
 };
 
 // The operator of edit `e` with the kind-specific fields (kind, target or dz, mode) already set
-// in `op`: polygons and blend are added here.
-HeightEdit make_height_edit(const PlanEdit& e, HeightOp op, double blend);
+// in `op`: polygons and blend are added here, and the outline of every coarse level of `info`
+// that the edit has tiles at.
+HeightEdit make_height_edit(const PlanEdit& e, const DatasetInfo& info, HeightOp op, double blend);
 // The finest tile `k`: boundary inserted, operator applied; the change recorded for propagation
 // when edit `i` has a delta field.
 void edit_height_leaf(exec::Executor& x, const TileKey& k, size_t i, exec::TileWork& w);

@@ -33,7 +33,7 @@ Status prepare(exec::Executor& x, size_t i, const OffsetOp& op) {
   HeightOp h;
   h.kind = HeightOp::Kind::kOffset;
   h.dz = op.dz;
-  x.heights.emplace(i, make_height_edit(x.plan.edits[i], std::move(h), op.blend));
+  x.heights.emplace(i, make_height_edit(x.plan.edits[i], x.plan.info, std::move(h), op.blend));
   return {};
 }
 
