@@ -82,8 +82,7 @@ TileWork load_work(const TileMesh& m) {
 
 void insert_level_points(TileWork& w, const std::vector<std::array<double, 2>>& points,
                          const std::array<double, 4>& tile_box) {
-  const double side = std::max(tile_box[2] - tile_box[0], tile_box[3] - tile_box[1]);
-  insert_points(w.mesh, points, tile_box, std::max(2 * kBoundarySnap, 3e-6 * side));
+  insert_points(w.mesh, points, tile_box, border_band(tile_box));
 }
 
 namespace {

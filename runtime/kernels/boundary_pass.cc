@@ -83,7 +83,7 @@ class Pass {
         tm_(m),
         segs_(std::move(segs)),
         sq_(sq),
-        band_(std::max(2 * kSnap, 3e-6 * std::max(sq[2] - sq[0], sq[3] - sq[1]))),
+        band_(border_band(sq)),
         grid_(segs_, sq),
         st_(st) {}
 

@@ -3,6 +3,7 @@
 // blend-band edges and clear footprints of every edit that touches the tile, given as one list of
 // segments. Replaces a scan of every triangle per segment (insert_segment) by walks through the
 // triangle adjacency, so the cost is O(T log T + crossings) for T triangles, not O(T x S).
+#include <algorithm>
 #include <array>
 #include <cstddef>
 #include <vector>
@@ -25,10 +26,15 @@ struct BoundaryPassStats {
   size_t walk_failures = 0;   // pieces abandoned because the predicates disagreed (should be 0)
 };
 
+// The band along a square's (a tile's) border that no new vertex but a border vertex goes in:
+// max(2 kBoundarySnap, 3e-6 x the square's side) (inspect --check takes vertices within 1e-6 x
+// the side of a border for border vertices).
+inline double border_band(const std::array<double, 4>& sq) {
+  return std::max(2 * kBoundarySnap, 3e-6 * std::max(sq[2] - sq[0], sq[3] - sq[1]));
+}
+
 // Inserts the segments into m, a triangulation of an axis-aligned square (a tile) whose
-// boundary edges are the edges without a neighbour. With band = max(2 kBoundarySnap, 3e-6 x the
-// square's side) (inspect --check takes vertices within 1e-6 x the side of a border for border
-// vertices). Contract:
+// boundary edges are the edges without a neighbour. With band = border_band(square). Contract:
 //  - afterwards every segment's part inside the square less the band runs along mesh edges,
 //    within kBoundarySnap: its ends there are vertices, every crossing with a mesh edge is a
 //    vertex (of both triangles), crossing segments meet at one shared vertex, coincident or
