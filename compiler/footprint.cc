@@ -159,6 +159,15 @@ bool make_polygon(const std::vector<RawRing>& rings, ValidateContext& ctx, bool 
   return ok;
 }
 
+// make_polygon, the polygon appended to the footprint's; false on error.
+bool add_polygon(const std::vector<RawRing>& rings, ValidateContext& ctx, bool geographic,
+                 bool ordered_rings, Footprint& out) {
+  Polygon p;
+  if (!make_polygon(rings, ctx, geographic, ordered_rings, p)) return false;
+  out.polygons.push_back(std::move(p));
+  return true;
+}
+
 // A ring from [[x, y], ...]; false if a point is malformed (validation reported it).
 bool ring_from_points(const SNode& arr, const std::string& label, RawRing& r) {
   r.where = arr.loc;
@@ -295,11 +304,7 @@ bool feature_polygons(const OGRFeature& f, size_t feature_no, const SNode& key,
     add(polys[pi]->getExteriorRing(), "outer ring");
     for (int h = 0; h < polys[pi]->getNumInteriorRings(); ++h)
       add(polys[pi]->getInteriorRing(h), "hole " + std::to_string(h + 1));
-    Polygon p;
-    if (make_polygon(rings, ctx, geographic, true, p))
-      out.polygons.push_back(std::move(p));
-    else
-      ok = false;
+    ok = add_polygon(rings, ctx, geographic, true, out) && ok;
   }
   return ok;
 }
@@ -408,10 +413,7 @@ bool polygon_footprint(const SNode& t, const SNode& poly, ValidateContext& ctx, 
       if (!ring_from_points(h->items[i], "hole " + std::to_string(i + 1), rings.back()))
         return false;
     }
-  Polygon p;
-  if (!make_polygon(rings, ctx, geographic, false, p)) return false;
-  out.polygons.push_back(std::move(p));
-  return true;
+  return add_polygon(rings, ctx, geographic, false, out);
 }
 
 bool wkt_footprint(const SNode& wkt, ValidateContext& ctx, bool geographic, Footprint& out) {
@@ -438,11 +440,7 @@ bool wkt_footprint(const SNode& wkt, ValidateContext& ctx, bool geographic, Foot
                 (ri == 0 ? "outer ring" : "ring " + std::to_string(ri + 1));
       rings.push_back(std::move(r));
     }
-    Polygon p;
-    if (make_polygon(rings, ctx, geographic, true, p))
-      out.polygons.push_back(std::move(p));
-    else
-      ok = false;
+    ok = add_polygon(rings, ctx, geographic, true, out) && ok;
   }
   return ok;
 }
