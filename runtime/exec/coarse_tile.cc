@@ -1,11 +1,11 @@
 // A coarse tile's edits, within the level's own error budget (issue 13). A coarse TIN stands for
 // its level's sample spacing s and was built within tin_error x s of its samples, so an edit's
 // outline is followed there only as far as that bound needs:
-//  1. each ring is simplified to s / 2 (a ring smaller than s adds nothing: simplify_ring), and
-//     its corners become vertices;
+//  1. each ring is simplified to s / 2 (a ring smaller than s adds nothing: level_outline, made
+//     once per edit and level when the edit is prepared), and its corners become vertices;
 //  2. the edits are applied to that mesh (the trial), and separately to a probe mesh that also
-//     has vertices at points every s along each simplified edge: the probe's heights there are
-//     exactly what the edits ask for;
+//     has vertices at points every s along each simplified edge, s / 2 inside it: the probe's
+//     heights there are exactly what the edits ask for;
 //  3. an edge along which the trial's surface misses the probe's by more than the bound is
 //     inserted as a constraint (insert_boundaries: split at its crossings), and the edits are
 //     applied again. Edges the bound does not need add no vertex at every crossing of the coarse
