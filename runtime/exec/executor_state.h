@@ -81,10 +81,17 @@ struct Executor {
     const TileGrid& g = plan.info.grid;
     return {g.min_x(k) - margin, g.min_y(k) - margin, g.max_x(k) + margin, g.max_y(k) + margin};
   }
+  // How far thin_flat may move a level's edited surface (outside the finest level's insides):
+  // half the level's TIN bound (tin_error x sample spacing), leaving the other half to the
+  // coarse levels' own approximation of the edits (coarse_tile.cc).
+  double thin_budget(int level) const {
+    return 0.5 * plan.info.tin_error * plan.info.sample_spacing(level);
+  }
 
   // Phase 1 (leaves.cc): every finest-level tile of the plan, edited in order; snapshots for
   // propagation; patches' tile borders checked against their neighbours.
   Status leaves_phase();
+  void thin_leaves();
   // One output file (file_job.cc): its transforms edited (coarse ones here, leaves from phase
   // 1), models inserted, descriptor and PagedLOD bounds updated, written into staging.
   FileResult file_job(const PlanFile& f);

@@ -96,7 +96,7 @@ Status Executor::edit_transform(const PlanTile& t, osg::MatrixTransform& mt, Fil
     local = load_work(*mesh);
     w = &local;
     edit_coarse_tile(t, local);
-    thin_flat(local, tile_box(t.key, 1e-9));
+    thin_flat(local, tile_box(t.key, 1e-9), thin_budget(t.key.level), false);
   }
   TileWork copy = *w;  // leaves are shared read-only between jobs
   if (!unchanged(copy)) r.unchanged = false;

@@ -1,5 +1,7 @@
 // Phase 1 of a build: the finest level, where every edit is applied exactly.
+#include <atomic>
 #include <cmath>
+#include <thread>
 
 #include "runtime/exec/executor_state.h"
 #include "runtime/plan.h"
@@ -14,7 +16,7 @@ void Executor::edit_leaf(const TileKey& k, const std::vector<size_t>& edits, Til
     if (i == 0 || is_patch(edits[i - 1])) {
       std::vector<const Segments*> run;
       for (size_t j = i; j < edits.size() && !is_patch(edits[j]); ++j)
-        if (auto h = heights.find(edits[j]); h != heights.end()) run.push_back(&h->second.finest);
+        if (auto h = heights.find(edits[j]); h != heights.end()) run.push_back(&h->second.edges);
       insert_ahead(w, run, tile_box(k, 1e-9));
     }
     std::visit([&](const auto& op) { ops::edit_leaf(*this, k, edits[i], op, w); },
@@ -51,12 +53,29 @@ Status Executor::leaves_phase() {
     if (Status s = check_anchor(plan.info.grid, k, mesh->anchor, leaf_file[k]); !s.ok()) return s;
     TileWork w = load_work(*mesh);
     edit_leaf(k, edits, w);
-    thin_flat(w, tile_box(k, 1e-9));
     leaves.emplace(k, std::move(w));
   }
+  thin_leaves();
   const TileGrid& g = plan.info.grid;
   for (auto& [e, d] : deltas) d->finish(g.tile_size(g.leaf_level), g.origin_x, g.origin_y);
   return check_patched_borders();
+}
+
+// Every leaf thinned (thin_flat), on opt.jobs threads: each tile on its own, so the result is the
+// same whatever the thread count.
+void Executor::thin_leaves() {
+  std::vector<std::pair<const TileKey*, TileWork*>> all;
+  for (auto& [k, w] : leaves) all.push_back({&k, &w});
+  std::atomic<size_t> next{0};
+  auto worker = [&] {
+    for (size_t i; (i = next.fetch_add(1)) < all.size();)
+      thin_flat(*all[i].second, tile_box(*all[i].first, 1e-9), thin_budget(all[i].first->level),
+                true);
+  };
+  std::vector<std::thread> pool;
+  for (int t = 1; t < std::min<int>(opt.jobs, int(all.size())); ++t) pool.emplace_back(worker);
+  worker();
+  for (auto& t : pool) t.join();
 }
 
 // Tile borders: a patch may move border vertices only where the neighbour across is patched the

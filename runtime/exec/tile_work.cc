@@ -109,14 +109,21 @@ WorldMesh live_mesh(const TileWork& w) {
   return out;
 }
 
-void thin_flat(TileWork& w, const std::array<double, 4>& tile_box) {
+void thin_flat(TileWork& w, const std::array<double, 4>& tile_box, double budget,
+               bool exact_insides) {
   if (w.replaced) return;
-  std::vector<uint8_t> candidate(w.mesh.size(), 1);
-  for (size_t v = 0; v < w.original.vertex_count(); ++v) candidate[v] = !w.z_as_read(v);
+  constexpr double kExact = 1e-6;
+  std::vector<double> tol(w.mesh.size(), std::max(budget, kExact));
+  for (size_t v = 0; v < w.mesh.size(); ++v) {
+    if (v < w.original.vertex_count() && w.z_as_read(v))
+      tol[v] = 0;
+    else if (exact_insides && v < w.inside.size() && w.inside[v])
+      tol[v] = kExact;
+  }
   // No new triangle thinner than float storage can hold at this tile's size (about 6e-8 of the
   // coordinates' magnitude, local to the anchor), or than the boundary snap.
   const double side = std::max(tile_box[2] - tile_box[0], tile_box[3] - tile_box[1]);
-  merge_flat(w.mesh, candidate, w.removed, 1e-6, 1e-5, std::max(kBoundarySnap, 1e-6 * side));
+  thin_within(w.mesh, tol, w.removed, 1e-5, std::max(kBoundarySnap, 1e-6 * side));
 }
 
 void store(TileWork& w, osg::MatrixTransform& t) {

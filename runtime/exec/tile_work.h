@@ -28,6 +28,9 @@ struct TileWork {
   std::vector<const Segments*> inserted;
   // Vertices thin_flat took out (unreferenced now); store() leaves them out of the file.
   std::vector<uint8_t> removed;
+  // Vertices inside some edit's footprint (weight 1), set by apply_heights: at the finest level
+  // thin_flat keeps the surface there exact.
+  std::vector<uint8_t> inside;
 
   // Original vertex v (< original.vertex_count()) has the height it was read with.
   bool z_as_read(size_t v) const {
@@ -68,7 +71,13 @@ void apply_heights(TileWork& w, const HeightOp& op, ZFn z_of) {
   const std::array<double, 4> b = op.bounds();  // weight 0 outside: skip the ring distances
   for (size_t v = 0; v < w.mesh.size(); ++v) {
     const double x = w.mesh.x[v], y = w.mesh.y[v];
-    if (x < b[0] || x > b[2] || y < b[1] || y > b[3] || !op.touches(x, y)) continue;
+    if (x < b[0] || x > b[2] || y < b[1] || y > b[3]) continue;
+    const double weight = op.weight(x, y);
+    if (!(weight > 0)) continue;
+    if (weight >= 1) {
+      if (w.inside.size() < w.mesh.size()) w.inside.resize(w.mesh.size(), 0);
+      w.inside[v] = 1;
+    }
     w.mesh.z[v] = z_of(w.mesh.x[v], w.mesh.y[v], w.mesh.z[v]);
   }
 }
@@ -88,11 +97,14 @@ void edit_tile(TileWork& w, const Segments& segments, const HeightOp& op,
   apply_heights(w, op, z_of);
 }
 
-// After a tile's edits: the vertices the edits moved or added whose neighbourhood is one plane
-// (a flattened footprint's inside) are removed and their holes filled again (merge_flat,
-// runtime/kernels/flat_merge.h). The surface stays the same; untouched vertices stay. Not for a
-// patched tile: a sculpted mesh is the user's.
-void thin_flat(TileWork& w, const std::array<double, 4>& tile_box);
+// After a tile's edits: vertices the edits moved or added are removed where the surface does
+// not need them (thin_within, runtime/kernels/flat_merge.h), their holes filled again. Inside a
+// footprint with `exact_insides` (the finest level) only where the surface stays the same within
+// 1 µm; elsewhere (a blend band, every vertex of a coarse level) where it stays within `budget`
+// metres of the edited surface. Untouched vertices stay. Not for a patched tile: a sculpted mesh
+// is the user's.
+void thin_flat(TileWork& w, const std::array<double, 4>& tile_box, double budget,
+               bool exact_insides);
 
 // w.mesh without the vertices thin_flat took out (indices remapped, order kept): the mesh the
 // tile file gets.

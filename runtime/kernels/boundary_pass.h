@@ -1,8 +1,9 @@
 #pragma once
 // All of a tile's edit boundaries inserted into its TIN in one pass (issue 13): footprint rings,
 // blend-band edges and clear footprints of every edit that touches the tile, given as one list of
-// segments. Replaces a scan of every triangle per segment (insert_segment) by walks through the
-// triangle adjacency, so the cost is O(T log T + crossings) for T triangles, not O(T x S).
+// segments. Replaces the former scan of every triangle per segment (insert_segment) by walks
+// through the triangle adjacency, so the cost is O(T log T + crossings) for T triangles, not O(T x
+// S).
 #include <algorithm>
 #include <array>
 #include <cstddef>

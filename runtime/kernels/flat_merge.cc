@@ -26,6 +26,9 @@ struct Work {
   WorldMesh& m;
   std::vector<Tri> t;
   std::vector<uint8_t> dead;
+  // Per triangle: the vertical error its part of the surface may have against the mesh as given
+  // (tol), and a bound on the error it has (err).
+  std::vector<double> tol, err;
   // Triangles at each vertex: the input's in CSR form, those made by fills in `extra` (most
   // vertices never get any, so no allocation per vertex).
   std::vector<uint32_t> first, csr;
@@ -43,6 +46,7 @@ struct Work {
     for (size_t i = 0; i < t.size(); ++i)
       for (uint32_t v : t[i]) csr[fill_at[v]++] = uint32_t(i);
     dead.assign(t.size(), 0);
+    err.assign(t.size(), 0), tol.assign(t.size(), 0);
   }
   // The live triangles at v, into `star`.
   void gather(uint32_t v) {
@@ -52,9 +56,10 @@ struct Work {
     for (uint32_t i : extra[v])
       if (!dead[i]) star.push_back(i);
   }
-  void add(const Tri& tr) {
+  void add(const Tri& tr, double tr_tol, double tr_err) {
     t.push_back(tr);
     dead.push_back(0);
+    tol.push_back(tr_tol), err.push_back(tr_err);
     for (uint32_t q : tr) extra[q].push_back(uint32_t(t.size() - 1));
   }
   double x(uint32_t v, uint32_t o) const { return m.x[v] - m.x[o]; }
@@ -70,54 +75,65 @@ struct Work {
   }
 };
 
-// The link of v (the third vertices of w.star's triangles) in counter-clockwise order, or empty
-// when v is not an interior manifold vertex.
-std::vector<uint32_t> link_of(const Work& w, uint32_t v) {
-  std::vector<std::pair<uint32_t, uint32_t>> next;  // (a, b) of each triangle (v, a, b)
+// The link of v (the third vertices of w.star's triangles) in counter-clockwise order, with
+// tris[i] the star triangle (v, link[i], link[i + 1]); empty when v is not an interior manifold
+// vertex.
+std::vector<uint32_t> link_of(const Work& w, uint32_t v, std::vector<uint32_t>& tris) {
+  std::vector<std::array<uint32_t, 3>> next;  // (a, b, triangle) of each triangle (v, a, b)
   for (uint32_t i : w.star) {
     const Tri r = from(w.t[i], v);
-    next.push_back({r[1], r[2]});
+    next.push_back({r[1], r[2], i});
   }
   std::sort(next.begin(), next.end());
   for (size_t i = 1; i < next.size(); ++i)
-    if (next[i].first == next[i - 1].first) return {};  // not manifold
-  std::vector<uint32_t> link{next[0].first};
+    if (next[i][0] == next[i - 1][0]) return {};  // not manifold
+  std::vector<uint32_t> link{next[0][0]};
+  tris.clear();
   for (size_t step = 0; step < next.size(); ++step) {
-    auto it = std::lower_bound(next.begin(), next.end(), std::make_pair(link.back(), 0u));
-    if (it == next.end() || it->first != link.back()) return {};  // open fan: on the outline
-    if (it->second == link.front()) return step + 1 == next.size() ? link : std::vector<uint32_t>{};
-    link.push_back(it->second);
+    auto it =
+        std::lower_bound(next.begin(), next.end(), std::array<uint32_t, 3>{link.back(), 0, 0});
+    if (it == next.end() || (*it)[0] != link.back()) return {};  // open fan: on the outline
+    tris.push_back((*it)[2]);
+    if ((*it)[1] == link.front()) return step + 1 == next.size() ? link : std::vector<uint32_t>{};
+    link.push_back((*it)[1]);
   }
   return {};
 }
 
-// v and the other vertices of its triangles lie on one affine function of (x, y) in z, u and v.
-// Checked before the link is ordered: most candidates (in a blend band) fail here.
-bool flat(const Work& w, uint32_t v, double tol, double uv_tol) {
+// How far v and the other vertices of its triangles lie from one affine function of (x, y) in z
+// (the largest residual), when within `tol`, and in u and v within `uv_tol`; nullopt otherwise.
+// Any fill of such a star moves the surface by at most twice that residual, since both the old
+// and the new triangles interpolate values that close to the one plane.
+std::optional<double> flat(const Work& w, uint32_t v, double tol, double uv_tol) {
   Tri ref{};
   double area = 0;
   for (uint32_t i : w.star) {
     const Tri r = from(w.t[i], v);
     const double a = w.orient(r[0], r[1], r[2], v);
-    if (!(a > 0)) return false;  // an inverted or degenerate triangle: the link may not be simple
+    if (!(a > 0)) return std::nullopt;  // an inverted or degenerate triangle
     if (a > area) area = a, ref = r;
   }
-  if (!(area > 0)) return false;
+  if (!(area > 0)) return std::nullopt;
   const uint32_t a = ref[1], b = ref[2];
   const double xa = w.x(a, v), ya = w.y(a, v), xb = w.x(b, v), yb = w.y(b, v);
-  auto fits = [&](auto value, double t) {
+  auto residual = [&](auto value, double t) {
     const double fa = value(a) - value(v), fb = value(b) - value(v);
     const double gx = (fa * yb - fb * ya) / area, gy = (xa * fb - xb * fa) / area;
+    double worst = 0;
     for (uint32_t i : w.star)
-      for (uint32_t q : w.t[i])
-        if (!(std::fabs(value(v) + gx * w.x(q, v) + gy * w.y(q, v) - value(q)) <= t))
-          return false;  // (NaN is not flat)
-    return true;
+      for (uint32_t q : w.t[i]) {
+        const double r = std::fabs(value(v) + gx * w.x(q, v) + gy * w.y(q, v) - value(q));
+        if (!(r <= t)) return -1.0;  // (NaN is not flat)
+        worst = std::max(worst, r);
+      }
+    return worst;
   };
   const WorldMesh& m = w.m;
-  return fits([&](uint32_t q) { return m.z[q]; }, tol) &&
-         fits([&](uint32_t q) { return double(m.u[q]); }, uv_tol) &&
-         fits([&](uint32_t q) { return double(m.v[q]); }, uv_tol);
+  const double rz = residual([&](uint32_t q) { return m.z[q]; }, tol);
+  if (rz < 0 || residual([&](uint32_t q) { return double(m.u[q]); }, uv_tol) < 0 ||
+      residual([&](uint32_t q) { return double(m.v[q]); }, uv_tol) < 0)
+    return std::nullopt;
+  return rz;
 }
 
 // Ear clipping of the link polygon, best-shaped ear first; empty when some ear would be thinner
@@ -165,31 +181,225 @@ std::vector<Tri> fill(const Work& w, uint32_t o, std::vector<uint32_t> poly, dou
   return out;
 }
 
+// v's star triangles all counter-clockwise (an inverted or degenerate one: the link may not be
+// simple, and no fill of it is safe).
+bool ccw_star(const Work& w, uint32_t v) {
+  for (uint32_t i : w.star) {
+    const Tri r = from(w.t[i], v);
+    if (!(w.orient(r[0], r[1], r[2], v) > 0)) return false;
+  }
+  return true;
+}
+
+// How far a fill of v's hole lies from v's star, per star triangle tris[i]: the largest
+// difference in z (dz) and in texture coordinates (duv) over it. Both surfaces are linear on the
+// cells their edges cut each other into, so the largest difference is at a cell corner: v itself,
+// a link vertex (where the two agree), or a point where a spoke (v, link[k]) crosses a new edge.
+// False when v lies in none of the new triangles (a numerical failure).
+bool deviation(const Work& w, uint32_t v, const std::vector<uint32_t>& link,
+               const std::vector<Tri>& fill, std::vector<double>& dz, std::vector<double>& duv) {
+  const WorldMesh& m = w.m;
+  const size_t n = link.size();
+  auto pos = [&](uint32_t q) {
+    return size_t(std::find(link.begin(), link.end(), q) - link.begin());
+  };
+  // v's own difference: in the new triangle that holds it best (largest smallest barycentric).
+  double best = -1e300, z0 = 0, u0 = 0, v0 = 0;
+  for (const Tri& f : fill) {
+    const double la = w.orient(f[1], f[2], v, v), lb = w.orient(f[2], f[0], v, v),
+                 lc = w.orient(f[0], f[1], v, v), a = la + lb + lc;
+    if (!(a > 0) || std::min({la, lb, lc}) / a <= best) continue;
+    best = std::min({la, lb, lc}) / a;
+    auto at = [&](auto val) { return (la * val(f[0]) + lb * val(f[1]) + lc * val(f[2])) / a; };
+    z0 = at([&](uint32_t q) { return m.z[q]; });
+    u0 = at([&](uint32_t q) { return double(m.u[q]); });
+    v0 = at([&](uint32_t q) { return double(m.v[q]); });
+  }
+  if (!(best >= -1e-9)) return false;
+  const double dv = std::fabs(z0 - m.z[v]);
+  const double dt = std::max(std::fabs(u0 - m.u[v]), std::fabs(v0 - m.v[v]));
+  dz.assign(n, dv), duv.assign(n, dt);
+  auto lerp = [](double s, double a, double b) { return a + s * (b - a); };
+  for (const Tri& f : fill)
+    for (size_t e = 0; e < 3; ++e) {
+      const uint32_t a = f[e], b = f[(e + 1) % 3];
+      const size_t ia = pos(a), ib = pos(b);
+      if (ib == (ia + 1) % n || ia > ib) continue;  // a link edge, or the diagonal's other copy
+      const double o1 = w.orient(a, b, v, v);
+      for (size_t k = 0; k < n; ++k) {
+        const uint32_t L = link[k];
+        if (L == a || L == b) continue;
+        const double o2 = w.orient(a, b, L, v), o3 = w.orient(v, L, a, v),
+                     o4 = w.orient(v, L, b, v);
+        if (!((o1 > 0 && o2 < 0) || (o1 < 0 && o2 > 0)) ||
+            !((o3 > 0 && o4 < 0) || (o3 < 0 && o4 > 0)))
+          continue;
+        const double s = o1 / (o1 - o2), r = o3 / (o3 - o4);  // along the spoke, the new edge
+        const double d = std::fabs(lerp(s, m.z[v], m.z[L]) - lerp(r, m.z[a], m.z[b]));
+        const double du = std::max(std::fabs(lerp(s, m.u[v], m.u[L]) - lerp(r, m.u[a], m.u[b])),
+                                   std::fabs(lerp(s, m.v[v], m.v[L]) - lerp(r, m.v[a], m.v[b])));
+        for (size_t i : {(k + n - 1) % n, k})  // the spoke's two triangles
+          dz[i] = std::max(dz[i], d), duv[i] = std::max(duv[i], du);
+      }
+    }
+  return true;
+}
+
+// Whether the interiors of two counter-clockwise triangles meet (no separating edge; touching
+// along an edge or at a corner, within 1e-9 m, is not meeting).
+bool overlap(const Work& w, uint32_t o, const Tri& A, const Tri& B) {
+  auto separates = [&](const Tri& P, const Tri& Q) {
+    for (size_t k = 0; k < 3; ++k) {
+      const uint32_t p = P[k], q = P[(k + 1) % 3];
+      const double eps = 1e-9 * w.len(p, q, o);
+      if (w.orient(p, q, Q[0], o) <= eps && w.orient(p, q, Q[1], o) <= eps &&
+          w.orient(p, q, Q[2], o) <= eps)
+        return true;
+    }
+    return false;
+  };
+  return !separates(A, B) && !separates(B, A);
+}
+
+// The fills to try for v's hole, best first. Where v lies on a straight line between two of its
+// neighbours (a footprint's edge, a crease that a boundary insertion split at every crossing), the
+// hole is cut along that line and each side filled on its own, which keeps the line: first where
+// the line separates two tolerances (an exact inside from its blend band), then other such lines
+// (at most two), then the plain fill.
+// The ways to cut the hole, best first: (i, j) cuts along link[i]-link[j], (0, 0) is no cut.
+std::vector<std::array<size_t, 2>> cuts_of(const Work& w, uint32_t v,
+                                           const std::vector<uint32_t>& link,
+                                           const std::vector<uint32_t>& tris) {
+  const size_t n = link.size();
+  auto differs = [&](size_t k) { return w.tol[tris[(k + n - 1) % n]] != w.tol[tris[k]]; };
+  std::vector<std::array<size_t, 3>> lines;  // (not a tolerance cut, i, j)
+  for (size_t i = 0; i < n; ++i)
+    for (size_t j = i + 2; j < n && (i > 0 || j + 1 < n); ++j) {
+      const uint32_t a = link[i], b = link[j];
+      const P2 pa = w.rel(a, v), pb = w.rel(b, v);
+      if (pa[0] * pb[0] + pa[1] * pb[1] < 0 &&
+          std::fabs(w.orient(a, b, v, v)) <= 1e-6 * w.len(a, b, v))
+        lines.push_back({differs(i) && differs(j) ? 0u : 1u, i, j});
+    }
+  std::sort(lines.begin(), lines.end());
+  if (lines.size() > 2) lines.resize(2);
+  std::vector<std::array<size_t, 2>> out;
+  for (const auto& l : lines) out.push_back({l[1], l[2]});
+  out.push_back({0, 0});
+  return out;
+}
+
+// The fill for one cut (cuts_of); empty when ear clipping fails on either side.
+std::vector<Tri> fill_cut(const Work& w, uint32_t v, const std::vector<uint32_t>& link,
+                          std::array<size_t, 2> c, double min_height) {
+  if (c[0] == c[1]) return fill(w, v, link, min_height);
+  std::vector<uint32_t> p1(link.begin() + long(c[0]), link.begin() + long(c[1]) + 1);
+  std::vector<uint32_t> p2(link.begin() + long(c[1]), link.end());
+  p2.insert(p2.end(), link.begin(), link.begin() + long(c[0]) + 1);
+  std::vector<Tri> f1 = fill(w, v, p1, min_height);
+  if (f1.empty()) return f1;
+  std::vector<Tri> f2 = fill(w, v, p2, min_height);
+  if (f2.empty()) return f2;
+  f1.insert(f1.end(), f2.begin(), f2.end());
+  return f1;
+}
+
+// A quick necessary test before any fill: every fill puts v's position at a weighted mean of
+// its neighbours, so v's own value outside their range by more than the room left is rejected.
+bool room_for(const Work& w, uint32_t v, double room, double uv_tol) {
+  const WorldMesh& m = w.m;
+  double lo = 1e300, hi = -1e300, ulo = 1e300, uhi = -1e300, vlo = 1e300, vhi = -1e300;
+  for (uint32_t i : w.star)
+    for (uint32_t q : w.t[i]) {
+      if (q == v) continue;
+      lo = std::min(lo, m.z[q]), hi = std::max(hi, m.z[q]);
+      ulo = std::min(ulo, double(m.u[q])), uhi = std::max(uhi, double(m.u[q]));
+      vlo = std::min(vlo, double(m.v[q])), vhi = std::max(vhi, double(m.v[q]));
+    }
+  return m.z[v] >= lo - room && m.z[v] <= hi + room && m.u[v] >= ulo - uv_tol &&
+         m.u[v] <= uhi + uv_tol && m.v[v] >= vlo - uv_tol && m.v[v] <= vhi + uv_tol;
+}
+
+// Below this much room for error a star is taken for one that must stay exact, and the cheap
+// planarity test (flat) screens it before any fill is tried.
+constexpr double kExact = 1e-5;
+
 }  // namespace
 
-FlatMergeStats merge_flat(WorldMesh& m, const std::vector<uint8_t>& candidate,
-                          std::vector<uint8_t>& removed, double tol, double uv_tol,
-                          double min_height) {
+FlatMergeStats thin_within(WorldMesh& m, const std::vector<double>& tol,
+                           std::vector<uint8_t>& removed, double uv_tol, double min_height) {
   FlatMergeStats st;
   removed.assign(m.size(), 0);
   Work w(m);
-  for (uint32_t v = 0; v < m.size() && v < candidate.size(); ++v) {
-    if (!candidate[v]) continue;
+  auto tol_of = [&](uint32_t v) { return v < tol.size() && tol[v] > 0 ? tol[v] : 0.0; };
+  for (size_t i = 0; i < w.t.size(); ++i)
+    w.tol[i] = std::max({tol_of(w.t[i][0]), tol_of(w.t[i][1]), tol_of(w.t[i][2])});
+  std::vector<uint32_t> tris;
+  std::vector<double> dz, duv;
+  for (uint32_t v = 0; v < m.size(); ++v) {
+    if (!(tol_of(v) > 0)) continue;
     w.gather(v);
-    if (w.star.size() < 3 || w.star.size() > kMaxLink || !flat(w, v, tol, uv_tol)) continue;
-    const std::vector<uint32_t> link = link_of(w, v);
+    if (w.star.size() < 3 || w.star.size() > kMaxLink || !ccw_star(w, v)) continue;
+    double room = 0, least = 1e300;  // the most and the least error a star triangle can take
+    for (uint32_t i : w.star)
+      room = std::max(room, w.tol[i] - w.err[i]), least = std::min(least, w.tol[i] - w.err[i]);
+    if (!(room > 0)) continue;
+    // A star flat within half the least room needs no cut and no deviation computed (flat()).
+    const std::optional<double> planar = flat(w, v, 0.5 * least, 0.5 * uv_tol);
+    if (!planar && (room < kExact || !room_for(w, v, room, uv_tol))) continue;
+    const std::vector<uint32_t> link = link_of(w, v, tris);
     if (link.empty()) continue;
-    const std::vector<Tri> filled = fill(w, v, link, min_height);
-    if (filled.empty()) continue;
-    for (uint32_t i : w.star) w.dead[i] = 1;
-    for (const Tri& tr : filled) w.add(tr);
-    removed[v] = 1;
-    ++st.removed;
+    std::vector<std::array<size_t, 2>> cuts{{0, 0}};
+    if (!planar) cuts = cuts_of(w, v, link, tris);
+    for (const std::array<size_t, 2>& cut : cuts) {
+      const std::vector<Tri> f = fill_cut(w, v, link, cut, min_height);
+      if (f.empty()) continue;
+      if (planar)
+        dz.assign(link.size(), 2 * *planar), duv.assign(link.size(), 0);
+      else if (!deviation(w, v, link, f, dz, duv))
+        continue;
+      bool ok = true;
+      for (size_t k = 0; k < link.size() && ok; ++k)
+        ok = w.err[tris[k]] + dz[k] <= w.tol[tris[k]] && duv[k] <= uv_tol;  // (false for NaN)
+      if (!ok) continue;
+      std::vector<std::array<double, 2>> props;  // (tolerance, error) of each new triangle
+      double tlo = 1e300, thi = 0, elo = 1e300, ehi = 0;
+      for (size_t k = 0; k < link.size(); ++k) {
+        tlo = std::min(tlo, w.tol[tris[k]]), thi = std::max(thi, w.tol[tris[k]]);
+        elo = std::min(elo, w.err[tris[k]] + dz[k]), ehi = std::max(ehi, w.err[tris[k]] + dz[k]);
+      }
+      // (One tolerance and errors within 1e-9 of each other: which overlaps which cannot matter.)
+      if (tlo == thi && ehi - elo <= 1e-9) props.assign(f.size(), {tlo, ehi});
+      for (size_t j = props.size(); j < f.size(); ++j) {
+        const Tri& nt = f[j];
+        double t = 1e300, e = 0;
+        for (size_t k = 0; k < link.size(); ++k)
+          if (overlap(w, v, nt, from(w.t[tris[k]], v)))
+            t = std::min(t, w.tol[tris[k]]), e = std::max(e, w.err[tris[k]] + dz[k]);
+        if (t == 1e300)  // (none found: a numerical corner case; take all of them)
+          for (size_t k = 0; k < link.size(); ++k)
+            t = std::min(t, w.tol[tris[k]]), e = std::max(e, w.err[tris[k]] + dz[k]);
+        props.push_back({t, e});
+      }
+      for (uint32_t i : w.star) w.dead[i] = 1;
+      for (size_t k = 0; k < f.size(); ++k) w.add(f[k], props[k][0], props[k][1]);
+      removed[v] = 1;
+      ++st.removed;
+      break;
+    }
   }
   m.tri.clear();
   for (size_t i = 0; i < w.t.size(); ++i)
     if (!w.dead[i]) m.tri.insert(m.tri.end(), w.t[i].begin(), w.t[i].end());
   return st;
+}
+
+FlatMergeStats merge_flat(WorldMesh& m, const std::vector<uint8_t>& candidate,
+                          std::vector<uint8_t>& removed, double tol, double uv_tol,
+                          double min_height) {
+  std::vector<double> t(m.size(), 0.0);
+  for (size_t v = 0; v < m.size() && v < candidate.size(); ++v) t[v] = candidate[v] ? tol : 0.0;
+  return thin_within(m, t, removed, uv_tol, min_height);
 }
 
 }  // namespace r3dm

@@ -34,4 +34,22 @@ FlatMergeStats merge_flat(WorldMesh& m, const std::vector<uint8_t>& candidate,
                           std::vector<uint8_t>& removed, double tol = 1e-6, double uv_tol = 1e-5,
                           double min_height = 1e-4);
 
+// Thinning within a vertical error budget: what keeps an edited level no heavier than the source
+// (a blend band, or a coarse level whose flattened blobs no longer need the source's vertices).
+// tol[v] > 0 makes v a candidate and sets how far the surface around it may move: each triangle
+// gets the largest tolerance of its vertices, and a triangle a fill makes gets the smallest of
+// the triangles it overlaps, so an exact region (a flattened inside, tol 1e-6) stays exact next
+// to a lossy one (its blend band). Contract, as merge_flat's, except:
+//  - a removal is accepted when, over every triangle of the star, the bound on its error so far
+//    plus the largest vertical difference between the old and the new surface over it (exact:
+//    the largest is at v or where a spoke crosses a new edge) stays within its tolerance, and the
+//    texture coordinates move by at most uv_tol; the new triangles carry the summed bound, so the
+//    surface never moves more than its tolerance from the mesh as given, wherever it is sampled;
+//  - where the star's tolerances change along a straight line through v (a footprint's edge), the
+//    hole is first filled on each side of that line separately, keeping the edge.
+// merge_flat(m, candidate, ...) is thin_within with tol[v] = candidate[v] ? tol : 0.
+FlatMergeStats thin_within(WorldMesh& m, const std::vector<double>& tol,
+                           std::vector<uint8_t>& removed, double uv_tol = 1e-5,
+                           double min_height = 1e-4);
+
 }  // namespace r3dm

@@ -86,6 +86,97 @@ TEST(FlatMerge, DeterministicAndLocal) {
   EXPECT_EQ(ra, rb);
 }
 
+// The largest vertical difference between two meshes of the same square at random points.
+// The largest vertical difference between two meshes of the same square, at random points and
+// at a's vertices (where, with b's vertices and the crossings of their edges, the largest is).
+double max_difference(const WorldMesh& a, const WorldMesh& b, double n, int points = 4000) {
+  const MeshSurface sa(a), sb(b);
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> u(0.001, n - 0.001);
+  double worst = 0;
+  auto at = [&](double x, double y) {
+    auto za = sa.height(x, y), zb = sb.height(x, y);
+    worst = std::max(worst, za && zb ? std::fabs(*za - *zb) : 1e300);
+  };
+  for (int k = 0; k < points; ++k) at(u(rng), u(rng));
+  for (size_t v = 0; v < a.size(); ++v) at(a.x[v], a.y[v]);
+  return worst;
+}
+
+TEST(ThinWithin, StaysWithinItsBudgetWhereverSampled) {
+  const int n = 24;
+  WorldMesh m = test::grid(0, 0, n, 1.0, [](double x, double y) {  // smooth, with 3 cm of noise
+    return 3 * std::sin(0.35 * x) * std::cos(0.25 * y) + 0.02 * x * y +
+           0.03 * std::sin(12.9898 * x + 78.233 * y);
+  });
+  const WorldMesh before = m;
+  for (double budget : {0.01, 0.1, 0.5}) {
+    WorldMesh t = before;
+    std::vector<uint8_t> removed;
+    const FlatMergeStats st = thin_within(t, std::vector<double>(t.size(), budget), removed, 1.0);
+    EXPECT_GT(st.removed, 0u) << budget;
+    EXPECT_LE(max_difference(before, t, n), budget + 1e-9) << "the summed bound holds";
+    test::expect_valid(t, double(n * n));
+    for (uint32_t i : t.tri) EXPECT_FALSE(removed[i]);
+    m = t;
+  }
+  // On a bowl every fill lies above the surface it replaces, so the errors of successive
+  // removals add up: the bound must be the sum, not each step's own difference.
+  WorldMesh bowl = test::grid(0, 0, n, 1.0, [](double x, double y) {
+    return 0.02 * ((x - 12) * (x - 12) + (y - 12) * (y - 12));
+  });
+  const WorldMesh bowl0 = bowl;
+  std::vector<uint8_t> rb;
+  thin_within(bowl, std::vector<double>(bowl.size(), 0.1), rb, 1.0);
+  EXPECT_LE(max_difference(bowl0, bowl, n), 0.1 + 1e-9);
+  EXPECT_LE(max_difference(bowl, bowl0, n), 0.1 + 1e-9);
+  // A larger budget removes more; none removes the outline.
+  std::vector<uint8_t> r1, r2;
+  WorldMesh a = before, b = before;
+  const size_t k1 = thin_within(a, std::vector<double>(a.size(), 0.05), r1, 1.0).removed;
+  const size_t k2 = thin_within(b, std::vector<double>(b.size(), 0.5), r2, 1.0).removed;
+  EXPECT_LT(k1, k2);
+  for (size_t v = 0; v < before.size(); ++v)
+    if (before.x[v] == 0 || before.y[v] == 0 || before.x[v] == n || before.y[v] == n) {
+      EXPECT_FALSE(r2[v]);
+    }
+}
+
+TEST(ThinWithin, AnExactInsideKeepsItsEdgeAndHeightBesideALossyBand) {
+  // A flattened square [6, 18]^2 at z = 1 (exact, 1e-6) inside a wavy band (budget 0.3).
+  const int n = 24;
+  auto inside = [](double x, double y) { return x >= 6 && x <= 18 && y >= 6 && y <= 18; };
+  WorldMesh m = test::grid(0, 0, n, 1.0, [&](double x, double y) {
+    return inside(x, y) ? 1.0 : 1.0 + 0.4 * std::sin(0.9 * x) * std::sin(0.7 * y);
+  });
+  std::vector<double> tol(m.size());
+  for (size_t v = 0; v < m.size(); ++v) tol[v] = inside(m.x[v], m.y[v]) ? 1e-6 : 0.3;
+  const WorldMesh before = m;
+  std::vector<uint8_t> removed;
+  thin_within(m, tol, removed, 1.0);
+  test::expect_valid(m, double(n * n));
+  const MeshSurface s(m), s0(before);
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> u(0.001, n - 0.001);
+  for (int k = 0; k < 4000; ++k) {
+    const double x = u(rng), y = u(rng);
+    const double z = *s.height(x, y), z0 = *s0.height(x, y);
+    if (inside(x, y))
+      ASSERT_NEAR(z, 1.0, 1e-6) << x << ", " << y;
+    else
+      ASSERT_LE(std::fabs(z - z0), 0.3 + 1e-9) << x << ", " << y;
+  }
+  size_t edge_gone = 0, inner_gone = 0, band_gone = 0;
+  for (size_t v = 0; v < m.size(); ++v) {
+    const double x = before.x[v], y = before.y[v];
+    const bool edge = inside(x, y) && (x == 6 || x == 18 || y == 6 || y == 18);
+    (edge ? edge_gone : inside(x, y) ? inner_gone : band_gone) += removed[v];
+  }
+  EXPECT_GT(edge_gone, 20u) << "straight runs of the edge thin to their corners";
+  EXPECT_EQ(inner_gone, size_t(11 * 11)) << "the whole inside";
+  EXPECT_GT(band_gone, 50u);
+}
+
 TEST(SimplifyRing, KeepsCornersDropsNoiseAndSmallRings) {
   std::vector<std::array<double, 2>> ring;
   for (int k = 0; k < 40; ++k) {  // a 20 m square, 10 points a side, 2 cm of noise

@@ -9,13 +9,13 @@
 
 namespace r3dm::ops {
 
-// One height edit made ready for the build: its operator, and the boundaries it inserts. At the
-// finest level those are the footprint and the blend band's outer edge; coarser TINs follow only
-// the footprint's own edge, which keeps their triangle counts (and draw cost) close to the
-// original's.
+// One height edit made ready for the build: its operator, and the footprint's edges. The finest
+// level inserts them exactly; coarser TINs follow each level's simplified outline (below) only as
+// far as the level's error bound needs (runtime/exec/coarse_tile.cc), which keeps their triangle
+// counts (and draw cost) close to the original's.
 struct HeightEdit {
   HeightOp op;
-  exec::Segments finest, coarse;
+  exec::Segments edges;
   // What each coarse level the edit reaches follows of its outline (runtime/exec/coarse_tile.cc),
   // made once here rather than in every tile.
   std::map<int, LevelOutline> outlines;
