@@ -11,6 +11,7 @@
 #include "runtime/bounds.h"
 #include "runtime/crs_name.h"
 #include "runtime/input_file.h"
+#include "runtime/kernels/boundary_insert.h"
 
 namespace r3dm {
 
@@ -135,7 +136,8 @@ bool Resolver::tiles(PlanEdit& e, double reach, int coarsest, const Loc& at, con
   return true;
 }
 
-bool Resolver::footprint_edit(const Edit& ed, const Footprint& fp, double reach, PlanEdit& e) {
+bool Resolver::footprint_edit(const Edit& ed, const Footprint& fp, double blend, PlanEdit& e) {
+  const double reach = boundary_reach(blend);
   e.id = ed.id;
   e.source = loc_text(ed.loc);
   if (!transform_polygons(fp, e.polygons, ed.loc) || e.polygons.empty()) return false;

@@ -53,8 +53,9 @@ struct Resolver {
   // least-squares plane along the boundary. False after an error.
   bool target(const PlanEdit& e, FlattenOp& op, HeightRule rule, double value, const Loc& at);
   // The start of a footprint edit: id, source, polygons in dataset coordinates, bbox grown by
-  // `reach` and the tiles of every level (with the swapped-axes hint). False after an error.
-  bool footprint_edit(const Edit& ed, const Footprint& fp, double reach, PlanEdit& e);
+  // the reach of a boundary with `blend` (boundary_reach: the blend band's or the wall's outer
+  // edge) and the tiles of every level (with the swapped-axes hint). False after an error.
+  bool footprint_edit(const Edit& ed, const Footprint& fp, double blend, PlanEdit& e);
   // Appends a resolved edit.
   void add(PlanEdit e, const Loc& at, std::vector<PlanEdit>& out);
   // Warnings for conflicting overlaps: two edits setting the same ground to different heights;

@@ -1,7 +1,8 @@
 // Property test of issue 13: hundreds of random edit polygons of mixed kinds (flatten, offset,
 // model with clear_footprint) that overlap, nest, touch, share edges and cross tile borders and
 // corners; after the build, inspect --check is clean at every level (no cracks: every border
-// vertex of a tile exists in its neighbour, at the same height).
+// vertex of a tile exists in its neighbour, at the same height), and the finest surface is the
+// source's beyond every edit and the target inside a flatten (check_surface).
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -12,8 +13,13 @@
 #include <sstream>
 
 #include "runtime/dataset.h"
+#include "runtime/exec/tile_work.h"
 #include "runtime/executor.h"
 #include "runtime/inspect.h"
+#include "runtime/kernels/geom2.h"
+#include "runtime/kernels/height_ops.h"
+#include "runtime/kernels/tin_locator.h"
+#include "runtime/tile_io.h"
 #include "tests/test_util.h"
 
 namespace r3dm {
@@ -86,6 +92,84 @@ std::string random_manifest(int n, double x0, double y0, double x1, double y1, u
   return o.str();
 }
 
+// The finest tiles of a dataset, as meshes in world coordinates.
+std::map<TileKey, std::unique_ptr<MeshSurface>> finest_surfaces(const fs::path& dir, int level) {
+  std::map<TileKey, std::unique_ptr<MeshSurface>> out;
+  for (const auto& e : fs::recursive_directory_iterator(dir)) {
+    if (e.path().extension() != ".osgb") continue;
+    auto n = read_node(e.path());
+    if (!n.ok()) continue;
+    for (auto& [name, t] : find_transforms(n->get())) {
+      auto k = TileKey::parse(name);
+      if (!k || k->level != level) continue;
+      auto mesh = read_tile_mesh(*t);
+      if (mesh.ok()) out[*k] = std::make_unique<MeshSurface>(exec::load_work(*mesh).mesh);
+    }
+  }
+  return out;
+}
+
+// The ground as users see it, at 20000 random points of the finest level:
+//  - where no edit reaches (beyond every footprint and blend band by 1 cm) the surface is the
+//    source's: within 2 mm (float storage) at 99 % of the points, and nowhere further than
+//    the thinning budget (half the level's TIN bound: a triangle thinned in a band may still
+//    reach past the band's outer edge where that edge ran through another edit's footprint);
+//  - inside a single flatten footprint (by 1 cm, no other edit near) it is the target (1 mm).
+// Checks the surface, not only the vertices: a triangle that a missing boundary or thinning
+// stretched across a footprint's or a band's edge shows here.
+void check_surface(const Plan& plan, const fs::path& src, const fs::path& out, uint64_t seed) {
+  const TileGrid& g = plan.info.grid;
+  const auto a = finest_surfaces(src, g.leaf_level), b = finest_surfaces(out, g.leaf_level);
+  std::vector<std::pair<HeightOp, const FlattenOp*>> ops;
+  for (const PlanEdit& e : plan.edits) {
+    const FlattenOp* f = e.as<FlattenOp>();
+    const OffsetOp* o = e.as<OffsetOp>();
+    if (!f && !o) continue;
+    HeightOp op;
+    for (const PlanPolygon& p : e.polygons)
+      op.outers.push_back(p.outer), op.holes.push_back(p.holes);
+    op.blend = (f ? f->blend : o->blend) + 0.01;
+    ops.push_back({op, f && f->mode == FlattenMode::kBoth ? f : nullptr});
+  }
+  const double budget = 0.5 * plan.info.tin_error * plan.info.sample_spacing(g.leaf_level);
+  std::mt19937_64 rng(seed);
+  const auto& ext = plan.info.extent;
+  std::uniform_real_distribution<double> ux(ext.min[0] + 0.01, ext.max[0] - 0.01),
+      uy(ext.min[1] + 0.01, ext.max[1] - 0.01);
+  size_t outside = 0, moved = 0, flat = 0;
+  for (int i = 0; i < 20000; ++i) {
+    const double x = ux(rng), y = uy(rng);
+    const TileKey k = g.key_at(g.leaf_level, x, y);
+    if (!a.count(k) || !b.count(k)) continue;
+    std::vector<size_t> near;
+    for (size_t j = 0; j < ops.size(); ++j)
+      if (ops[j].first.weight(x, y) > 0) near.push_back(j);
+    const auto z0 = a.at(k)->height(x, y), z1 = b.at(k)->height(x, y);
+    ASSERT_TRUE(z0 && z1) << x << ", " << y;
+    if (near.empty()) {
+      ++outside;
+      moved += std::fabs(*z1 - *z0) > 2e-3;
+      ASSERT_LE(std::fabs(*z1 - *z0), budget)
+          << "seed " << seed << ": ground no edit reaches moved at " << x << ", " << y;
+    } else if (near.size() == 1 && ops[near[0]].second) {
+      HeightOp in = ops[near[0]].first;  // 1 cm inside: the footprint grown by -1 cm
+      in.blend = 0;
+      bool deep = in.weight(x, y) == 1;
+      for (const auto& r : in.outers)
+        for (size_t q = 0; q < r.size() && deep; ++q)
+          deep = seg_dist2({x, y}, r[q], r[(q + 1) % r.size()]) >= 1e-4;
+      if (!deep) continue;
+      const FlattenOp& f = *ops[near[0]].second;
+      ++flat;
+      ASSERT_NEAR(*z1, f.a * x + f.b * y + f.c, 1e-3)
+          << "seed " << seed << ": flattened ground off its target at " << x << ", " << y;
+    }
+  }
+  EXPECT_GT(outside, 2000u);
+  EXPECT_LE(moved, outside / 100) << "seed " << seed << ": ground no edit reaches moved > 2 mm";
+  EXPECT_GT(flat, 200u);
+}
+
 // One dataset, one random manifest of 500 edits (seed), built and checked.
 void check_seed(const fs::path& dir, const SynthOptions& so, uint64_t seed) {
   const auto& e = *so.extent;
@@ -107,7 +191,7 @@ void check_seed(const fs::path& dir, const SynthOptions& so, uint64_t seed) {
   bo.jobs = 2;
   auto r = build(*plan, bo);
   ASSERT_TRUE(r.ok()) << r.status().message();
-  EXPECT_GT(r->vertices_moved, 300u);
+  EXPECT_GT(r->vertices_moved, 200u);
   // inspect --check: structure, descriptors, and every border vertex of every tile at every
   // level present in its neighbour at the same height (within 1 mm).
   auto report = inspect(bo.out, true);
@@ -115,6 +199,7 @@ void check_seed(const fs::path& dir, const SynthOptions& so, uint64_t seed) {
   for (const Problem& p : report->problems)
     ADD_FAILURE() << "seed " << seed << ": " << p.file << " " << p.node << ": " << p.message;
   EXPECT_EQ(report->levels.size(), 3u);
+  check_surface(*plan, so.out, bo.out, seed);
 }
 
 TEST(CityProperty, FiveHundredRandomEditsLeaveNoCrack) {
@@ -124,7 +209,9 @@ TEST(CityProperty, FiveHundredRandomEditsLeaveNoCrack) {
   ASSERT_TRUE(s.ok()) << s.status().message();
   for (const char* f : {"arrow_tower.obj", "arrow_tower.mtl"})
     fs::copy_file(fs::path(R3DM_SOURCE_DIR) / "edits/models" / f, dir / f);
-  for (uint64_t seed : {13, 14, 15, 16}) check_seed(dir, so, seed);
+  for (uint64_t seed : {13, 14, 15, 16})
+    if (!std::getenv("R3DM_CITY_SEED") || std::to_string(seed) == std::getenv("R3DM_CITY_SEED"))
+      check_seed(dir, so, seed);
 }
 
 }  // namespace

@@ -7,7 +7,9 @@
 #include <fstream>
 
 #include "compiler/region.h"
+#include "runtime/exec/tile_work.h"
 #include "runtime/executor.h"
+#include "runtime/kernels/tin_locator.h"
 #include "runtime/synth/synth.h"
 #include "runtime/tile_io.h"
 #include "tests/test_util.h"
@@ -41,6 +43,8 @@ struct Terrain {
 };
 
 // The finest level's original vertices of every rewritten file, in the source and in OUT.
+// The source's finest vertices, and the built surface's height at each of them (the build
+// leaves out vertices thinning removed, so the surface is sampled, not its vertices).
 Terrain finest_terrain(const Plan& p, const fs::path& src, const fs::path& out) {
   Terrain t;
   for (const PlanFile& f : p.files) {
@@ -48,10 +52,14 @@ Terrain finest_terrain(const Plan& p, const fs::path& src, const fs::path& out) 
     for (auto& [name, tr] : find_transforms(a->get())) {
       if (TileKey::parse(name)->level != p.info.grid.leaf_level) continue;
       auto ma = read_tile_mesh(*tr), mb = read_tile_mesh(*find_transforms(b->get()).at(name));
-      for (size_t v = 0; v < ma->vertex_count(); ++v)
-        for (auto [m, into] : {std::pair{&*ma, &t.before}, std::pair{&*mb, &t.after}})
-          into->push_back({m->anchor[0] + m->xyz[3 * v], m->anchor[1] + m->xyz[3 * v + 1],
-                           m->anchor[2] + m->xyz[3 * v + 2]});
+      const MeshSurface after(exec::load_work(*mb).mesh);
+      for (size_t v = 0; v < ma->vertex_count(); ++v) {
+        const double x = ma->anchor[0] + ma->xyz[3 * v], y = ma->anchor[1] + ma->xyz[3 * v + 1];
+        const auto z = after.height(x, y);
+        if (!z) continue;
+        t.before.push_back({x, y, ma->anchor[2] + ma->xyz[3 * v + 2]});
+        t.after.push_back({x, y, double(float(*z))});  // (as a stored vertex would read)
+      }
     }
   }
   return t;

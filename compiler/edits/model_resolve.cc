@@ -11,6 +11,7 @@
 #include "compiler/region.h"
 #include "compiler/resolver.h"
 #include "runtime/bounds.h"
+#include "runtime/kernels/boundary_insert.h"
 
 namespace r3dm {
 
@@ -113,8 +114,8 @@ bool clear_edit(Resolver& r, const Edit& ed, const ModelEdit& mo, osg::Node& mod
   FlattenOp f;
   f.mode = cf.mode;
   f.blend = cf.blend;
-  Resolver::influence(c, f.blend);
-  if (!r.tiles(c, f.blend, r.ds.info.root_level, ed.loc)) return false;
+  Resolver::influence(c, boundary_reach(f.blend));
+  if (!r.tiles(c, boundary_reach(f.blend), r.ds.info.root_level, ed.loc)) return false;
   if (!mo.z_terrain && !cf.height_given && std::isfinite(base)) {
     f.rule = HeightRule::kValue;
     f.c = base;  // already in the dataset's vertical CRS

@@ -80,7 +80,7 @@ void Executor::edit_coarse_tile(const PlanTile& t, TileWork& w) {
   std::vector<const Segments*> own;  // the edits' exact boundaries: never inserted here
   for (size_t e : t.edits)
     if (auto h = heights.find(e); h != heights.end()) {
-      own.push_back(&h->second.edges);
+      own.push_back(&h->second.coarse);
       auto o = h->second.outlines.find(t.key.level);  // none for a patch's region
       if (o == h->second.outlines.end()) continue;
       all.corners.insert(all.corners.end(), o->second.corners.begin(), o->second.corners.end());

@@ -16,7 +16,7 @@ void Executor::edit_leaf(const TileKey& k, const std::vector<size_t>& edits, Til
     if (i == 0 || is_patch(edits[i - 1])) {
       std::vector<const Segments*> run;
       for (size_t j = i; j < edits.size() && !is_patch(edits[j]); ++j)
-        if (auto h = heights.find(edits[j]); h != heights.end()) run.push_back(&h->second.edges);
+        if (auto h = heights.find(edits[j]); h != heights.end()) run.push_back(&h->second.finest);
       insert_ahead(w, run, tile_box(k, 1e-9));
     }
     std::visit([&](const auto& op) { ops::edit_leaf(*this, k, edits[i], op, w); },

@@ -113,12 +113,14 @@ void thin_flat(TileWork& w, const std::array<double, 4>& tile_box, double budget
                bool exact_insides) {
   if (w.replaced) return;
   constexpr double kExact = 1e-6;
-  std::vector<double> tol(w.mesh.size(), std::max(budget, kExact));
+  const double lossy = std::max(budget, kExact);
+  std::vector<double> tol(w.mesh.size(), kExact);
   for (size_t v = 0; v < w.mesh.size(); ++v) {
+    const uint8_t t = v < w.touch.size() ? w.touch[v] : 0;
     if (v < w.original.vertex_count() && w.z_as_read(v))
       tol[v] = 0;
-    else if (exact_insides && v < w.inside.size() && w.inside[v])
-      tol[v] = kExact;
+    else if (t == 1 || (t == 2 && !exact_insides))
+      tol[v] = lossy;
   }
   // No new triangle thinner than float storage can hold at this tile's size (about 6e-8 of the
   // coordinates' magnitude, local to the anchor), or than the boundary snap.

@@ -28,9 +28,9 @@ struct TileWork {
   std::vector<const Segments*> inserted;
   // Vertices thin_flat took out (unreferenced now); store() leaves them out of the file.
   std::vector<uint8_t> removed;
-  // Vertices inside some edit's footprint (weight 1), set by apply_heights: at the finest level
-  // thin_flat keeps the surface there exact.
-  std::vector<uint8_t> inside;
+  // How the edits reached each vertex (apply_heights): 0 not at all, 1 in a blend band, 2 inside
+  // a footprint (weight 1). thin_flat spends its budget only where a band moved the surface.
+  std::vector<uint8_t> touch;
 
   // Original vertex v (< original.vertex_count()) has the height it was read with.
   bool z_as_read(size_t v) const {
@@ -74,11 +74,13 @@ void apply_heights(TileWork& w, const HeightOp& op, ZFn z_of) {
     if (x < b[0] || x > b[2] || y < b[1] || y > b[3]) continue;
     const double weight = op.weight(x, y);
     if (!(weight > 0)) continue;
-    if (weight >= 1) {
-      if (w.inside.size() < w.mesh.size()) w.inside.resize(w.mesh.size(), 0);
-      w.inside[v] = 1;
-    }
-    w.mesh.z[v] = z_of(w.mesh.x[v], w.mesh.y[v], w.mesh.z[v]);
+    const double z = z_of(w.mesh.x[v], w.mesh.y[v], w.mesh.z[v]);
+    // (A vertex on a band's outer edge has a weight of about 1e-30 either side of 0: it counts
+    // as reached only if its height really changed, else its triangles beyond the band would be
+    // thinned as if they were in it.)
+    if (w.touch.size() < w.mesh.size()) w.touch.resize(w.mesh.size(), 0);
+    w.touch[v] = std::max(w.touch[v], uint8_t(weight >= 1 ? 2 : z != w.mesh.z[v] ? 1 : 0));
+    w.mesh.z[v] = z;
   }
 }
 
@@ -98,11 +100,12 @@ void edit_tile(TileWork& w, const Segments& segments, const HeightOp& op,
 }
 
 // After a tile's edits: vertices the edits moved or added are removed where the surface does
-// not need them (thin_within, runtime/kernels/flat_merge.h), their holes filled again. Inside a
-// footprint with `exact_insides` (the finest level) only where the surface stays the same within
-// 1 µm; elsewhere (a blend band, every vertex of a coarse level) where it stays within `budget`
-// metres of the edited surface. Untouched vertices stay. Not for a patched tile: a sculpted mesh
-// is the user's.
+// not need them (thin_within, runtime/kernels/flat_merge.h), their holes filled again. In a blend
+// band (and inside footprints unless `exact_insides`, the finest level's setting) where the
+// surface stays within `budget` metres of the edited one; inside footprints at the finest level
+// and where no edit reached (the new vertices of a band's outer edge) only where it stays the
+// same within 1 µm, so flattened ground stays exact and the ground beyond the bands untouched.
+// Vertices no edit moved stay. Not for a patched tile: a sculpted mesh is the user's.
 void thin_flat(TileWork& w, const std::array<double, 4>& tile_box, double budget,
                bool exact_insides);
 

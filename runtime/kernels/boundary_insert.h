@@ -17,11 +17,24 @@ struct WorldMesh {
   uint32_t add(double px, double py, double pz, float pu, float pv);
 };
 
-// The edges of an edit's rings (outer rings and holes alike), each ring closed. Only the
-// footprint's own edge is inserted: the blend band's smoothstep weight has zero slope at its
-// outer edge, so that edge needs no vertices, and the band is thinned within the level's budget
-// afterwards (thin_within, flat_merge.h).
+// How far outside a footprint without blend its edge's second ring lies: the footprint's height
+// drops to the ground within this width (a wall), and the triangles beyond keep the ground.
+inline constexpr double kWallWidth = 0.01;
+
+// The curves an edit's edge follows: its rings, and for blend >= 0 the outer edge of the blend
+// band (each edge moved out by max(blend, kWallWidth), with arcs of `arc_step` radians around
+// convex corners). Without that second ring, a triangle outside the footprint would slope from
+// the footprint's new height to its far corners (metres, where the TIN is coarse), moving
+// ground the edit must not touch. blend < 0: the rings alone. Where the TIN is dense enough,
+// thinning removes the outer edge's vertices again (thin_within).
 std::vector<std::array<std::array<double, 2>, 2>> boundary_segments(
-    const std::vector<std::vector<std::array<double, 2>>>& rings);
+    const std::vector<std::vector<std::array<double, 2>>>& rings, double blend,
+    double arc_step = 0.3);
+
+// How far beyond its footprint boundary_segments(rings, blend) reaches (the corner arcs' chords
+// lie a little outside the band): the plan gives the edit every tile within this distance, so
+// that both tiles at a border see the segments that cross it (or one would split its border
+// edge alone: a crack).
+double boundary_reach(double blend, double arc_step = 0.3);
 
 }  // namespace r3dm

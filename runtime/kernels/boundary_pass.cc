@@ -210,22 +210,104 @@ class Pass {
   // distance of the line and splitting the edges it crosses. Where the predicates disagree with
   // the line (it grazes the border, or an earlier path within the snap distance moved the walk
   // off it) the line is aimed again from the vertex reached, once per vertex.
+  //
+  // When the walk still gets stuck (the line grazes a vertex, or runs along an earlier path just
+  // beyond the snap distance), the rest is done by scanning (scan_join): slow, but rare.
   void join(uint32_t u, uint32_t v) {
     seen_.clear();
     Line line(tm_.pt(u), tm_.pt(v));
     uint32_t w = u;
     bool aimed_here = true;
     for (size_t guard = 0; w != v; ++guard) {
-      if (guard > tm_.triangles() + 16) return ++st_.walk_failures, void();
+      if (guard > tm_.triangles() + 16) return scan_join(w, v);
       const int64_t next = step(line, w, v);
       if (next >= 0) {
         w = uint32_t(next), aimed_here = false;
       } else if (!aimed_here) {
         line = Line(tm_.pt(w), tm_.pt(v)), aimed_here = true;
       } else {
-        return ++st_.walk_failures, void();
+        return scan_join(w, v);
       }
     }
+  }
+
+  // The fallback of join: from w, the nearest event along the line to v over every triangle (a
+  // vertex within the snap distance of the line, else the nearest proper crossing of an edge,
+  // which is split), until v is reached. O(triangles) per event.
+  void scan_join(uint32_t w, uint32_t v) {
+    const Line line(tm_.pt(w), tm_.pt(v));
+    for (size_t guard = 0; w != v; ++guard) {
+      if (guard > 4096) return ++st_.walk_failures, void();
+      const double sw = line.along(tm_.pt(w));
+      double best = 2;
+      int64_t vert = -1;
+      int32_t et = -1;
+      int ek = -1;
+      for (int32_t t : near_line(w, line)) {
+        const TriMesh::Tri& T = tm_.tri(t);
+        for (int k = 0; k < 3; ++k) {
+          const uint32_t a = T.v[size_t(k)], b = T.v[size_t((k + 1) % 3)];
+          const P2 pa = tm_.pt(a), pb = tm_.pt(b);
+          const double sa = a == v ? 1 : line.along(pa);
+          if (a != w && (a == v || std::fabs(line.off(pa)) < kSnap) && sa > sw + 1e-12 &&
+              sa * line.len < line.len + kSnap && sa < best)
+            best = sa, vert = a, et = -1;
+          const double da = line.off(pa), db = line.off(pb);
+          if (!((da < 0 && db > 0) || (da > 0 && db < 0))) continue;
+          const double r = da / (da - db);
+          const P2 c{pa[0] + r * (pb[0] - pa[0]), pa[1] + r * (pb[1] - pa[1])};
+          const double sc = line.along(c);
+          if (sc > sw + 1e-12 && sc < 1 && sc < best && dist(c, pa) >= kSnap &&
+              dist(c, pb) >= kSnap)
+            best = sc, vert = -1, et = t, ek = k;
+        }
+      }
+      if (vert >= 0) {
+        w = uint32_t(vert);
+        continue;
+      }
+      if (et < 0 || tm_.tri(et).n[size_t(ek)] < 0) return ++st_.walk_failures, void();
+      const TriMesh::Tri T = tm_.tri(et);
+      const uint32_t x = T.v[size_t(ek)], y = T.v[size_t((ek + 1) % 3)];
+      const P2 c0 = tm_.pt(x), c1 = tm_.pt(y);
+      const double r = line.off(c0) / (line.off(c0) - line.off(c1));
+      const P2 c{c0[0] + r * (c1[0] - c0[0]), c0[1] + r * (c1[1] - c0[1])};
+      if (in_band(c)) return ++st_.walk_failures, void();
+      w = tm_.split_edge(et, ek, tm_.edge_param(et, ek, c));
+    }
+  }
+
+  // The triangles that meet the line's corridor (within the snap distance of it, between its
+  // ends) and connect to w through such triangles: where scan_join's events can be, found by a
+  // flood from w, so the scan stays near the line.
+  std::vector<int32_t> near_line(uint32_t w, const Line& line) {
+    auto meets = [&](int32_t t) {
+      double o0 = 1e300, o1 = -1e300, s0 = 1e300, s1 = -1e300;
+      for (uint32_t q : tm_.tri(t).v) {
+        const P2 p = tm_.pt(q);
+        const double o = line.off(p), a = line.along(p);
+        o0 = std::min(o0, o), o1 = std::max(o1, o), s0 = std::min(s0, a), s1 = std::max(s1, a);
+      }
+      const double ds = kSnap / line.len;
+      return o1 >= -kSnap && o0 <= kSnap && s1 >= -ds && s0 <= 1 + ds;
+    };
+    std::vector<int32_t> out, todo;
+    flood_mark_.resize(tm_.triangles(), 0);
+    ++flood_round_;
+    tm_.incident(w, around_);
+    for (auto [t, i] : around_) todo.push_back(t), flood_mark_[size_t(t)] = flood_round_;
+    while (!todo.empty()) {
+      const int32_t t = todo.back();
+      todo.pop_back();
+      out.push_back(t);
+      for (int32_t n : tm_.tri(t).n)
+        if (n >= 0 && flood_mark_[size_t(n)] != flood_round_) {
+          flood_mark_[size_t(n)] = flood_round_;
+          if (meets(n)) todo.push_back(n);
+        }
+    }
+    std::sort(out.begin(), out.end());  // (the scan's ties are then broken as before: by index)
+    return out;
   }
 
   // Whether this walk already moved to border vertex b instead of a point in the band (then it
@@ -287,7 +369,9 @@ class Pass {
   SegmentGrid grid_;
   BoundaryPassStats& st_;
   std::vector<std::pair<int32_t, int>> around_;
-  std::vector<uint32_t> seen_;  // border vertices the current walk moved to from the band
+  std::vector<uint32_t> seen_;        // border vertices the current walk moved to from the band
+  std::vector<uint32_t> flood_mark_;  // near_line's visited triangles (== flood_round_)
+  uint32_t flood_round_ = 0;
 };
 
 }  // namespace

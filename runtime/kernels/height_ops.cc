@@ -25,11 +25,13 @@ double HeightOp::weight(double x, double y) const {
     bool inside = point_in_ring({x, y}, outers[p]);
     for (const Ring& h : holes[p]) inside = inside && !point_in_ring({x, y}, h);
     if (inside) return 1.0;
-    if (blend > 0) {
-      d2 = std::min(d2, dist2_ring(x, y, outers[p]));
-      for (const Ring& h : holes[p]) d2 = std::min(d2, dist2_ring(x, y, h));
-    }
+    d2 = std::min(d2, dist2_ring(x, y, outers[p]));
+    for (const Ring& h : holes[p]) d2 = std::min(d2, dist2_ring(x, y, h));
   }
+  // On the edge (the vertices a boundary insertion put there, up to its snap distance off the
+  // line): inside, so that a footprint without blend has its edge at the target too, whichever
+  // way the even-odd test happens to fall for a point on the line.
+  if (d2 <= kOnEdge * kOnEdge) return 1.0;
   if (blend <= 0 || d2 >= blend * blend) return 0.0;
   const double t = 1.0 - std::sqrt(d2) / blend;
   return t * t * (3 - 2 * t);

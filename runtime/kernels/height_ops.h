@@ -6,6 +6,10 @@
 
 namespace r3dm {
 
+// Points this close to a footprint's edge (metres) count as on it, so inside: the boundary
+// insertion's snap distance (boundary_pass.h).
+inline constexpr double kOnEdge = 1e-4;
+
 struct HeightOp {
   enum class Kind { kFlatten, kOffset } kind = Kind::kFlatten;
   // Polygons: outer rings counter-clockwise, holes clockwise, not closed.
@@ -16,7 +20,8 @@ struct HeightOp {
   double dz = 0;               // offset
   enum class Mode { kBoth, kCut, kFill } mode = Mode::kBoth;
 
-  // 1 inside, smoothstep(1 - d / blend) at distance d < blend outside, else 0.
+  // 1 inside or within kOnEdge of the edge, smoothstep(1 - d / blend) at distance d < blend
+  // outside, else 0.
   double weight(double x, double y) const;
   // The edited height; returns z itself (bit for bit) where the weight is 0.
   double apply(double x, double y, double z) const;

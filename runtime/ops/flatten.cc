@@ -4,6 +4,7 @@
 
 #include "runtime/exec/executor_state.h"
 #include "runtime/json.h"
+#include "runtime/kernels/boundary_insert.h"
 #include "runtime/ops/height_edit.h"
 #include "runtime/ops/op_util.h"
 
@@ -39,7 +40,8 @@ void write_text(std::ostream& o, const PlanEdit& e, const FlattenOp& op, const D
 }
 
 std::string input_file(const FlattenOp&) { return ""; }
-double reach(const FlattenOp& op) { return op.blend; }
+// The boundary's outer edge (the blend band's, or the wall's when blend = 0), arcs included.
+double reach(const FlattenOp& op) { return boundary_reach(op.blend); }
 std::optional<double> target_height(const FlattenOp& op, double x, double y) {
   return op.a * x + op.b * y + op.c;
 }

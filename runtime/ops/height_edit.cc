@@ -11,7 +11,10 @@ HeightEdit make_height_edit(const PlanEdit& e, const DatasetInfo& info, HeightOp
     op.holes.push_back(p.holes);
   }
   op.blend = blend;
-  HeightEdit h{std::move(op), boundary_segments(rings_of(e.polygons)), {}};
+  HeightEdit h{std::move(op),
+               boundary_segments(rings_of(e.polygons), blend),
+               boundary_segments(rings_of(e.polygons), -1),
+               {}};
   for (int L = info.root_level; L < info.grid.leaf_level; ++L) {
     const size_t i = size_t(L - info.root_level);
     if (i < e.tiles_per_level.size() && !e.tiles_per_level[i].empty())
@@ -25,7 +28,7 @@ void edit_height_leaf(exec::Executor& x, const TileKey& k, size_t i, exec::TileW
   auto delta = x.deltas.find(i);
   WorldMesh before;
   if (delta != x.deltas.end()) before = w.mesh;
-  exec::edit_tile(w, h.edges, h.op, x.tile_box(k, 1e-9),
+  exec::edit_tile(w, h.finest, h.op, x.tile_box(k, 1e-9),
                   [&](double px, double py, double z) { return h.op.apply(px, py, z); });
   if (delta != x.deltas.end()) delta->second->add_tile(k.x, k.y, before, w.mesh);
 }
@@ -36,10 +39,10 @@ void edit_height_coarse(exec::Executor& x, const TileKey& k, size_t i, Propagati
   auto delta = x.deltas.find(i);
   const auto box = x.tile_box(k, 1e-9);
   if (how == Propagation::kDirect || delta == x.deltas.end())
-    exec::edit_tile(w, h.edges, h.op, box,
+    exec::edit_tile(w, h.coarse, h.op, box,
                     [&](double px, double py, double z) { return h.op.apply(px, py, z); });
   else
-    exec::edit_tile(w, h.edges, h.op, box, [&](double px, double py, double z) {
+    exec::edit_tile(w, h.coarse, h.op, box, [&](double px, double py, double z) {
       return z + delta->second->sample(how, px, py);
     });
 }

@@ -9,13 +9,14 @@
 
 namespace r3dm::ops {
 
-// One height edit made ready for the build: its operator, and the footprint's edges. The finest
-// level inserts them exactly; coarser TINs follow each level's simplified outline (below) only as
-// far as the level's error bound needs (runtime/exec/coarse_tile.cc), which keeps their triangle
-// counts (and draw cost) close to the original's.
+// One height edit made ready for the build: its operator, and the boundaries it inserts. The
+// finest level inserts the footprint and the blend band's outer edge exactly (`finest`); coarser
+// TINs follow each level's simplified outline (below) only as far as the level's error bound
+// needs (runtime/exec/coarse_tile.cc), and `coarse` (the footprint's own edge) only marks what
+// they must not insert, which keeps their triangle counts (and draw cost) close to the source's.
 struct HeightEdit {
   HeightOp op;
-  exec::Segments edges;
+  exec::Segments finest, coarse;
   // What each coarse level the edit reaches follows of its outline (runtime/exec/coarse_tile.cc),
   // made once here rather than in every tile.
   std::map<int, LevelOutline> outlines;

@@ -4,6 +4,7 @@
 
 #include "runtime/exec/executor_state.h"
 #include "runtime/json.h"
+#include "runtime/kernels/boundary_insert.h"
 #include "runtime/ops/height_edit.h"
 #include "runtime/ops/op_util.h"
 
@@ -23,7 +24,8 @@ void write_text(std::ostream& o, const PlanEdit&, const OffsetOp& op, const Data
 }
 
 std::string input_file(const OffsetOp&) { return ""; }
-double reach(const OffsetOp& op) { return op.blend; }
+// The boundary's outer edge (the blend band's, or the wall's when blend = 0), arcs included.
+double reach(const OffsetOp& op) { return boundary_reach(op.blend); }
 std::optional<double> target_height(const OffsetOp&, double, double) { return std::nullopt; }
 std::optional<std::array<double, 2>> stands_at(const OffsetOp&) { return std::nullopt; }
 bool reads_finest(const OffsetOp& op) { return op.propagate != Propagation::kDirect; }

@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <fstream>
 
+#include "runtime/kernels/boundary_insert.h"
 #include "runtime/plan.h"
 #include "tests/test_util.h"
 
@@ -89,7 +90,7 @@ TEST(Ops, PropertiesTheResolverAndTheExecutorAskFor) {
   FlattenOp f;
   f.blend = 3;
   f.a = 0.5, f.c = 10;
-  EXPECT_EQ(ops::reach(f), 3.0);
+  EXPECT_EQ(ops::reach(f), boundary_reach(3.0));
   EXPECT_EQ(ops::target_height(f, 2, 7), 11.0);
   EXPECT_FALSE(ops::reads_finest(f));
   f.propagate = Propagation::kRaycast;
