@@ -3,6 +3,7 @@
 // inserted, a height function applied, the arrays written back into the tile's Geometry.
 #include <algorithm>
 #include <array>
+#include <cmath>
 #include <cstdint>
 #include <osg/MatrixTransform>
 #include <vector>
@@ -75,11 +76,12 @@ void apply_heights(TileWork& w, const HeightOp& op, ZFn z_of) {
     const double weight = op.weight(x, y);
     if (!(weight > 0)) continue;
     const double z = z_of(w.mesh.x[v], w.mesh.y[v], w.mesh.z[v]);
-    // (A vertex on a band's outer edge has a weight of about 1e-30 either side of 0: it counts
-    // as reached only if its height really changed, else its triangles beyond the band would be
-    // thinned as if they were in it.)
+    // (A vertex on or snapped onto a band's outer edge has a weight of nearly 0: it counts as
+    // reached only if its height changed by more than 1 µm, else its triangles beyond the band
+    // would be thinned as if they were in it.)
     if (w.touch.size() < w.mesh.size()) w.touch.resize(w.mesh.size(), 0);
-    w.touch[v] = std::max(w.touch[v], uint8_t(weight >= 1 ? 2 : z != w.mesh.z[v] ? 1 : 0));
+    const bool moved = std::fabs(z - w.mesh.z[v]) > 1e-6;
+    w.touch[v] = std::max(w.touch[v], uint8_t(weight >= 1 ? 2 : moved ? 1 : 0));
     w.mesh.z[v] = z;
   }
 }

@@ -21,8 +21,9 @@ struct FlatMergeStats {
 // Removes every candidate vertex (candidate[v] != 0) that
 //  - is interior: its triangles form a closed fan (a vertex on the mesh's outline, e.g. a tile
 //    border, is never removed, so neighbouring tiles keep matching vertices);
-//  - lies with all its neighbours on one affine function of (x, y) for z within `tol` metres,
-//    and for u and v within `uv_tol`;
+//  - can go without moving the surface by more than `tol` metres, summed over all removals
+//    (in practice: it lies with all its neighbours on one affine function of (x, y) in z, and
+//    in u and v within `uv_tol`);
 //  - leaves a hole that ear clipping fills with triangles of height >= `min_height` metres each
 //    (so that float storage cannot flip them) and with no neighbour on a new edge (no
 //    T-junctions). Otherwise the vertex stays.
@@ -44,7 +45,8 @@ FlatMergeStats merge_flat(WorldMesh& m, const std::vector<uint8_t>& candidate,
 //    plus the largest vertical difference between the old and the new surface over it (exact:
 //    the largest is at v or where a spoke crosses a new edge) stays within its tolerance, and the
 //    texture coordinates move by at most uv_tol; the new triangles carry the summed bound, so the
-//    surface never moves more than its tolerance from the mesh as given, wherever it is sampled;
+//    surface never moves more than its tolerance from the mesh as given, wherever it is sampled
+//    (texture coordinates are checked per removal, not summed);
 //  - where the star's tolerances change along a straight line through v (a footprint's edge), the
 //    hole is first filled on each side of that line separately, keeping the edge.
 // merge_flat(m, candidate, ...) is thin_within with tol[v] = candidate[v] ? tol : 0.

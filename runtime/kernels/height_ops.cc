@@ -51,7 +51,8 @@ std::array<double, 4> HeightOp::bounds() const {
   for (const Ring& o : outers)
     for (const auto& p : o)
       r = {std::min(r[0], p[0]), std::min(r[1], p[1]), std::max(r[2], p[0]), std::max(r[3], p[1])};
-  return {r[0] - blend, r[1] - blend, r[2] + blend, r[3] + blend};
+  const double g = std::max(blend, kOnEdge);  // (weight() is 1 up to kOnEdge out)
+  return {r[0] - g, r[1] - g, r[2] + g, r[3] + g};
 }
 
 }  // namespace r3dm

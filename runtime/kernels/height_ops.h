@@ -27,7 +27,7 @@ struct HeightOp {
   double apply(double x, double y, double z) const;
   // Whether (x, y) is inside the region the operator may change (footprint + blend).
   bool touches(double x, double y) const { return weight(x, y) > 0; }
-  // xmin ymin xmax ymax of footprint + blend.
+  // xmin ymin xmax ymax of footprint + max(blend, kOnEdge): where the weight may be > 0.
   std::array<double, 4> bounds() const;
 };
 
