@@ -59,6 +59,10 @@ int main(int argc, char** argv) {
   osg::setNotifyLevel(osg::WARN);
   const int frames = argc > 3 ? std::atoi(argv[3]) : 100;
   auto d = Dataset::open(argv[1]);
+  if (!d.ok()) {
+    std::fprintf(stderr, "%s: %s\n", argv[1], d.status().message().c_str());
+    return 1;
+  }
   const auto& e = d->info.extent;
   const osg::Vec3d c(0.5 * (e.min[0] + e.max[0]), 0.5 * (e.min[1] + e.max[1]), e.min[2]);
   const double span = e.max[0] - e.min[0];
@@ -68,6 +72,10 @@ int main(int argc, char** argv) {
   } views[] = {{"overview", c + osg::Vec3d(0, -span, span)},
                {"low oblique", c + osg::Vec3d(-0.3 * span, -0.3 * span, 0.12 * span)}};
   std::printf("view         | cull ms orig -> edited | draw ms orig -> edited | frames\n");
+  // The first viewer a process opens draws its first view several times faster than any later
+  // one under Xvfb + llvmpipe (whichever dataset it shows): a warm-up run goes first, so both
+  // measured runs are later ones.
+  run(argv[1], views[0].eye, c, frames);
   for (const auto& v : views) {
     const Times a = run(argv[1], v.eye, c, frames), b = run(argv[2], v.eye, c, frames);
     std::printf("%-12s | %6.3f -> %6.3f (%+5.1f%%) | %6.3f -> %6.3f (%+5.1f%%) | %d\n", v.name,
