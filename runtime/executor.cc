@@ -1,11 +1,9 @@
 #include "runtime/executor.h"
 
 #include <algorithm>
-#include <atomic>
 #include <chrono>
 #include <mutex>
 #include <set>
-#include <thread>
 
 #include "runtime/exec/executor_state.h"
 #include "runtime/exec/explain.h"
@@ -16,6 +14,7 @@
 #include "runtime/fsutil.h"
 #include "runtime/lock_file.h"
 #include "runtime/output_dir.h"
+#include "runtime/parallel.h"
 #include "runtime/root_file.h"
 #include "runtime/safe_write.h"
 #include "runtime/source_tree.h"
@@ -43,21 +42,14 @@ struct Levels {
 
   std::vector<exec::FileResult> run_jobs(const std::vector<const PlanFile*>& jobs) {
     std::vector<exec::FileResult> results(jobs.size());
-    std::atomic<size_t> next{0};
     std::mutex mu;
-    auto worker = [&] {
-      for (size_t i; (i = next.fetch_add(1)) < jobs.size();) {
-        results[i] = x.file_job(*jobs[i]);
-        std::lock_guard<std::mutex> lock(mu);
-        ++done;
-        if (x.opt.progress) x.opt.progress("build", done, x.plan.files.size());
-        if (x.opt.after_file) x.opt.after_file(done);
-      }
-    };
-    std::vector<std::thread> pool;
-    for (int t = 1; t < std::min<int>(x.opt.jobs, int(jobs.size())); ++t) pool.emplace_back(worker);
-    worker();
-    for (auto& t : pool) t.join();
+    parallel_for(jobs.size(), x.opt.jobs, [&](size_t i) {
+      results[i] = x.file_job(*jobs[i]);
+      std::lock_guard<std::mutex> lock(mu);
+      ++done;
+      if (x.opt.progress) x.opt.progress("build", done, x.plan.files.size());
+      if (x.opt.after_file) x.opt.after_file(done);
+    });
     return results;
   }
 

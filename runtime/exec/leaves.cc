@@ -1,9 +1,8 @@
 // Phase 1 of a build: the finest level, where every edit is applied exactly.
-#include <atomic>
 #include <cmath>
-#include <thread>
 
 #include "runtime/exec/executor_state.h"
+#include "runtime/parallel.h"
 #include "runtime/plan.h"
 
 namespace r3dm::exec {
@@ -66,16 +65,10 @@ Status Executor::leaves_phase() {
 void Executor::thin_leaves() {
   std::vector<std::pair<const TileKey*, TileWork*>> all;
   for (auto& [k, w] : leaves) all.push_back({&k, &w});
-  std::atomic<size_t> next{0};
-  auto worker = [&] {
-    for (size_t i; (i = next.fetch_add(1)) < all.size();)
-      thin_flat(*all[i].second, tile_box(*all[i].first, 1e-9), thin_budget(all[i].first->level),
-                true);
-  };
-  std::vector<std::thread> pool;
-  for (int t = 1; t < std::min<int>(opt.jobs, int(all.size())); ++t) pool.emplace_back(worker);
-  worker();
-  for (auto& t : pool) t.join();
+  parallel_for(all.size(), opt.jobs, [&](size_t i) {
+    const TileKey& k = *all[i].first;
+    thin_flat(*all[i].second, tile_box(k, 1e-9), thin_budget(k.level), true);
+  });
 }
 
 // Tile borders: a patch may move border vertices only where the neighbour across is patched the

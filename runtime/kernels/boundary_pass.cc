@@ -231,9 +231,10 @@ class Pass {
     }
   }
 
-  // The fallback of join: from w, the nearest event along the line to v over every triangle (a
-  // vertex within the snap distance of the line, else the nearest proper crossing of an edge,
-  // which is split), until v is reached. O(triangles) per event.
+  // The fallback of join: from w, the nearest event along the line to v among the triangles
+  // along it (near_line): a vertex within the snap distance of the line, else the nearest proper
+  // crossing of an edge, which is split; until v is reached. O(triangles along the line) per
+  // event.
   void scan_join(uint32_t w, uint32_t v) {
     const Line line(tm_.pt(w), tm_.pt(v));
     for (size_t guard = 0; w != v; ++guard) {
@@ -243,6 +244,7 @@ class Pass {
       int64_t vert = -1;
       int32_t et = -1;
       int ek = -1;
+      P2 cross{0, 0};  // the crossing of edge ek of et
       for (int32_t t : near_line(w, line)) {
         const TriMesh::Tri& T = tm_.tri(t);
         for (int k = 0; k < 3; ++k) {
@@ -259,21 +261,16 @@ class Pass {
           const double sc = line.along(c);
           if (sc > sw + 1e-12 && sc < 1 && sc < best && dist(c, pa) >= kSnap &&
               dist(c, pb) >= kSnap)
-            best = sc, vert = -1, et = t, ek = k;
+            best = sc, vert = -1, et = t, ek = k, cross = c;
         }
       }
       if (vert >= 0) {
         w = uint32_t(vert);
         continue;
       }
-      if (et < 0 || tm_.tri(et).n[size_t(ek)] < 0) return ++st_.walk_failures, void();
-      const TriMesh::Tri T = tm_.tri(et);
-      const uint32_t x = T.v[size_t(ek)], y = T.v[size_t((ek + 1) % 3)];
-      const P2 c0 = tm_.pt(x), c1 = tm_.pt(y);
-      const double r = line.off(c0) / (line.off(c0) - line.off(c1));
-      const P2 c{c0[0] + r * (c1[0] - c0[0]), c0[1] + r * (c1[1] - c0[1])};
-      if (in_band(c)) return ++st_.walk_failures, void();
-      w = tm_.split_edge(et, ek, tm_.edge_param(et, ek, c));
+      if (et < 0 || tm_.tri(et).n[size_t(ek)] < 0 || in_band(cross))
+        return ++st_.walk_failures, void();
+      w = tm_.split_edge(et, ek, tm_.edge_param(et, ek, cross));
     }
   }
 

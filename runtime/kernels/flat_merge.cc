@@ -103,15 +103,14 @@ std::vector<uint32_t> link_of(const Work& w, uint32_t v, std::vector<uint32_t>& 
 // How far v and the other vertices of its triangles lie from one affine function of (x, y) in z
 // (the largest residual), when within `tol`, and in u and v within `uv_tol`; nullopt otherwise.
 // Any fill of such a star moves the surface by at most twice that residual, since both the old
-// and the new triangles interpolate values that close to the one plane.
+// and the new triangles interpolate values that close to the one plane. For a star that passed
+// ccw_star (the plane is taken from its largest triangle).
 std::optional<double> flat(const Work& w, uint32_t v, double tol, double uv_tol) {
   Tri ref{};
   double area = 0;
   for (uint32_t i : w.star) {
     const Tri r = from(w.t[i], v);
-    const double a = w.orient(r[0], r[1], r[2], v);
-    if (!(a > 0)) return std::nullopt;  // an inverted or degenerate triangle
-    if (a > area) area = a, ref = r;
+    if (const double a = w.orient(r[0], r[1], r[2], v); a > area) area = a, ref = r;
   }
   if (!(area > 0)) return std::nullopt;
   const uint32_t a = ref[1], b = ref[2];
@@ -261,12 +260,11 @@ bool overlap(const Work& w, uint32_t o, const Tri& A, const Tri& B) {
   return !separates(A, B) && !separates(B, A);
 }
 
-// The fills to try for v's hole, best first. Where v lies on a straight line between two of its
-// neighbours (a footprint's edge, a crease that a boundary insertion split at every crossing), the
-// hole is cut along that line and each side filled on its own, which keeps the line: first where
-// the line separates two tolerances (an exact inside from its blend band), then other such lines
-// (at most two), then the plain fill.
-// The ways to cut the hole, best first: (i, j) cuts along link[i]-link[j], (0, 0) is no cut.
+// The ways to fill v's hole, best first: (i, j) cuts it along link[i]-link[j] and fills each side
+// on its own, (0, 0) is the plain fill. Where v lies on a straight line between two of its
+// neighbours (a footprint's edge, a crease that a boundary insertion split at every crossing),
+// the cut keeps the line: first where the line separates two tolerances (an exact inside from
+// its blend band), then other such lines (at most two), then the plain fill.
 std::vector<std::array<size_t, 2>> cuts_of(const Work& w, uint32_t v,
                                            const std::vector<uint32_t>& link,
                                            const std::vector<uint32_t>& tris) {
@@ -371,15 +369,16 @@ FlatMergeStats thin_within(WorldMesh& m, const std::vector<double>& tol,
       // (One tolerance and errors within 1e-9 of each other: which overlaps which cannot matter.)
       if (tlo == thi && ehi - elo <= 1e-9) props.assign(f.size(), {tlo, ehi});
       for (size_t j = props.size(); j < f.size(); ++j) {
-        const Tri& nt = f[j];
-        double t = 1e300, e = 0;
-        for (size_t k = 0; k < link.size(); ++k)
-          if (overlap(w, v, nt, from(w.t[tris[k]], v)))
-            t = std::min(t, w.tol[tris[k]]), e = std::max(e, w.err[tris[k]] + dz[k]);
-        if (t == 1e300)  // (none found: a numerical corner case; take all of them)
+        // The smallest tolerance and the largest error of the old triangles it overlaps (all of
+        // them when none is found: a numerical corner case).
+        std::array<double, 2> p{1e300, 0};
+        for (bool all : {false, true}) {
           for (size_t k = 0; k < link.size(); ++k)
-            t = std::min(t, w.tol[tris[k]]), e = std::max(e, w.err[tris[k]] + dz[k]);
-        props.push_back({t, e});
+            if (all || overlap(w, v, f[j], from(w.t[tris[k]], v)))
+              p = {std::min(p[0], w.tol[tris[k]]), std::max(p[1], w.err[tris[k]] + dz[k])};
+          if (p[0] != 1e300) break;
+        }
+        props.push_back(p);
       }
       for (uint32_t i : w.star) w.dead[i] = 1;
       for (size_t k = 0; k < f.size(); ++k) w.add(f[k], props[k][0], props[k][1]);

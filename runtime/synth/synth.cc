@@ -1,13 +1,11 @@
 #include "runtime/synth/synth.h"
 
 #include <algorithm>
-#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <mutex>
 #include <set>
-#include <thread>
 #include <vector>
 
 #include "runtime/dataset.h"
@@ -15,6 +13,7 @@
 #include "runtime/kernels/height_grid.h"
 #include "runtime/kernels/tin.h"
 #include "runtime/output_dir.h"
+#include "runtime/parallel.h"
 #include "runtime/root_file.h"
 #include "runtime/safe_write.h"
 #include "runtime/synth/buildings.h"
@@ -377,19 +376,12 @@ Result<SynthSummary> synth(const SynthOptions& given) {
   for (size_t li = 1; li < levels.size() && failure.ok(); ++li) {
     std::vector<TileKey> keys(levels[li].tiles.begin(), levels[li].tiles.end());
     std::vector<FileResult> results(keys.size());
-    std::atomic<size_t> next{0};
-    auto worker = [&] {
-      for (size_t i; (i = next.fetch_add(1)) < keys.size();) {
-        results[i] = write_file(c, levels, keys[i], zr, boxes);
-        std::lock_guard<std::mutex> lock(mu);
-        ++done_files;
-        if (o.progress) o.progress("synth", done_files, total_files);
-      }
-    };
-    std::vector<std::thread> pool;
-    for (int t = 1; t < std::min<int>(o.jobs, int(keys.size())); ++t) pool.emplace_back(worker);
-    worker();
-    for (auto& t : pool) t.join();
+    parallel_for(keys.size(), o.jobs, [&](size_t i) {
+      results[i] = write_file(c, levels, keys[i], zr, boxes);
+      std::lock_guard<std::mutex> lock(mu);
+      ++done_files;
+      if (o.progress) o.progress("synth", done_files, total_files);
+    });
     for (size_t i = 0; i < keys.size(); ++i) {  // merge in key order: deterministic
       FileResult& r = results[i];
       if (!r.status.ok()) {
