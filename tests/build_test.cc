@@ -49,20 +49,6 @@ class Build : public ::testing::Test {
     EXPECT_TRUE(r.ok()) << r.status().message();
     return o.out;
   }
-  // Every transform of a level with its mesh, from a dataset.
-  static std::map<TileKey, TileMesh> level_meshes(const fs::path& ds, int level) {
-    std::map<TileKey, TileMesh> out;
-    auto info = Dataset::open(ds);
-    for (const auto& e : fs::recursive_directory_iterator(ds)) {
-      if (e.path().extension() != ".osgb") continue;
-      auto n = read_node(e.path());
-      for (auto& [name, t] : find_transforms(n->get())) {
-        auto k = TileKey::parse(name);
-        if (k && k->level == level) out[*k] = *read_tile_mesh(*t);
-      }
-    }
-    return out;
-  }
   static std::string problems(const fs::path& ds) {
     auto r = inspect(ds, true);
     if (!r.ok()) return r.status().message();
@@ -84,7 +70,7 @@ TEST_F(Build, FinestLevelHeightsAndBitIdentityOutside) {
   pad.blend = 6;
   dyke.outers = {p.edits[1].polygons[0].outer};
   dyke.holes = {{}};
-  const auto before = level_meshes(*dir_ / "src", 15), after = level_meshes(out, 15);
+  const auto before = test::level_meshes(*dir_ / "src", 15), after = test::level_meshes(out, 15);
   size_t inside = 0, raised = 0, outside = 0;
   size_t thinned = 0;
   for (const auto& [k, a] : after) {
@@ -150,7 +136,7 @@ TEST_F(Build, EveryLevelFollowsAndModesAgree) {
     text.insert(text.find("blend = 6.0"), "propagate = \"" + mode + "\"\n");
     const fs::path out = run(make_plan(text, mode + ".toml"), "out-" + mode);
     EXPECT_EQ(problems(out), "") << mode;
-    coarse[mode] = level_meshes(out, 14);
+    coarse[mode] = test::level_meshes(out, 14);
   }
   auto info = Dataset::open(*dir_ / "src");
   const double d14 =

@@ -92,20 +92,11 @@ std::string random_manifest(int n, double x0, double y0, double x1, double y1, u
   return o.str();
 }
 
-// The finest tiles of a dataset, as meshes in world coordinates.
+// The finest tiles of a dataset, as surfaces in world coordinates.
 std::map<TileKey, std::unique_ptr<MeshSurface>> finest_surfaces(const fs::path& dir, int level) {
   std::map<TileKey, std::unique_ptr<MeshSurface>> out;
-  for (const auto& e : fs::recursive_directory_iterator(dir)) {
-    if (e.path().extension() != ".osgb") continue;
-    auto n = read_node(e.path());
-    if (!n.ok()) continue;
-    for (auto& [name, t] : find_transforms(n->get())) {
-      auto k = TileKey::parse(name);
-      if (!k || k->level != level) continue;
-      auto mesh = read_tile_mesh(*t);
-      if (mesh.ok()) out[*k] = std::make_unique<MeshSurface>(exec::load_work(*mesh).mesh);
-    }
-  }
+  for (const auto& [k, mesh] : test::level_meshes(dir, level))
+    out[k] = std::make_unique<MeshSurface>(exec::load_work(mesh).mesh);
   return out;
 }
 

@@ -12,6 +12,7 @@
 #include "compiler/resolve.h"
 #include "compiler/validate.h"
 #include "runtime/sha256.h"
+#include "runtime/tile_key.h"
 
 namespace r3dm::test {
 
@@ -130,6 +131,28 @@ void expect_golden(const fs::path& golden, const std::string& got, const std::st
   std::ostringstream recorded;
   recorded << in.rdbuf();
   EXPECT_EQ(got, recorded.str()) << what << " changed (" << golden << ")";
+}
+
+std::map<TileKey, TileMesh> level_meshes(const std::filesystem::path& ds, int level) {
+  std::map<TileKey, TileMesh> out;
+  for (const auto& e : std::filesystem::recursive_directory_iterator(ds)) {
+    if (e.path().extension() != ".osgb") continue;
+    auto n = read_node(e.path());
+    if (!n.ok()) {
+      ADD_FAILURE() << e.path() << ": " << n.status().message();
+      continue;
+    }
+    for (auto& [name, t] : find_transforms(n->get())) {
+      auto k = TileKey::parse(name);
+      if (!k || k->level != level) continue;
+      auto mesh = read_tile_mesh(*t);
+      if (mesh.ok())
+        out[*k] = *mesh;
+      else
+        ADD_FAILURE() << e.path() << " " << name << ": " << mesh.status().message();
+    }
+  }
+  return out;
 }
 
 }  // namespace r3dm::test

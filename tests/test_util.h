@@ -9,6 +9,7 @@
 #include "compiler/diagnostics.h"
 #include "runtime/plan.h"
 #include "runtime/synth/synth.h"
+#include "runtime/tile_io.h"
 
 namespace r3dm::test {
 
@@ -49,6 +50,9 @@ extern const char* const kDykeEdit;
 // SHA-256 over every file below `dir` (path and content) but those named in `except`;
 // "(absent)" when `dir` does not exist.
 std::string sha_tree(const std::filesystem::path& dir, const std::set<std::string>& except = {});
+
+// Every transform of `level` in the dataset at `ds` (every .osgb file below it), with its mesh.
+std::map<TileKey, TileMesh> level_meshes(const std::filesystem::path& ds, int level);
 
 // Runs a shell command, returns its exit status and captures stdout+stderr into `output`.
 int run(const std::string& command, std::string* output = nullptr);
