@@ -3,9 +3,11 @@
 #include <tinyxml2.h>
 
 #include <algorithm>
+#include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <sstream>
+#include <string_view>
 
 #include "runtime/bounded_read.h"
 #include "runtime/fsutil.h"
@@ -17,12 +19,29 @@ namespace fs = std::filesystem;
 using tinyxml2::XMLDocument;
 using tinyxml2::XMLElement;
 
-std::string format_fixed(double v, int decimals) {
+void append_fixed(std::string& out, double v, int decimals) {
   if (v == 0.0) v = 0.0;  // no "-0.000000"
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.*f", decimals, v);
-  std::string s = buf;
-  if (s.find_first_not_of("-0.") == std::string::npos && s[0] == '-') s.erase(0, 1);
+  // std::to_chars: the exact decimal value rounded, as printf's "%.*f" writes it, without the
+  // locale and several times faster (a lock file formats every edit's coordinates).
+  char buf[512];
+  auto r = std::to_chars(buf, buf + sizeof buf, v, std::chars_format::fixed, decimals);
+  std::string_view s;
+  std::string big;
+  if (r.ec == std::errc()) {
+    s = std::string_view(buf, size_t(r.ptr - buf));
+  } else {  // more than 512 characters: a huge value or precision
+    big.resize(size_t(std::snprintf(nullptr, 0, "%.*f", decimals, v)) + 1);
+    big.resize(size_t(std::snprintf(big.data(), big.size(), "%.*f", decimals, v)));
+    s = big;
+  }
+  if (s.find_first_not_of("-0.") == std::string::npos && !s.empty() && s[0] == '-')
+    s.remove_prefix(1);
+  out.append(s);
+}
+
+std::string format_fixed(double v, int decimals) {
+  std::string s;
+  append_fixed(s, v, decimals);
   return s;
 }
 

@@ -87,5 +87,7 @@ struct Dataset {
 
 // Fixed-precision number formatting shared by every XML writer (reproducible bytes).
 std::string format_fixed(double v, int decimals = 6);
+// The same, appended to `out`.
+void append_fixed(std::string& out, double v, int decimals);
 
 }  // namespace r3dm

@@ -2,7 +2,11 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <cstdio>
+#include <cstring>
 #include <fstream>
+#include <random>
 
 #include "tests/test_util.h"
 
@@ -116,7 +120,31 @@ TEST(Dataset, FormatFixedIsStable) {
   EXPECT_EQ(format_fixed(-0.0), "0.000000");
   EXPECT_EQ(format_fixed(-1e-9), "0.000000");
   EXPECT_EQ(format_fixed(1.5, 2), "1.50");
-  EXPECT_EQ(format_fixed(-2.25, 1), "-2.2");  // round-half-even of the binary value, as printf
+  EXPECT_EQ(format_fixed(-2.25, 1), "-2.2");       // round-half-even of the binary value, as printf
+  EXPECT_EQ(format_fixed(1e300, 2).size(), 304u);  // 301 digits, '.', 2 decimals
+}
+
+// format_fixed writes with std::to_chars for speed; its bytes must stay printf's "%.*f" (locks,
+// descriptors and plans written by earlier versions are compared byte for byte).
+TEST(Dataset, FormatFixedWritesWhatPrintfWrites) {
+  std::mt19937_64 rng(11);
+  for (int k = 0; k < 200000; ++k) {
+    const uint64_t b = rng();
+    double v;
+    if (k % 3 == 0) {
+      std::memcpy(&v, &b, sizeof v);  // any bit pattern
+      if (!std::isfinite(v)) continue;
+    } else if (k % 3 == 1) {
+      v = double(int64_t(b % 2000000000)) / 1000.0 + 0.0005 * double((b >> 50) & 7);
+    } else {
+      v = std::ldexp(double(b >> 11), -int(b % 80));  // exact ties at every decimal
+    }
+    const int d = int((b >> 20) % 13);
+    std::string want(size_t(std::snprintf(nullptr, 0, "%.*f", d, v)) + 1, '\0');
+    want.resize(size_t(std::snprintf(want.data(), want.size(), "%.*f", d, v)));
+    if (want.find_first_not_of("-0.") == std::string::npos && want[0] == '-') want.erase(0, 1);
+    ASSERT_EQ(format_fixed(v, d), want) << "bits " << b << " decimals " << d;
+  }
 }
 
 }  // namespace

@@ -237,7 +237,7 @@ Status write_metadata(const exec::Executor& x,
   info.extent.max[2] = w.zhi;
   if (Status s = write_dataset_info(x.staging / "dataset.xml", info); !s.ok()) return s;
   if (Status s = write_root_file(x.staging, info); !s.ok()) return s;
-  LockContents lock = lock_contents(plan, x.src, x.staging, w.hashes, w.records);
+  LockContents lock = lock_contents(plan, x.edit_texts, x.src, x.staging, w.hashes, w.records);
   if (x.opt.shard_count > 0) {
     lock.shard = LockShard{x.opt.shard_index, x.opt.shard_count, {}};
     for (const PlanFile& f : plan.files) lock.shard->plan_files.push_back(f.path);
@@ -263,7 +263,8 @@ Result<BuildSummary> build(const Plan& plan, const BuildOptions& opt) {
   x.hash_cache = &hash_cache;
   previous_and_shards(x, out);
   if (Status s = x.check_source_files(); !s.ok()) return s;
-  const auto inputs = exec::file_inputs(plan, x.src, &hash_cache);
+  x.edit_texts = plan_edit_texts(plan);  // formatted once: hashed and recorded
+  const auto inputs = exec::file_inputs(plan, x.edit_texts, x.src, &hash_cache);
   x.inputs = &inputs;
   exec::decide_reuse(x, inputs);
   if (Status s = exec::prepare_edits(x); !s.ok()) return s;

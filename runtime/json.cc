@@ -7,36 +7,37 @@
 
 namespace r3dm {
 
-std::string JsonWriter::quote(const std::string& s, bool escape_del) {
-  std::string o = "\"";
-  for (unsigned char c : s) {
-    switch (c) {
-      case '"':
-        o += "\\\"";
-        break;
-      case '\\':
-        o += "\\\\";
-        break;
-      case '\n':
-        o += "\\n";
-        break;
-      case '\r':
-        o += "\\r";
-        break;
-      case '\t':
-        o += "\\t";
-        break;
-      default:
-        if (c < 0x20 || (escape_del && c == 0x7f)) {
-          char b[8];
-          std::snprintf(b, sizeof b, "\\u%04x", c);
-          o += b;
-        } else {
-          o += char(c);
-        }
+void JsonWriter::append_quoted(std::string& o, std::string_view s, bool escape_del) {
+  o += '"';
+  size_t plain = 0;  // start of the run of characters copied as they are
+  for (size_t i = 0; i < s.size(); ++i) {
+    const unsigned char c = static_cast<unsigned char>(s[i]);
+    const char* esc = c == '"'    ? "\\\""
+                      : c == '\\' ? "\\\\"
+                      : c == '\n' ? "\\n"
+                      : c == '\r' ? "\\r"
+                      : c == '\t' ? "\\t"
+                                  : nullptr;
+    if (!esc && c >= 0x20 && !(escape_del && c == 0x7f)) continue;
+    o.append(s.data() + plain, i - plain);
+    plain = i + 1;
+    if (esc) {
+      o += esc;
+    } else {
+      char b[8];
+      std::snprintf(b, sizeof b, "\\u%04x", c);
+      o += b;
     }
   }
-  return o + "\"";
+  o.append(s.data() + plain, s.size() - plain);
+  o += '"';
+}
+
+std::string JsonWriter::quote(const std::string& s, bool escape_del) {
+  std::string o;
+  o.reserve(s.size() + 2);
+  append_quoted(o, s, escape_del);
+  return o;
 }
 
 void JsonWriter::newline() {
@@ -85,18 +86,22 @@ JsonWriter& JsonWriter::end_array() {
 }
 JsonWriter& JsonWriter::key(const std::string& k) {
   before_value();
-  out_ += quote(k) + ": ";
+  append_quoted(out_, k, false);
+  out_ += ": ";
   after_key_ = true;
   return *this;
 }
 JsonWriter& JsonWriter::value(const std::string& s) {
   before_value();
-  out_ += quote(s);
+  append_quoted(out_, s, false);
   return *this;
 }
 JsonWriter& JsonWriter::value(double v, int decimals) {
   before_value();
-  out_ += std::isfinite(v) ? format_fixed(v, decimals) : "null";
+  if (std::isfinite(v))
+    append_fixed(out_, v, decimals);
+  else
+    out_ += "null";
   return *this;
 }
 JsonWriter& JsonWriter::value(long long v) {

@@ -2,6 +2,7 @@
 // A small JSON writer with one fixed formatting (sorted by the caller, 2-space indent), so
 // that machine-readable outputs are byte-stable and diff well.
 #include <string>
+#include <string_view>
 #include <vector>
 
 namespace r3dm {
@@ -25,6 +26,8 @@ class JsonWriter {
 
   // A double-quoted string with JSON escapes; with escape_del also U+007F (TOML forbids it raw).
   static std::string quote(const std::string& s, bool escape_del = false);
+  // The same, appended to `o` (no temporary: the lock file holds thousands of strings).
+  static void append_quoted(std::string& o, std::string_view s, bool escape_del);
 
  private:
   void before_value();

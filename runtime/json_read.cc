@@ -55,6 +55,13 @@ struct Parser {
     if (i >= s.size() || s[i] != '"') return fail("expected a string");
     ++i;
     while (i < s.size() && s[i] != '"') {
+      size_t run = i;  // a run of plain characters, appended at once
+      while (run < s.size() && s[run] != '"' && s[run] != '\\' &&
+             static_cast<unsigned char>(s[run]) >= 0x20)
+        ++run;
+      out.append(s.data() + i, run - i);
+      i = run;
+      if (i >= s.size() || s[i] == '"') break;
       const char c = s[i++];
       if (static_cast<unsigned char>(c) < 0x20) return fail("control character in a string");
       if (c != '\\') {

@@ -10,8 +10,8 @@ namespace r3dm {
 
 namespace fs = std::filesystem;
 
-LockContents lock_contents(const Plan& plan, const fs::path& src, const fs::path& staging,
-                           const LockHashes& hashes,
+LockContents lock_contents(const Plan& plan, const std::vector<std::string>& texts,
+                           const fs::path& src, const fs::path& staging, const LockHashes& hashes,
                            const std::map<std::string, exec::FileRecord>& records) {
   LockContents c;
   c.tool = std::string("r3dm-edit ") + version();
@@ -31,7 +31,7 @@ LockContents lock_contents(const Plan& plan, const fs::path& src, const fs::path
       c.models[fs::weakly_canonical(file, ec).lexically_relative(base).generic_string()] =
           sha256_file(file);
   }
-  for (const PlanEdit& e : plan.edits) c.edits[e.id] = plan_edit_text(e);
+  for (size_t i = 0; i < plan.edits.size(); ++i) c.edits[plan.edits[i].id] = texts[i];
   c.records = records;
   return c;
 }

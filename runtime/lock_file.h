@@ -36,8 +36,10 @@ struct LockContents {
 };
 
 // What a build records. `src`: the source dataset; `staging`: the folder with the new dataset.xml.
-LockContents lock_contents(const Plan& plan, const std::filesystem::path& src,
-                           const std::filesystem::path& staging, const LockHashes& hashes,
+// `texts`: plan_edit_texts(plan).
+LockContents lock_contents(const Plan& plan, const std::vector<std::string>& texts,
+                           const std::filesystem::path& src, const std::filesystem::path& staging,
+                           const LockHashes& hashes,
                            const std::map<std::string, exec::FileRecord>& records);
 // The lock file's text (one fixed layout: the same contents give the same bytes).
 std::string lock_json(const LockContents& c);

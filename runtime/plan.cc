@@ -38,9 +38,15 @@ std::string plan_edit_text(const PlanEdit& e) {
   return j.str();
 }
 
-void hash_plan(Plan& p) {
+std::vector<std::string> plan_edit_texts(const Plan& p) {
   std::vector<std::string> texts;
+  texts.reserve(p.edits.size());
   for (const PlanEdit& e : p.edits) texts.push_back(plan_edit_text(e));
+  return texts;
+}
+
+void hash_plan(Plan& p) {
+  const std::vector<std::string> texts = plan_edit_texts(p);
   Sha256 all;
   for (PlanFile& f : p.files)
     for (PlanTile& t : f.tiles) {

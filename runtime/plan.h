@@ -79,6 +79,8 @@ struct Plan {
 // The canonical text of one edit's parameters (what tile hashes are made of): content only, no
 // source position, model and patch files by the SHA-256 of their bytes, not their path.
 std::string plan_edit_text(const PlanEdit& e);
+// Every edit's text, in plan order (a build formats them once and hashes and records them).
+std::vector<std::string> plan_edit_texts(const Plan& p);
 // Fills every tile's hash and the plan's hash from the edits' canonical texts.
 void hash_plan(Plan& p);
 // Stable JSON (docs/plan-format.md).

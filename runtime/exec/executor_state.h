@@ -63,6 +63,7 @@ struct Executor {
   // What each plan file is made from (input_hash.h): its source and descriptor hashes among
   // them, so that no file is hashed twice. Set before leaves_phase.
   const std::map<std::string, FileInputs>* inputs = nullptr;
+  std::vector<std::string> edit_texts;  // plan_edit_texts(plan)
   // Hashes of files already read by an earlier build into this OUT (hash_cache.h); may be null.
   HashCache* hash_cache = nullptr;
 

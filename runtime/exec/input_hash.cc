@@ -12,8 +12,6 @@ namespace r3dm::exec {
 
 namespace fs = std::filesystem;
 
-std::string edit_hash(const PlanEdit& e) { return sha256_hex(plan_edit_text(e)); }
-
 namespace {
 
 struct Hasher {
@@ -49,10 +47,11 @@ struct Hasher {
 
 }  // namespace
 
-std::map<std::string, FileInputs> file_inputs(const Plan& plan, const fs::path& src,
-                                              HashCache* cache) {
+std::map<std::string, FileInputs> file_inputs(const Plan& plan,
+                                              const std::vector<std::string>& texts,
+                                              const fs::path& src, HashCache* cache) {
   Hasher h{plan, src, cache, {}, {}, {}, {}};
-  for (const PlanEdit& e : plan.edits) h.edit_hashes.push_back(edit_hash(e));
+  for (const std::string& t : texts) h.edit_hashes.push_back(sha256_hex(t));
   for (const PlanFile& f : plan.files)
     for (const PlanTile& t : f.tiles) h.tile_of[t.key] = {&f, &t};
   std::vector<const PlanFile*> order;

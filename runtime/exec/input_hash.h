@@ -29,14 +29,13 @@ struct FileInputs {
       children;  // (child file, its inputs hash or "source:" sha)
 };
 
-// SHA-256 of one edit's content (plan_edit_text).
-std::string edit_hash(const PlanEdit& e);
-
 class HashCache;
 
-// Inputs of every file of the plan, by path. `src`: the source dataset's real path. Source files
-// are hashed through `cache` where given (hash_cache.h).
-std::map<std::string, FileInputs> file_inputs(const Plan& plan, const std::filesystem::path& src,
+// Inputs of every file of the plan, by path. `texts`: plan_edit_texts(plan). `src`: the source
+// dataset's real path. Source files are hashed through `cache` where given (hash_cache.h).
+std::map<std::string, FileInputs> file_inputs(const Plan& plan,
+                                              const std::vector<std::string>& texts,
+                                              const std::filesystem::path& src,
                                               HashCache* cache = nullptr);
 
 }  // namespace r3dm::exec

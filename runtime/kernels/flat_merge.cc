@@ -34,6 +34,10 @@ struct Work {
   std::vector<uint32_t> first, csr;
   std::vector<std::vector<uint32_t>> extra;
   std::vector<uint32_t> star;  // scratch: the live triangles at the vertex being looked at
+  // Scratch of the vertex being looked at (no allocation per vertex): its link's triangles as
+  // (a, b, triangle), and its link vertices relative to it, by position in the link.
+  std::vector<std::array<uint32_t, 3>> next;
+  std::vector<P2> at;
 
   explicit Work(WorldMesh& mesh) : m(mesh), first(mesh.size() + 1, 0), extra(mesh.size()) {
     for (size_t i = 0; i + 2 < m.tri.size(); i += 3)
@@ -75,29 +79,35 @@ struct Work {
   }
 };
 
-// The link of v (the third vertices of w.star's triangles) in counter-clockwise order, with
-// tris[i] the star triangle (v, link[i], link[i + 1]); empty when v is not an interior manifold
-// vertex.
-std::vector<uint32_t> link_of(const Work& w, uint32_t v, std::vector<uint32_t>& tris) {
-  std::vector<std::array<uint32_t, 3>> next;  // (a, b, triangle) of each triangle (v, a, b)
+// The link of v (the third vertices of w.star's triangles) in counter-clockwise order into
+// `link`, with tris[i] the star triangle (v, link[i], link[i + 1]); false when v is not an
+// interior manifold vertex. Fills w.at with the link's positions relative to v.
+bool link_of(Work& w, uint32_t v, std::vector<uint32_t>& link, std::vector<uint32_t>& tris) {
+  std::vector<std::array<uint32_t, 3>>& next = w.next;  // (a, b, triangle) of each (v, a, b)
+  next.clear();
   for (uint32_t i : w.star) {
     const Tri r = from(w.t[i], v);
     next.push_back({r[1], r[2], i});
   }
   std::sort(next.begin(), next.end());
   for (size_t i = 1; i < next.size(); ++i)
-    if (next[i][0] == next[i - 1][0]) return {};  // not manifold
-  std::vector<uint32_t> link{next[0][0]};
+    if (next[i][0] == next[i - 1][0]) return false;  // not manifold
+  link.assign(1, next[0][0]);
   tris.clear();
   for (size_t step = 0; step < next.size(); ++step) {
     auto it =
         std::lower_bound(next.begin(), next.end(), std::array<uint32_t, 3>{link.back(), 0, 0});
-    if (it == next.end() || (*it)[0] != link.back()) return {};  // open fan: on the outline
+    if (it == next.end() || (*it)[0] != link.back()) return false;  // open fan: on the outline
     tris.push_back((*it)[2]);
-    if ((*it)[1] == link.front()) return step + 1 == next.size() ? link : std::vector<uint32_t>{};
+    if ((*it)[1] == link.front()) {
+      if (step + 1 != next.size()) return false;
+      w.at.clear();
+      for (uint32_t q : link) w.at.push_back(w.rel(q, v));
+      return true;
+    }
     link.push_back((*it)[1]);
   }
-  return {};
+  return false;
 }
 
 // How far v and the other vertices of its triangles lie from one affine function of (x, y) in z
@@ -135,49 +145,68 @@ std::optional<double> flat(const Work& w, uint32_t v, double tol, double uv_tol)
   return rz;
 }
 
-// Ear clipping of the link polygon, best-shaped ear first; empty when some ear would be thinner
-// than min_height or pass within min_height of another link vertex.
-std::vector<Tri> fill(const Work& w, uint32_t o, std::vector<uint32_t> poly, double min_height) {
-  std::vector<Tri> out;
-  std::vector<std::pair<double, size_t>> ears;
-  // No other link vertex inside the ear or within min_height of it.
+// A triangle by the positions of its corners in v's link.
+using PTri = std::array<uint32_t, 3>;
+
+double len(const P2& a, const P2& b) {
+  const double dx = b[0] - a[0], dy = b[1] - a[1];
+  return std::sqrt(dx * dx + dy * dy);
+}
+
+// Ear clipping of the polygon `poly` (positions into the link, `at` their coordinates relative
+// to v), best-shaped ear first, into `out`; false when some ear would be thinner than min_height
+// or pass within min_height of another polygon vertex. poly.size() <= kMaxLink.
+bool fill(const std::vector<P2>& at, const uint32_t* first, size_t count, double min_height,
+          std::vector<PTri>& out) {
+  std::array<uint32_t, kMaxLink + 1> poly;
+  std::copy(first, first + count, poly.begin());
+  size_t n = count;
+  // No other polygon vertex inside the ear or within min_height of it.
   auto clear = [&](uint32_t a, uint32_t b, uint32_t c) {
-    const double ab = w.len(a, b, o), bc = w.len(b, c, o), ca = w.len(c, a, o);
-    for (uint32_t q : poly) {
+    const double ab = len(at[a], at[b]), bc = len(at[b], at[c]), ca = len(at[c], at[a]);
+    for (size_t k = 0; k < n; ++k) {
+      const uint32_t q = poly[k];
       if (q == a || q == b || q == c) continue;
-      if (!(w.orient(a, b, q, o) <= -min_height * ab || w.orient(b, c, q, o) <= -min_height * bc ||
-            w.orient(c, a, q, o) <= -min_height * ca))
+      if (!(orient2(at[a], at[b], at[q]) <= -min_height * ab ||
+            orient2(at[b], at[c], at[q]) <= -min_height * bc ||
+            orient2(at[c], at[a], at[q]) <= -min_height * ca))
         return false;
     }
     return true;
   };
-  // The ear's shape (lower is better), or nullopt when it is thinner than min_height.
-  auto shape = [&](uint32_t a, uint32_t b, uint32_t c) -> std::optional<double> {
-    const double la = w.len(a, b, o), lb = w.len(b, c, o), lc = w.len(c, a, o);
-    const double area2 = w.orient(a, b, c, o);
-    if (!(area2 >= min_height * std::max({la, lb, lc}))) return std::nullopt;  // (NaN too)
+  // The ear's shape (lower is better), or NaN when it is thinner than min_height.
+  auto shape = [&](uint32_t a, uint32_t b, uint32_t c) {
+    const double la = len(at[a], at[b]), lb = len(at[b], at[c]), lc = len(at[c], at[a]);
+    const double area2 = orient2(at[a], at[b], at[c]);
+    if (!(area2 >= min_height * std::max({la, lb, lc}))) return std::nan("");  // (NaN too)
     return -area2 / (la * la + lb * lb + lc * lc);
   };
-  while (poly.size() > 3) {
-    const size_t n = poly.size();
-    ears.clear();
+  // Each ear's shape, kept up to date: removing an ear changes only its two neighbours'.
+  std::array<double, kMaxLink + 1> q;
+  auto ear = [&](size_t i) { return shape(poly[(i + n - 1) % n], poly[i], poly[(i + 1) % n]); };
+  for (size_t i = 0; i < n; ++i) q[i] = ear(i);
+  std::array<std::pair<double, uint32_t>, kMaxLink + 1> ears;
+  while (n > 3) {
+    size_t m = 0;
     for (size_t i = 0; i < n; ++i)
-      if (auto q = shape(poly[(i + n - 1) % n], poly[i], poly[(i + 1) % n]))
-        ears.push_back({*q, i});
-    std::sort(ears.begin(), ears.end());
+      if (!std::isnan(q[i])) ears[m++] = {q[i], uint32_t(i)};
+    std::sort(ears.begin(), ears.begin() + long(m));
     size_t pick = n;
-    for (const auto& [q, i] : ears)
-      if (clear(poly[(i + n - 1) % n], poly[i], poly[(i + 1) % n])) {
-        pick = i;
-        break;
-      }
-    if (pick == n) return {};
+    for (size_t k = 0; k < m && pick == n; ++k) {
+      const size_t i = ears[k].second;
+      if (clear(poly[(i + n - 1) % n], poly[i], poly[(i + 1) % n])) pick = i;
+    }
+    if (pick == n) return false;
     out.push_back({poly[(pick + n - 1) % n], poly[pick], poly[(pick + 1) % n]});
-    poly.erase(poly.begin() + long(pick));
+    std::copy(poly.begin() + long(pick) + 1, poly.begin() + long(n), poly.begin() + long(pick));
+    std::copy(q.begin() + long(pick) + 1, q.begin() + long(n), q.begin() + long(pick));
+    --n;
+    q[(pick + n - 1) % n] = ear((pick + n - 1) % n);
+    q[pick % n] = ear(pick % n);
   }
-  if (!shape(poly[2], poly[0], poly[1])) return {};
+  if (std::isnan(shape(poly[2], poly[0], poly[1]))) return false;
   out.push_back({poly[2], poly[0], poly[1]});  // (the last ear, as the loop would list it)
-  return out;
+  return true;
 }
 
 // v's star triangles all counter-clockwise (an inverted or degenerate one: the link may not be
@@ -196,40 +225,41 @@ bool ccw_star(const Work& w, uint32_t v) {
 // a link vertex (where the two agree), or a point where a spoke (v, link[k]) crosses a new edge.
 // False when v lies in none of the new triangles (a numerical failure).
 bool deviation(const Work& w, uint32_t v, const std::vector<uint32_t>& link,
-               const std::vector<Tri>& fill, std::vector<double>& dz, std::vector<double>& duv) {
+               const std::vector<PTri>& fill, std::vector<double>& dz, std::vector<double>& duv) {
   const WorldMesh& m = w.m;
+  const std::vector<P2>& at = w.at;
   const size_t n = link.size();
-  auto pos = [&](uint32_t q) {
-    return size_t(std::find(link.begin(), link.end(), q) - link.begin());
-  };
+  const P2 o{0, 0};  // v, relative to itself
   // v's own difference: in the new triangle that holds it best (largest smallest barycentric).
   double best = -1e300, z0 = 0, u0 = 0, v0 = 0;
-  for (const Tri& f : fill) {
-    const double la = w.orient(f[1], f[2], v, v), lb = w.orient(f[2], f[0], v, v),
-                 lc = w.orient(f[0], f[1], v, v), a = la + lb + lc;
+  for (const PTri& f : fill) {
+    const double la = orient2(at[f[1]], at[f[2]], o), lb = orient2(at[f[2]], at[f[0]], o),
+                 lc = orient2(at[f[0]], at[f[1]], o), a = la + lb + lc;
     if (!(a > 0) || std::min({la, lb, lc}) / a <= best) continue;
     best = std::min({la, lb, lc}) / a;
-    auto at = [&](auto val) { return (la * val(f[0]) + lb * val(f[1]) + lc * val(f[2])) / a; };
-    z0 = at([&](uint32_t q) { return m.z[q]; });
-    u0 = at([&](uint32_t q) { return double(m.u[q]); });
-    v0 = at([&](uint32_t q) { return double(m.v[q]); });
+    auto val = [&](auto get) {
+      return (la * get(link[f[0]]) + lb * get(link[f[1]]) + lc * get(link[f[2]])) / a;
+    };
+    z0 = val([&](uint32_t q) { return m.z[q]; });
+    u0 = val([&](uint32_t q) { return double(m.u[q]); });
+    v0 = val([&](uint32_t q) { return double(m.v[q]); });
   }
   if (!(best >= -1e-9)) return false;
   const double dv = std::fabs(z0 - m.z[v]);
   const double dt = std::max(std::fabs(u0 - m.u[v]), std::fabs(v0 - m.v[v]));
   dz.assign(n, dv), duv.assign(n, dt);
   auto lerp = [](double s, double a, double b) { return a + s * (b - a); };
-  for (const Tri& f : fill)
+  for (const PTri& f : fill)
     for (size_t e = 0; e < 3; ++e) {
-      const uint32_t a = f[e], b = f[(e + 1) % 3];
-      const size_t ia = pos(a), ib = pos(b);
+      const size_t ia = f[e], ib = f[(e + 1) % 3];
       if (ib == (ia + 1) % n || ia > ib) continue;  // a link edge, or the diagonal's other copy
-      const double o1 = w.orient(a, b, v, v);
+      const uint32_t a = link[ia], b = link[ib];
+      const double o1 = orient2(at[ia], at[ib], o);
       for (size_t k = 0; k < n; ++k) {
+        if (k == ia || k == ib) continue;
         const uint32_t L = link[k];
-        if (L == a || L == b) continue;
-        const double o2 = w.orient(a, b, L, v), o3 = w.orient(v, L, a, v),
-                     o4 = w.orient(v, L, b, v);
+        const double o2 = orient2(at[ia], at[ib], at[k]), o3 = orient2(o, at[k], at[ia]),
+                     o4 = orient2(o, at[k], at[ib]);
         if (!((o1 > 0 && o2 < 0) || (o1 < 0 && o2 > 0)) ||
             !((o3 > 0 && o4 < 0) || (o3 < 0 && o4 > 0)))
           continue;
@@ -287,19 +317,17 @@ std::vector<std::array<size_t, 2>> cuts_of(const Work& w, uint32_t v,
   return out;
 }
 
-// The fill for one cut (cuts_of); empty when ear clipping fails on either side.
-std::vector<Tri> fill_cut(const Work& w, uint32_t v, const std::vector<uint32_t>& link,
-                          std::array<size_t, 2> c, double min_height) {
-  if (c[0] == c[1]) return fill(w, v, link, min_height);
-  std::vector<uint32_t> p1(link.begin() + long(c[0]), link.begin() + long(c[1]) + 1);
-  std::vector<uint32_t> p2(link.begin() + long(c[1]), link.end());
-  p2.insert(p2.end(), link.begin(), link.begin() + long(c[0]) + 1);
-  std::vector<Tri> f1 = fill(w, v, p1, min_height);
-  if (f1.empty()) return f1;
-  std::vector<Tri> f2 = fill(w, v, p2, min_height);
-  if (f2.empty()) return f2;
-  f1.insert(f1.end(), f2.begin(), f2.end());
-  return f1;
+// The fill for one cut (cuts_of), by link positions, into `out`; false when ear clipping fails
+// on either side.
+bool fill_cut(const Work& w, size_t n, std::array<size_t, 2> c, double min_height,
+              std::vector<PTri>& out) {
+  out.clear();
+  std::array<uint32_t, 2 * kMaxLink> pos;
+  for (size_t k = 0; k < n; ++k) pos[k] = pos[n + k] = uint32_t(k);
+  if (c[0] == c[1]) return fill(w.at, pos.data(), n, min_height, out);
+  // link[c0..c1], then link[c1..n) and link[0..c0]: positions c1 .. n + c0 of the doubled list.
+  return fill(w.at, pos.data() + c[0], c[1] - c[0] + 1, min_height, out) &&
+         fill(w.at, pos.data() + c[1], n - c[1] + c[0] + 1, min_height, out);
 }
 
 // A quick necessary test before any fill: every fill puts v's position at a weighted mean of
@@ -332,8 +360,10 @@ FlatMergeStats thin_within(WorldMesh& m, const std::vector<double>& tol,
   auto tol_of = [&](uint32_t v) { return v < tol.size() && tol[v] > 0 ? tol[v] : 0.0; };
   for (size_t i = 0; i < w.t.size(); ++i)
     w.tol[i] = std::max({tol_of(w.t[i][0]), tol_of(w.t[i][1]), tol_of(w.t[i][2])});
-  std::vector<uint32_t> tris;
+  std::vector<uint32_t> link, tris;
   std::vector<double> dz, duv;
+  std::vector<PTri> fp;  // a fill, by link positions
+  std::vector<Tri> f;    // the same, by vertex
   for (uint32_t v = 0; v < m.size(); ++v) {
     if (!(tol_of(v) > 0)) continue;
     w.gather(v);
@@ -345,21 +375,21 @@ FlatMergeStats thin_within(WorldMesh& m, const std::vector<double>& tol,
     // A star flat within half the least room needs no cut and no deviation computed (flat()).
     const std::optional<double> planar = flat(w, v, 0.5 * least, 0.5 * uv_tol);
     if (!planar && (room < kExact || !room_for(w, v, room, uv_tol))) continue;
-    const std::vector<uint32_t> link = link_of(w, v, tris);
-    if (link.empty()) continue;
+    if (!link_of(w, v, link, tris)) continue;
     std::vector<std::array<size_t, 2>> cuts{{0, 0}};
     if (!planar) cuts = cuts_of(w, v, link, tris);
     for (const std::array<size_t, 2>& cut : cuts) {
-      const std::vector<Tri> f = fill_cut(w, v, link, cut, min_height);
-      if (f.empty()) continue;
+      if (!fill_cut(w, link.size(), cut, min_height, fp)) continue;
       if (planar)
         dz.assign(link.size(), 2 * *planar), duv.assign(link.size(), 0);
-      else if (!deviation(w, v, link, f, dz, duv))
+      else if (!deviation(w, v, link, fp, dz, duv))
         continue;
       bool ok = true;
       for (size_t k = 0; k < link.size() && ok; ++k)
         ok = w.err[tris[k]] + dz[k] <= w.tol[tris[k]] && duv[k] <= uv_tol;  // (false for NaN)
       if (!ok) continue;
+      f.clear();
+      for (const PTri& t : fp) f.push_back({link[t[0]], link[t[1]], link[t[2]]});
       std::vector<std::array<double, 2>> props;  // (tolerance, error) of each new triangle
       double tlo = 1e300, thi = 0, elo = 1e300, ehi = 0;
       for (size_t k = 0; k < link.size(); ++k) {
