@@ -22,8 +22,8 @@ TEST(Json, QuoteEscapesWhatJsonRequires) {
 // edit's text as a string and explain compares what it reads back).
 TEST(Json, StringsRoundTripThroughWriterAndReader) {
   std::mt19937 rng(5);
-  const std::string alphabet = std::string("ab \"\\/\n\r\t\b\f{}[],:", 19) + std::string(1, '\0') +
-                               "\x01\x1f\x7f";
+  const std::string alphabet =
+      std::string("ab \"\\/\n\r\t\b\f{}[],:", 19) + std::string(1, '\0') + "\x01\x1f\x7f";
   for (int k = 0; k < 3000; ++k) {
     std::string s;
     const size_t n = rng() % 40;
@@ -46,7 +46,9 @@ TEST(Json, ReaderRefusesBrokenStrings) {
   EXPECT_FALSE(parse_json("\"\\x\"").ok());
   auto v = parse_json("\"a\\u00e5\\ud83d\\ude00b\"");
   ASSERT_TRUE(v.ok());
-  EXPECT_EQ(v->str(), "a\xc3\xa5\xf0\x9f\x98\x80" "b");
+  EXPECT_EQ(v->str(),
+            "a\xc3\xa5\xf0\x9f\x98\x80"
+            "b");
 }
 
 }  // namespace

@@ -14,8 +14,15 @@ class Sha256 {
   void update(std::string_view s) { update(s.data(), s.size()); }
   std::string hex();  // finishes; the object is spent afterwards
 
+  // The same digest without the processor's SHA instructions (tests compare the two paths).
+  static Sha256 portable();
+  // Whether this processor has them (x86 SHA extensions): then they hash, 5 to 10 times faster.
+  static bool accelerated();
+
  private:
-  void block(const uint8_t* p);
+  using Blocks = void (*)(uint32_t* h, const uint8_t* p, size_t n);
+  explicit Sha256(Blocks blocks);
+  Blocks blocks_;  // n whole 64-byte blocks into h
   uint32_t h_[8];
   uint8_t buf_[64];
   size_t len_ = 0;
