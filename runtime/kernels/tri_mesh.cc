@@ -9,24 +9,35 @@ TriMesh::TriMesh(WorldMesh& m) : m_(m) {
   const size_t nt = m.tri.size() / 3;
   t_.resize(nt);
   vt_.assign(m.size(), -1);
-  // Edges sorted by their vertex pair: each interior edge appears twice, once per direction.
-  std::vector<std::pair<uint64_t, uint32_t>> edges;
-  edges.reserve(3 * nt);
+  // Twin half-edges: each edge's half-edges bucketed by its smaller vertex (a counting sort, in
+  // half-edge order), each bucket sorted by the larger vertex; equal neighbours in a bucket are
+  // paired in that order, as a sort of all edges by (vertex pair, half-edge) would pair them.
+  std::vector<uint32_t> start(m.size() + 1, 0);
+  for (size_t e = 0; e < 3 * nt; ++e) {
+    const uint32_t a = m.tri[e], b = m.tri[e % 3 == 2 ? e - 2 : e + 1];
+    ++start[std::min(a, b) + 1];
+  }
+  for (size_t v = 0; v < m.size(); ++v) start[v + 1] += start[v];
+  std::vector<std::pair<uint32_t, uint32_t>> bucket(3 * nt);  // (larger vertex, half-edge)
+  std::vector<uint32_t> at(start.begin(), start.end() - 1);
   for (size_t t = 0; t < nt; ++t)
     for (int k = 0; k < 3; ++k) {
       const uint32_t a = m.tri[3 * t + size_t(k)], b = m.tri[3 * t + size_t((k + 1) % 3)];
       t_[t].v[size_t(k)] = a, t_[t].n[size_t(k)] = -1;
       vt_[a] = int32_t(t);
-      const uint64_t key = a < b ? (uint64_t(a) << 32 | b) : (uint64_t(b) << 32 | a);
-      edges.push_back({key, uint32_t(3 * t + size_t(k))});
+      bucket[at[std::min(a, b)]++] = {std::max(a, b), uint32_t(3 * t + size_t(k))};
     }
-  std::sort(edges.begin(), edges.end());
-  for (size_t i = 0; i + 1 < edges.size(); ++i)
-    if (edges[i].first == edges[i + 1].first) {
-      const uint32_t e = edges[i].second, f = edges[i + 1].second;
-      t_[e / 3].n[e % 3] = int32_t(f / 3), t_[f / 3].n[f % 3] = int32_t(e / 3);
-      ++i;
-    }
+  for (size_t v = 0; v < m.size(); ++v) {
+    auto* first = bucket.data() + start[v];
+    auto* last = bucket.data() + start[v + 1];
+    std::sort(first, last);
+    for (auto* i = first; i + 1 < last; ++i)
+      if (i[0].first == i[1].first) {
+        const uint32_t e = i[0].second, f = i[1].second;
+        t_[e / 3].n[e % 3] = int32_t(f / 3), t_[f / 3].n[f % 3] = int32_t(e / 3);
+        ++i;
+      }
+  }
 }
 
 void TriMesh::finish() {
