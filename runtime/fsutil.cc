@@ -17,6 +17,15 @@ bool path_within(const fs::path& inner, const fs::path& outer) {
   return true;
 }
 
+bool real_path_within(const fs::path& inner, const fs::path& outer) {
+  auto ai = inner.begin();
+  for (auto bi = outer.begin(); bi != outer.end(); ++bi, ++ai) {
+    if (bi->empty()) continue;  // a trailing separator
+    if (ai == inner.end() || *ai != *bi) return false;
+  }
+  return true;
+}
+
 fs::path dataset_around(const fs::path& p) {
   std::error_code ec;
   for (fs::path d = fs::weakly_canonical(fs::absolute(p), ec).parent_path(); !d.empty();

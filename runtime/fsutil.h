@@ -10,6 +10,9 @@ namespace r3dm {
 
 // True if `inner` is `outer` or lies inside it (after resolving both).
 bool path_within(const std::filesystem::path& inner, const std::filesystem::path& outer);
+// The same for two paths already resolved (fs::canonical): compared by their components only,
+// without the file system (a build checks hundreds of paths against its source and OUT).
+bool real_path_within(const std::filesystem::path& inner, const std::filesystem::path& outer);
 
 // The nearest folder holding `file` (after symbolic links) that is an R3DM dataset (has a
 // dataset.xml), or "": where a command must not write a file of its own (a dataset's files may be

@@ -11,7 +11,7 @@ Result<fs::path> Executor::inside_source(const std::string& rel) const {
   if (ec)
     return Status::input_error((src / rel).string() + ": missing from the source dataset (" +
                                ec.message() + ")");
-  if (!path_within(real, src))
+  if (!real_path_within(real, src))  // (src is the source's real path)
     return Status::input_error((src / rel).string() + ": a symbolic link to " + real.string() +
                                ", outside the source dataset");
   return real;
@@ -42,7 +42,7 @@ Status Executor::check_source_files() const {
 Result<fs::path> Executor::inside_previous(const std::string& rel) const {
   std::error_code ec;
   const fs::path real = fs::canonical(previous_out / rel, ec);
-  if (ec || !path_within(real, previous_out) || !fs::is_regular_file(real, ec))
+  if (ec || !real_path_within(real, previous_out) || !fs::is_regular_file(real, ec))
     return Status::input_error((previous_out / rel).string() +
                                ": not a regular file inside the previous build");
   return real;

@@ -122,10 +122,22 @@ void thin_flat(TileWork& w, const std::array<double, 4>& tile_box, double budget
     else if (t == 1 || (t == 2 && !exact_insides))
       tol[v] = lossy;
   }
+  // A triangle from a footprint's edge (inside) to ground no edit moved lies in the blend band or
+  // the wall between them: the band's budget, though its corners on the two edges stay exact.
+  std::vector<double> tri_tol(w.mesh.tri.size() / 3, 0.0);
+  for (size_t t = 0; t < tri_tol.size(); ++t) {
+    bool inside = false, ground = false;
+    for (size_t k = 0; k < 3; ++k) {
+      const uint32_t v = w.mesh.tri[3 * t + k];
+      const uint8_t touch = v < w.touch.size() ? w.touch[v] : 0;
+      inside = inside || touch == 2, ground = ground || touch == 0;
+    }
+    if (inside && ground) tri_tol[t] = lossy;
+  }
   // No new triangle thinner than float storage can hold at this tile's size (about 6e-8 of the
   // coordinates' magnitude, local to the anchor), or than the boundary snap.
   const double side = std::max(tile_box[2] - tile_box[0], tile_box[3] - tile_box[1]);
-  thin_within(w.mesh, tol, w.removed, 1e-5, std::max(kBoundarySnap, 1e-6 * side));
+  thin_within(w.mesh, tol, w.removed, 1e-5, std::max(kBoundarySnap, 1e-6 * side), &tri_tol);
 }
 
 void store(TileWork& w, osg::MatrixTransform& t) {

@@ -29,8 +29,9 @@ struct TileWork {
   std::vector<const Segments*> inserted;
   // Vertices thin_flat took out (unreferenced now); store() leaves them out of the file.
   std::vector<uint8_t> removed;
-  // How the edits reached each vertex (apply_heights): 0 not at all, 1 in a blend band, 2 inside
-  // a footprint (weight 1). thin_flat spends its budget only where a band moved the surface.
+  // How the last edit that reached each vertex did (apply_heights): 0 not at all, 1 in a blend
+  // band, 2 inside a footprint (weight 1). thin_flat spends its budget only where a band moved
+  // the surface.
   std::vector<uint8_t> touch;
 
   // Original vertex v (< original.vertex_count()) has the height it was read with.
@@ -81,7 +82,9 @@ void apply_heights(TileWork& w, const HeightOp& op, ZFn z_of) {
     // would be thinned as if they were in it.)
     if (w.touch.size() < w.mesh.size()) w.touch.resize(w.mesh.size(), 0);
     const bool moved = std::fabs(z - w.mesh.z[v]) > 1e-6;
-    w.touch[v] = std::max(w.touch[v], uint8_t(weight >= 1 ? 2 : moved ? 1 : 0));
+    // The last edit that reached v says what its height is now: a band of a later edit that
+    // crosses an earlier footprint makes the ground there a blend again, no longer flat.
+    if (weight >= 1 || moved) w.touch[v] = weight >= 1 ? 2 : 1;
     w.mesh.z[v] = z;
   }
 }
@@ -107,6 +110,8 @@ void edit_tile(TileWork& w, const Segments& segments, const HeightOp& op,
 // surface stays within `budget` metres of the edited one; inside footprints at the finest level
 // and where no edit reached (the new vertices of a band's outer edge) only where it stays the
 // same within 1 µm, so flattened ground stays exact and the ground beyond the bands untouched.
+// A triangle between a footprint's edge and unmoved ground (across a band, or a wall) has the
+// band's budget though its corners are exact: the footprint's edge vertices can go.
 // Vertices no edit moved stay. Not for a patched tile: a sculpted mesh is the user's.
 void thin_flat(TileWork& w, const std::array<double, 4>& tile_box, double budget,
                bool exact_insides);

@@ -353,13 +353,15 @@ constexpr double kExact = 1e-5;
 }  // namespace
 
 FlatMergeStats thin_within(WorldMesh& m, const std::vector<double>& tol,
-                           std::vector<uint8_t>& removed, double uv_tol, double min_height) {
+                           std::vector<uint8_t>& removed, double uv_tol, double min_height,
+                           const std::vector<double>* tri_tol) {
   FlatMergeStats st;
   removed.assign(m.size(), 0);
   Work w(m);
   auto tol_of = [&](uint32_t v) { return v < tol.size() && tol[v] > 0 ? tol[v] : 0.0; };
   for (size_t i = 0; i < w.t.size(); ++i)
-    w.tol[i] = std::max({tol_of(w.t[i][0]), tol_of(w.t[i][1]), tol_of(w.t[i][2])});
+    w.tol[i] = std::max({tol_of(w.t[i][0]), tol_of(w.t[i][1]), tol_of(w.t[i][2]),
+                         tri_tol && i < tri_tol->size() ? (*tri_tol)[i] : 0.0});
   std::vector<uint32_t> link, tris;
   std::vector<double> dz, duv;
   std::vector<PTri> fp;  // a fill, by link positions

@@ -49,9 +49,12 @@ FlatMergeStats merge_flat(WorldMesh& m, const std::vector<uint8_t>& candidate,
 //    (texture coordinates are checked per removal, not summed);
 //  - where the star's tolerances change along a straight line through v (a footprint's edge), the
 //    hole is first filled on each side of that line separately, keeping the edge.
+// `tri_tol`, where given (one per triangle of m.tri), raises a triangle's tolerance above its
+// vertices' largest: a triangle whose region the caller knows may move (a blend band's, between
+// two edges that are both kept exactly) though none of its corners may.
 // merge_flat(m, candidate, ...) is thin_within with tol[v] = candidate[v] ? tol : 0.
 FlatMergeStats thin_within(WorldMesh& m, const std::vector<double>& tol,
                            std::vector<uint8_t>& removed, double uv_tol = 1e-5,
-                           double min_height = 1e-4);
+                           double min_height = 1e-4, const std::vector<double>* tri_tol = nullptr);
 
 }  // namespace r3dm
