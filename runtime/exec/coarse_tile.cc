@@ -2,14 +2,15 @@
 // its level's sample spacing s and was built within tin_error x s of its samples, so an edit's
 // outline is followed there only as far as that bound needs:
 //  1. each ring is simplified to s / 2 (a ring smaller than s adds nothing: level_outline, made
-//     once per edit and level when the edit is prepared), and its corners become vertices;
-//  2. the edits are applied to that mesh (the trial), and separately to a probe mesh that also
-//     has vertices at points every s along each simplified edge, s / 2 inside it: the probe's
-//     heights there are exactly what the edits ask for;
-//  3. an edge along which the trial's surface misses the probe's by more than the bound is
-//     inserted as a constraint (insert_boundaries: split at its crossings), and the edits are
-//     applied again. Edges the bound does not need add no vertex at every crossing of the coarse
-//     TIN, which is what made coarse levels heavier than the source.
+//     once per edit and level when the edit is prepared);
+//  2. the edits are applied to the tile's own vertices (the trial), and separately to a probe
+//     mesh that also has vertices at the simplified rings' corners and at points every s along
+//     each simplified edge, s / 2 inside it: the probe's heights there are exactly what the edits
+//     ask for;
+//  3. a corner where the trial's surface misses the probe's by more than the bound becomes a
+//     vertex, an edge along which it does is inserted as a constraint (insert_boundaries: split
+//     at its crossings), and the edits are applied again. Corners and edges the bound does not
+//     need add nothing, which is what made coarse levels heavier than the source.
 // Everything depends only on the tile's mesh and its edits, in plan order: deterministic.
 #include <algorithm>
 #include <cmath>
@@ -92,28 +93,31 @@ void Executor::edit_coarse_tile(const PlanTile& t, TileWork& w) {
       std::visit([&](const auto& op) { ops::edit_coarse(*this, t.key, e, op, x); },
                  plan.edits[e].op);
   };
-  std::optional<TileWork> probe;  // the tile as read, when there are edges to check
-  if (!all.edges.empty()) probe = w;
-  insert_level_points(w, all.corners, box);
-  WorldMesh cornered = w.mesh;  // the trial before the edits, for step 3
-  apply(w);
-  if (!probe) return;
+  if (all.edges.empty() && all.corners.empty()) return apply(w);
+  TileWork probe = w;              // the tile as read
+  const WorldMesh plain = w.mesh;  // the same, for step 3
+  apply(w);                        // the trial: the edits on the level's own vertices
   std::vector<P2> samples;
   std::vector<size_t> edge_of;
   edge_samples(all.edges, spacing, samples, edge_of);
   std::vector<P2> probe_pts = all.corners;
   probe_pts.insert(probe_pts.end(), samples.begin(), samples.end());
-  insert_level_points(*probe, probe_pts, box);
-  apply(*probe);
-  const MeshSurface trial_at(w.mesh), probe_at(probe->mesh);
+  insert_level_points(probe, probe_pts, box);
+  apply(probe);
+  const MeshSurface trial_at(w.mesh), probe_at(probe.mesh);
+  auto misses = [&](const P2& p) {
+    const auto zt = trial_at.height(p[0], p[1]), zp = probe_at.height(p[0], p[1]);
+    return zt && zp && std::fabs(*zt - *zp) > bound;
+  };
+  // A corner becomes a vertex only where the trial misses the edit there by more than the bound.
+  std::vector<P2> corners;
+  for (const P2& c : all.corners)
+    if (misses(c)) corners.push_back(c);
   Segments needed;
   size_t last = all.edges.size();  // the edge last found needed: its other samples are skipped
   for (size_t i = 0; i < samples.size(); ++i) {
     if (edge_of[i] == last) continue;
-    const auto zt = trial_at.height(samples[i][0], samples[i][1]);
-    const auto zp = probe_at.height(samples[i][0], samples[i][1]);
-    if (zt && zp && std::fabs(*zt - *zp) > bound)
-      needed.push_back(all.edges[edge_of[i]]), last = edge_of[i];
+    if (misses(samples[i])) needed.push_back(all.edges[edge_of[i]]), last = edge_of[i];
   }
   // Off the border by 1 % of the spacing (and the border band), so that neighbours agree.
   const double off = std::max(0.01 * spacing, 1e-3);
@@ -122,9 +126,11 @@ void Executor::edit_coarse_tile(const PlanTile& t, TileWork& w) {
   for (const Segment2& e : needed)
     if (auto c = clip(e, inner)) clipped.push_back(*c);
   needed.swap(clipped);
-  if (needed.empty()) return;
-  w.mesh = std::move(cornered);  // (the edits change nothing else in w that apply() does not set)
-  insert_edit_boundaries(w, {&needed}, box);
+  if (needed.empty() && corners.empty()) return;
+  w.mesh = plain;  // (apply() sets everything else the trial changed in w)
+  w.touch.clear();
+  insert_level_points(w, corners, box);
+  if (!needed.empty()) insert_edit_boundaries(w, {&needed}, box);
   apply(w);
 }
 
