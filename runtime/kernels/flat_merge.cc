@@ -32,14 +32,18 @@ struct Work {
   // Triangles at each vertex: the input's in CSR form, those made by fills in `extra` (most
   // vertices never get any, so no allocation per vertex).
   std::vector<uint32_t> first, csr;
-  std::vector<std::vector<uint32_t>> extra;
+  // extra: per vertex a list in insertion order (head, tail into `node`), one pool for all.
+  static constexpr uint32_t kNone = ~0u;
+  std::vector<std::array<uint32_t, 2>> ends;  // (first node, last node) per vertex
+  std::vector<std::array<uint32_t, 2>> node;  // (triangle, next node)
   std::vector<uint32_t> star;  // scratch: the live triangles at the vertex being looked at
   // Scratch of the vertex being looked at (no allocation per vertex): its link's triangles as
   // (a, b, triangle), and its link vertices relative to it, by position in the link.
   std::vector<std::array<uint32_t, 3>> next;
   std::vector<P2> at;
 
-  explicit Work(WorldMesh& mesh) : m(mesh), first(mesh.size() + 1, 0), extra(mesh.size()) {
+  explicit Work(WorldMesh& mesh)
+      : m(mesh), first(mesh.size() + 1, 0), ends(mesh.size(), {kNone, kNone}) {
     for (size_t i = 0; i + 2 < m.tri.size(); i += 3)
       t.push_back({m.tri[i], m.tri[i + 1], m.tri[i + 2]});
     for (const Tri& tr : t)
@@ -57,14 +61,22 @@ struct Work {
     star.clear();
     for (uint32_t k = first[v]; k < first[v + 1]; ++k)
       if (!dead[csr[k]]) star.push_back(csr[k]);
-    for (uint32_t i : extra[v])
-      if (!dead[i]) star.push_back(i);
+    for (uint32_t n = ends[v][0]; n != kNone; n = node[n][1])
+      if (!dead[node[n][0]]) star.push_back(node[n][0]);
   }
   void add(const Tri& tr, double tr_tol, double tr_err) {
     t.push_back(tr);
     dead.push_back(0);
     tol.push_back(tr_tol), err.push_back(tr_err);
-    for (uint32_t q : tr) extra[q].push_back(uint32_t(t.size() - 1));
+    for (uint32_t q : tr) {
+      const uint32_t n = uint32_t(node.size());
+      node.push_back({uint32_t(t.size() - 1), kNone});
+      if (ends[q][1] == kNone)
+        ends[q][0] = n;
+      else
+        node[ends[q][1]][1] = n;
+      ends[q][1] = n;
+    }
   }
   double x(uint32_t v, uint32_t o) const { return m.x[v] - m.x[o]; }
   double y(uint32_t v, uint32_t o) const { return m.y[v] - m.y[o]; }
@@ -89,23 +101,29 @@ bool link_of(Work& w, uint32_t v, std::vector<uint32_t>& link, std::vector<uint3
     const Tri r = from(w.t[i], v);
     next.push_back({r[1], r[2], i});
   }
-  std::sort(next.begin(), next.end());
-  for (size_t i = 1; i < next.size(); ++i)
-    if (next[i][0] == next[i - 1][0]) return false;  // not manifold
-  link.assign(1, next[0][0]);
+  // (A star has at most kMaxLink triangles: linear searches beat sorting them.)
+  const size_t n = next.size();
+  for (size_t i = 0; i < n; ++i)
+    for (size_t j = i + 1; j < n; ++j)
+      if (next[i][0] == next[j][0]) return false;  // not manifold
+  // The walk starts at the smallest first corner, as it did when `next` was sorted.
+  size_t start = 0;
+  for (size_t i = 1; i < n; ++i)
+    if (next[i][0] < next[start][0]) start = i;
+  link.assign(1, next[start][0]);
   tris.clear();
-  for (size_t step = 0; step < next.size(); ++step) {
-    auto it =
-        std::lower_bound(next.begin(), next.end(), std::array<uint32_t, 3>{link.back(), 0, 0});
-    if (it == next.end() || (*it)[0] != link.back()) return false;  // open fan: on the outline
-    tris.push_back((*it)[2]);
-    if ((*it)[1] == link.front()) {
-      if (step + 1 != next.size()) return false;
+  for (size_t step = 0; step < n; ++step) {
+    size_t k = 0;
+    while (k < n && next[k][0] != link.back()) ++k;
+    if (k == n) return false;  // open fan: on the outline
+    tris.push_back(next[k][2]);
+    if (next[k][1] == link.front()) {
+      if (step + 1 != n) return false;
       w.at.clear();
       for (uint32_t q : link) w.at.push_back(w.rel(q, v));
       return true;
     }
-    link.push_back((*it)[1]);
+    link.push_back(next[k][1]);
   }
   return false;
 }
