@@ -4,17 +4,17 @@
 //  1. each ring is simplified to s / 2 (a ring smaller than s adds nothing: level_outline, made
 //     once per edit and level when the edit is prepared);
 //  2. the edits are applied to the tile's own vertices (the trial), and separately to a probe
-//     mesh that also has vertices at the simplified rings' corners and at points every s along
-//     each simplified edge, s / 2 inside it: the probe's heights there are exactly what the edits
-//     ask for;
-//  3. a corner where the trial's surface misses the probe's by more than the bound becomes a
-//     vertex, an edge along which it does is inserted as a constraint (insert_boundaries: split
-//     at its crossings), and the edits are applied again. Corners and edges the bound does not
-//     need add nothing, which is what made coarse levels heavier than the source.
+//     mesh that also has vertices at the simplified rings' corners, at points every s along
+//     each simplified edge, s / 2 inside it, and at the level's sample grid inside the
+//     footprint: the probe's heights there are exactly what the edits ask for;
+//  3. where the trial's surface misses the probe's by more than the bound, that corner or point
+//     becomes a vertex (with Delaunay flips around it, point_insert.h) and the edits are applied
+//     again, until none misses (a few rounds).
+// Nothing else is inserted: an outline inserted as constraints added a vertex at every crossing
+// of the coarse TIN, which is what made coarse levels heavier than the source.
 // Everything depends only on the tile's mesh and its edits, in plan order: deterministic.
 #include <algorithm>
 #include <cmath>
-#include <optional>
 
 #include "runtime/exec/executor_state.h"
 #include "runtime/kernels/point_insert.h"
@@ -27,10 +27,9 @@ namespace {
 using P2 = std::array<double, 2>;
 
 // Points every `spacing` along each edge, moved `spacing` / 2 to its left (the polygon's inside:
-// outer rings run counter-clockwise, holes clockwise), with the edge's index: where the level's
-// surface should already be the edit's, one half sample from its edge.
-void edge_samples(const Segments& edges, double spacing, std::vector<P2>& pts,
-                  std::vector<size_t>& edge_of) {
+// outer rings run counter-clockwise, holes clockwise): where the level's surface should already
+// be the edit's, one half sample from its edge.
+void edge_samples(const Segments& edges, double spacing, std::vector<P2>& pts) {
   for (size_t i = 0; i < edges.size(); ++i) {
     const P2 a = edges[i][0], b = edges[i][1];
     const double len = std::hypot(b[0] - a[0], b[1] - a[1]);
@@ -42,34 +41,38 @@ void edge_samples(const Segments& edges, double spacing, std::vector<P2>& pts,
     for (int j = 1; j <= n; ++j) {
       const double s = double(j) / double(n + 1);
       pts.push_back({a[0] + s * (b[0] - a[0]) + nx, a[1] + s * (b[1] - a[1]) + ny});
-      edge_of.push_back(i);
     }
   }
 }
 
-// The part of segment s inside box `b` (Liang-Barsky), or nothing. An edge the bound needs is
-// kept off the tile's border this way: whether a neighbour needs it too is its own decision,
-// and a border split on one side only would crack the tiles apart.
-std::optional<Segment2> clip(const Segment2& s, const std::array<double, 4>& b) {
-  double t0 = 0, t1 = 1;
-  const double dx = s[1][0] - s[0][0], dy = s[1][1] - s[0][1];
-  const double p[4] = {-dx, dx, -dy, dy};
-  const double q[4] = {s[0][0] - b[0], b[2] - s[0][0], s[0][1] - b[1], b[3] - s[0][1]};
-  for (int k = 0; k < 4; ++k) {
-    if (p[k] == 0) {
-      if (q[k] < 0) return std::nullopt;
-      continue;
+// Where in its cell an inside sample lies: off the centre, so that no sample is equidistant from
+// the finer levels' grid vertices (propagation by the nearest finest vertex would then depend on
+// how a tie is broken).
+constexpr double kPhase = 0.5 + 0.0917;
+
+// Points of the level's sample grid inside the edit's footprint and the tile: where the level's
+// surface should be the edit's away from its edge.
+void inside_samples(const HeightOp& op, double spacing, const std::array<double, 4>& tile,
+                    std::vector<P2>& pts) {
+  const std::array<double, 4> b = op.bounds();
+  const double x0 = std::max(b[0], tile[0]), y0 = std::max(b[1], tile[1]);
+  const double x1 = std::min(b[2], tile[2]), y1 = std::min(b[3], tile[3]);
+  if (!(x0 < x1 && y0 < y1)) return;
+  // At most 4096 a side: a footprint that many samples wide is far beyond a tile anyway.
+  const double i0 = std::floor(x0 / spacing), j0 = std::floor(y0 / spacing);
+  const double ni = std::min(std::ceil(x1 / spacing) - i0, 4096.0),
+               nj = std::min(std::ceil(y1 / spacing) - j0, 4096.0);
+  for (double i = 0; i < ni; ++i)
+    for (double j = 0; j < nj; ++j) {
+      const P2 p{(i0 + i + kPhase) * spacing, (j0 + j + kPhase) * spacing};
+      if (p[0] > x0 && p[0] < x1 && p[1] > y0 && p[1] < y1 && op.weight(p[0], p[1]) >= 1)
+        pts.push_back(p);
     }
-    const double r = q[k] / p[k];
-    if (p[k] < 0)
-      t0 = std::max(t0, r);
-    else
-      t1 = std::min(t1, r);
-  }
-  if (!(t0 < t1)) return std::nullopt;
-  return Segment2{P2{s[0][0] + t0 * dx, s[0][1] + t0 * dy},
-                  P2{s[0][0] + t1 * dx, s[0][1] + t1 * dy}};
 }
+
+// Rounds of points added where the level misses the edit (a point rarely pushes a neighbour out
+// of the bound, and two rounds rarely in a row).
+constexpr int kRounds = 3;
 
 }  // namespace
 
@@ -78,12 +81,14 @@ void Executor::edit_coarse_tile(const PlanTile& t, TileWork& w) {
   const double bound = plan.info.tin_error * spacing;
   const auto box = tile_box(t.key, 1e-9);
   LevelOutline all;
-  std::vector<const Segments*> own;  // the edits' exact boundaries: never inserted here
+  std::vector<const Segments*> own;       // the edits' exact boundaries: never inserted here
+  std::vector<const HeightOp*> outlined;  // the edits whose outline this level follows
   for (size_t e : t.edits)
     if (auto h = heights.find(e); h != heights.end()) {
       own.push_back(&h->second.coarse);
       auto o = h->second.outlines.find(t.key.level);  // none for a patch's region
       if (o == h->second.outlines.end()) continue;
+      outlined.push_back(&h->second.op);
       all.corners.insert(all.corners.end(), o->second.corners.begin(), o->second.corners.end());
       all.edges.insert(all.edges.end(), o->second.edges.begin(), o->second.edges.end());
     }
@@ -95,43 +100,34 @@ void Executor::edit_coarse_tile(const PlanTile& t, TileWork& w) {
   };
   if (all.edges.empty() && all.corners.empty()) return apply(w);
   TileWork probe = w;              // the tile as read
-  const WorldMesh plain = w.mesh;  // the same, for step 3
+  const WorldMesh plain = w.mesh;  // the same, for the rounds
   apply(w);                        // the trial: the edits on the level's own vertices
-  std::vector<P2> samples;
-  std::vector<size_t> edge_of;
-  edge_samples(all.edges, spacing, samples, edge_of);
   std::vector<P2> probe_pts = all.corners;
-  probe_pts.insert(probe_pts.end(), samples.begin(), samples.end());
+  edge_samples(all.edges, spacing, probe_pts);
+  for (const HeightOp* op : outlined) inside_samples(*op, spacing, box, probe_pts);
   insert_level_points(probe, probe_pts, box);
   apply(probe);
-  const MeshSurface trial_at(w.mesh), probe_at(probe.mesh);
-  auto misses = [&](const P2& p) {
-    const auto zt = trial_at.height(p[0], p[1]), zp = probe_at.height(p[0], p[1]);
-    return zt && zp && std::fabs(*zt - *zp) > bound;
-  };
-  // A corner becomes a vertex only where the trial misses the edit there by more than the bound.
-  std::vector<P2> corners;
-  for (const P2& c : all.corners)
-    if (misses(c)) corners.push_back(c);
-  Segments needed;
-  size_t last = all.edges.size();  // the edge last found needed: its other samples are skipped
-  for (size_t i = 0; i < samples.size(); ++i) {
-    if (edge_of[i] == last) continue;
-    if (misses(samples[i])) needed.push_back(all.edges[edge_of[i]]), last = edge_of[i];
+  const MeshSurface probe_at(probe.mesh);
+  // Where the trial misses the edit by more than the bound, the probe's point becomes a vertex;
+  // the edits are applied again to the tile as read with all the points so far, and the points
+  // not yet in are checked again (a new vertex reshapes its neighbours' triangles), a few rounds.
+  std::vector<P2> added;
+  std::vector<uint8_t> in(probe_pts.size(), 0);
+  for (int round = 0; round < kRounds; ++round) {
+    const MeshSurface trial_at(w.mesh);
+    size_t found = 0;
+    for (size_t i = 0; i < probe_pts.size(); ++i) {
+      if (in[i]) continue;
+      const P2& p = probe_pts[i];
+      const auto zt = trial_at.height(p[0], p[1]), zp = probe_at.height(p[0], p[1]);
+      if (zt && zp && std::fabs(*zt - *zp) > bound) in[i] = 1, added.push_back(p), ++found;
+    }
+    if (found == 0) return;
+    w.mesh = plain;  // (apply() sets everything else the trial changed in w)
+    w.touch.clear();
+    insert_level_points(w, added, box);
+    apply(w);
   }
-  // Off the border by 1 % of the spacing (and the border band), so that neighbours agree.
-  const double off = std::max(0.01 * spacing, 1e-3);
-  const std::array<double, 4> inner{box[0] + off, box[1] + off, box[2] - off, box[3] - off};
-  Segments clipped;
-  for (const Segment2& e : needed)
-    if (auto c = clip(e, inner)) clipped.push_back(*c);
-  needed.swap(clipped);
-  if (needed.empty() && corners.empty()) return;
-  w.mesh = plain;  // (apply() sets everything else the trial changed in w)
-  w.touch.clear();
-  insert_level_points(w, corners, box);
-  if (!needed.empty()) insert_edit_boundaries(w, {&needed}, box);
-  apply(w);
 }
 
 }  // namespace r3dm::exec

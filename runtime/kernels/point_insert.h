@@ -1,10 +1,10 @@
 #pragma once
 // What a coarse level takes of an edit's outline (issue 13: each level keeps its own error
 // budget). A coarse TIN stands for its level's sample spacing, so an edit's edge is followed
-// there only to that spacing: the outline is simplified to the level's tolerance and only its
-// corners become vertices (no constraint segments, so no vertex at every crossing with the
-// coarse TIN's edges, which made a coarse level heavier than the finest). An outline smaller
-// than the spacing adds nothing: the level's existing vertices only move.
+// there only to that spacing: the outline is simplified to the level's tolerance, and its
+// corners and edges go in only where the level misses the edit by more than its bound
+// (runtime/exec/coarse_tile.cc). An outline smaller than the spacing adds nothing: the level's
+// existing vertices only move.
 #include <array>
 #include <cstddef>
 #include <vector>
@@ -30,8 +30,11 @@ LevelOutline level_outline(const std::vector<std::vector<std::array<double, 2>>>
                            double spacing);
 
 // Inserts each point strictly inside the square `sq` less a band of `band` metres as a vertex:
-// it splits the triangle or the interior edge it lies in (z, u, v interpolated linearly, so the
-// surface does not change until heights are applied). A point within kBoundarySnap of a vertex,
+// it splits the triangle or the interior edge it lies in (z, u, v interpolated linearly), then
+// the edges around it are flipped where the Delaunay criterion asks (TriMesh::legalize), so that
+// points inserted close together make a surface of their own instead of slivers to far corners
+// (a flipped quad's surface is interpolated again from its same four vertices; its texture
+// mapping does not change). A point within kBoundarySnap of a vertex,
 // or in the band, is skipped: border edges are never split, so neighbouring tiles keep their
 // matching border vertices. Existing vertices keep their index and values; deterministic for a
 // given mesh and point list. Returns the number of vertices added.

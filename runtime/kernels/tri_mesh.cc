@@ -214,6 +214,61 @@ TriMesh::Location TriMesh::locate(const P2& p, double snap) {
   return {};
 }
 
+namespace {
+
+// > 0 when d lies inside the circle through the counter-clockwise a, b, c (relative to d).
+double in_circle(const P2& a, const P2& b, const P2& c, const P2& d) {
+  const double ax = a[0] - d[0], ay = a[1] - d[1], bx = b[0] - d[0], by = b[1] - d[1];
+  const double cx = c[0] - d[0], cy = c[1] - d[1];
+  return (ax * ax + ay * ay) * (bx * cy - cx * by) - (bx * bx + by * by) * (ax * cy - cx * ay) +
+         (cx * cx + cy * cy) * (ax * by - bx * ay);
+}
+
+}  // namespace
+
+void TriMesh::legalize(uint32_t p, int limit) {
+  std::vector<std::pair<int32_t, int>> todo;  // (triangle, p's index in it)
+  incident(p, todo);
+  auto uv_affine = [&](uint32_t a, uint32_t b, uint32_t c, uint32_t d) {
+    const P2 pa = pt(a), pb = pt(b), pc = pt(c), pd = pt(d);
+    const double det = orient2(pa, pb, pc);
+    if (!(det > 0)) return false;
+    const double l1 = orient2(pd, pc, pa) / det, l2 = orient2(pd, pa, pb) / det;
+    const double l0 = 1 - l1 - l2;  // barycentric of d in (a, b, c)
+    return std::fabs(l0 * m_.u[a] + l1 * m_.u[b] + l2 * m_.u[c] - m_.u[d]) <= 1e-6 &&
+           std::fabs(l0 * m_.v[a] + l1 * m_.v[b] + l2 * m_.v[c] - m_.v[d]) <= 1e-6;
+  };
+  while (!todo.empty() && limit > 0) {
+    const auto [t, i] = todo.back();
+    todo.pop_back();
+    const Tri T = t_[size_t(t)];
+    if (T.v[size_t(i)] != p) continue;  // (reshaped by an earlier flip)
+    const int e = (i + 1) % 3;
+    const uint32_t a = T.v[size_t(e)], b = T.v[size_t((e + 1) % 3)];
+    const int32_t u = T.n[size_t(e)];
+    if (u < 0) continue;
+    const Tri U = t_[size_t(u)];
+    size_t m = 0;
+    while (m < 3 && !(U.v[m] == b && U.v[(m + 1) % 3] == a)) ++m;
+    if (m == 3) continue;
+    const uint32_t d = U.v[(m + 2) % 3];
+    const double scale = std::max({std::fabs(pt(a)[0] - pt(d)[0]), std::fabs(pt(a)[1] - pt(d)[1]),
+                                   std::fabs(pt(p)[0] - pt(d)[0]), std::fabs(pt(p)[1] - pt(d)[1])});
+    if (!(in_circle(pt(a), pt(b), pt(p), pt(d)) > 1e-9 * scale * scale * scale * scale)) continue;
+    if (!(orient2(pt(p), pt(a), pt(d)) > 0 && orient2(pt(d), pt(b), pt(p)) > 0)) continue;
+    if (!uv_affine(a, b, p, d)) continue;
+    const int32_t tpa = T.n[size_t(i)], tbp = T.n[size_t((i + 2) % 3)];
+    const int32_t uad = U.n[(m + 1) % 3], udb = U.n[(m + 2) % 3];
+    set(t, {{p, a, d}, {tpa, uad, u}});
+    set(u, {{d, b, p}, {udb, tbp, t}});
+    relink(uad, u, t);
+    relink(tbp, t, u);
+    --limit;
+    todo.push_back({t, 0});
+    todo.push_back({u, 2});
+  }
+}
+
 void TriMesh::incident(uint32_t w, std::vector<std::pair<int32_t, int>>& out) const {
   out.clear();
   const int32_t start = vt_[w];
