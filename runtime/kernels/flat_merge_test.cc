@@ -5,6 +5,7 @@
 #include <cmath>
 #include <random>
 
+#include "runtime/kernels/geom2.h"
 #include "runtime/kernels/point_insert.h"
 #include "runtime/kernels/test_meshes.h"
 #include "runtime/kernels/tin_locator.h"
@@ -193,6 +194,8 @@ TEST(SimplifyRing, KeepsCornersDropsNoiseAndSmallRings) {
   EXPECT_GT(simplify_ring(ring, 0.005, 1.0).size(), 20u) << "a tolerance below the noise keeps it";
 }
 
+// Where no flip is called for (points on a grid's own diagonals and edges), inserting points
+// changes nothing of the surface, and never the border.
 TEST(InsertPoints, SurfaceUnchangedBorderUntouched) {
   const int n = 8;
   WorldMesh m = grid(n, [](int i, int j) { return std::sin(i) + 0.5 * j; });
@@ -204,6 +207,46 @@ TEST(InsertPoints, SurfaceUnchangedBorderUntouched) {
   for (size_t v = before.size(); v < m.size(); ++v)
     EXPECT_TRUE(m.x[v] > 0 && m.x[v] < n && m.y[v] > 0 && m.y[v] < n);
   expect_same_surface(before, m, n);
+}
+
+// Many points inserted into one big pair of triangles: each connects to its close neighbours
+// (Delaunay flips), not through slivers to the square's far corners, so a surface the points
+// alone carry follows them; texture coordinates stay what the affine mapping gives.
+TEST(InsertPoints, CloseRowsOfPointsMakeASurfaceOfTheirOwn) {
+  WorldMesh m = test::grid(0, 0, 1, 64.0, [](double, double) { return 0.0; });
+  std::vector<std::array<double, 2>> pts;
+  for (int i = 0; i < 12; ++i)
+    for (int j = 0; j < 12; ++j) pts.push_back({20.3 + 2.0 * i, 17.7 + 2.0 * j});
+  const size_t added = insert_points(m, pts, {0, 0, 64, 64}, 0.5);
+  ASSERT_EQ(added, pts.size());
+  test::expect_valid(m, 64.0 * 64.0);
+  // Empty circumcircles: no vertex strictly inside any triangle's circle (Delaunay).
+  auto p = [&](uint32_t v) { return std::array<double, 2>{m.x[v], m.y[v]}; };
+  for (size_t t = 0; t < m.tri.size(); t += 3) {
+    const auto a = p(m.tri[t]), b = p(m.tri[t + 1]), c = p(m.tri[t + 2]);
+    const double d = 2 * orient2(a, b, c);
+    const double ux = ((a[0] * a[0] + a[1] * a[1]) * (b[1] - c[1]) +
+                       (b[0] * b[0] + b[1] * b[1]) * (c[1] - a[1]) +
+                       (c[0] * c[0] + c[1] * c[1]) * (a[1] - b[1])) /
+                      d,
+                 uy = ((a[0] * a[0] + a[1] * a[1]) * (c[0] - b[0]) +
+                       (b[0] * b[0] + b[1] * b[1]) * (a[0] - c[0]) +
+                       (c[0] * c[0] + c[1] * c[1]) * (b[0] - a[0])) /
+                      d;
+    const double r = std::hypot(a[0] - ux, a[1] - uy);
+    for (size_t v = 0; v < m.size(); ++v)
+      EXPECT_GE(std::hypot(m.x[v] - ux, m.y[v] - uy), r * (1 - 1e-6)) << "triangle " << t / 3;
+  }
+  for (size_t v = 0; v < m.size(); ++v) {
+    EXPECT_NEAR(m.u[v], m.x[v] / 64.0, 1e-6);
+    EXPECT_NEAR(m.v[v], m.y[v] / 64.0, 1e-6);
+  }
+  // Raise the points alone: between them the surface is theirs, not a ramp to the corners.
+  for (size_t v = 4; v < m.size(); ++v) m.z[v] = 10;
+  const MeshSurface s(m);
+  for (double x = 21.0; x < 42.0; x += 0.5)
+    for (double y = 18.5; y < 39.5; y += 0.5)
+      EXPECT_NEAR(*s.height(x, y), 10.0, 1e-9) << x << "," << y;
 }
 
 }  // namespace
