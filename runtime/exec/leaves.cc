@@ -40,7 +40,7 @@ Status Executor::leaves_phase() {
     }
   for (size_t i = 0; i < plan.edits.size(); ++i)
     if (reads_finest(plan.edits[i])) deltas[i] = std::make_unique<DeltaField>();
-  // Sequential over tiles in key order: deterministic, and leaves are cheap next to I/O.
+  std::vector<std::pair<TileKey, TileWork>> work;  // in key order
   for (const auto& [k, edits] : leaf_edits) {
     auto ts = find_transforms(files[leaf_file[k]].get());
     auto it = ts.find(k.name());
@@ -50,11 +50,20 @@ Status Executor::leaves_phase() {
     auto mesh = read_tile_mesh(*it->second);
     if (!mesh.ok()) return Status::input_error(leaf_file[k] + ": " + mesh.status().message());
     if (Status s = check_anchor(plan.info.grid, k, mesh->anchor, leaf_file[k]); !s.ok()) return s;
-    TileWork w = load_work(*mesh);
-    edit_leaf(k, edits, w);
-    leaves.emplace(k, std::move(w));
+    work.emplace_back(k, load_work(*mesh));
   }
-  thin_leaves();
+  // Each tile on its own, on opt.jobs threads, unless an edit gathers the finest level's change
+  // (a propagated edit or a patch: its field takes the tiles in key order, so those go one by
+  // one). The same result whatever the thread count.
+  const bool shared = !deltas.empty() || !patches.empty();
+  parallel_for(work.size(), shared ? 1 : opt.jobs, [&](size_t i) {
+    edit_leaf(work[i].first, leaf_edits.at(work[i].first), work[i].second);
+    if (!shared)
+      thin_flat(work[i].second, tile_box(work[i].first, 1e-9), thin_budget(work[i].first.level),
+                true);
+  });
+  for (auto& [k, w] : work) leaves.emplace(k, std::move(w));
+  if (shared) thin_leaves();
   const TileGrid& g = plan.info.grid;
   for (auto& [e, d] : deltas) d->finish(g.tile_size(g.leaf_level), g.origin_x, g.origin_y);
   return check_patched_borders();
