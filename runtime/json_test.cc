@@ -23,7 +23,7 @@ TEST(Json, QuoteEscapesWhatJsonRequires) {
 TEST(Json, StringsRoundTripThroughWriterAndReader) {
   std::mt19937 rng(5);
   const std::string alphabet =
-      std::string("ab \"\\/\n\r\t\b\f{}[],:", 19) + std::string(1, '\0') + "\x01\x1f\x7f";
+      std::string("ab \"\\/\n\r\t\b\f{}[],:") + std::string(1, '\0') + "\x01\x1f\x7f";
   for (int k = 0; k < 3000; ++k) {
     std::string s;
     const size_t n = rng() % 40;
