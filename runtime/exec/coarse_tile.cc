@@ -3,10 +3,10 @@
 // outline is followed there only as far as that bound needs:
 //  1. each ring is simplified to s / 2 (a ring smaller than s adds nothing: level_outline, made
 //     once per edit and level when the edit is prepared);
-//  2. the edits are applied to the tile's own vertices (the trial), and separately to a probe
-//     mesh that also has vertices at the simplified rings' corners, at points every s along
-//     each simplified edge, s / 2 inside it, and at the level's sample grid inside the
-//     footprint: the probe's heights there are exactly what the edits ask for;
+//  2. the edits are applied to the tile's own vertices (the trial), and separately to probe
+//     points at the simplified rings' corners, every s along each simplified edge, s / 2
+//     inside it, and at the level's sample grid inside the footprint, each starting at the
+//     tile's surface there: their heights are exactly what the edits ask for;
 //  3. where the trial's surface misses the probe's by more than the bound, that corner or point
 //     becomes a vertex (with Delaunay flips around it, point_insert.h) and the edits are applied
 //     again, until none misses (a few rounds).
@@ -99,15 +99,30 @@ void Executor::edit_coarse_tile(const PlanTile& t, TileWork& w) {
                  plan.edits[e].op);
   };
   if (all.edges.empty() && all.corners.empty()) return apply(w);
-  TileWork probe = w;              // the tile as read
-  const WorldMesh plain = w.mesh;  // the same, for the rounds
-  apply(w);                        // the trial: the edits on the level's own vertices
-  std::vector<P2> probe_pts = all.corners;
-  edge_samples(all.edges, spacing, probe_pts);
-  for (const HeightOp* op : outlined) inside_samples(*op, spacing, box, probe_pts);
-  insert_level_points(probe, probe_pts, box);
+  const WorldMesh plain = w.mesh;  // the tile as read, for the rounds
+  std::vector<P2> pts = all.corners;
+  edge_samples(all.edges, spacing, pts);
+  for (const HeightOp* op : outlined) inside_samples(*op, spacing, box, pts);
+  // The probe: the points where a vertex could go (off the border band), each as a vertex of
+  // no triangle at the tile's surface there; the edits then give it the height a vertex there
+  // would get (they work vertex by vertex).
+  TileWork probe;
+  std::vector<P2> probe_pts;
+  {
+    const MeshSurface before(plain);
+    const double band = border_band(box);
+    for (const P2& p : pts) {
+      if (!(p[0] > box[0] + band && p[0] < box[2] - band && p[1] > box[1] + band &&
+            p[1] < box[3] - band))
+        continue;
+      if (const auto z = before.height(p[0], p[1])) {
+        probe.mesh.add(p[0], p[1], *z, 0, 0);
+        probe_pts.push_back(p);
+      }
+    }
+  }
   apply(probe);
-  const MeshSurface probe_at(probe.mesh);
+  apply(w);  // the trial: the edits on the level's own vertices
   // Where the trial misses the edit by more than the bound, the probe's point becomes a vertex;
   // the edits are applied again to the tile as read with all the points so far, and the points
   // not yet in are checked again (a new vertex reshapes its neighbours' triangles), a few rounds.
@@ -119,8 +134,8 @@ void Executor::edit_coarse_tile(const PlanTile& t, TileWork& w) {
     for (size_t i = 0; i < probe_pts.size(); ++i) {
       if (in[i]) continue;
       const P2& p = probe_pts[i];
-      const auto zt = trial_at.height(p[0], p[1]), zp = probe_at.height(p[0], p[1]);
-      if (zt && zp && std::fabs(*zt - *zp) > bound) in[i] = 1, added.push_back(p), ++found;
+      const auto zt = trial_at.height(p[0], p[1]);
+      if (zt && std::fabs(*zt - probe.mesh.z[i]) > bound) in[i] = 1, added.push_back(p), ++found;
     }
     if (found == 0) return;
     w.mesh = plain;  // (apply() sets everything else the trial changed in w)
