@@ -18,10 +18,12 @@ bool path_within(const fs::path& inner, const fs::path& outer) {
 }
 
 bool real_path_within(const fs::path& inner, const fs::path& outer) {
+  if (outer.empty()) return false;
   auto ai = inner.begin();
-  for (auto bi = outer.begin(); bi != outer.end(); ++bi, ++ai) {
+  for (auto bi = outer.begin(); bi != outer.end(); ++bi) {
     if (bi->empty()) continue;  // a trailing separator
     if (ai == inner.end() || *ai != *bi) return false;
+    ++ai;
   }
   return true;
 }

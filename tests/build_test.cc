@@ -181,6 +181,54 @@ TEST_F(Build, EveryLevelFollowsAndModesAgree) {
   for (const auto& [k, m] : coarse["nearest"]) EXPECT_EQ(m.xyz, coarse["linear"].at(k).xyz);
 }
 
+// An offset at the coarse levels: deep inside the footprint each level is its own surface as read
+// raised by dz, within its bound (the points a level takes of the edit start at its surface as
+// read, as their probes did).
+TEST_F(Build, AnOffsetRaisesEveryLevelByItsDz) {
+  const std::string text = std::string(R"(schema_version = 1
+crs = "EPSG:3006+5613"
+
+[[edit]]
+id = "raise"
+kind = "offset"
+dz = 7.5
+blend = 4.0
+
+[edit.footprint]
+polygon = [[536870.5, 6475040.5], [536930.5, 6475047.0], [536925.0, 6475101.5], [536880.0, 6475090.0]]
+)");
+  const fs::path out = run(make_plan(text, "raise.toml"), "out-raise");
+  EXPECT_EQ(problems(out), "");
+  auto info = Dataset::open(*dir_ / "src");
+  ASSERT_TRUE(info.ok());
+  HeightOp pad;
+  pad.outers = {make_plan(text, "raise.toml").edits[0].polygons[0].outer};
+  pad.holes = {{}};
+  size_t checked = 0;
+  for (int level : {13, 14}) {
+    const double d = info->info.grid.tile_size(level) / info->info.grid_cells;
+    const auto src = test::level_meshes(*dir_ / "src", level), dst = test::level_meshes(out, level);
+    for (const auto& [k, m] : dst) {
+      const MeshSurface after(exec::load_work(m).mesh), before(exec::load_work(src.at(k)).mesh);
+      const double x0 = m.anchor[0] - 0.5 * info->info.grid.tile_size(level),
+                   y0 = m.anchor[1] - 0.5 * info->info.grid.tile_size(level);
+      for (double x = x0 + 0.25; x < x0 + info->info.grid.tile_size(level); x += 0.5)
+        for (double y = y0 + 0.25; y < y0 + info->info.grid.tile_size(level); y += 0.5) {
+          bool deep = true;
+          for (double dx : {-d, d})
+            for (double dy : {-d, d}) deep = deep && pad.weight(x + dx, y + dy) == 1.0;
+          if (!deep) continue;
+          const auto za = after.height(x, y), zb = before.height(x, y);
+          ASSERT_TRUE(za && zb);
+          EXPECT_NEAR(*za, *zb + 7.5, info->info.tin_error * d)
+              << "level " << level << " at " << x << ", " << y;
+          ++checked;
+        }
+    }
+  }
+  EXPECT_GT(checked, 100u);
+}
+
 TEST_F(Build, DeterministicForAnyJobCount) {
   const Plan p = make_plan(kManifest);
   const auto a = test::read_tree(run(p, "j1", 1)), b = test::read_tree(run(p, "j2", 2)),

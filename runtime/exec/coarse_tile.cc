@@ -8,8 +8,9 @@
 //     inside it, and at the level's sample grid inside the footprint, each starting at the
 //     tile's surface there: their heights are exactly what the edits ask for;
 //  3. where the trial's surface misses the probe's by more than the bound, that corner or point
-//     becomes a vertex (with Delaunay flips around it, point_insert.h) and the edits are applied
-//     again, until none misses (a few rounds).
+//     becomes a vertex (with Delaunay flips around it where they move the surface by at most a
+//     quarter of the bound, point_insert.h) and the edits are applied again, until none misses
+//     (a few rounds).
 // Nothing else is inserted: an outline inserted as constraints added a vertex at every crossing
 // of the coarse TIN, which is what made coarse levels heavier than the source.
 // Everything depends only on the tile's mesh and its edits, in plan order: deterministic.
@@ -70,6 +71,10 @@ void inside_samples(const HeightOp& op, double spacing, const std::array<double,
     }
 }
 
+// How far a Delaunay flip around an inserted point may move the level's surface as read, as a
+// share of the level's bound (the thinning after the edits takes half of it).
+constexpr double kFlipShare = 0.25;
+
 // Rounds of points added where the level misses the edit (a point rarely pushes a neighbour out
 // of the bound, and two rounds rarely in a row).
 constexpr int kRounds = 3;
@@ -87,7 +92,7 @@ void Executor::edit_coarse_tile(const PlanTile& t, TileWork& w) {
     if (auto h = heights.find(e); h != heights.end()) {
       own.push_back(&h->second.coarse);
       auto o = h->second.outlines.find(t.key.level);  // none for a patch's region
-      if (o == h->second.outlines.end()) continue;
+      if (o == h->second.outlines.end() || o->second.corners.empty()) continue;
       outlined.push_back(&h->second.op);
       all.corners.insert(all.corners.end(), o->second.corners.begin(), o->second.corners.end());
       all.edges.insert(all.edges.end(), o->second.edges.begin(), o->second.edges.end());
@@ -108,8 +113,8 @@ void Executor::edit_coarse_tile(const PlanTile& t, TileWork& w) {
   // would get (they work vertex by vertex).
   TileWork probe;
   std::vector<P2> probe_pts;
+  const MeshSurface before(plain);
   {
-    const MeshSurface before(plain);
     const double band = border_band(box);
     for (const P2& p : pts) {
       if (!(p[0] > box[0] + band && p[0] < box[2] - band && p[1] > box[1] + band &&
@@ -140,7 +145,11 @@ void Executor::edit_coarse_tile(const PlanTile& t, TileWork& w) {
     if (found == 0) return;
     w.mesh = plain;  // (apply() sets everything else the trial changed in w)
     w.touch.clear();
-    insert_level_points(w, added, box);
+    insert_level_points(w, added, box, kFlipShare * bound);
+    // Each new vertex starts at the tile's surface as read, as its probe point did (a flip
+    // around an earlier point may have reshaped the triangle it was interpolated from).
+    for (size_t v = plain.size(); v < w.mesh.size(); ++v)
+      if (const auto z = before.height(w.mesh.x[v], w.mesh.y[v])) w.mesh.z[v] = *z;
     apply(w);
   }
 }

@@ -81,8 +81,8 @@ TileWork load_work(const TileMesh& m) {
 }
 
 void insert_level_points(TileWork& w, const std::vector<std::array<double, 2>>& points,
-                         const std::array<double, 4>& tile_box) {
-  insert_points(w.mesh, points, tile_box, border_band(tile_box));
+                         const std::array<double, 4>& tile_box, double max_dz) {
+  insert_points(w.mesh, points, tile_box, border_band(tile_box), max_dz);
 }
 
 namespace {

@@ -121,9 +121,10 @@ void thin_flat(TileWork& w, const std::array<double, 4>& tile_box, double budget
 WorldMesh live_mesh(const TileWork& w);
 
 // Inserts points as vertices of a coarse tile (insert_points, runtime/kernels/point_insert.h),
-// clear of the border band.
+// clear of the border band, flipping edges around them where the surface moves by at most
+// `max_dz`.
 void insert_level_points(TileWork& w, const std::vector<std::array<double, 2>>& points,
-                         const std::array<double, 4>& tile_box);
+                         const std::array<double, 4>& tile_box, double max_dz);
 
 // Writes the edited arrays back into the transform's terrain Geometry. Original vertices keep
 // their exact float values unless their height changed; vertices in `removed` are left out.

@@ -82,7 +82,7 @@ LevelOutline level_outline(const std::vector<std::vector<P>>& rings, double spac
 }
 
 size_t insert_points(WorldMesh& m, const std::vector<P>& points, const std::array<double, 4>& sq,
-                     double band) {
+                     double band, double max_dz) {
   if (m.tri.empty()) return 0;
   const size_t before = m.size();
   TriMesh t(m);
@@ -92,12 +92,12 @@ size_t insert_points(WorldMesh& m, const std::vector<P>& points, const std::arra
     const TriMesh::Location at = t.locate(p, kBoundarySnap);
     if (at.tri < 0 || at.vertex >= 0) continue;
     if (at.edge < 0) {
-      t.legalize(t.split_triangle(at.tri, p));
+      t.legalize(t.split_triangle(at.tri, p), max_dz);
       continue;
     }
     if (t.tri(at.tri).n[size_t(at.edge)] < 0) continue;  // on the mesh's outline: never split
     const double s = t.edge_param(at.tri, at.edge, p);
-    if (s > 0 && s < 1) t.legalize(t.split_edge(at.tri, at.edge, s));
+    if (s > 0 && s < 1) t.legalize(t.split_edge(at.tri, at.edge, s), max_dz);
   }
   t.finish();
   return m.size() - before;

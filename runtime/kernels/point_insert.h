@@ -33,12 +33,12 @@ LevelOutline level_outline(const std::vector<std::vector<std::array<double, 2>>>
 // it splits the triangle or the interior edge it lies in (z, u, v interpolated linearly), then
 // the edges around it are flipped where the Delaunay criterion asks (TriMesh::legalize), so that
 // points inserted close together make a surface of their own instead of slivers to far corners
-// (a flipped quad's surface is interpolated again from its same four vertices; its texture
-// mapping does not change). A point within kBoundarySnap of a vertex,
+// (a flipped quad's surface is interpolated again from its same four vertices, moving by at
+// most `max_dz`; its texture mapping does not change). A point within kBoundarySnap of a vertex,
 // or in the band, is skipped: border edges are never split, so neighbouring tiles keep their
 // matching border vertices. Existing vertices keep their index and values; deterministic for a
 // given mesh and point list. Returns the number of vertices added.
 size_t insert_points(WorldMesh& m, const std::vector<std::array<double, 2>>& points,
-                     const std::array<double, 4>& sq, double band);
+                     const std::array<double, 4>& sq, double band, double max_dz = 0);
 
 }  // namespace r3dm

@@ -226,7 +226,7 @@ double in_circle(const P2& a, const P2& b, const P2& c, const P2& d) {
 
 }  // namespace
 
-void TriMesh::legalize(uint32_t p, int limit) {
+void TriMesh::legalize(uint32_t p, double max_dz, int limit) {
   std::vector<std::pair<int32_t, int>> todo;  // (triangle, p's index in it)
   incident(p, todo);
   auto uv_affine = [&](uint32_t a, uint32_t b, uint32_t c, uint32_t d) {
@@ -255,8 +255,18 @@ void TriMesh::legalize(uint32_t p, int limit) {
     const double scale = std::max({std::fabs(pt(a)[0] - pt(d)[0]), std::fabs(pt(a)[1] - pt(d)[1]),
                                    std::fabs(pt(p)[0] - pt(d)[0]), std::fabs(pt(p)[1] - pt(d)[1])});
     if (!(in_circle(pt(a), pt(b), pt(p), pt(d)) > 1e-9 * scale * scale * scale * scale)) continue;
-    if (!(orient2(pt(p), pt(a), pt(d)) > 0 && orient2(pt(d), pt(b), pt(p)) > 0)) continue;
+    if (!(orient2(pt(p), pt(a), pt(d)) > 0 && orient2(pt(d), pt(b), pt(p)) > 0 &&
+          orient2(pt(b), pt(a), pt(d)) > 0))
+      continue;
     if (!uv_affine(a, b, p, d)) continue;
+    {  // the surface change: along ab and along pd where they cross
+      const double o1 = orient2(pt(p), pt(d), pt(a)), o2 = orient2(pt(p), pt(d), pt(b));
+      const double o3 = orient2(pt(a), pt(b), pt(p)), o4 = orient2(pt(a), pt(b), pt(d));
+      const double s = o1 / (o1 - o2), r = o3 / (o3 - o4);
+      const double z_ab = m_.z[a] + s * (m_.z[b] - m_.z[a]),
+                   z_pd = m_.z[p] + r * (m_.z[d] - m_.z[p]);
+      if (!(std::fabs(z_ab - z_pd) <= max_dz)) continue;
+    }
     const int32_t tpa = T.n[size_t(i)], tbp = T.n[size_t((i + 2) % 3)];
     const int32_t uad = U.n[(m + 1) % 3], udb = U.n[(m + 2) % 3];
     set(t, {{p, a, d}, {tpa, uad, u}});

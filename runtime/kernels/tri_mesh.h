@@ -50,9 +50,11 @@ class TriMesh {
   // Lawson flips around vertex p (just inserted): each edge opposite p whose other triangle's far
   // vertex lies inside the circumcircle is flipped, so p connects to its true neighbours instead
   // of through slivers to far corners. Only where the four corners' texture coordinates lie on
-  // one affine map (a flip then cannot move the texture) and the quad is strictly convex; never
-  // across the mesh's outline. Deterministic; at most `limit` flips.
-  void legalize(uint32_t p, int limit = 64);
+  // one affine map (a flip then cannot move the texture), where the flip moves the surface over
+  // the quad by at most `max_dz` metres (the most is where the diagonals cross), and where both
+  // triangles and the quad are strictly convex; never across the mesh's outline.
+  // Deterministic; at most `limit` flips.
+  void legalize(uint32_t p, double max_dz, int limit = 64);
 
   // Point location by a walk from the last triangle touched, with `snap` for vertices and edges;
   // falls back to a scan when the walk does not settle (never seen, but it must terminate).
