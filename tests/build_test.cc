@@ -185,18 +185,9 @@ TEST_F(Build, EveryLevelFollowsAndModesAgree) {
 // raised by dz, within its bound (the points a level takes of the edit start at its surface as
 // read, as their probes did).
 TEST_F(Build, AnOffsetRaisesEveryLevelByItsDz) {
-  const std::string text = std::string(R"(schema_version = 1
-crs = "EPSG:3006+5613"
-
-[[edit]]
-id = "raise"
-kind = "offset"
-dz = 7.5
-blend = 4.0
-
-[edit.footprint]
-polygon = [[536870.5, 6475040.5], [536930.5, 6475047.0], [536925.0, 6475101.5], [536880.0, 6475090.0]]
-)");
+  std::string text = test::kPadManifest;  // the pad's footprint, raised instead of flattened
+  const std::string flatten = "kind = \"flatten\"\nheight = 70.0";
+  text.replace(text.find(flatten), flatten.size(), "kind = \"offset\"\ndz = 7.5");
   const fs::path out = run(make_plan(text, "raise.toml"), "out-raise");
   EXPECT_EQ(problems(out), "");
   auto info = Dataset::open(*dir_ / "src");
