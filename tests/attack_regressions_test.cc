@@ -163,5 +163,29 @@ TEST_F(Attack, AnOutNamedLikeAnotherOutsStagingKeepsItsOwn) {
   EXPECT_TRUE(fs::exists(theirs));
 }
 
+// A dataset.xml may declare up to 65536 sample cells a side; a coarse level then probes an edit
+// at its sample grid, and a footprint over whole tiles held millions of grid cells per tile:
+// six such edits ran for minutes. The probes are capped, so it takes about a second.
+TEST_F(Attack, AFineDeclaredGridDoesNotMakeCoarseProbesUnbounded) {
+  const fs::path src = copy_source("fine");
+  std::ifstream in(src / "dataset.xml");
+  std::string xml((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const size_t a = xml.find("<grid_cells>"), b = xml.find("</grid_cells>");
+  ASSERT_NE(a, std::string::npos);
+  xml.replace(a, b - a, "<grid_cells>65536");
+  fs::remove(src / "dataset.xml");
+  std::ofstream(src / "dataset.xml") << xml;
+  std::ofstream m(*dir_ / "whole.toml");
+  m << "schema_version = 1\ncrs = \"EPSG:3006+5613\"\n";
+  for (int i = 0; i < 6; ++i)  // (unbounded, six took minutes; the CLI runs under timeout 30)
+    m << "\n[[edit]]\nid = \"whole" << i << "\"\nkind = \"flatten\"\nheight = \"min\"\n"
+      << "blend = 2.0\n\n[edit.footprint]\npolygon = [[536000, 6474000], [538000, 6474000], "
+      << "[538000, 6476000], [536000, 6476000]]\n";
+  m.close();
+  std::string log;
+  EXPECT_EQ(cli("build -q whole.toml --dataset fine --out fine-out -j2", &log), 0) << log;
+  EXPECT_TRUE(fs::exists(*dir_ / "fine-out" / "r3dm-edit.lock"));
+}
+
 }  // namespace
 }  // namespace r3dm

@@ -52,19 +52,22 @@ void edge_samples(const Segments& edges, double spacing, std::vector<P2>& pts) {
 constexpr double kPhase = 0.5 + 0.0917;
 
 // Points of the level's sample grid inside the edit's footprint and the tile: where the level's
-// surface should be the edit's away from its edge.
+// surface should be the edit's away from its edge. At most about kMaxInside of them: where the
+// footprint holds more cells of the grid (a dataset.xml may declare up to 65536 cells a side),
+// every k-th cell each way, so that no input makes a tile's probe unbounded.
+constexpr double kMaxInside = 16384;
 void inside_samples(const HeightOp& op, double spacing, const std::array<double, 4>& tile,
                     std::vector<P2>& pts) {
   const std::array<double, 4> b = op.bounds();
   const double x0 = std::max(b[0], tile[0]), y0 = std::max(b[1], tile[1]);
   const double x1 = std::min(b[2], tile[2]), y1 = std::min(b[3], tile[3]);
-  if (!(x0 < x1 && y0 < y1)) return;
-  // At most 4096 a side: a footprint that many samples wide is far beyond a tile anyway.
+  if (!(x0 < x1 && y0 < y1 && spacing > 0)) return;
   const double i0 = std::floor(x0 / spacing), j0 = std::floor(y0 / spacing);
-  const double ni = std::min(std::ceil(x1 / spacing) - i0, 4096.0),
-               nj = std::min(std::ceil(y1 / spacing) - j0, 4096.0);
-  for (double i = 0; i < ni; ++i)
-    for (double j = 0; j < nj; ++j) {
+  const double ni = std::ceil(x1 / spacing) - i0, nj = std::ceil(y1 / spacing) - j0;
+  if (!(ni * nj < 1e12)) return;  // (NaN, or far beyond any tile)
+  const double k = std::max(1.0, std::ceil(std::sqrt(ni * nj / kMaxInside)));
+  for (double i = 0; i < ni; i += k)
+    for (double j = 0; j < nj; j += k) {
       const P2 p{(i0 + i + kPhase) * spacing, (j0 + j + kPhase) * spacing};
       if (p[0] > x0 && p[0] < x1 && p[1] > y0 && p[1] < y1 && op.weight(p[0], p[1]) >= 1)
         pts.push_back(p);
