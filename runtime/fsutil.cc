@@ -6,17 +6,6 @@ namespace r3dm {
 
 namespace fs = std::filesystem;
 
-bool path_within(const fs::path& inner, const fs::path& outer) {
-  std::error_code ec;
-  const fs::path a = fs::weakly_canonical(inner, ec), b = fs::weakly_canonical(outer, ec);
-  auto ai = a.begin();
-  for (auto bi = b.begin(); bi != b.end(); ++bi, ++ai) {
-    if (bi->empty()) continue;
-    if (ai == a.end() || *ai != *bi) return false;
-  }
-  return true;
-}
-
 bool real_path_within(const fs::path& inner, const fs::path& outer) {
   if (outer.empty()) return false;
   auto ai = inner.begin();
@@ -26,6 +15,12 @@ bool real_path_within(const fs::path& inner, const fs::path& outer) {
     ++ai;
   }
   return true;
+}
+
+bool path_within(const fs::path& inner, const fs::path& outer) {
+  std::error_code ec;
+  const fs::path a = fs::weakly_canonical(inner, ec), b = fs::weakly_canonical(outer, ec);
+  return b.empty() || real_path_within(a, b);  // (an outer that does not resolve: as before)
 }
 
 fs::path dataset_around(const fs::path& p) {

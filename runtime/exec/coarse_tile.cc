@@ -117,18 +117,12 @@ void Executor::edit_coarse_tile(const PlanTile& t, TileWork& w) {
   TileWork probe;
   std::vector<P2> probe_pts;
   const MeshSurface before(plain);
-  {
-    const double band = border_band(box);
-    for (const P2& p : pts) {
-      if (!(p[0] > box[0] + band && p[0] < box[2] - band && p[1] > box[1] + band &&
-            p[1] < box[3] - band))
-        continue;
-      if (const auto z = before.height(p[0], p[1])) {
-        probe.mesh.add(p[0], p[1], *z, 0, 0);
-        probe_pts.push_back(p);
-      }
+  const double band = border_band(box);
+  for (const P2& p : pts)
+    if (const auto z = before.height(p[0], p[1]); z && clear_of_border(p, box, band)) {
+      probe.mesh.add(p[0], p[1], *z, 0, 0);
+      probe_pts.push_back(p);
     }
-  }
   apply(probe);
   apply(w);  // the trial: the edits on the level's own vertices
   // Where the trial misses the edit by more than the bound, the probe's point becomes a vertex;

@@ -58,12 +58,9 @@ Status Executor::leaves_phase() {
   const bool shared = !deltas.empty() || !patches.empty();
   parallel_for(work.size(), shared ? 1 : opt.jobs, [&](size_t i) {
     edit_leaf(work[i].first, leaf_edits.at(work[i].first), work[i].second);
-    if (!shared)
-      thin_flat(work[i].second, tile_box(work[i].first, 1e-9), thin_budget(work[i].first.level),
-                true);
   });
   for (auto& [k, w] : work) leaves.emplace(k, std::move(w));
-  if (shared) thin_leaves();
+  thin_leaves();
   const TileGrid& g = plan.info.grid;
   for (auto& [e, d] : deltas) d->finish(g.tile_size(g.leaf_level), g.origin_x, g.origin_y);
   return check_patched_borders();

@@ -116,7 +116,7 @@ void thin_flat(TileWork& w, const std::array<double, 4>& tile_box, double budget
   const double lossy = std::max(budget, kExact);
   std::vector<double> tol(w.mesh.size(), kExact);
   for (size_t v = 0; v < w.mesh.size(); ++v) {
-    const uint8_t t = v < w.touch.size() ? w.touch[v] : 0;
+    const uint8_t t = w.touch_at(v);
     if (v < w.original.vertex_count() && w.z_as_read(v))
       tol[v] = 0;
     else if (t == 1 || (t == 2 && !exact_insides))
@@ -128,8 +128,7 @@ void thin_flat(TileWork& w, const std::array<double, 4>& tile_box, double budget
   for (size_t t = 0; t < tri_tol.size(); ++t) {
     bool inside = false, ground = false;
     for (size_t k = 0; k < 3; ++k) {
-      const uint32_t v = w.mesh.tri[3 * t + k];
-      const uint8_t touch = v < w.touch.size() ? w.touch[v] : 0;
+      const uint8_t touch = w.touch_at(w.mesh.tri[3 * t + k]);
       inside = inside || touch == 2, ground = ground || touch == 0;
     }
     if (inside && ground) tri_tol[t] = lossy;

@@ -33,6 +33,7 @@ struct TileWork {
   // band, 2 inside a footprint (weight 1). thin_flat spends its budget only where a band moved
   // the surface.
   std::vector<uint8_t> touch;
+  uint8_t touch_at(size_t v) const { return v < touch.size() ? touch[v] : 0; }
 
   // Original vertex v (< original.vertex_count()) has the height it was read with.
   bool z_as_read(size_t v) const {

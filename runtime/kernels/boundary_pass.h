@@ -33,6 +33,12 @@ struct BoundaryPassStats {
 inline double border_band(const std::array<double, 4>& sq) {
   return std::max(2 * kBoundarySnap, 3e-6 * std::max(sq[2] - sq[0], sq[3] - sq[1]));
 }
+// Whether p lies strictly inside the square less a band of `band` (false for NaN): where a new
+// vertex that is not a border vertex may go.
+inline bool clear_of_border(const std::array<double, 2>& p, const std::array<double, 4>& sq,
+                            double band) {
+  return p[0] > sq[0] + band && p[0] < sq[2] - band && p[1] > sq[1] + band && p[1] < sq[3] - band;
+}
 
 // Inserts the segments into m, a triangulation of an axis-aligned square (a tile) whose
 // boundary edges are the edges without a neighbour. With band = border_band(square). Contract:

@@ -18,6 +18,11 @@ Tri from(const Tri& t, uint32_t v) {
   return {v, t[(k + 1) % 3], t[(k + 2) % 3]};
 }
 
+double len(const P2& a, const P2& b) {
+  const double dx = b[0] - a[0], dy = b[1] - a[1];
+  return std::sqrt(dx * dx + dy * dy);
+}
+
 // A vertex's link above this size is left alone: ear clipping is cubic in it, and such a vertex
 // is rare (the last vertex inside a large flat polygon).
 constexpr size_t kMaxLink = 48;
@@ -85,10 +90,7 @@ struct Work {
   double orient(uint32_t a, uint32_t b, uint32_t c, uint32_t o) const {
     return orient2(rel(a, o), rel(b, o), rel(c, o));
   }
-  double len(uint32_t a, uint32_t b, uint32_t o) const {
-    const double dx = x(b, o) - x(a, o), dy = y(b, o) - y(a, o);
-    return std::sqrt(dx * dx + dy * dy);
-  }
+  double len(uint32_t a, uint32_t b, uint32_t o) const { return r3dm::len(rel(a, o), rel(b, o)); }
 };
 
 // The link of v (the third vertices of w.star's triangles) in counter-clockwise order into
@@ -165,11 +167,6 @@ std::optional<double> flat(const Work& w, uint32_t v, double tol, double uv_tol)
 
 // A triangle by the positions of its corners in v's link.
 using PTri = std::array<uint32_t, 3>;
-
-double len(const P2& a, const P2& b) {
-  const double dx = b[0] - a[0], dy = b[1] - a[1];
-  return std::sqrt(dx * dx + dy * dy);
-}
 
 // Ear clipping of the polygon `poly` (positions into the link, `at` their coordinates relative
 // to v), best-shaped ear first, into `out`; false when some ear would be thinner than min_height

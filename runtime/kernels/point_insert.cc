@@ -87,8 +87,7 @@ size_t insert_points(WorldMesh& m, const std::vector<P>& points, const std::arra
   const size_t before = m.size();
   TriMesh t(m);
   for (const P& p : points) {
-    if (!(p[0] > sq[0] + band && p[0] < sq[2] - band && p[1] > sq[1] + band && p[1] < sq[3] - band))
-      continue;
+    if (!clear_of_border(p, sq, band)) continue;
     const TriMesh::Location at = t.locate(p, kBoundarySnap);
     if (at.tri < 0 || at.vertex >= 0) continue;
     if (at.edge < 0) {
