@@ -270,6 +270,21 @@ int demo(int argc, char** argv) {
   app.add_option("--manifest", manifest, "the edit manifest to build");
   app.add_option("-j,--jobs", jobs, "worker threads");
   if (int rc = parse(app, argc, argv); rc >= 0) return rc;
+  if (std::error_code ec; !fs::exists(manifest, ec)) {
+    // The default is the source tree's example: from another folder, next to the program's
+    // build folder (build/r3dm-edit -> edits/airfield.toml); checked before the minutes of synth.
+    const fs::path beside = fs::read_symlink("/proc/self/exe", ec).parent_path().parent_path() /
+                            "edits" / "airfield.toml";
+    if (!app.count("--manifest") && !ec && fs::exists(beside, ec)) {
+      manifest = beside.string();
+    } else {
+      std::fprintf(stderr,
+                   "r3dm-edit demo: %s: does not exist (run the demo from the r3dm-edit source "
+                   "folder, as ./dev demo does, or give --manifest)\n",
+                   manifest.c_str());
+      return exit_code::kFailed;
+    }
+  }
   const fs::path dataset = fs::path(work) / "dataset", edited = fs::path(work) / "edited";
   say("== 1. synth: the procedural sample dataset\n");
   SynthOptions o;

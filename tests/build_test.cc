@@ -220,6 +220,63 @@ TEST_F(Build, AnOffsetRaisesEveryLevelByItsDz) {
   EXPECT_GT(checked, 100u);
 }
 
+// A pit on smooth ground: a coarse TIN's triangles span many samples, and those of a vertex the
+// pit moves must not sag the ground around it (they did, metres deep tens of metres away). Beyond
+// the blend band and a sample more, each coarse level stays within twice its bound of the level as
+// read, wherever that was itself within its bound of the finest surface.
+TEST_F(Build, CoarseLevelsKeepTheGroundBeyondAnEdit) {
+  auto info = Dataset::open(*dir_ / "src");
+  ASSERT_TRUE(info.ok());
+  const int leaf = info->info.grid.leaf_level;
+  std::vector<std::unique_ptr<WorldMesh>> keep;
+  auto surfaces = [&](const fs::path& ds, int level) {
+    std::map<TileKey, std::unique_ptr<MeshSurface>> out;
+    for (const auto& [k, m] : test::level_meshes(ds, level)) {
+      keep.push_back(std::make_unique<WorldMesh>(exec::load_work(m).mesh));
+      out[k] = std::make_unique<MeshSurface>(*keep.back());
+    }
+    return out;
+  };
+  auto at = [&](const std::map<TileKey, std::unique_ptr<MeshSurface>>& s, int level, double x,
+                double y) -> std::optional<double> {
+    auto it = s.find(info->info.grid.key_at(level, x, y));
+    return it == s.end() ? std::nullopt : it->second->height(x, y);
+  };
+  const auto finest = surfaces(*dir_ / "src", leaf);
+  const double cx = 536576.0 + 256 + 150.3, cy = 6474752.0 + 256 + 105.7;
+  const auto ground = at(finest, leaf, cx, cy);
+  ASSERT_TRUE(ground);
+  const double blend = 3.0;
+  const std::string text =
+      "schema_version = 1\ncrs = \"EPSG:3006+5613\"\n\n[[edit]]\nid = "
+      "\"pit\"\nkind = \"flatten\"\nheight = " +
+      std::to_string(*ground - 12) +
+      "\nblend = 3.0\n\n[edit.footprint]\n"
+      "polygon = [[" +
+      std::to_string(cx - 9) + ", " + std::to_string(cy - 7) + "], [" + std::to_string(cx + 9) +
+      ", " + std::to_string(cy - 7) + "], [" + std::to_string(cx + 9) + ", " +
+      std::to_string(cy + 7) + "], [" + std::to_string(cx - 9) + ", " + std::to_string(cy + 7) +
+      "]]\n";
+  const fs::path out = run(make_plan(text, "pit.toml"), "out-pit");
+  EXPECT_EQ(problems(out), "");
+  size_t checked = 0;
+  for (int level = info->info.root_level; level < leaf; ++level) {
+    const double d = info->info.grid.tile_size(level) / info->info.grid_cells;
+    const double bound = info->info.tin_error * d;
+    const auto src = surfaces(*dir_ / "src", level), dst = surfaces(out, level);
+    for (double x = cx - 80.1; x < cx + 80; x += 1.0)
+      for (double y = cy - 80.3; y < cy + 80; y += 1.0) {
+        const double beyond = std::max(std::fabs(x - cx) - 9, std::fabs(y - cy) - 7);
+        const auto f = at(finest, leaf, x, y), zs = at(src, level, x, y), zo = at(dst, level, x, y);
+        if (beyond < blend + 1.5 * d || !f || !zs || !zo || std::fabs(*zs - *f) > bound) continue;
+        EXPECT_NEAR(*zo, *zs, 2 * bound) << "level " << level << " at " << x << ", " << y << ", "
+                                         << beyond << " m beyond the footprint";
+        ++checked;
+      }
+  }
+  EXPECT_GT(checked, 10000u);
+}
+
 TEST_F(Build, DeterministicForAnyJobCount) {
   const Plan p = make_plan(kManifest);
   const auto a = test::read_tree(run(p, "j1", 1)), b = test::read_tree(run(p, "j2", 2)),

@@ -4,9 +4,11 @@
 //  1. each ring is simplified to s / 2 (a ring smaller than s adds nothing: level_outline, made
 //     once per edit and level when the edit is prepared);
 //  2. the edits are applied to the tile's own vertices (the trial), and separately to probe
-//     points at the simplified rings' corners, every s along each simplified edge, s / 2
-//     inside it, and at the level's sample grid inside the footprint, each starting at the
-//     tile's surface there: their heights are exactly what the edits ask for;
+//     points at the simplified rings' corners (where the edit's blend is at least s wide: a
+//     narrower one is a step within one sample, whose corner no surface of spacing s meets),
+//     every s along each simplified edge, s / 2 inside it, and at the level's sample grid
+//     inside the footprint, each starting at the tile's surface there: their heights are
+//     exactly what the edits ask for;
 //  3. where the trial's surface misses the probe's by more than the bound, that corner or point
 //     becomes a vertex (with Delaunay flips around it where they move the surface by at most a
 //     quarter of the bound, point_insert.h) and the edits are applied again, until none misses
@@ -18,6 +20,7 @@
 #include <cmath>
 
 #include "runtime/exec/executor_state.h"
+#include "runtime/kernels/geom2.h"
 #include "runtime/kernels/point_insert.h"
 #include "runtime/kernels/tin_locator.h"
 #include "runtime/ops/height_edit.h"
@@ -27,23 +30,32 @@ namespace {
 
 using P2 = std::array<double, 2>;
 
-// Points every `spacing` along each edge, moved `spacing` / 2 to its left (the polygon's inside:
-// outer rings run counter-clockwise, holes clockwise): where the level's surface should already
-// be the edit's, one half sample from its edge.
-void edge_samples(const Segments& edges, double spacing, std::vector<P2>& pts) {
+// Points every `spacing` along each edge, moved `offset` to its left (the polygon's inside:
+// outer rings run counter-clockwise, holes clockwise; a negative offset is outside), and with
+// `ends` also at the edge's two ends moved so.
+void edge_samples(const Segments& edges, double spacing, double offset, bool ends,
+                  std::vector<P2>& pts) {
   for (size_t i = 0; i < edges.size(); ++i) {
     const P2 a = edges[i][0], b = edges[i][1];
     const double len = std::hypot(b[0] - a[0], b[1] - a[1]);
     if (!(len > 0)) continue;
-    const double nx = -(b[1] - a[1]) / len * 0.5 * spacing,
-                 ny = (b[0] - a[0]) / len * 0.5 * spacing;
+    const double nx = -(b[1] - a[1]) / len * offset, ny = (b[0] - a[0]) / len * offset;
     // At most 4096 a edge: an edge longer than that many samples is far beyond a tile anyway.
     const int n = int(std::clamp(std::ceil(len / spacing), 1.0, 4096.0));
-    for (int j = 1; j <= n; ++j) {
+    for (int j = ends ? 0 : 1; j <= (ends ? n + 1 : n); ++j) {
       const double s = double(j) / double(n + 1);
       pts.push_back({a[0] + s * (b[0] - a[0]) + nx, a[1] + s * (b[1] - a[1]) + ny});
     }
   }
+}
+
+// Points every `spacing` around a box: the outside probe of an edit this level has no outline
+// for (smaller than its samples), which still moves the vertices it holds.
+void box_samples(const std::array<double, 4>& b, double spacing, std::vector<P2>& pts) {
+  const P2 c[4] = {{b[0], b[1]}, {b[2], b[1]}, {b[2], b[3]}, {b[0], b[3]}};
+  Segments ring;
+  for (int k = 0; k < 4; ++k) ring.push_back({c[k], c[(k + 1) % 4]});
+  edge_samples(ring, spacing, 0, true, pts);
 }
 
 // Where in its cell an inside sample lies: off the centre, so that no sample is equidistant from
@@ -82,6 +94,78 @@ constexpr double kFlipShare = 0.25;
 // of the bound, and two rounds rarely in a row).
 constexpr int kRounds = 3;
 
+// Where the edits stop along the edges out of the vertices they moved (by more than
+// `min_move`): a point half a sample beyond, so that no triangle of a moved vertex reaches
+// farther. A coarse TIN's triangles span many samples: without the cut, one pit sagged the level
+// tens of metres around it, where no probe point looked. `z0` holds each vertex's height before
+// the edits.
+void exit_points(const WorldMesh& m, const std::vector<double>& z0,
+                 const std::vector<const HeightOp*>& ops, double min_move, double spacing,
+                 std::vector<P2>& out, std::vector<P2>& on_outline) {
+  auto moved = [&](uint32_t v) { return !(std::fabs(m.z[v] - z0[v]) <= min_move); };
+  std::vector<uint64_t> edges;
+  for (size_t i = 0; i + 2 < m.tri.size(); i += 3)
+    for (size_t k = 0; k < 3; ++k) {
+      const uint32_t a = m.tri[i + k], b = m.tri[i + (k + 1) % 3];
+      if (moved(a) != moved(b)) edges.push_back(uint64_t(std::min(a, b)) << 32 | std::max(a, b));
+    }
+  std::sort(edges.begin(), edges.end());
+  std::vector<const HeightOp*> near;
+  for (size_t i = 0; i < edges.size(); ++i) {
+    const uint64_t e = edges[i];
+    if (i > 0 && edges[i - 1] == e) continue;
+    // An edge of one triangle only: on the tile's outline (border edges: the neighbour across
+    // finds the same point from the same two vertices and edits).
+    const bool outline = i + 1 == edges.size() || edges[i + 1] != e;
+    uint32_t a = uint32_t(e >> 32), b = uint32_t(e);
+    if (!moved(a)) std::swap(a, b);
+    const P2 pa{m.x[a], m.y[a]}, pb{m.x[b], m.y[b]};
+    const double len = std::hypot(pb[0] - pa[0], pb[1] - pa[1]);
+    if (!(len > spacing)) continue;  // (a short edge ends within half a sample anyway)
+    near.clear();
+    for (const HeightOp* op : ops) {
+      const std::array<double, 4> bb = op->bounds();
+      if (std::max(pa[0], pb[0]) >= bb[0] && std::min(pa[0], pb[0]) <= bb[2] &&
+          std::max(pa[1], pb[1]) >= bb[1] && std::min(pa[1], pb[1]) <= bb[3])
+        near.push_back(op);
+    }
+    auto touched = [&](double d) {
+      const double x = pa[0] + d / len * (pb[0] - pa[0]), y = pa[1] + d / len * (pb[1] - pa[1]);
+      return std::any_of(near.begin(), near.end(),
+                         [&](const HeightOp* op) { return op->touches(x, y); });
+    };
+    // The first step of an eighth of a sample out of every edit, then half a sample on.
+    const double step = spacing / 8;
+    double d = 0;
+    while (d < len && touched(d)) d += step;
+    d += 0.5 * spacing;
+    if (d < len - 0.25 * spacing)
+      (outline ? on_outline : out)
+          .push_back({pa[0] + d / len * (pb[0] - pa[0]), pa[1] + d / len * (pb[1] - pa[1])});
+  }
+}
+
+// Splits the edge of the mesh's outline that p lies on (within 1e-6 m), z, u and v interpolated
+// along it; nothing when p lies on none.
+void split_outline_edge(WorldMesh& m, const P2& p) {
+  size_t hit = m.tri.size(), count = 0;
+  for (size_t i = 0; i < m.tri.size(); ++i) {
+    const uint32_t a = m.tri[i], b = m.tri[i / 3 * 3 + (i % 3 + 1) % 3];
+    if (seg_dist2(p, {m.x[a], m.y[a]}, {m.x[b], m.y[b]}) <= 1e-12) hit = i, ++count;
+  }
+  if (count != 1) return;  // (on an interior edge or at a vertex)
+  const size_t t0 = hit / 3 * 3, k = hit % 3;
+  const uint32_t a = m.tri[t0 + k], b = m.tri[t0 + (k + 1) % 3], c = m.tri[t0 + (k + 2) % 3];
+  const double len = std::hypot(m.x[b] - m.x[a], m.y[b] - m.y[a]);
+  const double f = std::hypot(p[0] - m.x[a], p[1] - m.y[a]) / len;
+  if (!(f > 0 && f < 1)) return;
+  auto lerp = [&](double u, double v) { return u + f * (v - u); };
+  const uint32_t q = m.add(p[0], p[1], lerp(m.z[a], m.z[b]), float(lerp(m.u[a], m.u[b])),
+                           float(lerp(m.v[a], m.v[b])));
+  m.tri[t0] = a, m.tri[t0 + 1] = q, m.tri[t0 + 2] = c;
+  m.tri.insert(m.tri.end(), {q, b, c});
+}
+
 }  // namespace
 
 void Executor::edit_coarse_tile(const PlanTile& t, TileWork& w) {
@@ -91,13 +175,32 @@ void Executor::edit_coarse_tile(const PlanTile& t, TileWork& w) {
   LevelOutline all;
   std::vector<const Segments*> own;       // the edits' exact boundaries: never inserted here
   std::vector<const HeightOp*> outlined;  // the edits whose outline this level follows
+  // Beyond each edit's blend band, half a sample out: there the level must keep its surface as
+  // read, though a vertex the edit moved may span long triangles out to it.
+  std::vector<P2> outside;
+  std::vector<const HeightOp*> all_ops;
   for (size_t e : t.edits)
     if (auto h = heights.find(e); h != heights.end()) {
       own.push_back(&h->second.coarse);
+      const HeightOp& op = h->second.op;
+      all_ops.push_back(&op);
       auto o = h->second.outlines.find(t.key.level);  // none for a patch's region
-      if (o == h->second.outlines.end() || o->second.corners.empty()) continue;
-      outlined.push_back(&h->second.op);
-      all.corners.insert(all.corners.end(), o->second.corners.begin(), o->second.corners.end());
+      const bool has_outline = o != h->second.outlines.end() && !o->second.corners.empty();
+      if (has_outline) {
+        edge_samples(o->second.edges, spacing, -(op.blend + 0.5 * spacing), true, outside);
+      } else if (o != h->second.outlines.end()) {  // (too small for this level)
+        std::array<double, 4> b = op.bounds();
+        b = {b[0] - 0.5 * spacing, b[1] - 0.5 * spacing, b[2] + 0.5 * spacing,
+             b[3] + 0.5 * spacing};
+        box_samples(b, spacing, outside);
+      }
+      if (!has_outline) continue;
+      outlined.push_back(&op);
+      // A blend narrower than the level's samples makes the edge a step within one sample: the
+      // level follows the edit's area (edge and inside samples), not the step's corners, where
+      // no surface of this spacing can meet both sides (the source level does not either).
+      if (h->second.op.blend >= spacing)
+        all.corners.insert(all.corners.end(), o->second.corners.begin(), o->second.corners.end());
       all.edges.insert(all.edges.end(), o->second.edges.begin(), o->second.edges.end());
     }
   auto apply = [&](TileWork& x) {
@@ -106,11 +209,12 @@ void Executor::edit_coarse_tile(const PlanTile& t, TileWork& w) {
       std::visit([&](const auto& op) { ops::edit_coarse(*this, t.key, e, op, x); },
                  plan.edits[e].op);
   };
-  if (all.edges.empty() && all.corners.empty()) return apply(w);
+  if (all.edges.empty() && all.corners.empty() && outside.empty()) return apply(w);
   const WorldMesh plain = w.mesh;  // the tile as read, for the rounds
   std::vector<P2> pts = all.corners;
-  edge_samples(all.edges, spacing, pts);
+  edge_samples(all.edges, spacing, 0.5 * spacing, false, pts);
   for (const HeightOp* op : outlined) inside_samples(*op, spacing, box, pts);
+  pts.insert(pts.end(), outside.begin(), outside.end());
   // The probe: the points where a vertex could go (off the border band), each as a vertex of
   // no triangle at the tile's surface there; the edits then give it the height a vertex there
   // would get (they work vertex by vertex).
@@ -118,17 +222,59 @@ void Executor::edit_coarse_tile(const PlanTile& t, TileWork& w) {
   std::vector<P2> probe_pts;
   const MeshSurface before(plain);
   const double band = border_band(box);
-  for (const P2& p : pts)
-    if (const auto z = before.height(p[0], p[1]); z && clear_of_border(p, box, band)) {
-      probe.mesh.add(p[0], p[1], *z, 0, 0);
-      probe_pts.push_back(p);
+  size_t beyond_count = 0;  // the last points: those of `outside`
+  for (size_t i = 0; i < pts.size(); ++i)
+    if (const auto z = before.height(pts[i][0], pts[i][1]);
+        z && clear_of_border(pts[i], box, band)) {
+      probe.mesh.add(pts[i][0], pts[i][1], *z, 0, 0);
+      probe_pts.push_back(pts[i]);
+      beyond_count += i >= pts.size() - outside.size();
     }
+  const std::vector<double> as_read = probe.mesh.z;
+  const size_t first_beyond = probe_pts.size() - beyond_count;
   apply(probe);
+  // Whether a surface reading `zt` at p misses what the level should be there: within the bound
+  // of what the edits ask for where they reach p; beyond them, no farther from the source's
+  // finest surface than the level as read was, or than the bound (a removed building's smear
+  // over the level may go, the ground beside a pit may not sag). A point looked at only for the
+  // ground beyond the edits (`beyond`) misses nothing where an edit reaches it: another edit's
+  // own points judge it there, and a blend band narrower than the samples cannot be followed.
+  auto misses = [&](const P2& p, double zt, double read, double target, bool beyond) {
+    if (target != read) return !beyond && std::fabs(zt - target) > bound;
+    if (!source_finest) return std::fabs(zt - read) > bound;
+    const auto f = source_finest->height(p[0], p[1]);
+    if (!f) return std::fabs(zt - read) > bound;
+    return std::fabs(zt - *f) > std::max(bound, std::fabs(read - *f));
+  };
+  // Where the edits stop along the edges of the vertices they moved, the points that miss.
+  auto exits_missing = [&](const MeshSurface& trial_at, const std::vector<double>& z_before,
+                           std::vector<P2>& inner, std::vector<P2>& border) {
+    std::vector<P2> in_tile, on_outline;
+    exit_points(w.mesh, z_before, all_ops, 0.25 * bound, spacing, in_tile, on_outline);
+    for (auto* list : {&in_tile, &on_outline}) {
+      TileWork at;
+      std::vector<P2> where;
+      for (const P2& p : *list)
+        if (const auto z = before.height(p[0], p[1]))
+          at.mesh.add(p[0], p[1], *z, 0, 0), where.push_back(p);
+      const std::vector<double> read = at.mesh.z;
+      apply(at);
+      for (size_t i = 0; i < where.size(); ++i) {
+        const auto zt = trial_at.height(where[i][0], where[i][1]);
+        if (!zt || !misses(where[i], *zt, read[i], at.mesh.z[i], true)) continue;
+        if (list == &on_outline)
+          border.push_back(where[i]);
+        else if (clear_of_border(where[i], box, band))
+          inner.push_back(where[i]);
+      }
+    }
+  };
+  std::vector<double> z0 = w.mesh.z;
   apply(w);  // the trial: the edits on the level's own vertices
-  // Where the trial misses the edit by more than the bound, the probe's point becomes a vertex;
-  // the edits are applied again to the tile as read with all the points so far, and the points
-  // not yet in are checked again (a new vertex reshapes its neighbours' triangles), a few rounds.
-  std::vector<P2> added;
+  // Where the trial misses by more than the bound, the probe's point becomes a vertex; the edits
+  // are applied again to the tile as read with all the points so far, and the points not yet in
+  // are checked again (a new vertex reshapes its neighbours' triangles), a few rounds.
+  std::vector<P2> added, on_border;
   std::vector<uint8_t> in(probe_pts.size(), 0);
   for (int round = 0; round < kRounds; ++round) {
     const MeshSurface trial_at(w.mesh);
@@ -137,16 +283,22 @@ void Executor::edit_coarse_tile(const PlanTile& t, TileWork& w) {
       if (in[i]) continue;
       const P2& p = probe_pts[i];
       const auto zt = trial_at.height(p[0], p[1]);
-      if (zt && std::fabs(*zt - probe.mesh.z[i]) > bound) in[i] = 1, added.push_back(p), ++found;
+      if (zt && misses(p, *zt, as_read[i], probe.mesh.z[i], i >= first_beyond))
+        in[i] = 1, added.push_back(p), ++found;
     }
+    const size_t had = added.size() + on_border.size();
+    exits_missing(trial_at, z0, added, on_border);
+    found += added.size() + on_border.size() - had;
     if (found == 0) return;
     w.mesh = plain;  // (apply() sets everything else the trial changed in w)
     w.touch.clear();
+    for (const P2& p : on_border) split_outline_edge(w.mesh, p);
     insert_level_points(w, added, box, kFlipShare * bound);
     // Each new vertex starts at the tile's surface as read, as its probe point did (a flip
     // around an earlier point may have reshaped the triangle it was interpolated from).
     for (size_t v = plain.size(); v < w.mesh.size(); ++v)
       if (const auto z = before.height(w.mesh.x[v], w.mesh.y[v])) w.mesh.z[v] = *z;
+    z0 = w.mesh.z;
     apply(w);
   }
 }

@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "runtime/exec/build_record.h"
+#include "runtime/exec/source_finest.h"
 #include "runtime/exec/tile_work.h"
 #include "runtime/executor.h"
 #include "runtime/kernels/propagate.h"
@@ -53,6 +54,8 @@ struct Executor {
   std::map<size_t, std::map<int, std::vector<ModelPiece>>> models;
   std::map<size_t, std::map<TileKey, WorldMesh>> patches;  // per patch edit, per finest tile
   std::set<TileKey> patched;                               // finest tiles a patch changed
+  // The source's finest surface, for coarse levels beyond their edits (set by leaves_phase).
+  std::unique_ptr<SourceFinest> source_finest;
   // Incremental builds: the previous build at OUT, the files kept from it, and the finest tiles
   // that must still be computed (all when unset).
   std::filesystem::path previous_out;  // real path of OUT ("" when there is none)

@@ -63,6 +63,7 @@ Status Executor::leaves_phase() {
   thin_leaves();
   const TileGrid& g = plan.info.grid;
   for (auto& [e, d] : deltas) d->finish(g.tile_size(g.leaf_level), g.origin_x, g.origin_y);
+  source_finest = std::make_unique<SourceFinest>(*this);
   return check_patched_borders();
 }
 

@@ -196,28 +196,41 @@ bool fill(const std::vector<P2>& at, const uint32_t* first, size_t count, double
     if (!(area2 >= min_height * std::max({la, lb, lc}))) return std::nan("");  // (NaN too)
     return -area2 / (la * la + lb * lb + lc * lc);
   };
-  // Each ear's shape, kept up to date: removing an ear changes only its two neighbours'.
+  // Each ear's shape, kept up to date: removing an ear changes only its two neighbours'. And
+  // whether an ear is known to be clear: an ear whose triangle is unchanged stays clear as the
+  // polygon loses vertices, so only the two neighbours of a clipped ear are looked at again.
   std::array<double, kMaxLink + 1> q;
+  std::array<uint8_t, kMaxLink + 1> known_clear{};
   auto ear = [&](size_t i) { return shape(poly[(i + n - 1) % n], poly[i], poly[(i + 1) % n]); };
   for (size_t i = 0; i < n; ++i) q[i] = ear(i);
-  std::array<std::pair<double, uint32_t>, kMaxLink + 1> ears;
+  std::array<uint8_t, kMaxLink + 1> tried;
   while (n > 3) {
-    size_t m = 0;
-    for (size_t i = 0; i < n; ++i)
-      if (!std::isnan(q[i])) ears[m++] = {q[i], uint32_t(i)};
-    std::sort(ears.begin(), ears.begin() + long(m));
+    // The best clear ear: the first clear one in (shape, position) order.
+    std::fill(tried.begin(), tried.begin() + long(n), uint8_t(0));
     size_t pick = n;
-    for (size_t k = 0; k < m && pick == n; ++k) {
-      const size_t i = ears[k].second;
-      if (clear(poly[(i + n - 1) % n], poly[i], poly[(i + 1) % n])) pick = i;
+    for (;;) {
+      size_t best = n;
+      for (size_t i = 0; i < n; ++i)
+        if (!tried[i] && !std::isnan(q[i]) && (best == n || q[i] < q[best])) best = i;
+      if (best == n) break;
+      tried[best] = 1;
+      if (!known_clear[best] && clear(poly[(best + n - 1) % n], poly[best], poly[(best + 1) % n]))
+        known_clear[best] = 1;
+      if (known_clear[best]) {
+        pick = best;
+        break;
+      }
     }
     if (pick == n) return false;
     out.push_back({poly[(pick + n - 1) % n], poly[pick], poly[(pick + 1) % n]});
     std::copy(poly.begin() + long(pick) + 1, poly.begin() + long(n), poly.begin() + long(pick));
     std::copy(q.begin() + long(pick) + 1, q.begin() + long(n), q.begin() + long(pick));
+    std::copy(known_clear.begin() + long(pick) + 1, known_clear.begin() + long(n),
+              known_clear.begin() + long(pick));
     --n;
     q[(pick + n - 1) % n] = ear((pick + n - 1) % n);
     q[pick % n] = ear(pick % n);
+    known_clear[(pick + n - 1) % n] = known_clear[pick % n] = 0;
   }
   if (std::isnan(shape(poly[2], poly[0], poly[1]))) return false;
   out.push_back({poly[2], poly[0], poly[1]});  // (the last ear, as the loop would list it)
@@ -292,13 +305,24 @@ bool deviation(const Work& w, uint32_t v, const std::vector<uint32_t>& link,
 // Whether the interiors of two counter-clockwise triangles meet (no separating edge; touching
 // along an edge or at a corner, within 1e-9 m, is not meeting).
 bool overlap(const Work& w, uint32_t o, const Tri& A, const Tri& B) {
+  // Boxes apart: some edge of one separates them too (two convex polygons apart have a
+  // separating line along an edge), so this only saves the work.
+  auto box = [&](const Tri& T) {
+    std::array<double, 4> b{1e300, 1e300, -1e300, -1e300};
+    for (uint32_t q : T) {
+      const double x = w.x(q, o), y = w.y(q, o);
+      b = {std::min(b[0], x), std::min(b[1], y), std::max(b[2], x), std::max(b[3], y)};
+    }
+    return b;
+  };
+  const std::array<double, 4> a = box(A), b = box(B);
+  if (a[2] < b[0] || b[2] < a[0] || a[3] < b[1] || b[3] < a[1]) return false;
   auto separates = [&](const Tri& P, const Tri& Q) {
     for (size_t k = 0; k < 3; ++k) {
       const uint32_t p = P[k], q = P[(k + 1) % 3];
-      const double eps = 1e-9 * w.len(p, q, o);
-      if (w.orient(p, q, Q[0], o) <= eps && w.orient(p, q, Q[1], o) <= eps &&
-          w.orient(p, q, Q[2], o) <= eps)
-        return true;
+      const double most =
+          std::max({w.orient(p, q, Q[0], o), w.orient(p, q, Q[1], o), w.orient(p, q, Q[2], o)});
+      if (most <= 0 || most <= 1e-9 * w.len(p, q, o)) return true;  // (the length when needed)
     }
     return false;
   };
