@@ -10,6 +10,7 @@
 #include <sstream>
 
 #include "runtime/crs_name.h"
+#include "runtime/exec/link_check.h"
 #include "runtime/fsutil.h"
 #include "runtime/json.h"
 #include "runtime/pager_check.h"
@@ -128,6 +129,10 @@ struct Walker {
     for (const DescriptorLevel& e : desc->children) entries[e.name] = &e;
     if (check && desc->name != k.name())
       problem(drel, "", "descriptor <name> is '" + desc->name + "', expected " + k.name());
+    // (A descriptor's links are what tools other than a viewer follow: the layout's, as a
+    // PagedLOD's below.)
+    if (Status s = exec::check_descriptor_links(*desc, ds.info, k, drel); check && !s.ok())
+      problem(drel, "", s.message().substr(drel.size() + 2));
     // The file's own transform, then every other transform in it.
     DescriptorLevel own_entry;
     own_entry.translate = desc->translate;

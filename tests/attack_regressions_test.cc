@@ -7,9 +7,12 @@
 
 #include <filesystem>
 #include <fstream>
+#include <osg/PagedLOD>
+#include <osgDB/ReadFile>
 
 #include "runtime/output_dir.h"
 #include "runtime/sha256.h"
+#include "runtime/tile_io.h"
 #include "tests/test_util.h"
 
 namespace r3dm {
@@ -111,6 +114,48 @@ TEST_F(Attack, HostileSourceFilesFailFastAndPublishNothing) {
     EXPECT_NE(log.find("map_14_4194_50586.osgb"), std::string::npos) << c.what << ": " << log;
     EXPECT_FALSE(fs::exists(*dir_ / "hostile-out")) << c.what;
     EXPECT_EQ(cli("inspect --check hostile", &log), 1) << c.what << ": " << log;
+  }
+}
+
+// A rewritten file is a new file: a link a hostile source put in it must not be copied there,
+// in the scene graph (what a viewer pages) or in the descriptor (what other tools follow).
+TEST_F(Attack, ALinkOutOfTheDatasetInARewrittenFileIsRefused) {
+  const std::string file = "13/2097/map_13_2097_25293", child = "../../14/4194/map_14_4194_50586";
+  {
+    const fs::path ds = copy_source("evil-plod");
+    osg::ref_ptr<osg::Node> n = osgDB::readRefNodeFile((ds / (file + ".osgb")).string());
+    auto* plod = dynamic_cast<osg::PagedLOD*>(n.get());
+    ASSERT_TRUE(plod);
+    bool found = false;
+    for (unsigned i = 0; i < plod->getNumFileNames(); ++i)
+      if (plod->getFileName(i) == child + ".osgb")
+        plod->setFileName(i, "../../../../../tmp/evil.osgb"), found = true;
+    ASSERT_TRUE(found);
+    fs::remove(ds / (file + ".osgb"));
+    ASSERT_TRUE(write_node(*n, ds / (file + ".osgb")).ok());
+    std::string log;
+    EXPECT_EQ(cli("build -q m.toml --dataset evil-plod --out evil-plod-out", &log), 1) << log;
+    EXPECT_NE(log.find("PagedLOD link '../../../../../tmp/evil.osgb'"), std::string::npos) << log;
+    EXPECT_FALSE(fs::exists(*dir_ / "evil-plod-out"));
+    EXPECT_EQ(cli("inspect --check evil-plod", &log), 1) << log;
+  }
+  {
+    const fs::path ds = copy_source("evil-desc");
+    const fs::path d = ds / (file + ".xml");
+    std::ifstream in(d);
+    std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    in.close();
+    const std::string link = "<link>" + child + ".osgb</link>";
+    ASSERT_NE(text.find(link), std::string::npos);
+    text.replace(text.find(link), link.size(), "<link>../../../../../tmp/evil.osgb</link>");
+    fs::remove(d);
+    std::ofstream(d) << text;
+    std::string log;
+    EXPECT_EQ(cli("build -q m.toml --dataset evil-desc --out evil-desc-out", &log), 1) << log;
+    EXPECT_NE(log.find("<link>../../../../../tmp/evil.osgb</link>"), std::string::npos) << log;
+    EXPECT_FALSE(fs::exists(*dir_ / "evil-desc-out"));
+    EXPECT_EQ(cli("inspect --check evil-desc", &log), 1) << log;
+    EXPECT_NE(log.find("is not its file at the dataset layout's path"), std::string::npos) << log;
   }
 }
 

@@ -8,6 +8,7 @@
 #include <osg/PagedLOD>
 
 #include "runtime/exec/executor_state.h"
+#include "runtime/exec/link_check.h"
 #include "runtime/safe_write.h"
 #include "runtime/sha256.h"
 #include "runtime/texture_atlas.h"
@@ -131,6 +132,7 @@ Result<TileDescriptor> Executor::update_descriptor(const PlanFile& f, FileResult
                                  f.key.name());
     if (Status s = check_anchor(plan.info.grid, *k, c.translate, where); !s.ok()) return s;
   }
+  if (Status s = check_descriptor_links(*desc, plan.info, f.key, where); !s.ok()) return s;
   const TileDescriptor original = *desc;
   double zlo = desc->translate[2] + desc->bbox.min[2], zhi = desc->translate[2] + desc->bbox.max[2];
   if (auto b = r.boxes.find(f.key); b != r.boxes.end()) desc->bbox = b->second;
@@ -160,6 +162,8 @@ FileResult Executor::file_job(const PlanFile& f) {
   auto node = read_source_node(f.path);
   r.sha_in = inputs->at(f.path).source;
   if (!node.ok()) return r.status = node.status(), r;
+  if (Status s = check_node_links(**node, plan.info, f.key, f.path); !s.ok())
+    return r.status = s, r;
   auto ts = find_transforms(node->get());
   for (const PlanTile& t : f.tiles) {
     auto it = ts.find(t.node);

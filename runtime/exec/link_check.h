@@ -1,0 +1,31 @@
+#pragma once
+// The links of a source file the build rewrites: where a viewer pages to (PagedLOD and
+// ProxyNode file names, resolved against the file's own folder) and what its descriptor names
+// (<model link>, each child level's <link>). Each must be the dataset layout's own path for
+// that tile: a rewritten file is a new file, and a link copied into it from a hostile or
+// corrupt source could send a viewer outside the output (../../etc/x.osgb, an absolute path).
+#include <string>
+
+#include <osg/Node>
+
+#include "runtime/dataset.h"
+#include "runtime/result.h"
+
+namespace r3dm::exec {
+
+// The link from the file of tile `file` (a file key) to the file holding tile `child`, as the
+// layout writes it: relative to the first file's folder.
+std::string layout_link(const DatasetInfo& info, const TileKey& file, const TileKey& child);
+
+// Every non-empty PagedLOD or ProxyNode file name below `root` (the file of tile `file`, at
+// `where` for messages) is layout_link of a child tile of `file`; else an input error naming
+// the link.
+Status check_node_links(osg::Node& root, const DatasetInfo& info, const TileKey& file,
+                        const std::string& where);
+
+// The descriptor's <model link> is the file's own name and every child level's <link> is
+// layout_link of that child (an empty one is left as it is); else an input error.
+Status check_descriptor_links(const TileDescriptor& d, const DatasetInfo& info,
+                              const TileKey& file, const std::string& where);
+
+}  // namespace r3dm::exec
