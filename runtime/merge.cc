@@ -1,5 +1,6 @@
 #include "runtime/merge.h"
 
+#include <map>
 #include <set>
 
 #include "runtime/bounded_read.h"
@@ -64,6 +65,89 @@ Status check_cover(const std::vector<fs::path>& shards, const std::vector<LockCo
   return {};
 }
 
+// Where OUT may go: not a shard, not inside or around one, and not inside any dataset (the
+// shards' untouched files are hard links into the source: a merge into a folder of the source
+// would write into the user's data).
+Status check_out(const fs::path& out, const std::vector<fs::path>& shards) {
+  auto resolved = resolve_output_path(out);
+  if (!resolved.ok()) return resolved.status();
+  for (const fs::path& s : shards) {
+    const fs::path real = fs::canonical(s);
+    if (path_within(*resolved, real) || path_within(real, *resolved))
+      return Status::input_error(out.string() + ": the output must not be a shard, inside one or " +
+                                 "contain one (" + s.string() + ")");
+  }
+  std::error_code ec;
+  for (fs::path p = resolved->parent_path(); !p.empty(); p = p.parent_path()) {
+    if (fs::exists(p / "dataset.xml", ec))
+      return Status::input_error(out.string() + ": inside the dataset " + p.string() +
+                                 "; the output must not be inside a dataset");
+    if (p == p.root_path()) break;
+  }
+  return {};
+}
+
+// Each shard's own files and dataset.xml are the bytes its lock file recorded (a file changed
+// or damaged since, on a shared file system, is not published).
+Status check_hashes(const std::vector<fs::path>& shards, const std::vector<LockContents>& locks) {
+  for (size_t i = 0; i < shards.size(); ++i) {
+    auto same = [&](const std::string& rel, const std::string& sha) -> Status {
+      std::error_code ec;
+      const fs::path f = shards[i] / rel;
+      if (!fs::is_regular_file(fs::symlink_status(f, ec)))
+        return Status::input_error(f.string() + ": missing from its shard, or not a regular file");
+      if (sha256_file(f) != sha)
+        return Status::input_error(f.string() +
+                                   ": changed since its shard was built (not the bytes its "
+                                   "r3dm-edit.lock records)");
+      return {};
+    };
+    if (Status s = same("dataset.xml", locks[i].dataset_out); !s.ok()) return s;
+    if (locks[i].dataset_in != locks[0].dataset_in)
+      return Status::input_error(shards[i].string() + ": built from another source than " +
+                                 shards[0].string());
+    for (const auto& [path, r] : locks[i].records) {
+      if (Status s = same(path, r.out); !s.ok()) return s;
+      if (Status s = same(descriptor_of(path), r.descriptor_out); !s.ok()) return s;
+    }
+  }
+  return {};
+}
+
+// Every shard holds the same untouched files (the source's, hard links where it could): a file
+// that one shard has and another lacks, or that differs, was put there or changed since.
+Status check_untouched(const std::vector<fs::path>& shards, const std::set<std::string>& own) {
+  std::vector<std::map<std::string, fs::path>> trees(shards.size());
+  for (size_t i = 0; i < shards.size(); ++i) {
+    const fs::path root = fs::canonical(shards[i]);
+    std::error_code ec;
+    for (auto it = fs::recursive_directory_iterator(root, ec);
+         !ec && it != fs::recursive_directory_iterator(); it.increment(ec)) {
+      if (it->is_directory(ec)) continue;
+      const std::string rel = it->path().lexically_relative(root).generic_string();
+      if (!own.count(rel) && !kBookkeeping.count(rel)) trees[i][rel] = it->path();
+    }
+    if (ec) return Status::error(root.string() + ": cannot list: " + ec.message());
+  }
+  for (size_t i = 1; i < shards.size(); ++i) {
+    for (const auto& [rel, p] : trees[i])
+      if (!trees[0].count(rel))
+        return Status::input_error(p.string() + ": in this shard only (not the source's)");
+    for (const auto& [rel, p] : trees[0]) {
+      auto q = trees[i].find(rel);
+      if (q == trees[i].end())
+        return Status::input_error((shards[i] / rel).string() + ": missing from this shard");
+      std::error_code e1, e2;
+      if (fs::equivalent(p, q->second, e1) && !e1) continue;  // (one hard-linked file)
+      if (fs::file_size(p, e1) != fs::file_size(q->second, e2) || e1 || e2 ||
+          sha256_file(p) != sha256_file(q->second))
+        return Status::input_error(q->second.string() + ": differs from " + p.string() +
+                                   " (the shards' untouched files must be the source's)");
+    }
+  }
+  return {};
+}
+
 // The union of the shards' explanations, in the layout explain_json writes.
 std::string merged_explain(const std::vector<fs::path>& shards) {
   std::map<std::string, JsonValue> files;
@@ -119,6 +203,12 @@ Result<MergeSummary> merge_shards(const std::vector<fs::path>& shards, const fs:
     locks.push_back(std::move(*l));
   }
   if (Status s = check_cover(shards, locks); !s.ok()) return s;
+  if (Status s = check_out(out, shards); !s.ok()) return s;
+  if (Status s = check_hashes(shards, locks); !s.ok()) return s;
+  std::set<std::string> own;
+  for (const LockContents& l : locks)
+    for (const auto& [path, r] : l.records) own.insert(path), own.insert(descriptor_of(path));
+  if (Status s = check_untouched(shards, own); !s.ok()) return s;
   OutputDirOptions options;
   for (const fs::path& s : shards) options.protect.push_back(fs::canonical(s));
   auto dir = OutputDir::open(out, options);

@@ -9,6 +9,7 @@
 
 #include <algorithm>
 #include <filesystem>
+#include <fstream>
 #include <sstream>
 
 #include "runtime/lock_file.h"
@@ -140,6 +141,45 @@ TEST_F(Shards, MergeRefusesAnIncompleteOrMixedSet) {
   EXPECT_NE(log.find("not a shard"), std::string::npos) << log;
   EXPECT_FALSE(fs::exists(*dir_ / "bad"));
   EXPECT_EQ(run("build -q " + kAirfield + " --dataset src --out x --shard 4/3", &log), 2) << log;
+}
+
+// Shards live on shared file systems for a while: merge publishes only what their lock files
+// recorded, never into a dataset or over a shard.
+TEST_F(Shards, MergeRefusesTamperedShardsAndOutsideOuts) {
+  build_shards(2, "t-");
+  std::string log;
+  auto lock = read_lock(*dir_ / "t-1" / "r3dm-edit.lock");
+  ASSERT_TRUE(lock.ok() && !lock->records.empty());
+  const std::string built = lock->records.begin()->first;
+  auto expect_refused = [&](const std::string& args, const std::string& why) {
+    EXPECT_EQ(run("merge t-1 t-2 " + args, &log), 1) << log;
+    EXPECT_NE(log.find(why), std::string::npos) << log;
+  };
+  expect_refused("--out src/inside", "the output must not be inside a dataset");
+  EXPECT_FALSE(fs::exists(*dir_ / "src" / "inside"));
+  expect_refused("--out t-2", "the output must not be a shard");
+  expect_refused("--out t-2/x", "the output must not be a shard");
+  EXPECT_TRUE(fs::exists(*dir_ / "t-2" / "r3dm-edit.lock"));
+  // A built file changed (a new file: the parts' other files are links into the source).
+  auto replace = [&](const fs::path& f, const std::string& bytes) {
+    fs::remove(f);
+    std::ofstream(f, std::ios::binary) << bytes;
+  };
+  const std::string original = test::read_tree(*dir_ / "t-1").at(built);
+  replace(*dir_ / "t-1" / built, original + "x");
+  expect_refused("--out m", "changed since its shard was built");
+  replace(*dir_ / "t-1" / built, original);
+  const std::string xml = test::read_tree(*dir_ / "t-2").at("dataset.xml");
+  replace(*dir_ / "t-2" / "dataset.xml", xml + " ");
+  expect_refused("--out m", "changed since its shard was built");
+  replace(*dir_ / "t-2" / "dataset.xml", xml);
+  // A file in one part only, and an untouched file that differs between the parts.
+  std::ofstream(*dir_ / "t-2" / "extra.txt") << "x";
+  expect_refused("--out m", "in this shard only");
+  fs::remove(*dir_ / "t-2" / "extra.txt");
+  EXPECT_FALSE(fs::exists(*dir_ / "m"));
+  EXPECT_EQ(run("merge t-1 t-2 --out m", &log), 0) << log;
+  EXPECT_TRUE(test::read_tree(*dir_ / "m") == test::read_tree(*dir_ / "single"));
 }
 
 }  // namespace

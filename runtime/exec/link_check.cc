@@ -55,12 +55,12 @@ Status check_node_links(osg::Node& root, const DatasetInfo& info, const TileKey&
                              "would page a viewer elsewhere, maybe outside the dataset)");
 }
 
-Status check_descriptor_links(const TileDescriptor& d, const DatasetInfo& info,
-                              const TileKey& file, const std::string& where) {
+Status check_descriptor_links(const TileDescriptor& d, const DatasetInfo& info, const TileKey& file,
+                              const std::string& where) {
   const std::string own = fs::path(info.file_path(file)).filename().string();
   if (!d.model_link.empty() && d.model_link != own)
-    return Status::input_error(where + ": <model link=\"" + d.model_link + "\"> is not the tile's file " +
-                               own);
+    return Status::input_error(where + ": <model link=\"" + d.model_link +
+                               "\"> is not the tile's file " + own);
   for (const DescriptorLevel& c : d.children) {
     auto k = TileKey::parse(c.name);
     if (!k || c.link.empty()) continue;  // (names are checked by the caller)

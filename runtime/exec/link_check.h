@@ -4,9 +4,8 @@
 // (<model link>, each child level's <link>). Each must be the dataset layout's own path for
 // that tile: a rewritten file is a new file, and a link copied into it from a hostile or
 // corrupt source could send a viewer outside the output (../../etc/x.osgb, an absolute path).
-#include <string>
-
 #include <osg/Node>
+#include <string>
 
 #include "runtime/dataset.h"
 #include "runtime/result.h"
@@ -25,7 +24,7 @@ Status check_node_links(osg::Node& root, const DatasetInfo& info, const TileKey&
 
 // The descriptor's <model link> is the file's own name and every child level's <link> is
 // layout_link of that child (an empty one is left as it is); else an input error.
-Status check_descriptor_links(const TileDescriptor& d, const DatasetInfo& info,
-                              const TileKey& file, const std::string& where);
+Status check_descriptor_links(const TileDescriptor& d, const DatasetInfo& info, const TileKey& file,
+                              const std::string& where);
 
 }  // namespace r3dm::exec
