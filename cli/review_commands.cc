@@ -93,6 +93,14 @@ int load_reviewed_plan(const std::string& plan_file, std::string file, std::stri
   exec::PlanInputs now;
   if (int rc = resolve_with_inputs("build", file, dataset, outside, plan, now); rc >= 0) return rc;
   const std::vector<std::string> changed = exec::changed_inputs(*reviewed, now);
+  if (changed.empty() && !exec::body_matches(*text, *reviewed, now, *plan)) {
+    std::fprintf(stderr,
+                 "r3dm-edit build: error: %s: its plan is not the one its hashes stand for (the "
+                 "file was edited after 'r3dm-edit plan' wrote it); write it again: r3dm-edit "
+                 "plan %s --out %s\n",
+                 plan_file.c_str(), file.c_str(), plan_file.c_str());
+    return exit_code::kFailed;
+  }
   if (changed.empty()) {
     detail("build: %s applies as reviewed (plan %s)\n", plan_file.c_str(), now.plan_sha256.c_str());
     return -1;

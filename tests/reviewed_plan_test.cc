@@ -100,6 +100,24 @@ TEST_F(ReviewedPlan, RefusesWhatChangedAndNamesIt) {
   EXPECT_FALSE(fs::exists(*dir_ / "out-refused"));
 }
 
+// The body is what a reviewer reads, the hashes what the build checks: a body edited with the
+// hashes left as they were would show a plan that is not the one built.
+TEST_F(ReviewedPlan, RefusesABodyEditedByHand) {
+  std::string out;
+  ASSERT_EQ(cli("plan m.toml --dataset src --out plan4.json", &out), 0) << out;
+  const std::string plan = test::slurp(*dir_ / "plan4.json");
+  const size_t at = plan.find("\"dz\": 2.5");
+  ASSERT_NE(at, std::string::npos) << plan.substr(0, 3000);
+  std::string edited = plan;
+  edited.replace(at, 10, "\"dz\": 100");
+  spit(*dir_ / "plan4.json", edited);
+  EXPECT_EQ(cli("build --plan plan4.json --out out-edited", &out), 1) << out;
+  EXPECT_NE(out.find("is not the one its hashes stand for"), std::string::npos) << out;
+  EXPECT_FALSE(fs::exists(*dir_ / "out-edited"));
+  spit(*dir_ / "plan4.json", plan);
+  EXPECT_EQ(cli("build -q --plan plan4.json --out out-edited", &out), 0) << out;
+}
+
 TEST_F(ReviewedPlan, HostilePlanFilesGetClearErrors) {
   std::string out;
   spit(*dir_ / "bad.json", "{\"format\": ");

@@ -75,6 +75,41 @@ std::string reviewed_plan_json(const PlanInputs& in, const Plan& plan) {
          indented(j.str()) + ",\n  \"plan\": " + indented(plan_json(plan)) + "\n}\n";
 }
 
+namespace {
+
+// The text with every edit's "source" (file:line:col, as the manifest was named and laid out)
+// left empty: a comment or a working folder moves positions without changing the plan.
+std::string without_sources(const std::string& text) {
+  std::string out;
+  size_t at = 0;
+  while (at < text.size()) {
+    size_t end = text.find('\n', at);
+    end = end == std::string::npos ? text.size() : end + 1;
+    const std::string_view line(text.data() + at, end - at);
+    const size_t key = line.find("\"source\": \"");
+    if (key != std::string_view::npos && line.find_first_not_of(' ') == key)
+      out.append(line.substr(0, key)).append("\"source\": \"\"\n");
+    else
+      out.append(line);
+    at = end;
+  }
+  return out;
+}
+
+}  // namespace
+
+bool body_matches(const std::string& text, const PlanInputs& reviewed, const PlanInputs& now,
+                  const Plan& plan) {
+  auto doc = parse_json(text);
+  if (!doc.ok()) return false;
+  PlanInputs as_written = now;
+  as_written.manifest = reviewed.manifest, as_written.dataset = reviewed.dataset;
+  Plan shown = plan;
+  shown.dataset = (*doc)["plan"]["dataset"].str();
+  shown.manifest = (*doc)["plan"]["manifest"].str();
+  return without_sources(reviewed_plan_json(as_written, shown)) == without_sources(text);
+}
+
 Result<PlanInputs> read_reviewed_plan(const std::string& text, const std::string& name) {
   auto doc = parse_json(text);
   if (!doc.ok()) return Status::input_error(name + ": not JSON (" + doc.status().message() + ")");

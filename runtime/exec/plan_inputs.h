@@ -31,6 +31,14 @@ PlanInputs plan_inputs(const Plan& plan, const std::map<std::string, std::string
 // The reviewed-plan file: {"format", "version", "inputs": {...}, "plan": plan_json}.
 std::string reviewed_plan_json(const PlanInputs& inputs, const Plan& plan);
 
+// Whether `text` (a reviewed-plan file, read back as `reviewed`) is byte for byte the file that
+// reviewed_plan_json writes for `now` and `plan` (the inputs and plan of the build about to
+// run) with the paths spelled as the file spells them, but for each edit's "source" position
+// (a comment or another working folder moves it): a body edited by hand would show a reviewer
+// a plan that is not the one built (the build follows the hashes).
+bool body_matches(const std::string& text, const PlanInputs& reviewed, const PlanInputs& now,
+                  const Plan& plan);
+
 // Reads the inputs section back. An input error (naming `name`) for a file that is not a
 // reviewed plan.
 Result<PlanInputs> read_reviewed_plan(const std::string& text, const std::string& name);
