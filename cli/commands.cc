@@ -155,7 +155,7 @@ int inspect(int argc, char** argv) {
   if (json) {
     std::fputs(report_json(*r).c_str(), stdout);
   } else {
-    std::fputs(format_report(*r, dir).c_str(), stdout);
+    if (!quiet()) std::fputs(format_report(*r, dir).c_str(), stdout);  // (-q: problems only)
     print_problems(*r);
     if (check && !(quiet() && r->problems.empty()))
       std::printf("check: %s\n",

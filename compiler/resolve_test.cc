@@ -184,6 +184,21 @@ TEST_F(Resolve, ConflictingOverlapsWarnWithBothPositions) {
   EXPECT_NE(r.find("m.toml:4:1: note: 'sq' is here"), std::string::npos) << r;
 }
 
+// A city's footprints touch (a shared wall, a shared corner): that is no overlap to warn about.
+TEST_F(Resolve, TouchingFootprintsDoNotWarn) {
+  Diagnostics d;
+  std::string three = kSquare;
+  for (const char* poly : {"[[536870.0, 6475020.0], [536890.0, 6475020.0], [536890.0, "
+                           "6475040.0], [536870.0, 6475040.0]]",  // a shared edge
+                           "[[536870.0, 6475040.0], [536880.0, 6475040.0], [536880.0, "
+                           "6475050.0], [536870.0, 6475050.0]]"})  // a shared corner
+    three += "\n[[edit]]\nid = \"n" + std::to_string(three.size()) +
+             "\"\nkind = \"flatten\"\nheight = 10.0\n\n[edit.footprint]\npolygon = " + poly + "\n";
+  auto p = plan(three, d);
+  ASSERT_TRUE(p) << d.render();
+  EXPECT_EQ(d.render().find("also flattens"), std::string::npos) << d.render();
+}
+
 TEST_F(Resolve, VerticalDatumWithoutTransformationIsAnError) {
   std::string ll;
   test::run("echo '6475030 536860' | cs2cs -f %.9f EPSG:3006 EPSG:4326", &ll);

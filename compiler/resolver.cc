@@ -186,6 +186,52 @@ bool in_any(const PlanEdit& e, double x, double y, double grow) {
   return false;
 }
 
+// Whether p lies inside the edit's polygons and farther than 1 mm from every ring.
+bool strictly_in(const PlanEdit& e, const P2& p) {
+  auto near_ring = [&](const std::vector<P2>& r) {
+    for (size_t i = 0; i < r.size(); ++i)
+      if (seg_dist2(p, r[i], r[(i + 1) % r.size()]) <= 1e-6) return true;
+    return false;
+  };
+  for (const PlanPolygon& q : e.polygons) {
+    if (!in_polygon(p, q) || near_ring(q.outer)) continue;
+    if (std::none_of(q.holes.begin(), q.holes.end(), near_ring)) return true;
+  }
+  return false;
+}
+
+// Whether the footprints of a and b share area, not only an edge or a corner (touching
+// footprints, as a city's are, overlap nowhere): a point of one's outline or just inside each
+// of its edges lies inside the other, or two edges cross.
+bool footprints_overlap(const PlanEdit& a, const PlanEdit& b) {
+  auto probe = [](const PlanEdit& from, const PlanEdit& into) {
+    for (const PlanPolygon& p : from.polygons)
+      for (size_t i = 0; i < p.outer.size(); ++i) {
+        const P2 u = p.outer[i], v = p.outer[(i + 1) % p.outer.size()];
+        const double dx = v[0] - u[0], dy = v[1] - u[1], l = std::hypot(dx, dy);
+        if (!(l > 0)) continue;
+        const double in = std::min(0.01, 1e-3 * l) / l;  // (outer rings run counter-clockwise)
+        const P2 mid{0.5 * (u[0] + v[0]) - in * dy, 0.5 * (u[1] + v[1]) + in * dx};
+        if (strictly_in(into, u) || strictly_in(into, mid)) return true;
+      }
+    return false;
+  };
+  if (probe(a, b) || probe(b, a)) return true;
+  for (const PlanPolygon& p : a.polygons)
+    for (const PlanPolygon& q : b.polygons)
+      for (size_t i = 0; i < p.outer.size(); ++i)
+        for (size_t j = 0; j < q.outer.size(); ++j) {
+          const P2 &u = p.outer[i], &v = p.outer[(i + 1) % p.outer.size()];
+          const P2 &s = q.outer[j], &t = q.outer[(j + 1) % q.outer.size()];
+          const double o1 = orient2(u, v, s), o2 = orient2(u, v, t), o3 = orient2(s, t, u),
+                       o4 = orient2(s, t, v);
+          if (((o1 > 0 && o2 < 0) || (o1 < 0 && o2 > 0)) &&
+              ((o3 > 0 && o4 < 0) || (o3 < 0 && o4 > 0)))
+            return true;
+        }
+  return false;
+}
+
 template <class F>
 auto on_op(const PlanEdit& e, F f) {
   return std::visit(f, e.op);
@@ -205,7 +251,7 @@ void Resolver::overlaps(const std::vector<PlanEdit>& edits) {
     const auto stands = on_op(a, [](const auto& op) { return ops::stands_at(op); });
     const bool b_stands = on_op(b, [](const auto& op) { return ops::stands_at(op); }).has_value();
     if (za && zb) {
-      if (std::fabs(*za - *zb) <= 0.01) continue;
+      if (std::fabs(*za - *zb) <= 0.01 || !footprints_overlap(a, b)) continue;
       char msg[300];
       std::snprintf(msg, sizeof msg,
                     "'%s' flattens ground that '%s' also flattens, to a different height "

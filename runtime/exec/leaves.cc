@@ -108,10 +108,10 @@ Status Executor::check_patched_borders() const {
       if (it != leaves.end() && patched.count(nb[sd]) &&
           side(border_set(it->second.mesh, nsq), sd ^ 1, nsq) == side(now, sd, sq))
         continue;
-      return Status::error("patch moves border vertices of " + k.name() + " towards " +
-                           nb[sd].name() +
-                           " without the same change there; keep tile borders fixed in the "
-                           "modelling tool, or extract and sculpt the neighbour too");
+      return Status::input_error("patch moves border vertices of " + k.name() + " towards " +
+                                 nb[sd].name() +
+                                 " without the same change there; keep tile borders fixed in the "
+                                 "modelling tool, or extract and sculpt the neighbour too");
     }
   }
   return {};
