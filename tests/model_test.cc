@@ -190,6 +190,38 @@ TEST_F(Models, AcrossATileCornerAndBoundsContainIt) {
   EXPECT_TRUE(r->problems.empty()) << r->problems[0].file << ": " << r->problems[0].message;
 }
 
+// A model at the dataset's edge, partly over finest tiles the dataset lacks (the level-14 tile
+// at the edge has its west half only): its triangles there go to the nearest tile it has, so it
+// is whole at the finest level as at the coarser ones (it lost 10 of 24 triangles up close).
+TEST(ModelsAtTheEdge, WholeOverMissingFinestTiles) {
+  const fs::path dir = test::temp_dir("models-edge");
+  SynthOptions o = test::small_options(dir / "src");
+  o.extent = std::array<double, 4>{536832.0, 6475008.0, 537024.0, 6475264.0};  // 3 leaves wide
+  ASSERT_TRUE(synth(o).ok());
+  const fs::path models = fs::path(R3DM_SOURCE_DIR) / "edits/models";
+  fs::copy_file(models / "arrow_tower.obj", dir / "arrow_tower.obj");
+  fs::copy_file(models / "arrow_tower.mtl", dir / "arrow_tower.mtl");
+  std::string text = "schema_version = 1\ncrs = \"EPSG:3006+5613\"\n";
+  for (auto [id, x] : {std::pair{"edge", 537020.0}, {"inner", 536900.0}})
+    text += std::string("\n[[edit]]\nid = \"") + id +
+            "\"\nkind = \"model\"\nsource = \"arrow_tower.obj\"\nposition = [" + std::to_string(x) +
+            ", 6475100.0, 80.0]\nheading = 90.0\nanchor = \"base-center\"\n";
+  Diagnostics d;
+  auto p = test::plan_manifest(dir / "m.toml", text, dir / "src", d);
+  ASSERT_TRUE(p) << d.render();
+  BuildOptions b;
+  b.out = dir / "out";
+  ASSERT_TRUE(build(*p, b).ok());
+  const Placed edge = collect(b.out, "edge"), inner = collect(b.out, "inner");
+  const int leaf = p->info.grid.leaf_level;
+  ASSERT_TRUE(inner.triangles.count(leaf) && edge.triangles.count(leaf));
+  EXPECT_EQ(edge.triangles.at(leaf), inner.triangles.at(leaf));
+  EXPECT_EQ(edge.triangles.at(leaf - 1), inner.triangles.at(leaf - 1));
+  auto r = inspect(b.out, true);
+  ASSERT_TRUE(r.ok());
+  EXPECT_TRUE(r->problems.empty()) << r->problems[0].file << ": " << r->problems[0].message;
+}
+
 TEST_F(Models, TerrainUntouchedWithoutClearFootprint) {
   const Plan p = plan(tower("t", 536950.0, 6475130.0, 45.0));
   const fs::path out = run(p, "terrain");

@@ -1,5 +1,6 @@
 #include "runtime/ops/model.h"
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <ostream>
@@ -41,6 +42,42 @@ std::optional<std::array<double, 2>> stands_at(const ModelOp& op) {
 bool reads_finest(const ModelOp&) { return false; }
 bool leaves_checked_together(const ModelOp&) { return false; }
 
+// A triangle whose centroid lies over a tile the dataset lacks (a model at the dataset's edge,
+// or over a gap in its coverage) goes to the nearest tile of the level the model has, instead
+// of to no tile: the model stays whole at every level (only that level's tiles, as a viewer
+// pages them, draw it).
+static void adopt_orphans(const DatasetInfo& info, const PlanEdit& e, int level,
+                          std::vector<ModelPiece>& pieces) {
+  const size_t li = size_t(level - info.root_level);
+  if (li >= e.tiles_per_level.size() || e.tiles_per_level[li].empty()) return;
+  const std::vector<TileKey>& have = e.tiles_per_level[li];
+  const TileGrid& g = info.grid;
+  auto gap2 = [&](const TileKey& k, double x, double y) {
+    const double dx = std::max({g.min_x(k) - x, 0.0, x - g.max_x(k)});
+    const double dy = std::max({g.min_y(k) - y, 0.0, y - g.max_y(k)});
+    return dx * dx + dy * dy;
+  };
+  for (ModelPiece& p : pieces) {
+    std::vector<TileKey> owner;
+    bool orphan = false;
+    for (size_t t = 0; t + 2 < p.tri.size(); t += 3) {
+      double cx = 0, cy = 0;
+      for (size_t k = 0; k < 3; ++k)
+        cx += p.xyz[3 * p.tri[t + k]], cy += p.xyz[3 * p.tri[t + k] + 1];
+      cx /= 3, cy /= 3;
+      TileKey at = g.key_at(level, cx, cy);
+      if (!std::binary_search(have.begin(), have.end(), at)) {
+        orphan = true;
+        at = *std::min_element(have.begin(), have.end(), [&](const TileKey& a, const TileKey& b) {
+          return gap2(a, cx, cy) < gap2(b, cx, cy);  // (the first of equals: key order)
+        });
+      }
+      owner.push_back(at);
+    }
+    if (orphan && p.owner.empty()) p.owner = std::move(owner);
+  }
+}
+
 // Placed once, then one simplified copy per coarser level down to min_level.
 Status prepare(exec::Executor& x, size_t i, const ModelOp& op) {
   const DatasetInfo& info = x.plan.info;
@@ -55,6 +92,7 @@ Status prepare(exec::Executor& x, size_t i, const ModelOp& op) {
                            : info.resolution(L);
     levels[L] = simplify_pieces(levels[L + 1], op.simplify_ratio, err);
   }
+  for (auto& [L, at_level] : levels) adopt_orphans(info, x.plan.edits[i], L, at_level);
   return {};
 }
 
