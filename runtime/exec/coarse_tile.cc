@@ -234,17 +234,17 @@ void Executor::edit_coarse_tile(const PlanTile& t, TileWork& w) {
   const size_t first_beyond = probe_pts.size() - beyond_count;
   apply(probe);
   // Whether a surface reading `zt` at p misses what the level should be there: within the bound
-  // of what the edits ask for where they reach p; beyond them, no farther from the source's
-  // finest surface than the level as read was, or than the bound (a removed building's smear
-  // over the level may go, the ground beside a pit may not sag). A point looked at only for the
-  // ground beyond the edits (`beyond`) misses nothing where an edit reaches it: another edit's
-  // own points judge it there, and a blend band narrower than the samples cannot be followed.
+  // of what the edits ask for where they reach p. Beyond them, the level may move by more than
+  // its bound from the level as read only towards the source's finest surface: a removed
+  // building's smear over the level may go, the ground beside a pit may not sag (the finest
+  // surface is read only where the level moved that much). A point looked at only for the ground
+  // beyond the edits (`beyond`) misses nothing where an edit reaches it: another edit's own
+  // points judge it there, and a blend band narrower than the samples cannot be followed.
   auto misses = [&](const P2& p, double zt, double read, double target, bool beyond) {
     if (target != read) return !beyond && std::fabs(zt - target) > bound;
-    if (!source_finest) return std::fabs(zt - read) > bound;
-    const auto f = source_finest->height(p[0], p[1]);
-    if (!f) return std::fabs(zt - read) > bound;
-    return std::fabs(zt - *f) > std::max(bound, std::fabs(read - *f));
+    if (!(std::fabs(zt - read) > bound)) return false;
+    const auto f = source_finest ? source_finest->height(p[0], p[1]) : std::nullopt;
+    return !f || std::fabs(zt - *f) > std::fabs(read - *f);
   };
   // Where the edits stop along the edges of the vertices they moved, the points that miss.
   auto exits_missing = [&](const MeshSurface& trial_at, const std::vector<double>& z_before,
