@@ -103,6 +103,8 @@ void exit_points(const WorldMesh& m, const std::vector<double>& z0,
                  const std::vector<const HeightOp*>& ops, double min_move, double spacing,
                  std::vector<P2>& out, std::vector<P2>& on_outline) {
   auto moved = [&](uint32_t v) { return !(std::fabs(m.z[v] - z0[v]) <= min_move); };
+  std::vector<std::array<double, 4>> bounds;
+  for (const HeightOp* op : ops) bounds.push_back(op->bounds());
   std::vector<uint64_t> edges;
   for (size_t i = 0; i + 2 < m.tri.size(); i += 3)
     for (size_t k = 0; k < 3; ++k) {
@@ -110,7 +112,7 @@ void exit_points(const WorldMesh& m, const std::vector<double>& z0,
       if (moved(a) != moved(b)) edges.push_back(uint64_t(std::min(a, b)) << 32 | std::max(a, b));
     }
   std::sort(edges.begin(), edges.end());
-  std::vector<const HeightOp*> near;
+  std::vector<std::pair<const HeightOp*, std::array<double, 4>>> near;  // (op, its bounds)
   for (size_t i = 0; i < edges.size(); ++i) {
     const uint64_t e = edges[i];
     if (i > 0 && edges[i - 1] == e) continue;
@@ -123,16 +125,18 @@ void exit_points(const WorldMesh& m, const std::vector<double>& z0,
     const double len = std::hypot(pb[0] - pa[0], pb[1] - pa[1]);
     if (!(len > spacing)) continue;  // (a short edge ends within half a sample anyway)
     near.clear();
-    for (const HeightOp* op : ops) {
-      const std::array<double, 4> bb = op->bounds();
+    for (size_t k = 0; k < ops.size(); ++k) {
+      const std::array<double, 4>& bb = bounds[k];
       if (std::max(pa[0], pb[0]) >= bb[0] && std::min(pa[0], pb[0]) <= bb[2] &&
           std::max(pa[1], pb[1]) >= bb[1] && std::min(pa[1], pb[1]) <= bb[3])
-        near.push_back(op);
+        near.push_back({ops[k], bb});
     }
     auto touched = [&](double d) {
       const double x = pa[0] + d / len * (pb[0] - pa[0]), y = pa[1] + d / len * (pb[1] - pa[1]);
-      return std::any_of(near.begin(), near.end(),
-                         [&](const HeightOp* op) { return op->touches(x, y); });
+      return std::any_of(near.begin(), near.end(), [&](const auto& n) {
+        const std::array<double, 4>& bb = n.second;  // (outside its bounds: no weight)
+        return x >= bb[0] && x <= bb[2] && y >= bb[1] && y <= bb[3] && n.first->touches(x, y);
+      });
     };
     // The first step of an eighth of a sample out of every edit, then half a sample on.
     const double step = spacing / 8;
