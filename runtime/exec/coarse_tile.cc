@@ -94,6 +94,13 @@ constexpr double kFlipShare = 0.25;
 // of the bound, and two rounds rarely in a row).
 constexpr int kRounds = 3;
 
+// A point on an edge of the mesh's outline: p = a + f (b - a).
+struct OutlineExit {
+  P2 p;
+  uint32_t a, b;
+  double f;
+};
+
 // Where the edits stop along the edges out of the vertices they moved (by more than
 // `min_move`): a point half a sample beyond, so that no triangle of a moved vertex reaches
 // farther. A coarse TIN's triangles span many samples: without the cut, one pit sagged the level
@@ -101,7 +108,7 @@ constexpr int kRounds = 3;
 // the edits.
 void exit_points(const WorldMesh& m, const std::vector<double>& z0,
                  const std::vector<const HeightOp*>& ops, double min_move, double spacing,
-                 std::vector<P2>& out, std::vector<P2>& on_outline) {
+                 std::vector<P2>& out, std::vector<OutlineExit>& on_outline) {
   auto moved = [&](uint32_t v) { return !(std::fabs(m.z[v] - z0[v]) <= min_move); };
   std::vector<std::array<double, 4>> bounds;
   for (const HeightOp* op : ops) bounds.push_back(op->bounds());
@@ -143,9 +150,12 @@ void exit_points(const WorldMesh& m, const std::vector<double>& z0,
     double d = 0;
     while (d < len && touched(d)) d += step;
     d += 0.5 * spacing;
-    if (d < len - 0.25 * spacing)
-      (outline ? on_outline : out)
-          .push_back({pa[0] + d / len * (pb[0] - pa[0]), pa[1] + d / len * (pb[1] - pa[1])});
+    if (!(d < len - 0.25 * spacing)) continue;
+    const P2 p{pa[0] + d / len * (pb[0] - pa[0]), pa[1] + d / len * (pb[1] - pa[1])};
+    if (outline)
+      on_outline.push_back({p, a, b, d / len});
+    else
+      out.push_back(p);
   }
 }
 
@@ -253,24 +263,35 @@ void Executor::edit_coarse_tile(const PlanTile& t, TileWork& w) {
   // Where the edits stop along the edges of the vertices they moved, the points that miss.
   auto exits_missing = [&](const MeshSurface& trial_at, const std::vector<double>& z_before,
                            std::vector<P2>& inner, std::vector<P2>& border) {
-    std::vector<P2> in_tile, on_outline;
+    std::vector<P2> in_tile;
+    std::vector<OutlineExit> on_outline;
     exit_points(w.mesh, z_before, all_ops, 0.25 * bound, spacing, in_tile, on_outline);
-    for (auto* list : {&in_tile, &on_outline}) {
-      TileWork at;
-      std::vector<P2> where;
-      for (const P2& p : *list)
-        if (const auto z = before.height(p[0], p[1]))
-          at.mesh.add(p[0], p[1], *z, 0, 0), where.push_back(p);
-      const std::vector<double> read = at.mesh.z;
-      apply(at);
-      for (size_t i = 0; i < where.size(); ++i) {
-        const auto zt = trial_at.height(where[i][0], where[i][1]);
-        if (!zt || !misses(where[i], *zt, read[i], at.mesh.z[i], true)) continue;
-        if (list == &on_outline)
-          border.push_back(where[i]);
-        else if (clear_of_border(where[i], box, band))
-          inner.push_back(where[i]);
-      }
+    // Inside the tile, as the probe's points. On its outline, the heights interpolated along the
+    // border edge itself, as the tile across computes them from the same two border vertices
+    // (not by point location, which may find a point exactly on the outline on one side only).
+    TileWork at;
+    std::vector<P2> where;
+    std::vector<double> zt;
+    for (const P2& p : in_tile)
+      if (const auto z = before.height(p[0], p[1]))
+        if (const auto h = trial_at.height(p[0], p[1]))
+          at.mesh.add(p[0], p[1], *z, 0, 0), where.push_back(p), zt.push_back(*h);
+    const size_t first_outline = where.size();
+    auto lerp = [](const std::vector<double>& z, const OutlineExit& e) {
+      return z[e.a] + e.f * (z[e.b] - z[e.a]);
+    };
+    for (const OutlineExit& e : on_outline) {
+      at.mesh.add(e.p[0], e.p[1], lerp(z_before, e), 0, 0);
+      where.push_back(e.p), zt.push_back(lerp(w.mesh.z, e));
+    }
+    const std::vector<double> read = at.mesh.z;
+    apply(at);
+    for (size_t i = 0; i < where.size(); ++i) {
+      if (!misses(where[i], zt[i], read[i], at.mesh.z[i], true)) continue;
+      if (i >= first_outline)
+        border.push_back(where[i]);
+      else if (clear_of_border(where[i], box, band))
+        inner.push_back(where[i]);
     }
   };
   std::vector<double> z0 = w.mesh.z;
