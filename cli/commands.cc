@@ -81,7 +81,9 @@ int check_dataset(const char* command, const std::string& dir) {
   auto ds = Dataset::open(dir);
   if (ds.ok()) return -1;
   std::fprintf(stderr, "r3dm-edit %s: error: %s\n", command, ds.status().message().c_str());
-  return exit_code::kRuntime;
+  // A dataset.xml that is malformed, or lists what is not there, is bad input like a corrupt
+  // tile (1); only a failure to read it is an I/O error (3).
+  return ds.status().input() ? exit_code::kFailed : exit_code::kRuntime;
 }
 
 int synth(int argc, char** argv) {
@@ -121,6 +123,10 @@ int synth(int argc, char** argv) {
   o.out = out;
   o.buildings_geojson = buildings_geojson;
   if (!extent.empty()) o.extent = std::array<double, 4>{extent[0], extent[1], extent[2], extent[3]};
+  if (Status s = check_synth_options(o); !s.ok()) {
+    std::fprintf(stderr, "r3dm-edit synth: error: %s\n", s.message().c_str());
+    return exit_code::kUsage;
+  }
   ProgressPrinter progress;
   o.progress = progress.fn();
   auto r = r3dm::synth(o);
@@ -190,6 +196,15 @@ int snapshot(int argc, char** argv) {
                  "give before and after pictures the same range")
       ->expected(2);
   if (int rc = parse(app, argc, argv); rc >= 0) return rc;
+  if (!(o.pixel > 0) || !std::isfinite(o.pixel)) {
+    std::fprintf(stderr, "r3dm-edit snapshot: --pixel must be a finite number of metres above 0\n");
+    return exit_code::kUsage;
+  }
+  for (double v : bbox)
+    if (!std::isfinite(v)) {
+      std::fprintf(stderr, "r3dm-edit snapshot: --bbox values must be finite numbers\n");
+      return exit_code::kUsage;
+    }
   if (!bbox.empty()) o.bbox = {bbox[0], bbox[1], bbox[2], bbox[3]};
   if (!zrange.empty()) {
     if (!(zrange[1] > zrange[0]) || !std::isfinite(zrange[0]) || !std::isfinite(zrange[1])) {

@@ -325,7 +325,7 @@ struct AreaArgs {
     }
     if (int rc = check_dataset(command, dataset); rc >= 0) return rc;
     auto d = Dataset::open(dataset);
-    if (!d.ok()) return exit_code::kRuntime;
+    if (!d.ok()) return d.status().input() ? exit_code::kFailed : exit_code::kRuntime;
     Diagnostics diags;
     std::vector<PlanPolygon> area;
     if (!selection_area(bbox, footprint, crs, d->info, area, diags)) {

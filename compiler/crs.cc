@@ -7,13 +7,19 @@
 #include <mutex>
 #include <utility>
 
+#include "runtime/crs_check.h"
+
 namespace r3dm {
 
 namespace {
 CrsInfo describe_uncached(const std::string& text) {
   CrsInfo info;
-  PJ_CONTEXT* ctx = proj_context_create();
-  proj_log_level(ctx, PJ_LOG_NONE);
+  if (std::string why = crs_text_problem(text); !why.empty()) {
+    info.error = why;
+    info.refused = true;
+    return info;
+  }
+  PJ_CONTEXT* ctx = offline_proj_context();
   PJ* crs = text.empty() ? nullptr : proj_create(ctx, text.c_str());
   if (!crs || !proj_is_crs(crs)) {
     const int err = proj_context_errno(ctx);
@@ -81,9 +87,13 @@ CrsTransform& CrsTransform::operator=(CrsTransform&& o) noexcept {
 
 std::unique_ptr<CrsTransform> CrsTransform::create(const std::string& from, const std::string& to,
                                                    std::string* error, bool allow_ballpark) {
+  for (const std::string* crs : {&from, &to})
+    if (std::string why = crs_text_problem(*crs); !why.empty()) {
+      if (error) *error = "CRS '" + *crs + "' is not accepted: " + why;
+      return nullptr;
+    }
   std::unique_ptr<CrsTransform> t(new CrsTransform);
-  PJ_CONTEXT* ctx = proj_context_create();
-  proj_log_level(ctx, PJ_LOG_NONE);
+  PJ_CONTEXT* ctx = offline_proj_context();
   t->ctx_ = ctx;
   PJ* src = proj_create(ctx, from.c_str());
   PJ* dst = proj_create(ctx, to.c_str());

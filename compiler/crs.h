@@ -11,9 +11,11 @@ struct CrsInfo {
   std::string vertical_name;  // the vertical part's name ("ellipsoidal" for geographic 3-D)
   std::string name;           // PROJ's name for it
   std::string error;          // when !ok
+  bool refused = false;       // !ok because crs_text_problem refused the text (error says why)
 };
 
-// Asks PROJ whether `text` (EPSG:3006+5613, WKT, PROJ string, ...) names a CRS.
+// Asks PROJ whether `text` (EPSG:3006+5613, WKT, PROJ string, ...) names a CRS. Text that
+// crs_text_problem (runtime/crs_check.h) refuses never reaches PROJ: !ok with refused set.
 CrsInfo describe_crs(const std::string& text);
 
 }  // namespace r3dm
@@ -31,7 +33,8 @@ class CrsTransform {
   ~CrsTransform();
   CrsTransform(CrsTransform&&) noexcept;
   CrsTransform& operator=(CrsTransform&&) noexcept;
-  // nullptr and a message when PROJ has no transformation between them.
+  // nullptr and a message when PROJ has no transformation between them, or when either text is
+  // refused by crs_text_problem (PROJ would open the files it names).
   // With allow_ballpark = false, fails unless PROJ has a real transformation (e.g. the geoid
   // grid between two vertical datums) rather than a "ballpark" one that ignores the shift.
   static std::unique_ptr<CrsTransform> create(const std::string& from, const std::string& to,

@@ -44,6 +44,38 @@ void Diagnostics::append(const Diagnostics& o) {
   warnings_ += o.warnings_;
 }
 
+namespace {
+
+// The part of a source line shown under a diagnostic: the whole line when it is short, else
+// kWindow bytes around the caret with "…" where text was cut (a 62 MB one-line manifest must not
+// be echoed once per error). `caret` is the caret's display column (0-based) in the result.
+constexpr size_t kWindow = 120;
+
+std::string line_window(const std::string& line, int col, size_t& caret) {
+  const size_t at = size_t(std::max(col, 1) - 1);
+  if (line.size() <= kWindow) {
+    caret = at;
+    return line;
+  }
+  size_t start = at > kWindow / 2 ? at - kWindow / 2 : 0;
+  if (start + kWindow > line.size()) start = line.size() > kWindow ? line.size() - kWindow : 0;
+  size_t end = std::min(line.size(), start + kWindow);
+  // Whole UTF-8 characters only: never start or stop inside one.
+  auto continuation = [&](size_t i) {
+    return (static_cast<unsigned char>(line[i]) & 0xC0) == 0x80;
+  };
+  while (start > 0 && start < line.size() && continuation(start)) --start;
+  while (end < line.size() && continuation(end)) ++end;
+  std::string out;
+  if (start > 0) out += "\u2026";
+  out += line.substr(start, end - start);
+  if (end < line.size()) out += "\u2026";
+  caret = at - start + (start > 0 ? 1 : 0);
+  return out;
+}
+
+}  // namespace
+
 std::string Diagnostics::render() const {
   // Notes stay right after the diagnostic they belong to: sort groups, not single entries.
   std::vector<std::vector<const Diagnostic*>> groups;
@@ -72,10 +104,11 @@ std::string Diagnostics::render() const {
       }
       o << sev << ": " << d->message << "\n";
       if (d->loc.file && d->loc.line > 0) {
-        std::string line = d->loc.file->line_text(d->loc.line);
+        size_t caret = 0;
+        std::string line = line_window(d->loc.file->line_text(d->loc.line), d->loc.col, caret);
         std::replace(line.begin(), line.end(), '\t', ' ');
         o << "  " << line << "\n";
-        o << "  " << std::string(size_t(std::max(d->loc.col, 1) - 1), ' ') << "^\n";
+        o << "  " << std::string(caret, ' ') << "^\n";
       }
     }
   }

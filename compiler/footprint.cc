@@ -9,6 +9,9 @@
 #include "compiler/crs.h"
 #include "compiler/ring_check.h"
 #include "compiler/wkt.h"
+#include "runtime/bounded_read.h"
+#include "runtime/crs_check.h"
+#include "runtime/input_file.h"
 
 namespace r3dm {
 
@@ -205,6 +208,7 @@ void register_ogr() {
     GDALAllRegister();
     CPLSetErrorHandler(CPLQuietErrorHandler);
   });
+  gdal_proj_offline();
 }
 
 // The file, opened with GDAL's GeoJSON driver only; nullptr after an error at `key`. A
@@ -213,6 +217,13 @@ void register_ogr() {
 std::unique_ptr<GDALDataset> open_geojson(const std::string& file, const SNode& key,
                                           ValidateContext& ctx) {
   register_ogr();
+  // GDAL's driver reads every "crs" member while opening, and a grid file named there is
+  // opened then (a FIFO blocks): the same gate as the manifest's crs, before GDAL sees it.
+  if (auto text = read_file_bounded(file, input_limit(InputKind::kGeoJson)); text.ok())
+    if (std::string why = geojson_crs_problem(*text); !why.empty()) {
+      ctx.diags.error(key.loc, "GeoJSON '" + key.str + "': " + why);
+      return nullptr;
+    }
   static const char* const kDrivers[] = {"GeoJSON", nullptr};
   CPLErrorReset();
   std::unique_ptr<GDALDataset> ds(GDALDataset::Open(
@@ -388,7 +399,9 @@ bool footprint_crs(const SNode& t, ValidateContext& ctx, Footprint& out, bool& g
   if (const SNode* c = t.get("crs"); c && c->is_string()) {
     const CrsInfo info = describe_crs(c->str);
     if (!info.ok) {
-      ctx.diags.error(c->loc, "unknown CRS '" + c->str + "' (PROJ: " + info.error + ")");
+      ctx.diags.error(c->loc, info.refused
+                                  ? "CRS '" + c->str + "' is not accepted: " + info.error
+                                  : "unknown CRS '" + c->str + "' (PROJ: " + info.error + ")");
       return false;
     }
     out.crs = c->str;

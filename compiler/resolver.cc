@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <optional>
 
 #include "compiler/coverage.h"
 #include "compiler/footprint.h"
@@ -95,28 +96,152 @@ std::string Resolver::outside_hint(const GroundPoints& g) {
   return swapped_axes_hint(pts, *it->second, ds.info.extent);
 }
 
+namespace {
+
+// The tile keys of one level that the edit's box [bbox] spans, as key_at gives them.
+struct KeyRange {
+  int64_t x0, y0, x1, y1;
+  bool holds(const TileKey& k) const { return k.x >= x0 && k.x <= x1 && k.y >= y0 && k.y <= y1; }
+};
+
+// Whether a segment meets the closed box [x0,x1]x[y0,y1] (Liang-Barsky clipping).
+bool segment_meets_box(const PlanPoint& a, const PlanPoint& b, double x0, double y0, double x1,
+                       double y1) {
+  double t0 = 0, t1 = 1;
+  const double d[2] = {b[0] - a[0], b[1] - a[1]};
+  const double lo[2] = {x0, y0}, hi[2] = {x1, y1};
+  for (int c = 0; c < 2; ++c) {
+    if (d[c] == 0) {
+      if (a[size_t(c)] < lo[c] || a[size_t(c)] > hi[c]) return false;
+      continue;
+    }
+    double ta = (lo[c] - a[size_t(c)]) / d[c], tb = (hi[c] - a[size_t(c)]) / d[c];
+    if (ta > tb) std::swap(ta, tb);
+    t0 = std::max(t0, ta), t1 = std::min(t1, tb);
+    if (t0 > t1) return false;
+  }
+  return true;
+}
+
+// Whether the square lies wholly inside the polygons, clear of every ring (grown a little: in
+// doubt, no), so that every smaller square in it touches them.
+bool square_inside(const std::vector<PlanPolygon>& polys, double x0, double y0, double x1,
+                   double y1) {
+  const double m = 1e-6 * (x1 - x0) + 1e-6;
+  auto clear = [&](const std::vector<PlanPoint>& r) {
+    for (size_t i = 0; i < r.size(); ++i)
+      if (segment_meets_box(r[i], r[(i + 1) % r.size()], x0 - m, y0 - m, x1 + m, y1 + m))
+        return false;
+    return true;
+  };
+  bool in = false;
+  for (const PlanPolygon& p : polys) {
+    if (!clear(p.outer)) return false;
+    for (const auto& h : p.holes)
+      if (!clear(h)) return false;
+    in = in || in_polygon({0.5 * (x0 + x1), 0.5 * (y0 + y1)}, p);
+  }
+  return in;
+}
+
+// A square grown by a hair: the walks descend through it, so that a child whose rounded bounds
+// stick out of its parent's by an ulp is still reached; what is kept uses the exact test.
+bool near_square(const std::vector<PlanPolygon>& polys, double x0, double y0, double x1, double y1,
+                 double reach) {
+  return square_touches(polys, x0, y0, x1, y1, reach + 1e-9 * (x1 - x0) + 1e-9);
+}
+
+// Finest-level tiles in `leaf` (the box's keys) that the footprint itself touches, existing or
+// not (what "partly outside" counts); nullopt when counting them would take more than a budget
+// of squares (a footprint of a continent: the count is then not given). A quadtree walk from a
+// level where the box is at most 2 x 2 tiles: squares clear of the footprint are skipped, squares
+// wholly inside it counted at once, so the cost follows the outline, not the area.
+std::optional<size_t> finest_under_footprint(const TileGrid& g,
+                                             const std::vector<PlanPolygon>& polys,
+                                             const KeyRange& leaf) {
+  int top = g.leaf_level;
+  while (top > 0 && ((leaf.x1 >> (g.leaf_level - top)) - (leaf.x0 >> (g.leaf_level - top)) > 1 ||
+                     (leaf.y1 >> (g.leaf_level - top)) - (leaf.y0 >> (g.leaf_level - top)) > 1))
+    --top;
+  size_t count = 0, budget = size_t(1) << 20;
+  std::vector<TileKey> stack;
+  const int d0 = g.leaf_level - top;
+  for (int64_t y = leaf.y0 >> d0; y <= leaf.y1 >> d0; ++y)
+    for (int64_t x = leaf.x0 >> d0; x <= leaf.x1 >> d0; ++x) stack.push_back({top, x, y});
+  while (!stack.empty()) {
+    if (budget-- == 0) return std::nullopt;
+    const TileKey k = stack.back();
+    stack.pop_back();
+    const int d = g.leaf_level - k.level;
+    // Its finest tiles: [k.x << d, ((k.x + 1) << d) - 1], likewise y.
+    const int64_t fx0 = k.x * (int64_t(1) << d), fx1 = (k.x + 1) * (int64_t(1) << d) - 1;
+    const int64_t fy0 = k.y * (int64_t(1) << d), fy1 = (k.y + 1) * (int64_t(1) << d) - 1;
+    if (fx1 < leaf.x0 || fx0 > leaf.x1 || fy1 < leaf.y0 || fy0 > leaf.y1) continue;
+    const double x0 = g.min_x(k), y0 = g.min_y(k), x1 = g.max_x(k), y1 = g.max_y(k);
+    if (d == 0) {
+      count += square_touches(polys, x0, y0, x1, y1, 0);
+      continue;
+    }
+    if (!near_square(polys, x0, y0, x1, y1, 0)) continue;
+    if (fx0 >= leaf.x0 && fx1 <= leaf.x1 && fy0 >= leaf.y0 && fy1 <= leaf.y1 && d < 31 &&
+        square_inside(polys, x0, y0, x1, y1)) {
+      count += size_t(1) << (2 * d);
+      continue;
+    }
+    for (int c = 0; c < 4; ++c)
+      stack.push_back({k.level + 1, 2 * k.x + (c & 1), 2 * k.y + (c >> 1)});
+  }
+  return count;
+}
+
+}  // namespace
+
 bool Resolver::tiles(PlanEdit& e, double reach, int coarsest, const Loc& at, const char* what,
                      const GroundPoints* hint) {
   const TileGrid& g = ds.info.grid;
-  e.tiles_per_level.assign(size_t(g.leaf_level - ds.info.root_level + 1), {});
-  size_t candidates_leaf = 0, existing_leaf = 0;
-  for (int L = g.leaf_level; L >= std::max(coarsest, ds.info.root_level); --L) {
+  const int root = ds.info.root_level, top = std::max(coarsest, root);
+  e.tiles_per_level.assign(size_t(g.leaf_level - root + 1), {});
+  std::vector<KeyRange> range;  // per level from the root level
+  for (int L = root; L <= g.leaf_level; ++L) {
     const TileKey a = g.key_at(L, e.bbox[0], e.bbox[1]), b = g.key_at(L, e.bbox[2], e.bbox[3]);
-    auto& out = e.tiles_per_level[size_t(L - ds.info.root_level)];
-    for (int64_t y = a.y; y <= b.y; ++y)
-      for (int64_t x = a.x; x <= b.x; ++x) {
-        const TileKey k{L, x, y};
-        const double x0 = g.min_x(k), y0 = g.min_y(k), x1 = g.max_x(k), y1 = g.max_y(k);
-        if (!square_touches(e.polygons, x0, y0, x1, y1, reach)) continue;
-        const bool ok = view.exists(k);
-        // Only the footprint itself counts for "outside"; a blend band may hang over the edge.
-        if (L == g.leaf_level && square_touches(e.polygons, x0, y0, x1, y1, 0)) {
-          ++candidates_leaf;
-          existing_leaf += ok;
-        }
-        if (ok) out.push_back(k);
-      }
+    range.push_back({a.x, a.y, b.x, b.y});
   }
+  auto touches = [&](const TileKey& k, double r) {
+    return square_touches(e.polygons, g.min_x(k), g.min_y(k), g.max_x(k), g.max_y(k), r);
+  };
+  auto wanted = [&](const TileKey& k) {
+    return range[size_t(k.level - root)].holds(k) &&
+           near_square(e.polygons, g.min_x(k), g.min_y(k), g.max_x(k), g.max_y(k), reach);
+  };
+  // A tile exists only under an existing parent (dataset.xml lists the roots, each file its
+  // children) and touches only inside a square that touches: walking down from the roots finds
+  // every tile of the box's walk over all its keys, at a cost that follows the tiles that exist,
+  // not the area the box covers (a 2000 km footprint took minutes).
+  size_t existing_leaf = 0;
+  std::vector<TileKey> stack;
+  for (const TileKey& r : ds.info.roots)
+    if (wanted(r)) stack.push_back(r);
+  while (!stack.empty()) {
+    const TileKey k = stack.back();
+    stack.pop_back();
+    if (!view.exists(k)) continue;
+    const bool kept = touches(k, reach);
+    if (kept && k.level >= top) e.tiles_per_level[size_t(k.level - root)].push_back(k);
+    if (k.level == g.leaf_level) {
+      // Only the footprint itself counts for "outside"; a blend band may hang over the edge.
+      existing_leaf += kept && touches(k, 0);
+      continue;
+    }
+    for (int c = 0; c < 4; ++c) {
+      const TileKey child{k.level + 1, 2 * k.x + (c & 1), 2 * k.y + (c >> 1)};
+      if (wanted(child)) stack.push_back(child);
+    }
+  }
+  // Row by row, west to east, as plans list them.
+  for (auto& level : e.tiles_per_level)
+    std::sort(level.begin(), level.end(), [](const TileKey& a, const TileKey& b) {
+      return a.y != b.y ? a.y < b.y : a.x < b.x;
+    });
   const std::string name = std::string(what) + " '" + e.id + "'";
   if (existing_leaf == 0) {
     char ext[160];
@@ -129,10 +254,16 @@ bool Resolver::tiles(PlanEdit& e, double reach, int coarsest, const Loc& at, con
                         (hint ? outside_hint(*hint) : ""));
     return false;
   }
-  if (existing_leaf < candidates_leaf)
+  const KeyRange& leaf = range.back();
+  const std::optional<size_t> candidates_leaf = finest_under_footprint(g, e.polygons, leaf);
+  if (!candidates_leaf)
+    diags.warning(at, name + " lies partly outside the dataset: only " +
+                          std::to_string(existing_leaf) +
+                          " finest-level tiles under it exist, of too many to count");
+  else if (existing_leaf < *candidates_leaf)
     diags.warning(at, name + " lies partly outside the dataset: " +
-                          std::to_string(candidates_leaf - existing_leaf) + " of its " +
-                          std::to_string(candidates_leaf) + " finest-level tiles do not exist");
+                          std::to_string(*candidates_leaf - existing_leaf) + " of its " +
+                          std::to_string(*candidates_leaf) + " finest-level tiles do not exist");
   return true;
 }
 

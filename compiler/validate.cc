@@ -292,7 +292,10 @@ void top_level(const SNode& root, Manifest& m, ValidateContext& ctx, Diagnostics
   if (const SNode* c = root.get("crs"); c && c->is_string()) {
     ctx.crs_given = true;
     const CrsInfo info = describe_crs(c->str);
-    if (!info.ok) {
+    if (info.refused) {
+      diags.error(c->loc, "CRS '" + c->str + "' is not accepted: " + info.error +
+                              "; use an EPSG code such as EPSG:3006+5613");
+    } else if (!info.ok) {
       diags.error(c->loc, "unknown CRS '" + c->str + "' (PROJ: " + info.error +
                               "); use an EPSG code such as EPSG:3006+5613");
     } else {

@@ -6,6 +6,7 @@
 #include <cerrno>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <sstream>
 
 #include "compiler/edits/edit_kind.h"
@@ -45,6 +46,16 @@ struct Reader {
       l.col = int(p) + 1;
     }
     return l;
+  }
+
+  // All character data of `e`'s own children, in order. XML splits it at comments and CDATA
+  // sections ("1<!-- c -->000" and "1<![CDATA[000]]>" are both "1000"); GetText() would give
+  // the first piece only.
+  static std::string text_of(const XMLElement* e) {
+    std::string s;
+    for (const XMLNode* n = e->FirstChild(); n; n = n->NextSibling())
+      if (const tinyxml2::XMLText* t = n->ToText()) s += t->Value();
+    return s;
   }
 
   static SNode scalar_number(const std::string& word, const Loc& at, bool integer_only) {
@@ -157,7 +168,7 @@ struct Reader {
       SNode pt;
       pt.type = SNode::Type::kArray;
       pt.loc = pt.key_loc = element_loc(p);
-      for (const std::string& w : words(p->GetText() ? p->GetText() : ""))
+      for (const std::string& w : words(text_of(p)))
         pt.items.push_back(scalar_number(w, text_loc(p), false));
       arr.items.push_back(std::move(pt));
     }
@@ -223,7 +234,11 @@ struct Reader {
                  (!k && c->FirstChildElement())) {
         v = table(c, k ? k->table : nullptr);
       } else {
-        v = typed(c->GetText() ? c->GetText() : "", k, text_loc(c));
+        // A value is text only: an element inside it would silently drop what it holds.
+        if (const XMLElement* inner = c->FirstChildElement())
+          diags.error(element_loc(inner), "<" + name + "> holds a value, not elements: <" +
+                                              inner->Name() + "> is not read");
+        v = typed(text_of(c), k, text_loc(c));
       }
       v.key_loc = at;
       add_member(t, name, std::move(v));
@@ -271,12 +286,69 @@ bool control_references(const std::shared_ptr<const SourceFile>& source, Diagnos
   return false;
 }
 
+// DOCTYPE (and with it ENTITY) declarations and entity references other than XML's five:
+// tinyxml2 keeps them as literal text, so "&x;" would become part of a value and a DTD's
+// entities would never be what the author meant. r3dm-edit reads no DTD; both are errors at
+// their position. Comments, CDATA sections and processing instructions are skipped.
+bool declarations_or_entities(const std::shared_ptr<const SourceFile>& source, Diagnostics& diags) {
+  const std::string& t = source->text;
+  int line = 1;
+  size_t line_start = 0;
+  auto at = [&](size_t i) { return Loc{source, line, int(i - line_start) + 1}; };
+  // Moves i past `end`, counting lines; false when `end` never comes (the parser reports it).
+  auto skip_to = [&](size_t& i, const char* end) {
+    const size_t e = t.find(end, i);
+    const size_t stop = e == std::string::npos ? t.size() : e + std::strlen(end);
+    for (; i < stop; ++i)
+      if (t[i] == '\n') ++line, line_start = i + 1;
+    return e != std::string::npos;
+  };
+  for (size_t i = 0; i < t.size();) {
+    if (t.compare(i, 4, "<!--") == 0) {
+      if (!skip_to(i, "-->")) return false;
+    } else if (t.compare(i, 9, "<![CDATA[") == 0) {
+      if (!skip_to(i, "]]>")) return false;
+    } else if (t.compare(i, 2, "<?") == 0) {
+      if (!skip_to(i, "?>")) return false;
+    } else if (t.compare(i, 2, "<!") == 0) {
+      diags.error(at(i),
+                  "DOCTYPE and entity declarations are not allowed in a manifest (r3dm-edit "
+                  "reads no DTD and expands no entities)");
+      return true;
+    } else if (t[i] == '&' && (i + 1 >= t.size() || t[i + 1] != '#')) {
+      size_t j = i + 1;
+      while (j < t.size() && j - i < 64 &&
+             (std::isalnum(static_cast<unsigned char>(t[j])) || t[j] == '_' || t[j] == '-' ||
+              t[j] == '.' || t[j] == ':'))
+        ++j;
+      const std::string name = t.substr(i + 1, j - i - 1);
+      const bool known =
+          j < t.size() && t[j] == ';' &&
+          (name == "lt" || name == "gt" || name == "amp" || name == "apos" || name == "quot");
+      if (!known) {
+        diags.error(at(i), j < t.size() && t[j] == ';' && !name.empty()
+                               ? "undefined entity '&" + name +
+                                     ";' (XML manifests know only &lt; &gt; &amp; &apos; &quot; "
+                                     "and character references)"
+                               : std::string("a bare '&' (write &amp;)"));
+        return true;
+      }
+      i = j;
+    } else {
+      if (t[i] == '\n') ++line, line_start = i + 1;
+      ++i;
+    }
+  }
+  return false;
+}
+
 }  // namespace
 
 bool read_xml(std::shared_ptr<const SourceFile> source, SyntaxTree& out, Diagnostics& diags) {
   out.source = source;
   out.syntax = "xml";
   if (control_references(source, diags)) return false;
+  if (declarations_or_entities(source, diags)) return false;
   tinyxml2::XMLDocument doc(true, tinyxml2::PRESERVE_WHITESPACE);
   if (doc.Parse(source->text.c_str(), source->text.size()) != tinyxml2::XML_SUCCESS) {
     std::string what;

@@ -2,6 +2,8 @@
 
 #include <proj.h>
 
+#include "runtime/crs_check.h"
+
 namespace r3dm {
 
 namespace {
@@ -33,9 +35,9 @@ std::string code_of(PJ_CONTEXT* ctx, PJ* crs) {
 
 std::string crs_display_name(const std::string& crs) {
   if (crs.empty()) return "";
-  PJ_CONTEXT* ctx = proj_context_create();
-  proj_log_level(ctx, PJ_LOG_NONE);
   std::string out = shorten(crs);
+  if (!crs_text_ok(crs)) return out;
+  PJ_CONTEXT* ctx = offline_proj_context();
   if (PJ* pj = proj_create(ctx, crs.c_str())) {
     const char* name = proj_get_name(pj);
     std::string code;

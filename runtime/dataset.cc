@@ -6,10 +6,12 @@
 #include <charconv>
 #include <cmath>
 #include <cstdio>
+#include <set>
 #include <sstream>
 #include <string_view>
 
 #include "runtime/bounded_read.h"
+#include "runtime/crs_check.h"
 #include "runtime/fsutil.h"
 #include "runtime/safe_write.h"
 
@@ -216,7 +218,8 @@ Result<DatasetInfo> read_dataset_info(const fs::path& file) {
       rd.error = file.string() + ":" + std::to_string(s->GetLineNum()) +
                  ": <synth> needs grid_cells in 1..65536 and tin_error in 0..100";
   }
-  if (const XMLElement* roots = rd.need(r, "roots")) {
+  if (const XMLElement* roots = rd.need(r, "roots"); roots) {
+    std::set<TileKey> seen;
     for (const XMLElement* t = roots->FirstChildElement("tile"); t;
          t = t->NextSiblingElement("tile")) {
       auto k = TileKey::parse(t->GetText() ? t->GetText() : "");
@@ -226,6 +229,10 @@ Result<DatasetInfo> read_dataset_info(const fs::path& file) {
                      ": root tile must be map_<root_level>_X_Y";
         break;
       }
+      // Listed twice, a root would be counted, checked and published twice.
+      if (rd.error.empty() && !seen.insert(*k).second)
+        rd.error = file.string() + ":" + std::to_string(t->GetLineNum()) + ": root tile " +
+                   k->name() + " is listed twice in <roots>";
       info.roots.push_back(*k);
     }
   }
@@ -239,6 +246,13 @@ Result<DatasetInfo> read_dataset_info(const fs::path& file) {
       rd.error = file.string() + ": <leaf_size> must be positive";
     else if (info.hcs.empty())
       rd.error = file.string() + ": <hcs> is empty";
+    // PROJ and GDAL would open a grid or file the dataset's CRS names (a FIFO blocks).
+    for (const char* part : {"hcs", "vcs"}) {
+      const std::string& text = part[0] == 'h' ? info.hcs : info.vcs;
+      if (std::string why = crs_text_problem(text); rd.error.empty() && !why.empty())
+        rd.error = file.string() + ":" + std::to_string(cs->FirstChildElement(part)->GetLineNum()) +
+                   ": <" + part + "> is not accepted: " + why;
+    }
   }
   if (!rd.error.empty()) return Status::input_error(rd.error);
   return info;
@@ -333,6 +347,13 @@ Result<Dataset> Dataset::open(const fs::path& root) {
   }
   auto info = read_dataset_info(root / "dataset.xml");
   if (!info.ok()) return info.status();
+  // A listed root that is not there is a broken dataset, not ground outside it
+  // (docs/building.md): builds would publish the bad list again.
+  for (const TileKey& k : info->roots)
+    if (!fs::is_regular_file(root / info->file_path(k), ec))
+      return Status::input_error((root / "dataset.xml").string() + ": root tile " + k.name() +
+                                 " is listed in <roots> but " + info->file_path(k) +
+                                 " does not exist");
   return Dataset{root, std::move(*info)};
 }
 

@@ -149,3 +149,55 @@ TEST(Dataset, FormatFixedWritesWhatPrintfWrites) {
 
 }  // namespace
 }  // namespace r3dm
+
+namespace r3dm {
+namespace {
+
+std::string dataset_xml(const std::string& hcs, const std::string& roots) {
+  return "<r3dm_dataset version='1'><software>x</software><cs><hcs>" + hcs +
+         "</hcs></cs><grid><origin>0 0</origin><leaf_level>15</leaf_level><leaf_size>64</"
+         "leaf_size><root_level>12</root_level></grid><format>osgb</format><extent>0 1 0 1 0 "
+         "1</extent><roots>" +
+         roots + "</roots></r3dm_dataset>";
+}
+
+TEST(Dataset, ListedRootsMustExistOnceEach) {
+  const auto dir = test::temp_dir("dataset_roots");
+  test::spit(dir / "12" / "1" / "map_12_1_1.osgb", "x");
+  test::spit(dir / "dataset.xml", dataset_xml("EPSG:3006", "<tile>map_12_1_1</tile>"));
+  ASSERT_TRUE(Dataset::open(dir).ok());
+  test::spit(dir / "dataset.xml",
+             dataset_xml("EPSG:3006", "<tile>map_12_1_1</tile>\n<tile>map_12_1_1</tile>"));
+  auto r = Dataset::open(dir);
+  ASSERT_FALSE(r.ok());
+  EXPECT_TRUE(r.status().input());
+  EXPECT_NE(r.status().message().find("dataset.xml:2: root tile map_12_1_1 is listed twice"),
+            std::string::npos)
+      << r.status().message();
+  test::spit(dir / "dataset.xml", dataset_xml("EPSG:3006",
+                                              "<tile>map_12_1_1</tile><tile>map_12_99999999999999_"
+                                              "1</tile>"));
+  r = Dataset::open(dir);
+  ASSERT_FALSE(r.ok());
+  EXPECT_TRUE(r.status().input());
+  EXPECT_NE(r.status().message().find("dataset.xml: root tile map_12_99999999999999_1 is listed "
+                                      "in <roots> but 12/99999999999999/"
+                                      "map_12_99999999999999_1.osgb does not exist"),
+            std::string::npos)
+      << r.status().message();
+}
+
+TEST(Dataset, ACrsThatNamesAFileIsRefused) {
+  const auto dir = test::temp_dir("dataset_crs");
+  for (const char* hcs : {"+proj=tmerc +ellps=GRS80 +nadgrids=/dev/zero +units=m", "/etc/passwd",
+                          "+init=/etc/passwd:x"}) {
+    test::spit(dir / "dataset.xml", dataset_xml(hcs, ""));
+    auto r = read_dataset_info(dir / "dataset.xml");
+    ASSERT_FALSE(r.ok()) << hcs;
+    EXPECT_NE(r.status().message().find("<hcs> is not accepted"), std::string::npos)
+        << r.status().message();
+  }
+}
+
+}  // namespace
+}  // namespace r3dm

@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <memory>
 
+#include "runtime/crs_check.h"
 #include "runtime/safe_write.h"
 
 namespace r3dm {
@@ -15,8 +16,11 @@ namespace r3dm {
 namespace fs = std::filesystem;
 
 Result<HeightRaster> HeightRaster::over(const std::array<double, 4>& b, double pixel) {
-  if (!(pixel > 0) || !(b[2] > b[0]) || !(b[3] > b[1]))
-    return Status::input_error("empty picture area");
+  if (!std::isfinite(pixel) || !(pixel > 0))
+    return Status::input_error("the pixel size is not a finite number above 0");
+  for (double v : b)
+    if (!std::isfinite(v)) return Status::input_error("the picture area is not finite");
+  if (!(b[2] > b[0]) || !(b[3] > b[1])) return Status::input_error("empty picture area");
   const double w = std::ceil((b[2] - b[0]) / pixel), h = std::ceil((b[3] - b[1]) / pixel);
   if (w * h > 64e6)
     return Status::input_error("picture too large; use a coarser pixel or a smaller area");
@@ -250,6 +254,9 @@ Status write_picture(const fs::path& file, const Rgb& img, const HeightRaster& g
   wf.replace_extension(*format == "PNG" ? ".pgw" : ".jgw");
   if (Status s = write_file_atomic(wf, world); !s.ok()) return s;
   if (crs.empty()) return {};
+  if (std::string why = crs_text_problem(crs); !why.empty())
+    return Status::input_error(file.string() + ": the CRS for the .prj is not accepted: " + why);
+  gdal_proj_offline();
   OGRSpatialReference srs;
   char* wkt = nullptr;
   if (srs.SetFromUserInput(crs.c_str()) != OGRERR_NONE || srs.exportToWkt(&wkt) != OGRERR_NONE)

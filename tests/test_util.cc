@@ -122,7 +122,7 @@ void spit(const fs::path& file, const std::string& text) {
 
 void expect_golden(const fs::path& golden, const std::string& got, const std::string& what) {
   if (std::getenv("R3DM_UPDATE_GOLDEN")) {
-    fs::create_directories(golden.parent_path());
+    if (golden.has_parent_path()) fs::create_directories(golden.parent_path());
     std::ofstream(golden, std::ios::binary) << got;
     return;
   }

@@ -19,14 +19,45 @@ double dist2_ring(double x, double y, const Ring& r) {
 }
 }  // namespace
 
+const HeightOp::Indexes& HeightOp::indexes() const {
+  if (const Indexes* i = lazy_.ready.load(std::memory_order_acquire)) return *i;
+  std::lock_guard<std::mutex> lock(lazy_.mu);
+  if (const Indexes* i = lazy_.ready.load(std::memory_order_acquire)) return *i;
+  // Distances matter only below max(blend, kOnEdge): beyond it the weight is 0 either way.
+  const double reach = std::max(blend, kOnEdge);
+  auto index = [&](const Ring& r) {
+    return r.size() >= kIndexFrom ? std::make_unique<RingIndex>(r, reach) : nullptr;
+  };
+  auto built = std::make_unique<Indexes>();
+  for (size_t p = 0; p < outers.size(); ++p) {
+    built->outers.push_back(index(outers[p]));
+    built->holes.emplace_back();
+    for (const Ring& h : holes[p]) built->holes.back().push_back(index(h));
+  }
+  lazy_.owned = std::move(built);
+  lazy_.ready.store(lazy_.owned.get(), std::memory_order_release);
+  return *lazy_.owned;
+}
+
 double HeightOp::weight(double x, double y) const {
+  const Indexes& ix = indexes();
+  auto in = [&](const RingIndex* i, const Ring& r) {
+    return i ? i->inside({x, y}) : point_in_ring({x, y}, r);
+  };
+  // An index gives the exact distance below the reach and at least the reach beyond it, where
+  // the weight below is 0 whatever the exact value.
+  auto dist2 = [&](const RingIndex* i, const Ring& r) {
+    return i ? i->dist2({x, y}) : dist2_ring(x, y, r);
+  };
   double d2 = 1e300;
   for (size_t p = 0; p < outers.size(); ++p) {
-    bool inside = point_in_ring({x, y}, outers[p]);
-    for (const Ring& h : holes[p]) inside = inside && !point_in_ring({x, y}, h);
+    bool inside = in(ix.outers[p].get(), outers[p]);
+    for (size_t h = 0; h < holes[p].size(); ++h)
+      inside = inside && !in(ix.holes[p][h].get(), holes[p][h]);
     if (inside) return 1.0;
-    d2 = std::min(d2, dist2_ring(x, y, outers[p]));
-    for (const Ring& h : holes[p]) d2 = std::min(d2, dist2_ring(x, y, h));
+    d2 = std::min(d2, dist2(ix.outers[p].get(), outers[p]));
+    for (size_t h = 0; h < holes[p].size(); ++h)
+      d2 = std::min(d2, dist2(ix.holes[p][h].get(), holes[p][h]));
   }
   // On the edge (the vertices a boundary insertion put there, up to its snap distance off the
   // line): inside, so that a footprint without blend has its edge at the target too, whichever

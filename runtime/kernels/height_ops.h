@@ -2,7 +2,12 @@
 // Height operators of flatten and offset edits, evaluated at world positions: weight 1 inside
 // the footprint, a C1 smoothstep across the blend band, 0 beyond (where z is left untouched).
 #include <array>
+#include <atomic>
+#include <memory>
+#include <mutex>
 #include <vector>
+
+#include "runtime/kernels/ring_index.h"
 
 namespace r3dm {
 
@@ -29,6 +34,32 @@ struct HeightOp {
   bool touches(double x, double y) const { return weight(x, y) > 0; }
   // xmin ymin xmax ymax of footprint + max(blend, kOnEdge): where the weight may be > 0.
   std::array<double, 4> bounds() const;
+
+  // Rings of at least this many points are indexed (ring_index.h) on the first weight() call:
+  // the same weights, at a cost that does not grow with the ring. Change the rings only before
+  // that call (a copy of the operator indexes afresh).
+  static constexpr size_t kIndexFrom = 64;
+
+ private:
+  struct Indexes {
+    std::vector<std::unique_ptr<RingIndex>> outers;              // nullptr: a small ring
+    std::vector<std::vector<std::unique_ptr<RingIndex>>> holes;  // per polygon
+  };
+  // Built once, thread-safely; a copy or assignment starts without one.
+  struct Lazy {
+    Lazy() = default;
+    Lazy(const Lazy&) {}
+    Lazy& operator=(const Lazy&) {
+      ready.store(nullptr);
+      owned.reset();
+      return *this;
+    }
+    std::atomic<const Indexes*> ready{nullptr};
+    std::mutex mu;
+    std::unique_ptr<Indexes> owned;
+  };
+  mutable Lazy lazy_;
+  const Indexes& indexes() const;
 };
 
 }  // namespace r3dm

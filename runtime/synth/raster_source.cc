@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "runtime/bounds.h"
+#include "runtime/crs_check.h"
 #include "runtime/crs_name.h"
 #include "runtime/synth/height_source.h"
 
@@ -22,6 +23,7 @@ void register_gdal() {
     GDALAllRegister();
     CPLSetErrorHandler(CPLQuietErrorHandler);  // errors are reported through Status
   });
+  gdal_proj_offline();
 }
 
 std::string last_gdal_error() {
@@ -131,6 +133,10 @@ Result<std::string> metric_crs(const OGRSpatialReference* srs, double& to_m, std
   if (s.exportToWkt(&wkt, opts) != OGRERR_NONE) return Status::error(path + ": cannot export CRS");
   std::string out = wkt;
   CPLFree(wkt);
+  // The dataset keeps this text as its CRS: one that names a grid file is refused here, not
+  // in every later run.
+  if (std::string why = crs_text_problem(out); !why.empty())
+    return Status::input_error(path + ": raster CRS is not accepted: " + why);
   return out;
 }
 
@@ -261,6 +267,8 @@ Result<std::unique_ptr<OrthoSource>> open_ortho_source(const std::string& path,
   if (!srs || srs->IsEmpty()) return Status::error(path + ": orthophoto has no CRS");
   OGRSpatialReference target(*srs), source;
   target.SetAxisMappingStrategy(OAMS_TRADITIONAL_GIS_ORDER);
+  if (std::string why = crs_text_problem(dataset_hcs); !why.empty())
+    return Status::input_error("dataset CRS is not accepted: " + why);
   if (source.SetFromUserInput(dataset_hcs.c_str()) != OGRERR_NONE)
     return Status::error("dataset CRS '" + dataset_hcs + "' is not understood by GDAL");
   source.SetAxisMappingStrategy(OAMS_TRADITIONAL_GIS_ORDER);

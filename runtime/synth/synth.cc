@@ -35,7 +35,9 @@ struct Level {
   HeightGrid grid;
 };
 
-Status check_options(const SynthOptions& o) {
+}  // namespace
+
+Status check_synth_options(const SynthOptions& o) {
   if (o.out.empty()) return Status::error("--out is required");
   if (o.format != "osgb" && o.format != "ive")
     return Status::error("--format must be osgb or ive, not '" + o.format + "'");
@@ -63,6 +65,8 @@ Status check_options(const SynthOptions& o) {
   }
   return {};
 }
+
+namespace {
 
 // "x 1.0..2.0, y 3.0..4.0 m" and, for a source in another unit, the same in that unit.
 std::string describe_extent(const std::array<double, 4>& e, const HeightSource& src) {
@@ -218,7 +222,7 @@ Result<SynthSummary> synth(const SynthOptions& given) {
   if (!resolved.ok()) return resolved.status();
   SynthOptions o = given;
   o.out = *resolved;
-  if (Status s = check_options(o); !s.ok()) return s;
+  if (Status s = check_synth_options(o); !s.ok()) return s;
   std::error_code ec;
   if (fs::exists(o.out, ec)) {
     if (!o.force)

@@ -57,6 +57,11 @@ struct SynthSummary {
   std::filesystem::path buildings_geojson;
 };
 
+// The options' own ranges (--levels, --grid-cells, --extent, ...), before any file is read: an
+// error names the option and its range. synth() checks them first too; the CLI asks first so
+// that a bad command line exits as one.
+Status check_synth_options(const SynthOptions& options);
+
 // Writes a complete dataset into options.out (through a staging folder renamed at the end;
 // an existing `out` is only replaced with `force`).
 Result<SynthSummary> synth(const SynthOptions& options);

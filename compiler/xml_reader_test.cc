@@ -1,0 +1,80 @@
+#include "compiler/xml_reader.h"
+
+#include <gtest/gtest.h>
+
+#include "compiler/edits/offset.h"
+#include "compiler/validate.h"
+
+namespace r3dm {
+namespace {
+
+// An offset manifest whose <dz> element is `dz` (raw XML), with `prolog` before the root.
+std::string manifest(const std::string& dz, const std::string& prolog = "") {
+  return "<?xml version=\"1.0\"?>\n" + prolog +
+         "<r3dm_edit schema_version=\"1\">\n  <name>x</name>\n  <crs>EPSG:3006+5613</crs>\n"
+         "  <edit id=\"e\" kind=\"offset\">\n    " +
+         dz +
+         "\n    <footprint>\n      <polygon>\n        <point>536956 6475222</point>\n"
+         "        <point>537076 6475222</point>\n        <point>537076 6475272</point>\n"
+         "      </polygon>\n    </footprint>\n  </edit>\n</r3dm_edit>\n";
+}
+
+// The manifest read and validated; diagnostics into `d`.
+Manifest read(const std::string& text, Diagnostics& d) {
+  auto src = std::make_shared<SourceFile>();
+  src->path = "m.xml";
+  src->text = text;
+  SyntaxTree t;
+  if (!read_xml(src, t, d)) return {};
+  return validate(t, ValidateOptions{}, d);
+}
+
+TEST(XmlReader, TextSplitByACommentOrCdataIsReadWhole) {
+  for (const char* dz : {"<dz>1<!-- c -->000</dz>", "<dz>1<![CDATA[000]]></dz>",
+                         "<dz><![CDATA[1]]>0<!-- -->00</dz>"}) {
+    Diagnostics d;
+    const Manifest m = read(manifest(dz), d);
+    ASSERT_FALSE(d.has_errors()) << dz << "\n" << d.render();
+    ASSERT_EQ(m.edits.size(), 1u);
+    EXPECT_EQ(std::get<OffsetEdit>(m.edits[0].body).dz, 1000) << dz;
+  }
+}
+
+TEST(XmlReader, AnElementInsideAValueIsAnError) {
+  Diagnostics d;
+  read(manifest("<dz>1<b>2</b>000</dz>"), d);
+  EXPECT_NE(d.render().find("m.xml:6:10: error: <dz> holds a value, not elements"),
+            std::string::npos)
+      << d.render();
+}
+
+TEST(XmlReader, DtdsAndUndefinedEntitiesAreErrorsAtTheirPosition) {
+  struct Case {
+    std::string text, expect;
+  };
+  const Case cases[] = {
+      {manifest("<dz>1</dz>", "<!DOCTYPE r [ <!ENTITY x SYSTEM \"file:///etc/passwd\"> ]>\n"),
+       "m.xml:2:1: error: DOCTYPE and entity declarations are not allowed"},
+      {manifest("<dz>1</dz>", "<!DOCTYPE r SYSTEM \"file:///etc/passwd\">\n"),
+       "m.xml:2:1: error: DOCTYPE"},
+      {manifest("<dz>1&x;</dz>"), "m.xml:6:10: error: undefined entity '&x;'"},
+      {manifest("<dz note=\"a &b; c\">1</dz>"), "m.xml:6:17: error: undefined entity '&b;'"},
+      {manifest("<dz>1 & 2</dz>"), "m.xml:6:11: error: a bare '&' (write &amp;)"},
+  };
+  for (const Case& c : cases) {
+    Diagnostics d;
+    read(c.text, d);
+    EXPECT_NE(d.render().find(c.expect), std::string::npos) << d.render();
+  }
+  // What XML defines is still read, and markup in comments and CDATA is not looked at.
+  Diagnostics d;
+  const Manifest m = read(
+      manifest("<dz>1&#48;&#x30;0</dz><!-- <!DOCTYPE &x; --><note><![CDATA[&y; <!X]]> &lt;&amp;"
+               "&gt;&quot;&apos;</note>"),
+      d);
+  ASSERT_FALSE(d.has_errors()) << d.render();
+  EXPECT_EQ(std::get<OffsetEdit>(m.edits[0].body).dz, 1000);
+}
+
+}  // namespace
+}  // namespace r3dm
