@@ -64,7 +64,7 @@ bool known_authority(const std::string& a) {
 
 // Words that, anywhere in WKT or PROJJSON, name a file: a transformation's parameter file, a
 // PROJ string's grids (WKT1 carries one in EXTENSION["PROJ4", ...]) or init file.
-const char* const kFileWords[] = {"parameterfile", "parameter_file", "nadgrids", "geoidgrids",
+const char* const kFileWords[] = {"parameterfile", "parameter_file", "nadgrids",  "geoidgrids",
                                   "grids=",        "init=",          "gridshift", "tinshift"};
 
 std::string file_word(const std::string& text) {
@@ -162,8 +162,7 @@ void gdal_proj_offline() {
 std::string crs_text_problem(const std::string& raw) {
   if (raw.empty()) return "";
   for (unsigned char c : raw)
-    if (c < 0x20 && c != '\t' && c != '\n' && c != '\r')
-      return "it contains a control character";
+    if (c < 0x20 && c != '\t' && c != '\n' && c != '\r') return "it contains a control character";
   const std::string text = trim(raw);
   if (text.empty()) return "it is blank";
   if (text[0] == '{' || looks_like_wkt(text)) {

@@ -63,8 +63,7 @@ TEST_F(HostileInputs, ACrsThatNamesAFileIsRefusedNotOpened) {
         "+init=" + fifo + ":foo", fifo, (*dir_ / "crs.wkt").string()}) {
     test::spit(*dir_ / "crs.toml", with_crs(crs));
     EXPECT_EQ(cli("validate crs.toml --dataset src", &log), 1) << crs << "\n" << log;
-    EXPECT_NE(log.find("crs.toml:2:7: error: CRS '" + crs + "' is not accepted"),
-              std::string::npos)
+    EXPECT_NE(log.find("crs.toml:2:7: error: CRS '" + crs + "' is not accepted"), std::string::npos)
         << log;
   }
   // A GeoJSON's crs member: GDAL would open the grid while opening the file.
@@ -100,10 +99,11 @@ TEST_F(HostileInputs, AFootprintOfAContinentPlansInSeconds) {
   char poly[300];
   std::snprintf(poly, sizeof poly, "[[%.1f, %.1f], [%.1f, %.1f], [%.1f, %.1f], [%.1f, %.1f]]",
                 cx - h, cy - h, cx + h, cy - h, cx + h, cy + h, cx - h, cy + h);
-  test::spit(*dir_ / "wide.toml", "schema_version = 1\ncrs = \"EPSG:3006+5613\"\n\n[[edit]]\nid "
-                                  "= \"wide\"\nkind = \"offset\"\ndz = 1\n\n[edit.footprint]\n"
-                                  "polygon = " +
-                                      std::string(poly) + "\n");
+  test::spit(*dir_ / "wide.toml",
+             "schema_version = 1\ncrs = \"EPSG:3006+5613\"\n\n[[edit]]\nid "
+             "= \"wide\"\nkind = \"offset\"\ndz = 1\n\n[edit.footprint]\n"
+             "polygon = " +
+                 std::string(poly) + "\n");
   std::string log;
   EXPECT_EQ(cli("plan wide.toml --dataset src", &log), 0) << log;
   // Counted as before: the 16 tiles of the dataset exist, the rest of the box's do not.
@@ -118,8 +118,9 @@ TEST_F(HostileInputs, AFootprintOfAContinentPlansInSeconds) {
              "\"offset\"\ndz = 1\n\n[edit.footprint]\npolygon = [[536900, 6475100], [537200, "
              "6475100], [537200, 6475200], [536900, 6475200]]\n");
   EXPECT_EQ(cli("plan edge.toml --dataset src", &log), 0) << log;
-  EXPECT_NE(log.find("lies partly outside the dataset: 6 of its 15 finest-level tiles do not exist"),
-            std::string::npos)
+  EXPECT_NE(
+      log.find("lies partly outside the dataset: 6 of its 15 finest-level tiles do not exist"),
+      std::string::npos)
       << log;
 }
 

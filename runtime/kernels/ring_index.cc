@@ -113,8 +113,8 @@ bool RingIndex::inside(const P2& p) const {
 double RingIndex::dist2(const P2& p) const {
   // Beyond the grown box of every edge (or NaN): no edge is within the reach.
   if (!(p[0] >= gx0_ && p[0] <= gx1_ && p[1] >= gy0_ && p[1] <= gy1_)) return 1e300;
-  const size_t c = size_t(bucket(p[1], gy0_, cell_, ny_)) * size_t(nx_) +
-                   size_t(bucket(p[0], gx0_, cell_, nx_));
+  const size_t c =
+      size_t(bucket(p[1], gy0_, cell_, ny_)) * size_t(nx_) + size_t(bucket(p[0], gx0_, cell_, nx_));
   const size_t n = r_.size();
   double best = 1e300;
   for (uint32_t k = cell_start_[c]; k < cell_start_[c + 1]; ++k) {

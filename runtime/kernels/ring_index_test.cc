@@ -34,8 +34,8 @@ TEST(RingIndex, AnswersAsTheLinearScanBitForBit) {
     for (int k = 0; k < 20000; ++k) pts.push_back({ux(rng), uy(rng)});
     for (size_t i = 0; i < r.size(); i += 7) {
       pts.push_back(r[i]);
-      pts.push_back({0.5 * (r[i][0] + r[(i + 1) % r.size()][0]),
-                     0.5 * (r[i][1] + r[(i + 1) % r.size()][1])});
+      pts.push_back(
+          {0.5 * (r[i][0] + r[(i + 1) % r.size()][0]), 0.5 * (r[i][1] + r[(i + 1) % r.size()][1])});
       pts.push_back({r[i][0] + reach, r[i][1]});
     }
     for (const P2& p : pts) {
