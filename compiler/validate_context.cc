@@ -103,6 +103,23 @@ std::optional<std::string> ValidateContext::path(const SNode& t, const char* key
   return p.string();
 }
 
+bool ValidateContext::not_a_file(const SNode& t, const char* key, const char* what) {
+  const SNode* v = t.get(key);
+  if (!v || !v->is_string() || v->str.empty() || v->str.find('\0') != std::string::npos)
+    return false;
+  const fs::path base = fs::absolute(manifest_dir.empty() ? fs::path(".") : fs::path(manifest_dir))
+                            .lexically_normal();
+  const fs::path p = (base / v->str).lexically_normal();
+  std::error_code ec;
+  const fs::file_status st = fs::status(p, ec);  // stat only: a FIFO is never opened
+  if (ec || !fs::exists(st) || fs::is_regular_file(st)) return false;
+  const Status s = check_input_file(p.string(), InputKind::kModel);
+  std::string m = s.ok() ? "is not a regular file" : s.message();
+  if (m.rfind(p.string() + ": ", 0) == 0) m = m.substr(p.string().size() + 2);
+  diags.error(v->loc, std::string(what) + " '" + v->str + "' " + m);
+  return true;
+}
+
 bool ValidateContext::obj_file(const SNode& key, const std::string& file) {
   ObjProblem where;
   const Status s =

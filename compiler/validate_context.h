@@ -55,6 +55,10 @@ struct ValidateContext {
   // file, or when it is over the size limit of `kind`. nullopt (with an error) otherwise.
   std::optional<std::string> path(const SNode& t, const char* key, const char* what,
                                   InputKind kind);
+  // True (with an error at the key) when the path a kPath key names exists but is not a regular
+  // file after following symlinks (a directory, a FIFO, a device): checked before the file's
+  // format, whose extension such a path rarely has. False otherwise, with nothing reported.
+  bool not_a_file(const SNode& t, const char* key, const char* what);
   // For an .obj file named by `key`: its faces, material libraries and textures
   // (runtime/obj_check.h), each problem reported at its line in the OBJ or MTL file with a note
   // at the key. False on a problem.

@@ -12,9 +12,11 @@
 #include <osg/Image>
 #include <osg/MatrixTransform>
 #include <osg/Texture2D>
+#include <sstream>
 
 #include "runtime/fsutil.h"
 #include "runtime/gltf_image.h"
+#include "runtime/input_file.h"
 
 namespace r3dm {
 
@@ -27,23 +29,62 @@ bool is_gltf_path(const std::string& path) {
 
 namespace {
 
-// tinygltf's file reads, confined to the model's folder.
+// tinygltf's file access, confined to the model's folder. tinygltf's own FileExists opens the
+// file to see whether it is there, which blocks forever on a FIFO: existence is a stat here, and
+// the read goes through read_input_file (a regular file within the model size limit).
 struct Confine {
   fs::path root;  // real path of the model's folder
+  static bool exists(const std::string& file, void*) {
+    std::error_code ec;
+    return fs::exists(fs::symlink_status(file, ec)) && !ec;
+  }
   static bool read(std::vector<unsigned char>* out, std::string* err, const std::string& file,
                    void* self) {
-    std::error_code ec;
-    const fs::path real = fs::weakly_canonical(file, ec);
-    const fs::path rel = real.lexically_relative(static_cast<Confine*>(self)->root);
-    if (ec || rel.empty() || *rel.begin() == ".." || !fs::is_regular_file(real, ec)) {
+    const fs::path& root = static_cast<Confine*>(self)->root;
+    const fs::path real = real_path(file);
+    if (!is_inside(real, root)) {
       if (err)
-        *err += file + ": not a regular file inside the model's folder " +
-                static_cast<Confine*>(self)->root.string() + "\n";
+        *err += file + ": resolves to " + real.string() +
+                ", which is not inside the model's folder " + root.string() + "\n";
       return false;
     }
-    return tinygltf::ReadWholeFile(out, err, real.string(), nullptr);
+    auto bytes = read_input_file(real.string(), InputKind::kModel);
+    if (!bytes.ok()) {
+      if (err) *err += bytes.status().message() + "\n";
+      return false;
+    }
+    out->assign(bytes->begin(), bytes->end());
+    return true;
   }
 };
+
+// A clearer reason than tinygltf's "File not found : URI" for URIs that cannot name a file beside
+// the model: absolute paths and URLs.
+std::string explain_uri_errors(const std::string& err) {
+  std::string out;
+  std::istringstream in(err);
+  for (std::string l; std::getline(in, l);) {
+    const std::string kNotFound = "File not found : ";
+    if (l.rfind(kNotFound, 0) == 0) {
+      const std::string uri = l.substr(kNotFound.size());
+      const size_t colon = uri.find(':');
+      const bool scheme =
+          colon != std::string::npos && colon > 1 && uri.find('/') > colon;  // "http:", "file:"
+      if (!uri.empty() && uri[0] == '/')
+        l = "uri '" + uri +
+            "' is an absolute path: buffers and images are read only by a relative URI, inside "
+            "the model's folder";
+      else if (scheme)
+        l = "uri '" + uri +
+            "' is a URL: buffers and images are read only from files beside "
+            "the model (a relative URI) or from data: URIs";
+      else
+        l = "uri '" + uri + "': no such file beside the model";
+    }
+    out += (out.empty() ? "" : "; ") + l;
+  }
+  return out;
+}
 
 struct Reader {
   const tinygltf::Model& m;
@@ -404,11 +445,10 @@ Result<osg::ref_ptr<osg::Node>> scene_of(const tinygltf::Model& model, const std
 }  // namespace
 
 Result<osg::ref_ptr<osg::Node>> read_gltf(const std::string& path) {
-  std::error_code ec;
-  if (!fs::is_regular_file(path, ec)) return Status::error(path + ": model file not found");
-  Confine confine{fs::weakly_canonical(fs::absolute(path), ec).parent_path()};
+  if (Status s = check_input_file(path, InputKind::kModel); !s.ok()) return s;
+  Confine confine{real_path(path).parent_path()};
   tinygltf::TinyGLTF loader;
-  tinygltf::FsCallbacks cb{&tinygltf::FileExists, &tinygltf::ExpandFilePath, &Confine::read,
+  tinygltf::FsCallbacks cb{&Confine::exists, &tinygltf::ExpandFilePath, &Confine::read,
                            &tinygltf::WriteWholeFile, &confine};
   loader.SetFsCallbacks(cb);
   loader.SetImageLoader(&gltf_load_image, nullptr);
@@ -418,7 +458,7 @@ Result<osg::ref_ptr<osg::Node>> read_gltf(const std::string& path) {
                       ? loader.LoadBinaryFromFile(&model, &err, &warn, path)
                       : loader.LoadASCIIFromFile(&model, &err, &warn, path);
   if (!ok) {
-    while (!err.empty() && err.back() == '\n') err.pop_back();
+    err = explain_uri_errors(err);
     return Status::error(path + ": not a readable glTF 2.0 file" +
                          (err.empty() ? std::string() : " (" + err + ")"));
   }
@@ -429,7 +469,7 @@ Result<osg::ref_ptr<osg::Node>> read_gltf(const std::string& path) {
 Result<osg::ref_ptr<osg::Node>> read_glb_memory(const std::string& bytes, const std::string& name) {
   Confine nowhere{fs::path("/nonexistent-r3dm-gltf-root")};  // no file outside the bytes is read
   tinygltf::TinyGLTF loader;
-  tinygltf::FsCallbacks cb{&tinygltf::FileExists, &tinygltf::ExpandFilePath, &Confine::read,
+  tinygltf::FsCallbacks cb{&Confine::exists, &tinygltf::ExpandFilePath, &Confine::read,
                            &tinygltf::WriteWholeFile, &nowhere};
   loader.SetFsCallbacks(cb);
   loader.SetImageLoader(&gltf_load_image, nullptr);

@@ -265,8 +265,7 @@ TEST(Gltf, GlbFromMemoryReadsNoFiles) {
   json.replace(json.find(from), from.size(), R"("buffers":[{"uri":"/etc/hostname","byteLength":)");
   auto e = read_glb_memory(glb(json, bin), "ext.glb");
   ASSERT_FALSE(e.ok());
-  EXPECT_NE(e.status().message().find("not a regular file inside the model's folder"),
-            std::string::npos)
+  EXPECT_NE(e.status().message().find("which is not inside the model's folder"), std::string::npos)
       << e.status().message();
 }
 

@@ -1,24 +1,32 @@
 #include "runtime/model_io.h"
 
+#include <cmath>
+#include <cstdio>
 #include <mutex>
 #include <new>
-#include <osg/ComputeBoundsVisitor>
+#include <osg/Geometry>
 #include <osg/PagedLOD>
 #include <osg/ProxyNode>
 #include <osgDB/FileUtils>
 #include <osgDB/ReadFile>
 
+#include "runtime/alloc_guard.h"
+#include "runtime/bounds.h"
 #include "runtime/fsutil.h"
 #include "runtime/gltf_io.h"
 #include "runtime/input_file.h"
 #include "runtime/obj_check.h"
 #include "runtime/ply_check.h"
+#include "runtime/tile_io.h"
 
 namespace r3dm {
 
 namespace fs = std::filesystem;
 
 namespace {
+
+// What reading a file of `size` bytes may allocate: as parse_node allows (tile_io.h).
+size_t read_budget(uint64_t size) { return 64 * size_t(size) + (size_t(64) << 20); }
 
 // Checks each file osgDB is asked to open on behalf of one model; the first refusal is kept so
 // read_model can report it instead of the plugin's vaguer failure.
@@ -27,23 +35,37 @@ class ContainedReads : public osgDB::ReadFileCallback {
   using ReadResult = osgDB::ReaderWriter::ReadResult;
   ContainedReads(fs::path root, std::string top) : root_(std::move(root)), top_(std::move(top)) {}
 
+  // Each file gets an allocation budget of its own size (the model's is for the model's file:
+  // a texture decodes to many times its bytes).
   ReadResult readObject(const std::string& f, const osgDB::Options* o) override {
-    return allowed(f, o) ? ReadFileCallback::readObject(f, o) : refused();
+    if (!allowed(f, o)) return refused();
+    AllocationBudget b(budget(f, o));
+    return ReadFileCallback::readObject(f, o);
   }
   ReadResult readImage(const std::string& f, const osgDB::Options* o) override {
-    return allowed(f, o) ? ReadFileCallback::readImage(f, o) : refused();
+    if (!allowed(f, o)) return refused();
+    AllocationBudget b(budget(f, o));
+    return ReadFileCallback::readImage(f, o);
   }
   ReadResult readHeightField(const std::string& f, const osgDB::Options* o) override {
-    return allowed(f, o) ? ReadFileCallback::readHeightField(f, o) : refused();
+    if (!allowed(f, o)) return refused();
+    AllocationBudget b(budget(f, o));
+    return ReadFileCallback::readHeightField(f, o);
   }
   ReadResult readNode(const std::string& f, const osgDB::Options* o) override {
-    return allowed(f, o) ? ReadFileCallback::readNode(f, o) : refused();
+    if (!allowed(f, o)) return refused();
+    AllocationBudget b(budget(f, o));
+    return ReadFileCallback::readNode(f, o);
   }
   ReadResult readShader(const std::string& f, const osgDB::Options* o) override {
-    return allowed(f, o) ? ReadFileCallback::readShader(f, o) : refused();
+    if (!allowed(f, o)) return refused();
+    AllocationBudget b(budget(f, o));
+    return ReadFileCallback::readShader(f, o);
   }
   ReadResult readScript(const std::string& f, const osgDB::Options* o) override {
-    return allowed(f, o) ? ReadFileCallback::readScript(f, o) : refused();
+    if (!allowed(f, o)) return refused();
+    AllocationBudget b(budget(f, o));
+    return ReadFileCallback::readScript(f, o);
   }
   ReadResult openArchive(const std::string& f, osgDB::ReaderWriter::ArchiveStatus, unsigned int,
                          const osgDB::Options*) override {
@@ -85,6 +107,12 @@ class ContainedReads : public osgDB::ReadFileCallback {
     return false;
   }
   static ReadResult refused() { return ReadResult(ReadResult::ERROR_IN_READING_FILE); }
+  static size_t budget(const std::string& file, const osgDB::Options* o) {
+    std::string found = osgDB::findDataFile(file, o);
+    std::error_code ec;
+    const uint64_t size = fs::file_size(found.empty() ? file : found, ec);
+    return read_budget(ec ? 0 : size);
+  }
 
   fs::path root_;
   std::string top_;  // the model itself, checked by read_model
@@ -128,6 +156,74 @@ class ExternalRefs : public osg::NodeVisitor {
   fs::path root_, dir_;
 };
 
+// Bounds of every vertex in the model's own coordinates (its transforms applied), in double so
+// that nothing overflows on the way: the first vertex that is not finite or lies beyond
+// kMaxModelCoordinate is the error. Node instances are counted, so a file that shares one
+// subgraph under itself again and again (2^30 paths through 30 nodes) ends here.
+class VertexBounds : public osg::NodeVisitor {
+ public:
+  VertexBounds() : NodeVisitor(TRAVERSE_ALL_CHILDREN) {}
+  void apply(osg::Node& n) override {
+    if (count()) traverse(n);
+  }
+  void apply(osg::Geometry& g) override {
+    if (!count()) return;
+    const auto* v = dynamic_cast<const osg::Vec3Array*>(g.getVertexArray());
+    if (!v) return;
+    const osg::Matrixd m = osg::computeLocalToWorld(getNodePath());
+    for (const osg::Vec3& q : *v) {
+      const osg::Vec3d w = osg::Vec3d(q) * m;
+      for (double x : {w.x(), w.y(), w.z()})
+        if (!std::isfinite(x) || std::fabs(x) > kMaxModelCoordinate) {
+          error = "a vertex of geometry '" + g.getName() + "' lies at (" + shown(q.x()) + ", " +
+                  shown(q.y()) + ", " + shown(q.z()) + ")" +
+                  (m.isIdentity() ? std::string()
+                                  : ", (" + shown(w.x()) + ", " + shown(w.y()) + ", " +
+                                        shown(w.z()) + ") after the model's own transforms") +
+                  ": coordinates must be finite and within +-1e8";
+          return;
+        }
+      box.add(w.x(), w.y(), w.z());
+    }
+  }
+  Bounds3 box;
+  std::string error;
+
+ private:
+  static constexpr size_t kMaxNodes = 1000000;
+  bool count() {
+    if (error.empty() && ++nodes_ > kMaxNodes)
+      error = "more than " + std::to_string(kMaxNodes) + " node instances";
+    return error.empty();
+  }
+  static std::string shown(double v) {
+    char b[32];
+    std::snprintf(b, sizeof b, "%g", v);
+    return b;
+  }
+  size_t nodes_ = 0;
+};
+
+// Reads an OSG-native file (.osgb .osgt .osg .ive) from memory, as tiles are read
+// (tile_io.h parse_node): bounded allocations, no endless reads past a corrupt end.
+Result<osg::ref_ptr<osg::Node>> parse_model(const std::string& path, osgDB::Options* opt) {
+  auto bytes = read_input_file(path, InputKind::kModel);
+  if (!bytes.ok()) return bytes.status();
+  return parse_node(*bytes, path, opt);
+}
+
+// A plugin reading a file by name, under the allocation budget parse_node uses.
+osg::ref_ptr<osg::Node> read_by_plugin(const std::string& path, osgDB::Options* opt) {
+  std::error_code ec;
+  const uint64_t size = fs::file_size(path, ec);
+  AllocationBudget budget(read_budget(ec ? 0 : size));
+  return osgDB::readRefNodeFile(path, opt);
+}
+
+bool is_osg_native(const std::string& ext) {
+  return ext == ".osgb" || ext == ".osgt" || ext == ".osg" || ext == ".ive";
+}
+
 }  // namespace
 
 Result<osg::ref_ptr<osg::Node>> read_model(const std::string& path,
@@ -139,22 +235,42 @@ Result<osg::ref_ptr<osg::Node>> read_model(const std::string& path,
     if (Status s = check_obj_file(path, ObjCheckOptions{root}); !s.ok()) return s;
   if (ext == ".ply")
     if (Status s = check_ply_file(path); !s.ok()) return s;
-  if (is_gltf_path(path)) return read_gltf(path);  // tinygltf, not osgDB (runtime/gltf_io.h)
-  // OSG's OBJ reader turns models from y-up to z-up by itself; r3dm-edit reads them as written
-  // and applies the manifest's up_axis instead, so one rule holds for every format.
-  osg::ref_ptr<osgDB::Options> opt = new osgDB::Options(ext == ".obj" ? "noRotation" : "");
-  osg::ref_ptr<ContainedReads> reads = new ContainedReads(root, path);
-  opt->setReadFileCallback(reads.get());
   osg::ref_ptr<osg::Node> n;
-  try {
-    n = osgDB::readRefNodeFile(path, opt.get());
-  } catch (const std::bad_alloc&) {
-    return Status::error(path + ": out of memory while reading the model");
+  if (is_gltf_path(path)) {
+    auto g = read_gltf(path);  // tinygltf, not osgDB (runtime/gltf_io.h)
+    if (!g.ok()) return g.status();
+    n = *g;
+  } else {
+    // OSG's OBJ reader turns models from y-up to z-up by itself; r3dm-edit reads them as written
+    // and applies the manifest's up_axis instead, so one rule holds for every format.
+    osg::ref_ptr<osgDB::Options> opt = new osgDB::Options(ext == ".obj" ? "noRotation" : "");
+    osg::ref_ptr<ContainedReads> reads = new ContainedReads(root, path);
+    opt->setReadFileCallback(reads.get());
+    Status parsed;
+    try {
+      if (is_osg_native(ext)) {
+        auto r = parse_model(path, opt.get());
+        if (r.ok()) n = *r;
+        parsed = r.status();
+      } else {
+        n = read_by_plugin(path, opt.get());
+      }
+    } catch (const std::bad_alloc&) {
+      return Status::error(path + ": out of memory while reading the model");
+    }
+    if (const std::string e = reads->error(); !e.empty()) return Status::error(path + ": " + e);
+    if (!parsed.ok()) return parsed;
+    if (!n)
+      return Status::error(
+          path + ": osgDB cannot read this model (is the plugin for its format installed?)");
   }
-  if (const std::string e = reads->error(); !e.empty()) return Status::error(path + ": " + e);
-  if (!n)
-    return Status::error(
-        path + ": osgDB cannot read this model (is the plugin for its format installed?)");
+  // Before anything computes a bound or walks the triangles: every vertex finite and within
+  // range after the model's own transforms, every index within its vertex array.
+  VertexBounds vb;
+  n->accept(vb);
+  if (!vb.error.empty()) return Status::input_error(path + ": " + vb.error);
+  if (Status s = check_model_geometries(*n); !s.ok())
+    return Status::input_error(path + ": " + s.message());
   ExternalRefs refs(root, fs::path(path).parent_path());
   n->accept(refs);
   if (!refs.error.empty()) return Status::error(path + ": " + refs.error);
@@ -162,13 +278,13 @@ Result<osg::ref_ptr<osg::Node>> read_model(const std::string& path,
 }
 
 Result<Box3> model_bounds(const osg::Node& model) {
-  osg::ComputeBoundsVisitor cb;
-  const_cast<osg::Node&>(model).accept(cb);
-  const osg::BoundingBox& b = cb.getBoundingBox();
-  if (!b.valid()) return Status::error("model has no geometry");
+  VertexBounds vb;
+  const_cast<osg::Node&>(model).accept(vb);
+  if (!vb.error.empty()) return Status::input_error(vb.error);
+  if (vb.box.empty()) return Status::error("model has no geometry");
   Box3 out;
-  out.min = {b.xMin(), b.yMin(), b.zMin()};
-  out.max = {b.xMax(), b.yMax(), b.zMax()};
+  for (int k = 0; k < 3; ++k)
+    out.min[size_t(k)] = vb.box.min[k], out.max[size_t(k)] = vb.box.max[k];
   return out;
 }
 

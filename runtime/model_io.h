@@ -16,13 +16,29 @@ struct ModelReadOptions {
   std::filesystem::path root;
 };
 
-// Loads a model file with osgDB (any format a plugin reads); an error names the file. The model
-// must be a regular file within the model size limit (runtime/input_file.h); OBJ files pass
-// check_obj_file first (runtime/obj_check.h); every further file osgDB is asked to open goes
-// through a ReadFileCallback that applies the same rules (and `options.root`).
+// Largest |x|, |y| or |z| of a model's vertex, in its own coordinates (its transforms applied)
+// and placed in the dataset: the bound of projected positions. Beyond it a model is a mistake
+// (or hostile), and its extent would make a plan walk millions of tiles.
+inline constexpr double kMaxModelCoordinate = 1e8;
+// Largest extent (x, y or z) of a placed model in metres: 100 km. A larger one is a unit mistake
+// (or hostile): planning it would walk the tiles of a whole country at every level.
+inline constexpr double kMaxModelExtent = 1e5;
+
+// Loads a model file with osgDB (any format a plugin reads) or tinygltf; an error names the file.
+// The model must be a regular file within the model size limit (runtime/input_file.h); OBJ files
+// pass check_obj_file first (runtime/obj_check.h), PLY files check_ply_file (runtime/
+// ply_check.h); OSG-native files (.osgb .osgt .osg .ive) are parsed from memory under an
+// allocation budget (tile_io.h parse_node), other formats by their plugin under the same budget;
+// every further file osgDB is asked to open goes through a ReadFileCallback that applies the same
+// rules (and `options.root`). Before the node is returned (and before anything computes a bound
+// on it): every vertex, after the model's own transforms, is finite and within
+// kMaxModelCoordinate (at most 10^6 node instances are walked), and every geometry passes
+// check_model_geometries (tile_io.h: indices within the vertex array, per-vertex arrays as long
+// as it). Those two are input errors (Status::input()).
 Result<osg::ref_ptr<osg::Node>> read_model(const std::string& path,
                                            const ModelReadOptions& options = {});
-// Axis-aligned bounds of every vertex of the model, in its own coordinates (transforms applied).
+// Axis-aligned bounds of every vertex of the model, in its own coordinates (transforms applied),
+// computed in double; an error for a model without vertices or one that read_model refuses.
 Result<Box3> model_bounds(const osg::Node& model);
 
 }  // namespace r3dm

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <osg/Geode>
 #include <osg/Image>
 #include <osg/MatrixTransform>
@@ -91,6 +92,17 @@ Result<std::vector<ModelPiece>> load_model_pieces(const std::string& file,
   if (!node.ok()) return node.status();
   std::vector<ModelPiece> pieces = place_model_pieces(**node, pl);
   if (pieces.empty()) return Status::error(file + ": the model has no triangles");
+  // The placement comes from the plan (which may be a reviewed file): a vertex it sends out of
+  // range would be written as an infinite float or dropped from every tile.
+  for (const ModelPiece& p : pieces)
+    for (size_t i = 0; i < p.xyz.size(); i += 3)
+      for (size_t k = 0; k < 3; ++k)
+        if (!std::isfinite(p.xyz[i + k]) || std::fabs(p.xyz[i + k]) > kMaxModelCoordinate) {
+          char at[96];
+          std::snprintf(at, sizeof at, "(%g, %g, %g)", p.xyz[i], p.xyz[i + 1], p.xyz[i + 2]);
+          return Status::input_error(file + ": placed in the dataset, a vertex lies at " + at +
+                                     "; placed coordinates must be finite and within +-1e8 m");
+        }
   return pieces;
 }
 

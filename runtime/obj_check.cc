@@ -1,5 +1,6 @@
 #include "runtime/obj_check.h"
 
+#include <cfloat>
 #include <charconv>
 #include <cmath>
 #include <cstdlib>
@@ -7,6 +8,7 @@
 #include <vector>
 
 #include "runtime/input_file.h"
+#include "runtime/model_io.h"
 
 namespace r3dm {
 
@@ -154,6 +156,11 @@ struct Checker {
           const double d = std::strtod(s.c_str(), &end);
           if (end != s.c_str() + s.size() || !std::isfinite(d))
             return fail(l, at[i], "'" + s + "' is not a finite number");
+          // osgdb_obj keeps floats: a larger value becomes infinite.
+          if (std::fabs(d) > double(FLT_MAX))
+            return fail(l, at[i], "'" + s + "' is beyond the range of a float (3.4e38)");
+          if (k == "v" && i <= 3 && std::fabs(d) > kMaxModelCoordinate)
+            return fail(l, at[i], "'" + s + "': coordinates must be within +-1e8");
         }
         (k == "v" ? v : k == "vt" ? vt : vn) += 1;
         return true;

@@ -4,7 +4,9 @@
 // wherever they point. This reads the OBJ and its mtllib files as text and refuses:
 //   - face, line and point indices that are 0, non-integers, or outside the vertices (texture
 //     coordinates, normals) defined so far, counting negative indices from the end;
-//   - vertices that are not finite numbers, faces with fewer than 3 corners;
+//   - vertices that are not finite numbers or beyond the range of a float (the plugin keeps
+//     floats), vertex coordinates beyond kMaxModelCoordinate (model_io.h), faces with fewer
+//     than 3 corners;
 //   - mtllib files and their texture maps (map_Kd, bump, ...) that resolve, after symlinks,
 //     outside `root` (when root is set), and mtllib files that are not regular files or too big.
 #include <filesystem>

@@ -253,36 +253,42 @@ Status write_node(osg::Node& node, const fs::path& file) {
   return write_file_atomic(file, *bytes);
 }
 
-Result<osg::ref_ptr<osg::Node>> read_node(const fs::path& file) {
+Result<osg::ref_ptr<osg::Node>> parse_node(std::string& bytes, const fs::path& file,
+                                           osgDB::Options* options) {
   preload_plugins();
-  auto bytes = read_file_bounded(file, kMaxTileFileBytes);
-  if (!bytes.ok()) return bytes.status();
   osgDB::ReaderWriter* rw =
       osgDB::Registry::instance()->getReaderWriterForExtension(extension_of(file));
   if (!rw) return Status::input_error(file.string() + ": no osgDB plugin reads this format");
   // From memory, with the file's folder as the database path (as osgDB's own file reading
-  // does): a corrupt file cannot make osgDB open other files, and its size bounds what it holds.
-  auto opt = make<osgDB::Options>();
+  // does): its size bounds what it holds.
+  osg::ref_ptr<osgDB::Options> opt = options ? options : new osgDB::Options;
   opt->getDatabasePathList().push_front(file.parent_path().string());
   osgDB::ReaderWriter::ReadResult r;
   try {
     // What a parse of this file may allocate in all: generous for any real tile (decoded arrays
     // are a few times the file), far below what a corrupt count asks for.
-    AllocationBudget budget(64 * bytes->size() + (size_t(64) << 20));
-    BoundedBuf buf(*bytes);
+    AllocationBudget budget(64 * bytes.size() + (size_t(64) << 20));
+    BoundedBuf buf(bytes);
     std::istream in(&buf);
     in.exceptions(std::ios::badbit | std::ios::failbit);
     r = rw->readNode(in, opt.get());
   } catch (const std::bad_alloc&) {
-    return Status::input_error(file.string() + ": corrupt tile file (an array size beyond memory)");
+    return Status::input_error(file.string() + ": corrupt file (an array size beyond memory)");
   } catch (const std::exception& e) {
-    return Status::input_error(file.string() + ": corrupt tile file (" + e.what() + ")");
+    return Status::input_error(file.string() + ": corrupt file (" + e.what() + ")");
   }
   if (!r.validNode())
-    return Status::input_error(file.string() + ": osgDB cannot read it" +
+    return Status::input_error(file.string() + ": osgDB cannot read it as ." + extension_of(file) +
                                (r.message().empty() ? std::string() : " (" + r.message() + ")"));
-  osg::ref_ptr<osg::Node> node = r.getNode();
-  if (Status s = check_geometries(*node, bytes->size()); !s.ok())
+  return osg::ref_ptr<osg::Node>(r.getNode());
+}
+
+Result<osg::ref_ptr<osg::Node>> read_node(const fs::path& file) {
+  auto bytes = read_file_bounded(file, kMaxTileFileBytes);
+  if (!bytes.ok()) return bytes.status();
+  auto node = parse_node(*bytes, file, nullptr);
+  if (!node.ok()) return node.status();
+  if (Status s = check_geometries(**node, bytes->size()); !s.ok())
     return Status::input_error(file.string() + ": " + s.message());
   return node;
 }

@@ -14,6 +14,10 @@
 #include "runtime/dataset.h"
 #include "runtime/result.h"
 
+namespace osgDB {
+class Options;
+}
+
 namespace r3dm {
 
 // The terrain of one tile as arrays: float vertices local to the double-precision anchor.
@@ -61,6 +65,15 @@ Result<std::string> serialize_node(osg::Node& node, const std::string& ext);
 // existing one (safe_write.h).
 Status write_node(osg::Node& node, const std::filesystem::path& file);
 
+// Parses `bytes`, the contents of `file`, with the osgDB plugin of its extension, from memory and
+// under an allocation budget (64 times the size plus 64 MiB): a corrupt array size, or a parse
+// that reads past the end again and again, is an input error naming the file instead of an
+// 8 GB allocation or a loop of minutes. `options` (null: fresh ones) gets the file's folder as
+// its first database path; its ReadFileCallback, if any, sees every further file the parse asks
+// osgDB for. The node is not checked (see check_geometries).
+Result<osg::ref_ptr<osg::Node>> parse_node(std::string& bytes, const std::filesystem::path& file,
+                                           osgDB::Options* options);
+
 // Largest tile file read (bytes); larger is an input error.
 inline constexpr uint64_t kMaxTileFileBytes = uint64_t(2) << 30;
 // Reads a tile file: a regular file (after symlinks) of at most kMaxTileFileBytes, parsed from
@@ -73,6 +86,10 @@ Result<osg::ref_ptr<osg::Node>> read_node(const std::filesystem::path& file);
 // range; every texture image of a possible size that its `file_bytes`-long file can hold. The
 // first problem found, naming the geometry's transform.
 Status check_geometries(osg::Node& root, uint64_t file_bytes);
+// The same checks for a model a plugin read (any format), and normals, colours and texture
+// coordinates finite too; its texture images may come from other files than the model's and so
+// are not bounded by its size. Errors read "corrupt model: <problem>".
+Status check_model_geometries(osg::Node& root);
 
 // Every MatrixTransform below `root` by name (a name seen twice maps to the first; see
 // find_transforms_all for the full list).

@@ -6,6 +6,7 @@
 
 #include "compiler/edits/edit_kind.h"
 #include "runtime/fsutil.h"
+#include "runtime/ply_check.h"
 
 namespace r3dm {
 
@@ -22,6 +23,7 @@ void lower_source(const SNode& t, ValidateContext& ctx, ModelEdit& m) {
   const SNode* s = t.get("source");
   if (!s || !s->is_string()) return;
   m.source_text = s->str;
+  if (ctx.not_a_file(t, "source", "model file")) return;
   const std::string ext = lowercase_extension(s->str);
   if (std::find(kModelFormats.begin(), kModelFormats.end(), ext) == kModelFormats.end()) {
     std::string list;
@@ -31,6 +33,8 @@ void lower_source(const SNode& t, ValidateContext& ctx, ModelEdit& m) {
   } else if (auto p = ctx.path(t, "source", "model file", InputKind::kModel)) {
     m.source = *p;
     if (ext == ".obj") ctx.obj_file(*s, *p);
+    if (ext == ".ply")  // its body too: osgdb_ply trusts every count and index in it
+      if (Status c = check_ply_file(*p); !c.ok()) ctx.diags.error(s->loc, c.message());
   }
 }
 

@@ -3,6 +3,7 @@
 // clear_footprint flatten that precedes it.
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <osg/Matrixd>
 
@@ -12,6 +13,7 @@
 #include "compiler/resolver.h"
 #include "runtime/bounds.h"
 #include "runtime/kernels/boundary_insert.h"
+#include "runtime/model_io.h"
 
 namespace r3dm {
 
@@ -165,6 +167,29 @@ bool resolve_edit(Resolver& r, const Edit& ed, const ModelEdit& mo, std::vector<
   }
   if (!place(r, ed, mo, op)) return false;
   osg::Matrixd M = placement(mo, op, *bounds);
+  // The placed model must stay where tiles can hold it: a scale or a transform that overflows
+  // (1e308 times a vertex) or leaves the projected range would give no tiles, or millions.
+  for (const osg::Vec3d& v : corners(*bounds, M))
+    for (double c : {v.x(), v.y(), v.z()})
+      if (!std::isfinite(c) || std::fabs(c) > kMaxModelCoordinate) {
+        char at[96];
+        std::snprintf(at, sizeof at, "(%g, %g, %g)", v.x(), v.y(), v.z());
+        r.diags.error(ed.loc, "model '" + ed.id + "': " + mo.source_text +
+                                  " placed in the dataset reaches " + at +
+                                  "; placed coordinates must be finite and within +-1e8 m (check "
+                                  "its scale, position and units)");
+        return false;
+      }
+  Bounds3 placed;
+  for (const osg::Vec3d& v : corners(*bounds, M)) placed.add(v.x(), v.y(), v.z());
+  if (placed.max_extent() > kMaxModelExtent) {
+    char size[64];
+    std::snprintf(size, sizeof size, "%.0f m", placed.max_extent());
+    r.diags.error(ed.loc, "model '" + ed.id + "': " + mo.source_text + " placed spans " + size +
+                              ", more than the 100 km a model may span (check its units and "
+                              "scale)");
+    return false;
+  }
   store_placement(M, op);
   // Footprint: convex hull of the transformed bounding box corners.
   std::vector<PlanPoint> pts;

@@ -21,8 +21,10 @@ void lower(const SNode& t, ValidateContext& ctx, Edit& e) {
   if (const SNode* s = t.get("source"); s && s->is_string()) {
     p.source_text = s->str;
     const std::string ext = lowercase_extension(s->str);
-    if (ext != ".osgt" && ext != ".osgb" && ext != ".flt" && ext != ".obj" && ext != ".ive" &&
-        ext != ".osg")
+    if (ctx.not_a_file(t, "source", "patch file")) {
+      // reported: a directory or a device has no format to name
+    } else if (ext != ".osgt" && ext != ".osgb" && ext != ".flt" && ext != ".obj" &&
+               ext != ".ive" && ext != ".osg")
       ctx.diags.error(s->loc,
                       "a patch source is an edited extract: .osgt .osgb .flt .obj .ive or .osg, "
                       "not '" +

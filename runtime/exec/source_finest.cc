@@ -34,11 +34,11 @@ const SourceFinest::Tile* SourceFinest::tile(const TileKey& k) {
       f = files_.emplace(rel, node).first;
     }
     if (f->second) {
-        auto ts = find_transforms(f->second.get());
-        if (auto tr = ts.find(k.name()); tr != ts.end())
-          if (auto m = read_tile_mesh(*tr->second); m.ok())
-            t = std::make_unique<Tile>(load_work(*m).mesh);
-      }
+      auto ts = find_transforms(f->second.get());
+      if (auto tr = ts.find(k.name()); tr != ts.end())
+        if (auto m = read_tile_mesh(*tr->second); m.ok())
+          t = std::make_unique<Tile>(load_work(*m).mesh);
+    }
   }
   return tiles_.emplace(k, std::move(t)).first->second.get();
 }

@@ -33,7 +33,7 @@ class SourceFinest {
   const Tile* tile(const TileKey& k);
   const Executor& x_;
   std::mutex mu_;
-  std::map<TileKey, std::unique_ptr<Tile>> tiles_;      // null: no such tile
+  std::map<TileKey, std::unique_ptr<Tile>> tiles_;        // null: no such tile
   std::map<std::string, osg::ref_ptr<osg::Node>> files_;  // null: unreadable or missing
 };
 
