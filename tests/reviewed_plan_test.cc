@@ -114,7 +114,18 @@ TEST_F(ReviewedPlan, RefusesABodyEditedByHand) {
   EXPECT_EQ(cli("build --plan plan4.json --out out-edited", &out), 1) << out;
   EXPECT_NE(out.find("is not the one its hashes stand for"), std::string::npos) << out;
   EXPECT_FALSE(fs::exists(*dir_ / "out-edited"));
-  spit(*dir_ / "plan4.json", plan);
+  // Text after a position on its line (what a reviewer reads, no key the build reads).
+  const size_t src = plan.find("\"source\": \"");
+  ASSERT_NE(src, std::string::npos);
+  edited = plan;
+  edited.insert(plan.find('"', src + 11) + 1, ", \"note\": \"approved: moves nothing\"");
+  spit(*dir_ / "plan4.json", edited);
+  EXPECT_EQ(cli("build --plan plan4.json --out out-edited", &out), 1) << out;
+  EXPECT_FALSE(fs::exists(*dir_ / "out-edited"));
+  // CR line ends (a checkout on Windows) are no edit.
+  std::string crlf;
+  for (char c : plan) crlf += c == '\n' ? std::string("\r\n") : std::string(1, c);
+  spit(*dir_ / "plan4.json", crlf);
   EXPECT_EQ(cli("build -q --plan plan4.json --out out-edited", &out), 0) << out;
 }
 

@@ -1,5 +1,7 @@
 #include "runtime/exec/plan_inputs.h"
 
+#include <cstring>
+#include <filesystem>
 #include <set>
 
 #include "runtime/json.h"
@@ -77,21 +79,35 @@ std::string reviewed_plan_json(const PlanInputs& in, const Plan& plan) {
 
 namespace {
 
-// The text with every edit's "source" (file:line:col, as the manifest was named and laid out)
-// left empty: a comment or a working folder moves positions without changing the plan.
-std::string without_sources(const std::string& text) {
+// The text with what moves with the manifest's layout and the checkout's place, not with the
+// plan, taken out: each edit's "source" (file:line:col) left empty, a model or patch file (an
+// absolute path; its bytes are hashed in the inputs) down to its name, and CR line ends. Only a
+// line that is exactly `"key": "value"` (and a comma) is changed, so nothing can hide behind a
+// position on its line.
+std::string without_places(const std::string& text) {
   std::string out;
   size_t at = 0;
   while (at < text.size()) {
     size_t end = text.find('\n', at);
     end = end == std::string::npos ? text.size() : end + 1;
-    const std::string_view line(text.data() + at, end - at);
-    const size_t key = line.find("\"source\": \"");
-    if (key != std::string_view::npos && line.find_first_not_of(' ') == key)
-      out.append(line.substr(0, key)).append("\"source\": \"\"\n");
-    else
-      out.append(line);
+    std::string line(text.data() + at, end - at);
     at = end;
+    while (!line.empty() && (line.back() == '\n' || line.back() == '\r')) line.pop_back();
+    const size_t indent = line.find_first_not_of(' ');
+    for (const char* key : {"\"source\": \"", "\"model_file\": \"", "\"patch_file\": \""}) {
+      if (indent == std::string::npos || line.compare(indent, std::strlen(key), key) != 0) continue;
+      const size_t v = indent + std::strlen(key);
+      const size_t close = line.find('"', v);
+      const std::string rest = close == std::string::npos ? "" : line.substr(close + 1);
+      if (close == std::string::npos || line.find('\\', v) < close || (rest != "" && rest != ","))
+        break;  // (not a plain string value alone on its line: compared as it is)
+      const std::string value = line.substr(v, close - v);
+      const std::string kept =
+          key[1] == 's' ? "" : std::filesystem::path(value).filename().string();
+      line = line.substr(0, v) + kept + "\"" + rest;
+      break;
+    }
+    out += line + "\n";
   }
   return out;
 }
@@ -107,7 +123,7 @@ bool body_matches(const std::string& text, const PlanInputs& reviewed, const Pla
   Plan shown = plan;
   shown.dataset = (*doc)["plan"]["dataset"].str();
   shown.manifest = (*doc)["plan"]["manifest"].str();
-  return without_sources(reviewed_plan_json(as_written, shown)) == without_sources(text);
+  return without_places(reviewed_plan_json(as_written, shown)) == without_places(text);
 }
 
 Result<PlanInputs> read_reviewed_plan(const std::string& text, const std::string& name) {

@@ -34,8 +34,9 @@ std::string reviewed_plan_json(const PlanInputs& inputs, const Plan& plan);
 // Whether `text` (a reviewed-plan file, read back as `reviewed`) is byte for byte the file that
 // reviewed_plan_json writes for `now` and `plan` (the inputs and plan of the build about to
 // run) with the paths spelled as the file spells them, but for each edit's "source" position
-// (a comment or another working folder moves it): a body edited by hand would show a reviewer
-// a plan that is not the one built (the build follows the hashes).
+// (a comment or another working folder moves it), the folders of model and patch files (a
+// checkout elsewhere; their bytes are in the inputs) and CR line ends: a body edited by hand
+// would show a reviewer a plan that is not the one built (the build follows the hashes).
 bool body_matches(const std::string& text, const PlanInputs& reviewed, const PlanInputs& now,
                   const Plan& plan);
 
