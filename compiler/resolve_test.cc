@@ -199,6 +199,22 @@ TEST_F(Resolve, TouchingFootprintsDoNotWarn) {
   EXPECT_EQ(d.render().find("also flattens"), std::string::npos) << d.render();
 }
 
+// The same footprint twice (short edges: a 64-gon of 5 m), at two heights: that overlaps.
+TEST_F(Resolve, TheSameFootprintTwiceWarns) {
+  std::string ring;
+  for (int i = 0; i < 64; ++i)
+    ring += (i ? ", [" : "[") + std::to_string(536860.0 + 5 * std::cos(i * M_PI / 32)) + ", " +
+            std::to_string(6475030.0 + 5 * std::sin(i * M_PI / 32)) + "]";
+  std::string two;
+  for (const char* h : {"100.0", "105.0"})
+    two += std::string("[[edit]]\nid = \"c") + h[2] + "\"\nkind = \"flatten\"\nheight = " + h +
+           "\n\n[edit.footprint]\npolygon = [" + ring + "]\n\n";
+  Diagnostics d;
+  auto p = plan(two, d);
+  ASSERT_TRUE(p) << d.render();
+  EXPECT_NE(d.render().find("also flattens"), std::string::npos) << d.render();
+}
+
 TEST_F(Resolve, VerticalDatumWithoutTransformationIsAnError) {
   std::string ll;
   test::run("echo '6475030 536860' | cs2cs -f %.9f EPSG:3006 EPSG:4326", &ll);

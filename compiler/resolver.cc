@@ -335,25 +335,35 @@ bool strictly_in(const PlanEdit& e, const P2& p) {
 // footprints, as a city's are, overlap nowhere): a point of one's outline or just inside each
 // of its edges lies inside the other, or two edges cross.
 bool footprints_overlap(const PlanEdit& a, const PlanEdit& b) {
-  auto probe = [](const PlanEdit& from, const PlanEdit& into) {
-    for (const PlanPolygon& p : from.polygons)
-      for (size_t i = 0; i < p.outer.size(); ++i) {
-        const P2 u = p.outer[i], v = p.outer[(i + 1) % p.outer.size()];
+  // Every ring, holes too (they run clockwise: the region is on each ring's left).
+  auto rings = [](const PlanEdit& e) {
+    std::vector<const std::vector<P2>*> r;
+    for (const PlanPolygon& p : e.polygons) {
+      r.push_back(&p.outer);
+      for (const auto& h : p.holes) r.push_back(&h);
+    }
+    return r;
+  };
+  auto probe = [&](const PlanEdit& from, const PlanEdit& into) {
+    for (const std::vector<P2>* r : rings(from))
+      for (size_t i = 0; i < r->size(); ++i) {
+        const P2 u = (*r)[i], v = (*r)[(i + 1) % r->size()];
         const double dx = v[0] - u[0], dy = v[1] - u[1], l = std::hypot(dx, dy);
         if (!(l > 0)) continue;
-        const double in = std::min(0.01, 1e-3 * l) / l;  // (outer rings run counter-clockwise)
+        // 2 mm to 1 cm in: beyond strictly_in's 1 mm from the other's rings.
+        const double in = std::max(2e-3, std::min(0.01, 1e-3 * l)) / l;
         const P2 mid{0.5 * (u[0] + v[0]) - in * dy, 0.5 * (u[1] + v[1]) + in * dx};
         if (strictly_in(into, u) || strictly_in(into, mid)) return true;
       }
     return false;
   };
   if (probe(a, b) || probe(b, a)) return true;
-  for (const PlanPolygon& p : a.polygons)
-    for (const PlanPolygon& q : b.polygons)
-      for (size_t i = 0; i < p.outer.size(); ++i)
-        for (size_t j = 0; j < q.outer.size(); ++j) {
-          const P2 &u = p.outer[i], &v = p.outer[(i + 1) % p.outer.size()];
-          const P2 &s = q.outer[j], &t = q.outer[(j + 1) % q.outer.size()];
+  for (const std::vector<P2>* p : rings(a))
+    for (const std::vector<P2>* q : rings(b))
+      for (size_t i = 0; i < p->size(); ++i)
+        for (size_t j = 0; j < q->size(); ++j) {
+          const P2 &u = (*p)[i], &v = (*p)[(i + 1) % p->size()];
+          const P2 &s = (*q)[j], &t = (*q)[(j + 1) % q->size()];
           const double o1 = orient2(u, v, s), o2 = orient2(u, v, t), o3 = orient2(s, t, u),
                        o4 = orient2(s, t, v);
           if (((o1 > 0 && o2 < 0) || (o1 < 0 && o2 > 0)) &&

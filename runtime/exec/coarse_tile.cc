@@ -223,7 +223,8 @@ void Executor::edit_coarse_tile(const PlanTile& t, TileWork& w) {
       std::visit([&](const auto& op) { ops::edit_coarse(*this, t.key, e, op, x); },
                  plan.edits[e].op);
   };
-  if (all.edges.empty() && all.corners.empty() && outside.empty()) return apply(w);
+  // (No early return for a tile without probe points, such as one with patch regions alone:
+  // splits of its border edges must be decided as in the tile across, which may have probes.)
   const WorldMesh plain = w.mesh;  // the tile as read, for the rounds
   std::vector<P2> pts = all.corners;
   edge_samples(all.edges, spacing, 0.5 * spacing, false, pts);
@@ -254,10 +255,14 @@ void Executor::edit_coarse_tile(const PlanTile& t, TileWork& w) {
   // surface is read only where the level moved that much). A point looked at only for the ground
   // beyond the edits (`beyond`) misses nothing where an edit reaches it: another edit's own
   // points judge it there, and a blend band narrower than the samples cannot be followed.
-  auto misses = [&](const P2& p, double zt, double read, double target, bool beyond) {
+  // On the tile's outline the finest surface is not looked at (`outline`): the tile across
+  // decides the same split, and its finest tiles are not among this file's inputs.
+  auto misses = [&](const P2& p, double zt, double read, double target, bool beyond,
+                    bool outline = false) {
     if (target != read) return !beyond && std::fabs(zt - target) > bound;
     if (!(std::fabs(zt - read) > bound)) return false;
-    const auto f = source_finest ? source_finest->height(p[0], p[1]) : std::nullopt;
+    const auto f =
+        source_finest && !outline ? source_finest->height(p[0], p[1], t.key) : std::nullopt;
     return !f || std::fabs(zt - *f) > std::fabs(read - *f);
   };
   // Where the edits stop along the edges of the vertices they moved, the points that miss.
@@ -287,7 +292,7 @@ void Executor::edit_coarse_tile(const PlanTile& t, TileWork& w) {
     const std::vector<double> read = at.mesh.z;
     apply(at);
     for (size_t i = 0; i < where.size(); ++i) {
-      if (!misses(where[i], zt[i], read[i], at.mesh.z[i], true)) continue;
+      if (!misses(where[i], zt[i], read[i], at.mesh.z[i], true, i >= first_outline)) continue;
       if (i >= first_outline)
         border.push_back(where[i]);
       else if (clear_of_border(where[i], box, band))

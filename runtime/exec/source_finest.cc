@@ -12,7 +12,11 @@ struct SourceFinest::Tile {
   MeshSurface surface;
 };
 
-SourceFinest::SourceFinest(const Executor& x) : x_(x) {}
+SourceFinest::SourceFinest(const Executor& x) : x_(x) {
+  for (const PlanFile& f : x.plan.files)
+    for (const PlanTile& t : f.tiles)
+      if (t.key.level == x.plan.info.grid.leaf_level) planned_.insert(t.key);
+}
 SourceFinest::~SourceFinest() = default;
 
 const SourceFinest::Tile* SourceFinest::tile(const TileKey& k) {
@@ -43,9 +47,13 @@ const SourceFinest::Tile* SourceFinest::tile(const TileKey& k) {
   return tiles_.emplace(k, std::move(t)).first->second.get();
 }
 
-std::optional<double> SourceFinest::height(double x, double y) {
+std::optional<double> SourceFinest::height(double x, double y, const TileKey& within) {
   const TileGrid& g = x_.plan.info.grid;
-  const Tile* t = tile(g.key_at(g.leaf_level, x, y));
+  const TileKey k = g.key_at(g.leaf_level, x, y);
+  TileKey up = k;
+  while (up.level > within.level) up = up.parent();
+  if (up != within || !planned_.count(k)) return std::nullopt;
+  const Tile* t = tile(k);
   return t ? t->surface.height(x, y) : std::nullopt;
 }
 

@@ -10,6 +10,7 @@
 #include <optional>
 #include <osg/Node>
 #include <osg/ref_ptr>
+#include <set>
 #include <string>
 
 #include "runtime/tile_key.h"
@@ -24,9 +25,11 @@ class SourceFinest {
   ~SourceFinest();
   SourceFinest(const SourceFinest&) = delete;
   SourceFinest& operator=(const SourceFinest&) = delete;
-  // The source's finest surface at (x, y); nullopt where no finest tile holds the point, or its
-  // file cannot be read (the caller then judges by the level as read).
-  std::optional<double> height(double x, double y);
+  // The source's finest surface at (x, y), from a finest tile below `within` that the plan
+  // rewrites (so its source bytes are among the inputs of within's file: an incremental build
+  // keeps that file only while they are the same); nullopt elsewhere, or where the file cannot
+  // be read (the caller then judges by the level as read).
+  std::optional<double> height(double x, double y, const TileKey& within);
 
  private:
   struct Tile;
@@ -35,6 +38,7 @@ class SourceFinest {
   std::mutex mu_;
   std::map<TileKey, std::unique_ptr<Tile>> tiles_;        // null: no such tile
   std::map<std::string, osg::ref_ptr<osg::Node>> files_;  // null: unreadable or missing
+  std::set<TileKey> planned_;                             // the finest tiles the plan rewrites
 };
 
 }  // namespace r3dm::exec

@@ -50,7 +50,8 @@ static void adopt_orphans(const DatasetInfo& info, const PlanEdit& e, int level,
                           std::vector<ModelPiece>& pieces) {
   const size_t li = size_t(level - info.root_level);
   if (li >= e.tiles_per_level.size() || e.tiles_per_level[li].empty()) return;
-  const std::vector<TileKey>& have = e.tiles_per_level[li];
+  std::vector<TileKey> have = e.tiles_per_level[li];
+  std::sort(have.begin(), have.end());  // (the plan lists them row by row)
   const TileGrid& g = info.grid;
   auto gap2 = [&](const TileKey& k, double x, double y) {
     const double dx = std::max({g.min_x(k) - x, 0.0, x - g.max_x(k)});
