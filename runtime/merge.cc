@@ -116,7 +116,8 @@ Status check_hashes(const std::vector<fs::path>& shards, const std::vector<LockC
 
 // Every shard holds the same untouched files (the source's, hard links where it could): a file
 // that one shard has and another lacks, or that differs, was put there or changed since.
-Status check_untouched(const std::vector<fs::path>& shards, const std::set<std::string>& own) {
+Status check_untouched(const std::vector<fs::path>& shards, const std::set<std::string>& own,
+                       const fs::path& out) {
   std::vector<std::map<std::string, fs::path>> trees(shards.size());
   for (size_t i = 0; i < shards.size(); ++i) {
     const fs::path root = fs::canonical(shards[i]);
@@ -128,6 +129,17 @@ Status check_untouched(const std::vector<fs::path>& shards, const std::set<std::
       if (!own.count(rel) && !kBookkeeping.count(rel)) trees[i][rel] = it->path();
     }
     if (ec) return Status::error(root.string() + ": cannot list: " + ec.message());
+  }
+  // OUT holding the very files the parts link to is their source (an earlier build's output
+  // used as the source): replacing it would remove the user's dataset.
+  size_t looked = 0;
+  for (const auto& [rel, p] : trees[0]) {
+    std::error_code e;
+    if (fs::equivalent(p, out / rel, e) && !e)
+      return Status::input_error(out.string() +
+                                 ": the shards' source dataset (their untouched files are its "
+                                 "files); choose another --out");
+    if (++looked == 16) break;
   }
   for (size_t i = 1; i < shards.size(); ++i) {
     for (const auto& [rel, p] : trees[i])
@@ -208,7 +220,7 @@ Result<MergeSummary> merge_shards(const std::vector<fs::path>& shards, const fs:
   std::set<std::string> own;
   for (const LockContents& l : locks)
     for (const auto& [path, r] : l.records) own.insert(path), own.insert(descriptor_of(path));
-  if (Status s = check_untouched(shards, own); !s.ok()) return s;
+  if (Status s = check_untouched(shards, own, out); !s.ok()) return s;
   OutputDirOptions options;
   for (const fs::path& s : shards) options.protect.push_back(fs::canonical(s));
   auto dir = OutputDir::open(out, options);

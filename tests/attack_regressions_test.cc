@@ -135,7 +135,9 @@ TEST_F(Attack, ALinkOutOfTheDatasetInARewrittenFileIsRefused) {
     ASSERT_TRUE(write_node(*n, ds / (file + ".osgb")).ok());
     std::string log;
     EXPECT_EQ(cli("build -q m.toml --dataset evil-plod --out evil-plod-out", &log), 1) << log;
-    EXPECT_NE(log.find("PagedLOD link '../../../../../tmp/evil.osgb'"), std::string::npos) << log;
+    EXPECT_NE(log.find("PagedLOD link '../../../../../tmp/evil.osgb' is neither"),
+              std::string::npos)
+        << log;
     EXPECT_FALSE(fs::exists(*dir_ / "evil-plod-out"));
     EXPECT_EQ(cli("inspect --check evil-plod", &log), 1) << log;
   }

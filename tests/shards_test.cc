@@ -158,6 +158,17 @@ TEST_F(Shards, MergeRefusesTamperedShardsAndOutsideOuts) {
   expect_refused("--out src/inside", "the output must not be inside a dataset");
   EXPECT_FALSE(fs::exists(*dir_ / "src" / "inside"));
   expect_refused("--out t-2", "the output must not be a shard");
+  // The parts' source, itself an earlier build's output (so a folder merge may replace).
+  ASSERT_EQ(run("build -q " + kAirfield + " --dataset src --out src-out", &log), 0) << log;
+  for (int i = 1; i <= 2; ++i)
+    ASSERT_EQ(run("build -q " + kAirfield + " --dataset src-out --out u-" + std::to_string(i) +
+                      " --shard " + std::to_string(i) + "/2",
+                  &log),
+              0)
+        << log;
+  EXPECT_EQ(run("merge u-1 u-2 --out src-out", &log), 1) << log;
+  EXPECT_NE(log.find("the shards' source dataset"), std::string::npos) << log;
+  EXPECT_TRUE(fs::exists(*dir_ / "src-out" / "dataset.xml"));
   expect_refused("--out t-2/x", "the output must not be a shard");
   EXPECT_TRUE(fs::exists(*dir_ / "t-2" / "r3dm-edit.lock"));
   // A built file changed (a new file: the parts' other files are links into the source).

@@ -16,18 +16,24 @@ std::string layout_link(const DatasetInfo& info, const TileKey& file, const Tile
 
 namespace {
 
-// Whether `link` (from the file of tile `file`) is the layout's link to a child tile of `file`.
-bool is_child_link(const DatasetInfo& info, const TileKey& file, const std::string& link) {
-  auto k = TileKey::parse(fs::path(link).stem().string());
-  return k && k->level == file.level + 1 && k->parent() == file &&
-         fs::path(link).lexically_normal() == fs::path(layout_link(info, file, *k));
+// Whether `link` (from the file of tile `file`) may be copied: a link named like a tile must be
+// the layout's link to a child tile of `file`; any other (a per-object LOD file of the source)
+// must stay inside the dataset, resolved against the file's own folder.
+bool allowed_link(const DatasetInfo& info, const TileKey& file, const std::string& link) {
+  const fs::path l(link);
+  if (l.is_absolute() || link.find('\\') != std::string::npos) return false;
+  if (auto k = TileKey::parse(l.stem().string()))
+    return k->level == file.level + 1 && k->parent() == file &&
+           l.lexically_normal() == fs::path(layout_link(info, file, *k));
+  const fs::path joined = (fs::path(info.file_path(file)).parent_path() / l).lexically_normal();
+  return !joined.empty() && *joined.begin() != "..";
 }
 
 struct LinkVisitor : osg::NodeVisitor {
   LinkVisitor(const DatasetInfo& i, const TileKey& f)
       : osg::NodeVisitor(TRAVERSE_ALL_CHILDREN), info(i), file(f) {}
   void look(const std::string& name, const char* what) {
-    if (bad.empty() && !name.empty() && !is_child_link(info, file, name))
+    if (bad.empty() && !name.empty() && !allowed_link(info, file, name))
       bad = std::string(what) + " link '" + name + "'";
   }
   void apply(osg::PagedLOD& p) override {
@@ -51,14 +57,14 @@ Status check_node_links(osg::Node& root, const DatasetInfo& info, const TileKey&
   root.accept(v);
   if (v.bad.empty()) return {};
   return Status::input_error(where + ": " + v.bad +
-                             " is not a child tile's file at the dataset layout's path (a copy "
-                             "would page a viewer elsewhere, maybe outside the dataset)");
+                             " is neither a child tile's file at the dataset layout's path nor "
+                             "a file inside the dataset (a copy would page a viewer elsewhere)");
 }
 
 Status check_descriptor_links(const TileDescriptor& d, const DatasetInfo& info, const TileKey& file,
                               const std::string& where) {
   const std::string own = fs::path(info.file_path(file)).filename().string();
-  if (!d.model_link.empty() && d.model_link != own)
+  if (!d.model_link.empty() && fs::path(d.model_link).lexically_normal() != fs::path(own))
     return Status::input_error(where + ": <model link=\"" + d.model_link +
                                "\"> is not the tile's file " + own);
   for (const DescriptorLevel& c : d.children) {

@@ -17,8 +17,8 @@ namespace r3dm::exec {
 std::string layout_link(const DatasetInfo& info, const TileKey& file, const TileKey& child);
 
 // Every non-empty PagedLOD or ProxyNode file name below `root` (the file of tile `file`, at
-// `where` for messages) is layout_link of a child tile of `file`; else an input error naming
-// the link.
+// `where` for messages) named like a tile is layout_link of a child tile of `file`, and any other
+// is a relative path that stays inside the dataset; else an input error naming the link.
 Status check_node_links(osg::Node& root, const DatasetInfo& info, const TileKey& file,
                         const std::string& where);
 
