@@ -33,12 +33,10 @@ class Attack : public ::testing::Test {
   }
   static void TearDownTestSuite() { delete dir_; }
   static int cli(const std::string& args, std::string* log) {
-    return test::run("cd '" + dir_->string() + "' && timeout 30 " + kCli + " " + args, log);
+    return test::cli_in(*dir_, args, log);
   }
   static fs::path copy_source(const std::string& name) {
-    fs::remove_all(*dir_ / name);
-    fs::copy(*dir_ / "src", *dir_ / name, fs::copy_options::recursive);
-    return *dir_ / name;
+    return test::fresh_copy(*dir_ / "src", *dir_ / name);
   }
   static fs::path* dir_;
 };

@@ -7,7 +7,6 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
-#include <regex>
 
 #include "tests/test_util.h"
 
@@ -20,8 +19,10 @@ const std::string kCli = R3DM_CLI;
 
 // The pad's manifest with its top-level crs replaced.
 std::string with_crs(const std::string& crs) {
-  return std::regex_replace(test::kPadManifest, std::regex("crs = \"EPSG:3006\\+5613\""),
-                            "crs = \"" + crs + "\"");
+  std::string text = test::kPadManifest;
+  const std::string from = "crs = \"EPSG:3006+5613\"";
+  text.replace(text.find(from), from.size(), "crs = \"" + crs + "\"");
+  return text;
 }
 
 class HostileInputs : public ::testing::Test {
@@ -34,12 +35,10 @@ class HostileInputs : public ::testing::Test {
   static void TearDownTestSuite() { delete dir_; }
   // The CLI in the test folder; a hang shows as exit 124.
   static int cli(const std::string& args, std::string* log) {
-    return test::run("cd '" + dir_->string() + "' && timeout 30 " + kCli + " " + args, log);
+    return test::cli_in(*dir_, args, log);
   }
   static fs::path copy_source(const std::string& name) {
-    fs::remove_all(*dir_ / name);
-    fs::copy(*dir_ / "src", *dir_ / name, fs::copy_options::recursive);
-    return *dir_ / name;
+    return test::fresh_copy(*dir_ / "src", *dir_ / name);
   }
   // dataset.xml of a copy of the source with `from` replaced by `to`.
   static void edit_dataset_xml(const fs::path& ds, const std::string& from, const std::string& to) {

@@ -155,4 +155,15 @@ std::map<TileKey, TileMesh> level_meshes(const std::filesystem::path& ds, int le
   return out;
 }
 
+int cli_in(const fs::path& dir, const std::string& args, std::string* output) {
+  return run("cd '" + dir.string() + "' && timeout 30 " + std::string(R3DM_CLI) + " " + args,
+             output);
+}
+
+fs::path fresh_copy(const fs::path& from, const fs::path& to) {
+  fs::remove_all(to);
+  fs::copy(from, to, fs::copy_options::recursive);
+  return to;
+}
+
 }  // namespace r3dm::test

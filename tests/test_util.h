@@ -57,4 +57,11 @@ std::map<TileKey, TileMesh> level_meshes(const std::filesystem::path& ds, int le
 // Runs a shell command, returns its exit status and captures stdout+stderr into `output`.
 int run(const std::string& command, std::string* output = nullptr);
 
+// The CLI run in `dir` with `args`, at most 30 s (a hang shows as exit 124).
+int cli_in(const std::filesystem::path& dir, const std::string& args, std::string* output);
+
+// A fresh copy of the folder `from` at `to` (whatever was there removed first); returns `to`.
+std::filesystem::path fresh_copy(const std::filesystem::path& from,
+                                 const std::filesystem::path& to);
+
 }  // namespace r3dm::test

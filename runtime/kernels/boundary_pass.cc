@@ -79,8 +79,7 @@ class Pass {
  public:
   Pass(WorldMesh& m, std::vector<Segment2> segs, const std::array<double, 4>& sq,
        BoundaryPassStats& st)
-      : m_(m),
-        tm_(m),
+      : tm_(m),
         segs_(std::move(segs)),
         sq_(sq),
         band_(border_band(sq)),
@@ -358,7 +357,6 @@ class Pass {
     return tm_.split_edge(ct, ck, s);
   }
 
-  WorldMesh& m_;
   TriMesh tm_;
   std::vector<Segment2> segs_;
   std::array<double, 4> sq_;
