@@ -9,8 +9,15 @@
 // budget when one is set, and do nothing else. (Under ASan the sanitizer's allocator is used
 // instead and the budget is not enforced; see alloc_guard.cc.)
 #include <cstddef>
+#include <cstdint>
 
 namespace r3dm {
+
+// What a parse of a file of `file_bytes` may allocate in all: generous for any real tile or
+// model (decoded arrays are a few times the file), far below what a corrupt count asks for.
+inline size_t parse_budget(uint64_t file_bytes) {
+  return 64 * size_t(file_bytes) + (size_t(64) << 20);
+}
 
 class AllocationBudget {
  public:

@@ -25,9 +25,6 @@ namespace fs = std::filesystem;
 
 namespace {
 
-// What reading a file of `size` bytes may allocate: as parse_node allows (tile_io.h).
-size_t read_budget(uint64_t size) { return 64 * size_t(size) + (size_t(64) << 20); }
-
 // Checks each file osgDB is asked to open on behalf of one model; the first refusal is kept so
 // read_model can report it instead of the plugin's vaguer failure.
 class ContainedReads : public osgDB::ReadFileCallback {
@@ -38,34 +35,22 @@ class ContainedReads : public osgDB::ReadFileCallback {
   // Each file gets an allocation budget of its own size (the model's is for the model's file:
   // a texture decodes to many times its bytes).
   ReadResult readObject(const std::string& f, const osgDB::Options* o) override {
-    if (!allowed(f, o)) return refused();
-    AllocationBudget b(budget(f, o));
-    return ReadFileCallback::readObject(f, o);
+    return guarded(f, o, [&] { return ReadFileCallback::readObject(f, o); });
   }
   ReadResult readImage(const std::string& f, const osgDB::Options* o) override {
-    if (!allowed(f, o)) return refused();
-    AllocationBudget b(budget(f, o));
-    return ReadFileCallback::readImage(f, o);
+    return guarded(f, o, [&] { return ReadFileCallback::readImage(f, o); });
   }
   ReadResult readHeightField(const std::string& f, const osgDB::Options* o) override {
-    if (!allowed(f, o)) return refused();
-    AllocationBudget b(budget(f, o));
-    return ReadFileCallback::readHeightField(f, o);
+    return guarded(f, o, [&] { return ReadFileCallback::readHeightField(f, o); });
   }
   ReadResult readNode(const std::string& f, const osgDB::Options* o) override {
-    if (!allowed(f, o)) return refused();
-    AllocationBudget b(budget(f, o));
-    return ReadFileCallback::readNode(f, o);
+    return guarded(f, o, [&] { return ReadFileCallback::readNode(f, o); });
   }
   ReadResult readShader(const std::string& f, const osgDB::Options* o) override {
-    if (!allowed(f, o)) return refused();
-    AllocationBudget b(budget(f, o));
-    return ReadFileCallback::readShader(f, o);
+    return guarded(f, o, [&] { return ReadFileCallback::readShader(f, o); });
   }
   ReadResult readScript(const std::string& f, const osgDB::Options* o) override {
-    if (!allowed(f, o)) return refused();
-    AllocationBudget b(budget(f, o));
-    return ReadFileCallback::readScript(f, o);
+    return guarded(f, o, [&] { return ReadFileCallback::readScript(f, o); });
   }
   ReadResult openArchive(const std::string& f, osgDB::ReaderWriter::ArchiveStatus, unsigned int,
                          const osgDB::Options*) override {
@@ -107,11 +92,18 @@ class ContainedReads : public osgDB::ReadFileCallback {
     return false;
   }
   static ReadResult refused() { return ReadResult(ReadResult::ERROR_IN_READING_FILE); }
+  // A read of `f` if allowed, under an allocation budget of the file's own size.
+  template <class Read>
+  ReadResult guarded(const std::string& f, const osgDB::Options* o, Read read) {
+    if (!allowed(f, o)) return refused();
+    AllocationBudget b(budget(f, o));
+    return read();
+  }
   static size_t budget(const std::string& file, const osgDB::Options* o) {
     std::string found = osgDB::findDataFile(file, o);
     std::error_code ec;
     const uint64_t size = fs::file_size(found.empty() ? file : found, ec);
-    return read_budget(ec ? 0 : size);
+    return parse_budget(ec ? 0 : size);
   }
 
   fs::path root_;
@@ -216,7 +208,7 @@ Result<osg::ref_ptr<osg::Node>> parse_model(const std::string& path, osgDB::Opti
 osg::ref_ptr<osg::Node> read_by_plugin(const std::string& path, osgDB::Options* opt) {
   std::error_code ec;
   const uint64_t size = fs::file_size(path, ec);
-  AllocationBudget budget(read_budget(ec ? 0 : size));
+  AllocationBudget budget(parse_budget(ec ? 0 : size));
   return osgDB::readRefNodeFile(path, opt);
 }
 

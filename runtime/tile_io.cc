@@ -265,9 +265,7 @@ Result<osg::ref_ptr<osg::Node>> parse_node(std::string& bytes, const fs::path& f
   opt->getDatabasePathList().push_front(file.parent_path().string());
   osgDB::ReaderWriter::ReadResult r;
   try {
-    // What a parse of this file may allocate in all: generous for any real tile (decoded arrays
-    // are a few times the file), far below what a corrupt count asks for.
-    AllocationBudget budget(64 * bytes.size() + (size_t(64) << 20));
+    AllocationBudget budget(parse_budget(bytes.size()));
     BoundedBuf buf(bytes);
     std::istream in(&buf);
     in.exceptions(std::ios::badbit | std::ios::failbit);
