@@ -105,13 +105,12 @@ struct OutlineExit {
 // `min_move`): a point half a sample beyond, so that no triangle of a moved vertex reaches
 // farther. A coarse TIN's triangles span many samples: without the cut, one pit sagged the level
 // tens of metres around it, where no probe point looked. `z0` holds each vertex's height before
-// the edits.
+// the edits, `bounds` each op's bounds().
 void exit_points(const WorldMesh& m, const std::vector<double>& z0,
-                 const std::vector<const HeightOp*>& ops, double min_move, double spacing,
+                 const std::vector<const HeightOp*>& ops,
+                 const std::vector<std::array<double, 4>>& bounds, double min_move, double spacing,
                  std::vector<P2>& out, std::vector<OutlineExit>& on_outline) {
   auto moved = [&](uint32_t v) { return !(std::fabs(m.z[v] - z0[v]) <= min_move); };
-  std::vector<std::array<double, 4>> bounds;
-  for (const HeightOp* op : ops) bounds.push_back(op->bounds());
   std::vector<uint64_t> edges;
   for (size_t i = 0; i + 2 < m.tri.size(); i += 3)
     for (size_t k = 0; k < 3; ++k) {
@@ -193,17 +192,19 @@ void Executor::edit_coarse_tile(const PlanTile& t, TileWork& w) {
   // read, though a vertex the edit moved may span long triangles out to it.
   std::vector<P2> outside;
   std::vector<const HeightOp*> all_ops;
+  std::vector<std::array<double, 4>> all_bounds;  // each op's bounds(), once per tile
   for (size_t e : t.edits)
     if (auto h = heights.find(e); h != heights.end()) {
       own.push_back(&h->second.coarse);
       const HeightOp& op = h->second.op;
       all_ops.push_back(&op);
+      all_bounds.push_back(op.bounds());
       auto o = h->second.outlines.find(t.key.level);  // none for a patch's region
       const bool has_outline = o != h->second.outlines.end() && !o->second.corners.empty();
       if (has_outline) {
         edge_samples(o->second.edges, spacing, -(op.blend + 0.5 * spacing), true, outside);
       } else if (o != h->second.outlines.end()) {  // (too small for this level)
-        std::array<double, 4> b = op.bounds();
+        std::array<double, 4> b = all_bounds.back();
         b = {b[0] - 0.5 * spacing, b[1] - 0.5 * spacing, b[2] + 0.5 * spacing,
              b[3] + 0.5 * spacing};
         box_samples(b, spacing, outside);
@@ -270,7 +271,7 @@ void Executor::edit_coarse_tile(const PlanTile& t, TileWork& w) {
                            std::vector<P2>& inner, std::vector<P2>& border) {
     std::vector<P2> in_tile;
     std::vector<OutlineExit> on_outline;
-    exit_points(w.mesh, z_before, all_ops, 0.25 * bound, spacing, in_tile, on_outline);
+    exit_points(w.mesh, z_before, all_ops, all_bounds, 0.25 * bound, spacing, in_tile, on_outline);
     // Inside the tile, as the probe's points. On its outline, the heights interpolated along the
     // border edge itself, as the tile across computes them from the same two border vertices
     // (not by point location, which may find a point exactly on the outline on one side only).
