@@ -324,10 +324,11 @@ void Executor::edit_coarse_tile(const PlanTile& t, TileWork& w) {
     w.mesh = plain;  // (apply() sets everything else the trial changed in w)
     w.touch.clear();
     for (const P2& p : on_border) split_outline_edge(w.mesh, p);
+    const size_t first_point = w.mesh.size();  // (border splits keep their edge's own height)
     insert_level_points(w, added, box, kFlipShare * bound);
     // Each new vertex starts at the tile's surface as read, as its probe point did (a flip
     // around an earlier point may have reshaped the triangle it was interpolated from).
-    for (size_t v = plain.size(); v < w.mesh.size(); ++v)
+    for (size_t v = first_point; v < w.mesh.size(); ++v)
       if (const auto z = before.height(w.mesh.x[v], w.mesh.y[v])) w.mesh.z[v] = *z;
     z0 = w.mesh.z;
     apply(w);
