@@ -131,8 +131,9 @@ struct Walker {
       problem(drel, "", "descriptor <name> is '" + desc->name + "', expected " + k.name());
     // (A descriptor's links are what tools other than a viewer follow: the layout's, as a
     // PagedLOD's below.)
-    if (Status s = exec::check_descriptor_links(*desc, ds.info, k, drel); check && !s.ok())
-      problem(drel, "", s.message().substr(drel.size() + 2));
+    if (const std::string bad = exec::descriptor_link_problem(*desc, ds.info, k);
+        check && !bad.empty())
+      problem(drel, "", bad);
     // The file's own transform, then every other transform in it.
     DescriptorLevel own_entry;
     own_entry.translate = desc->translate;

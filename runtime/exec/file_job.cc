@@ -132,7 +132,8 @@ Result<TileDescriptor> Executor::update_descriptor(const PlanFile& f, FileResult
                                  f.key.name());
     if (Status s = check_anchor(plan.info.grid, *k, c.translate, where); !s.ok()) return s;
   }
-  if (Status s = check_descriptor_links(*desc, plan.info, f.key, where); !s.ok()) return s;
+  if (const std::string bad = descriptor_link_problem(*desc, plan.info, f.key); !bad.empty())
+    return Status::input_error(where + ": " + bad);
   const TileDescriptor original = *desc;
   double zlo = desc->translate[2] + desc->bbox.min[2], zhi = desc->translate[2] + desc->bbox.max[2];
   if (auto b = r.boxes.find(f.key); b != r.boxes.end()) desc->bbox = b->second;

@@ -61,21 +61,20 @@ Status check_node_links(osg::Node& root, const DatasetInfo& info, const TileKey&
                              "a file inside the dataset (a copy would page a viewer elsewhere)");
 }
 
-Status check_descriptor_links(const TileDescriptor& d, const DatasetInfo& info, const TileKey& file,
-                              const std::string& where) {
+std::string descriptor_link_problem(const TileDescriptor& d, const DatasetInfo& info,
+                                    const TileKey& file) {
   const std::string own = fs::path(info.file_path(file)).filename().string();
   if (!d.model_link.empty() && fs::path(d.model_link).lexically_normal() != fs::path(own))
-    return Status::input_error(where + ": <model link=\"" + d.model_link +
-                               "\"> is not the tile's file " + own);
+    return "<model link=\"" + d.model_link + "\"> is not the tile's file " + own;
   for (const DescriptorLevel& c : d.children) {
     auto k = TileKey::parse(c.name);
     if (!k || c.link.empty()) continue;  // (names are checked by the caller)
-    if (fs::path(c.link).lexically_normal() != fs::path(layout_link(info, file, *k)))
-      return Status::input_error(where + ": <link>" + c.link + "</link> of " + c.name +
-                                 " is not its file at the dataset layout's path " +
-                                 layout_link(info, file, *k));
+    const std::string want = layout_link(info, file, *k);
+    if (fs::path(c.link).lexically_normal() != fs::path(want))
+      return "<link>" + c.link + "</link> of " + c.name +
+             " is not its file at the dataset layout's path " + want;
   }
-  return {};
+  return "";
 }
 
 }  // namespace r3dm::exec

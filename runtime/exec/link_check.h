@@ -22,9 +22,9 @@ std::string layout_link(const DatasetInfo& info, const TileKey& file, const Tile
 Status check_node_links(osg::Node& root, const DatasetInfo& info, const TileKey& file,
                         const std::string& where);
 
-// The descriptor's <model link> is the file's own name and every child level's <link> is
-// layout_link of that child (an empty one is left as it is); else an input error.
-Status check_descriptor_links(const TileDescriptor& d, const DatasetInfo& info, const TileKey& file,
-                              const std::string& where);
+// What is wrong with the descriptor's links, or "": its <model link> must be the file's own
+// name and every child level's <link> layout_link of that child (an empty one is left as it is).
+std::string descriptor_link_problem(const TileDescriptor& d, const DatasetInfo& info,
+                                    const TileKey& file);
 
 }  // namespace r3dm::exec
