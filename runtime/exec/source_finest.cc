@@ -21,30 +21,22 @@ SourceFinest::~SourceFinest() = default;
 
 const SourceFinest::Tile* SourceFinest::tile(const TileKey& k) {
   std::lock_guard<std::mutex> lock(mu_);
-  auto it = tiles_.find(k);
-  if (it != tiles_.end()) return it->second.get();
-  std::unique_ptr<Tile> t;
+  if (auto it = tiles_.find(k); it != tiles_.end()) return it->second.get();
   if (auto leaf = x_.leaves.find(k); leaf != x_.leaves.end()) {
-    t = std::make_unique<Tile>(load_work(leaf->second.original).mesh);
-  } else {
-    const DatasetInfo& info = x_.plan.info;
-    std::error_code ec;
-    const std::string rel = info.file_path(info.file_key(k));
-    auto f = files_.find(rel);
-    if (f == files_.end()) {
-      osg::ref_ptr<osg::Node> node;
-      if (std::filesystem::exists(x_.src / rel, ec))
-        if (auto n = x_.read_source_node(rel); n.ok()) node = *n;
-      f = files_.emplace(rel, node).first;
-    }
-    if (f->second) {
-      auto ts = find_transforms(f->second.get());
-      if (auto tr = ts.find(k.name()); tr != ts.end())
-        if (auto m = read_tile_mesh(*tr->second); m.ok())
-          t = std::make_unique<Tile>(load_work(*m).mesh);
-    }
+    return tiles_.emplace(k, std::make_unique<Tile>(load_work(leaf->second.original).mesh))
+        .first->second.get();
   }
-  return tiles_.emplace(k, std::move(t)).first->second.get();
+  // Every finest tile of k's file at once (a file holds a tile's four children), so no file is
+  // read twice and none is kept.
+  const DatasetInfo& info = x_.plan.info;
+  if (auto n = x_.read_source_node(info.file_path(info.file_key(k))); n.ok())
+    for (const auto& [name, tr] : find_transforms(n->get())) {
+      auto key = TileKey::parse(name);
+      if (!key || key->level != info.grid.leaf_level || tiles_.count(*key)) continue;
+      if (auto m = read_tile_mesh(*tr); m.ok())
+        tiles_.emplace(*key, std::make_unique<Tile>(load_work(*m).mesh));
+    }
+  return tiles_.emplace(k, nullptr).first->second.get();  // (k itself, or none: no such tile)
 }
 
 std::optional<double> SourceFinest::height(double x, double y, const TileKey& within) {

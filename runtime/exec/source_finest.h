@@ -8,10 +8,7 @@
 #include <memory>
 #include <mutex>
 #include <optional>
-#include <osg/Node>
-#include <osg/ref_ptr>
 #include <set>
-#include <string>
 
 #include "runtime/tile_key.h"
 
@@ -36,9 +33,8 @@ class SourceFinest {
   const Tile* tile(const TileKey& k);
   const Executor& x_;
   std::mutex mu_;
-  std::map<TileKey, std::unique_ptr<Tile>> tiles_;        // null: no such tile
-  std::map<std::string, osg::ref_ptr<osg::Node>> files_;  // null: unreadable or missing
-  std::set<TileKey> planned_;                             // the finest tiles the plan rewrites
+  std::map<TileKey, std::unique_ptr<Tile>> tiles_;  // null: no such tile
+  std::set<TileKey> planned_;                       // the finest tiles the plan rewrites
 };
 
 }  // namespace r3dm::exec
