@@ -220,12 +220,15 @@ TEST_F(Build, AnOffsetRaisesEveryLevelByItsDz) {
   EXPECT_GT(checked, 100u);
 }
 
-// A pit on smooth ground: a coarse TIN's triangles span many samples, and those of a vertex the
-// pit moves must not sag the ground around it (they did, metres deep tens of metres away). Beyond
-// the blend band and a sample more, each coarse level stays within twice its bound of the level as
-// read, wherever that was itself within its bound of the finest surface.
-TEST_F(Build, CoarseLevelsKeepTheGroundBeyondAnEdit) {
-  auto info = Dataset::open(*dir_ / "src");
+// Pits on smooth ground: a coarse TIN's triangles span many samples, and those of a vertex a
+// pit moves must not sag the ground around it (they did, metres deep tens of metres away), nor
+// may an edge between two vertices that two pits moved sag over the ground between them. Beyond
+// every blend band and a sample more, each coarse level stays within twice its bound of the
+// level as read, wherever that was itself within its bound of the finest surface.
+void expect_ground_kept(const fs::path& src, const fs::path& work,
+                        const std::vector<std::array<double, 2>>& pits, const std::string& name,
+                        size_t min_checked) {
+  auto info = Dataset::open(src);
   ASSERT_TRUE(info.ok());
   const int leaf = info->info.grid.leaf_level;
   std::vector<std::unique_ptr<WorldMesh>> keep;
@@ -242,39 +245,69 @@ TEST_F(Build, CoarseLevelsKeepTheGroundBeyondAnEdit) {
     auto it = s.find(info->info.grid.key_at(level, x, y));
     return it == s.end() ? std::nullopt : it->second->height(x, y);
   };
-  const auto finest = surfaces(*dir_ / "src", leaf);
-  const double cx = 536576.0 + 256 + 150.3, cy = 6474752.0 + 256 + 105.7;
-  const auto ground = at(finest, leaf, cx, cy);
-  ASSERT_TRUE(ground);
-  const double blend = 3.0;
-  const std::string text =
-      "schema_version = 1\ncrs = \"EPSG:3006+5613\"\n\n[[edit]]\nid = "
-      "\"pit\"\nkind = \"flatten\"\nheight = " +
-      std::to_string(*ground - 12) +
-      "\nblend = 3.0\n\n[edit.footprint]\n"
-      "polygon = [[" +
-      std::to_string(cx - 9) + ", " + std::to_string(cy - 7) + "], [" + std::to_string(cx + 9) +
-      ", " + std::to_string(cy - 7) + "], [" + std::to_string(cx + 9) + ", " +
-      std::to_string(cy + 7) + "], [" + std::to_string(cx - 9) + ", " + std::to_string(cy + 7) +
-      "]]\n";
-  const fs::path out = run(make_plan(text, "pit.toml"), "out-pit");
-  EXPECT_EQ(problems(out), "");
+  const auto finest = surfaces(src, leaf);
+  const double blend = 3.0, hx = 9, hy = 7;  // each pit 18 x 14 m, 12 m deep
+  std::string text = "schema_version = 1\ncrs = \"EPSG:3006+5613\"\n";
+  for (size_t i = 0; i < pits.size(); ++i) {
+    const double cx = pits[i][0], cy = pits[i][1];
+    const auto ground = at(finest, leaf, cx, cy);
+    ASSERT_TRUE(ground);
+    auto pt = [](double x, double y) {
+      return "[" + std::to_string(x) + ", " + std::to_string(y) + "]";
+    };
+    text += "\n[[edit]]\nid = \"pit" + std::to_string(i) +
+            "\"\nkind = \"flatten\"\nheight = " + std::to_string(*ground - 12) +
+            "\nblend = 3.0\n\n[edit.footprint]\npolygon = [" + pt(cx - hx, cy - hy) + ", " +
+            pt(cx + hx, cy - hy) + ", " + pt(cx + hx, cy + hy) + ", " + pt(cx - hx, cy + hy) +
+            "]\n";
+  }
+  Diagnostics d;
+  auto p = test::plan_manifest(work / (name + ".toml"), text, src, d);
+  ASSERT_TRUE(p) << d.render();
+  BuildOptions o;
+  o.out = work / ("out-" + name);
+  auto r = build(*p, o);
+  ASSERT_TRUE(r.ok()) << r.status().message();
+  auto checked_ds = inspect(o.out, true);
+  ASSERT_TRUE(checked_ds.ok());
+  EXPECT_TRUE(checked_ds->problems.empty()) << checked_ds->problems[0].message;
   size_t checked = 0;
   for (int level = info->info.root_level; level < leaf; ++level) {
-    const double d = info->info.grid.tile_size(level) / info->info.grid_cells;
-    const double bound = info->info.tin_error * d;
-    const auto src = surfaces(*dir_ / "src", level), dst = surfaces(out, level);
-    for (double x = cx - 80.1; x < cx + 80; x += 1.0)
-      for (double y = cy - 80.3; y < cy + 80; y += 1.0) {
-        const double beyond = std::max(std::fabs(x - cx) - 9, std::fabs(y - cy) - 7);
-        const auto f = at(finest, leaf, x, y), zs = at(src, level, x, y), zo = at(dst, level, x, y);
-        if (beyond < blend + 1.5 * d || !f || !zs || !zo || std::fabs(*zs - *f) > bound) continue;
+    const double sp = info->info.grid.tile_size(level) / info->info.grid_cells;
+    const double bound = info->info.tin_error * sp;
+    const auto before = surfaces(src, level), after = surfaces(o.out, level);
+    double x0 = 1e300, y0 = 1e300, x1 = -1e300, y1 = -1e300;
+    for (const auto& c : pits)
+      x0 = std::min(x0, c[0]), y0 = std::min(y0, c[1]), x1 = std::max(x1, c[0]),
+      y1 = std::max(y1, c[1]);
+    for (double x = x0 - 80.1; x < x1 + 80; x += 1.0)
+      for (double y = y0 - 80.3; y < y1 + 80; y += 1.0) {
+        double beyond = 1e300;  // from the nearest pit's footprint
+        for (const auto& c : pits)
+          beyond = std::min(beyond, std::max(std::fabs(x - c[0]) - hx, std::fabs(y - c[1]) - hy));
+        const auto f = at(finest, leaf, x, y), zs = at(before, level, x, y),
+                   zo = at(after, level, x, y);
+        if (beyond < blend + 1.5 * sp || !f || !zs || !zo || std::fabs(*zs - *f) > bound) continue;
         EXPECT_NEAR(*zo, *zs, 2 * bound) << "level " << level << " at " << x << ", " << y << ", "
-                                         << beyond << " m beyond the footprint";
+                                         << beyond << " m beyond the nearest footprint";
         ++checked;
       }
   }
-  EXPECT_GT(checked, 10000u);
+  EXPECT_GT(checked, min_checked);
+}
+
+TEST_F(Build, CoarseLevelsKeepTheGroundBeyondAnEdit) {
+  expect_ground_kept(*dir_ / "src", *dir_, {{536576.0 + 256 + 150.3, 6474752.0 + 256 + 105.7}},
+                     "pit", 10000);
+}
+
+// A grid of pits across tiles: long coarse edges, some on tile borders, between two of them
+// (without the cut from both ends, 29 points sagged by more than twice the bound).
+TEST_F(Build, CoarseLevelsKeepTheGroundBetweenEdits) {
+  std::vector<std::array<double, 2>> pits;
+  for (int i = 0; i < 36; ++i)
+    pits.push_back({536832.0 + 12.1 + 37.0 * (i / 6), 6475008.0 + 20.7 + 37.0 * (i % 6)});
+  expect_ground_kept(*dir_ / "src", *dir_, pits, "pits", 50000);
 }
 
 TEST_F(Build, DeterministicForAnyJobCount) {

@@ -104,8 +104,10 @@ struct OutlineExit {
 // Where the edits stop along the edges out of the vertices they moved (by more than
 // `min_move`): a point half a sample beyond, so that no triangle of a moved vertex reaches
 // farther. A coarse TIN's triangles span many samples: without the cut, one pit sagged the level
-// tens of metres around it, where no probe point looked. `z0` holds each vertex's height before
-// the edits, `bounds` each op's bounds().
+// tens of metres around it, where no probe point looked. An edge whose two ends moved (two edits
+// far apart, or one edit's vertices at both ends of a long edge over ground it does not reach)
+// is cut from each end. `z0` holds each vertex's height before the edits, `bounds` each op's
+// bounds().
 void exit_points(const WorldMesh& m, const std::vector<double>& z0,
                  const std::vector<const HeightOp*>& ops,
                  const std::vector<std::array<double, 4>>& bounds, double min_move, double spacing,
@@ -115,7 +117,7 @@ void exit_points(const WorldMesh& m, const std::vector<double>& z0,
   for (size_t i = 0; i + 2 < m.tri.size(); i += 3)
     for (size_t k = 0; k < 3; ++k) {
       const uint32_t a = m.tri[i + k], b = m.tri[i + (k + 1) % 3];
-      if (moved(a) != moved(b)) edges.push_back(uint64_t(std::min(a, b)) << 32 | std::max(a, b));
+      if (moved(a) || moved(b)) edges.push_back(uint64_t(std::min(a, b)) << 32 | std::max(a, b));
     }
   std::sort(edges.begin(), edges.end());
   std::vector<std::pair<const HeightOp*, std::array<double, 4>>> near;  // (op, its bounds)
@@ -125,8 +127,10 @@ void exit_points(const WorldMesh& m, const std::vector<double>& z0,
     // An edge of one triangle only: on the tile's outline (border edges: the neighbour across
     // finds the same point from the same two vertices and edits).
     const bool outline = i + 1 == edges.size() || edges[i + 1] != e;
+    // Ends in position order, not index order: the tile across a border edge numbers them its
+    // own way, and must compute the same cut points from the same end, bit for bit.
     uint32_t a = uint32_t(e >> 32), b = uint32_t(e);
-    if (!moved(a)) std::swap(a, b);
+    if (std::make_pair(m.x[b], m.y[b]) < std::make_pair(m.x[a], m.y[a])) std::swap(a, b);
     const P2 pa{m.x[a], m.y[a]}, pb{m.x[b], m.y[b]};
     const double len = std::hypot(pb[0] - pa[0], pb[1] - pa[1]);
     if (!(len > spacing)) continue;  // (a short edge ends within half a sample anyway)
@@ -137,24 +141,36 @@ void exit_points(const WorldMesh& m, const std::vector<double>& z0,
           std::max(pa[1], pb[1]) >= bb[1] && std::min(pa[1], pb[1]) <= bb[3])
         near.push_back({ops[k], bb});
     }
-    auto touched = [&](double d) {
-      const double x = pa[0] + d / len * (pb[0] - pa[0]), y = pa[1] + d / len * (pb[1] - pa[1]);
-      return std::any_of(near.begin(), near.end(), [&](const auto& n) {
-        const std::array<double, 4>& bb = n.second;  // (outside its bounds: no weight)
-        return x >= bb[0] && x <= bb[2] && y >= bb[1] && y <= bb[3] && n.first->touches(x, y);
-      });
+    // The distance from `from` along the edge to the point half a sample past the last edit,
+    // stepping an eighth of a sample out of every edit.
+    auto exit_from = [&](const P2& from, const P2& to) {
+      auto touched = [&](double d) {
+        const double x = from[0] + d / len * (to[0] - from[0]);
+        const double y = from[1] + d / len * (to[1] - from[1]);
+        return std::any_of(near.begin(), near.end(), [&](const auto& n) {
+          const std::array<double, 4>& bb = n.second;  // (outside its bounds: no weight)
+          return x >= bb[0] && x <= bb[2] && y >= bb[1] && y <= bb[3] && n.first->touches(x, y);
+        });
+      };
+      double d = 0;
+      while (d < len && touched(d)) d += spacing / 8;
+      return d + 0.5 * spacing;
     };
-    // The first step of an eighth of a sample out of every edit, then half a sample on.
-    const double step = spacing / 8;
-    double d = 0;
-    while (d < len && touched(d)) d += step;
-    d += 0.5 * spacing;
-    if (!(d < len - 0.25 * spacing)) continue;
-    const P2 p{pa[0] + d / len * (pb[0] - pa[0]), pa[1] + d / len * (pb[1] - pa[1])};
-    if (outline)
-      on_outline.push_back({p, a, b, d / len});
-    else
-      out.push_back(p);
+    // Cut points as fractions of a -> b.
+    double fa = moved(a) ? exit_from(pa, pb) / len : 2,
+           fb = moved(b) ? 1 - exit_from(pb, pa) / len : -1;
+    const double margin = 0.25 * spacing / len;
+    if (!(fa < 1 - margin)) fa = 2;  // (beyond the far end: no cut from a)
+    if (!(fb > margin)) fb = -1;
+    if (fa <= 1 && fb >= 0 && !(fb - fa > margin)) fa = 0.5 * (fa + fb), fb = -1;  // (one cut)
+    for (const double f : {fa, fb}) {
+      if (!(f >= 0 && f <= 1)) continue;
+      const P2 p{pa[0] + f * (pb[0] - pa[0]), pa[1] + f * (pb[1] - pa[1])};
+      if (outline)
+        on_outline.push_back({p, a, b, f});
+      else
+        out.push_back(p);
+    }
   }
 }
 
