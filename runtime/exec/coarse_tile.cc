@@ -101,6 +101,44 @@ struct OutlineExit {
   double f;
 };
 
+// The edits' bounds in a grid over the mesh's box: an edge looks only at the edits whose bounds
+// its box may meet (a root tile holds the whole city's).
+class OpGrid {
+ public:
+  OpGrid(const std::vector<std::array<double, 4>>& bounds, const WorldMesh& m) {
+    double x1 = -1e300, y1 = -1e300;
+    for (size_t v = 0; v < m.size(); ++v)
+      x0_ = std::min(x0_, m.x[v]), y0_ = std::min(y0_, m.y[v]), x1 = std::max(x1, m.x[v]),
+      y1 = std::max(y1, m.y[v]);
+    cell_ = std::max({(x1 - x0_) / kCells, (y1 - y0_) / kCells, 1e-9});
+    if (!std::isfinite(cell_)) cell_ = 1e300;  // (no vertex: one cell)
+    cells_.resize(kCells * kCells);
+    for (size_t k = 0; k < bounds.size(); ++k)
+      for_cells(bounds[k], [&](size_t c) { cells_[c].push_back(uint32_t(k)); });
+  }
+  // The edits whose bounds may meet box b, in index order, into `out`.
+  void query(const std::array<double, 4>& b, std::vector<uint32_t>& out) const {
+    out.clear();
+    for_cells(b, [&](size_t c) { out.insert(out.end(), cells_[c].begin(), cells_[c].end()); });
+    std::sort(out.begin(), out.end());
+    out.erase(std::unique(out.begin(), out.end()), out.end());
+  }
+
+ private:
+  static constexpr int kCells = 32;
+  int index(double w, double origin) const {
+    const double c = std::floor((w - origin) / cell_);  // (NaN: the first cell)
+    return c >= kCells - 1 ? kCells - 1 : c > 0 ? int(c) : 0;
+  }
+  template <class F>
+  void for_cells(const std::array<double, 4>& b, F f) const {
+    for (int j = index(b[1], y0_); j <= index(b[3], y0_); ++j)
+      for (int i = index(b[0], x0_); i <= index(b[2], x0_); ++i) f(size_t(j) * kCells + size_t(i));
+  }
+  double x0_ = 1e300, y0_ = 1e300, cell_ = 1;
+  std::vector<std::vector<uint32_t>> cells_;
+};
+
 // Where the edits stop along the edges out of the vertices they moved (by more than
 // `min_move`): a point half a sample beyond, so that no triangle of a moved vertex reaches
 // farther. A coarse TIN's triangles span many samples: without the cut, one pit sagged the level
@@ -120,6 +158,8 @@ void exit_points(const WorldMesh& m, const std::vector<double>& z0,
       if (moved(a) || moved(b)) edges.push_back(uint64_t(std::min(a, b)) << 32 | std::max(a, b));
     }
   std::sort(edges.begin(), edges.end());
+  const OpGrid grid(bounds, m);
+  std::vector<uint32_t> candidates;
   std::vector<std::pair<const HeightOp*, std::array<double, 4>>> near;  // (op, its bounds)
   for (size_t i = 0; i < edges.size(); ++i) {
     const uint64_t e = edges[i];
@@ -135,30 +175,43 @@ void exit_points(const WorldMesh& m, const std::vector<double>& z0,
     const double len = std::hypot(pb[0] - pa[0], pb[1] - pa[1]);
     if (!(len > spacing)) continue;  // (a short edge ends within half a sample anyway)
     near.clear();
-    for (size_t k = 0; k < ops.size(); ++k) {
+    grid.query({std::min(pa[0], pb[0]), std::min(pa[1], pb[1]), std::max(pa[0], pb[0]),
+                std::max(pa[1], pb[1])},
+               candidates);
+    for (uint32_t k : candidates) {
       const std::array<double, 4>& bb = bounds[k];
       if (std::max(pa[0], pb[0]) >= bb[0] && std::min(pa[0], pb[0]) <= bb[2] &&
           std::max(pa[1], pb[1]) >= bb[1] && std::min(pa[1], pb[1]) <= bb[3])
         near.push_back({ops[k], bb});
     }
-    // The distance from `from` along the edge to the point half a sample past the last edit,
-    // stepping an eighth of a sample out of every edit.
-    auto exit_from = [&](const P2& from, const P2& to) {
-      auto touched = [&](double d) {
+    // How far from `from` along the edge the edits reach: the first point of the walk in eighths
+    // of a sample that no edit touches (or len and beyond). Points within an edit's touch_radius
+    // of one it touches are not evaluated: inside a footprint or along a band, most of them.
+    auto reach_from = [&](const P2& from, const P2& to) {
+      const double step = spacing / 8;
+      double d = 0, known = -1;  // touched up to `known` (exclusive), by a radius seen
+      for (; d < len; d += step) {
+        if (d < known) continue;
         const double x = from[0] + d / len * (to[0] - from[0]);
         const double y = from[1] + d / len * (to[1] - from[1]);
-        return std::any_of(near.begin(), near.end(), [&](const auto& n) {
+        double r = 0;
+        for (const auto& n : near) {
           const std::array<double, 4>& bb = n.second;  // (outside its bounds: no weight)
-          return x >= bb[0] && x <= bb[2] && y >= bb[1] && y <= bb[3] && n.first->touches(x, y);
-        });
-      };
-      double d = 0;
-      while (d < len && touched(d)) d += spacing / 8;
-      return d + 0.5 * spacing;
+          if (x >= bb[0] && x <= bb[2] && y >= bb[1] && y <= bb[3])
+            r = std::max(r, n.first->touch_radius(x, y));
+        }
+        if (!(r > 0)) break;
+        known = d + r;
+      }
+      return d;
     };
-    // Cut points as fractions of a -> b.
-    double fa = moved(a) ? exit_from(pa, pb) / len : 2,
-           fb = moved(b) ? 1 - exit_from(pb, pa) / len : -1;
+    // (An edge the edits touch all along from a gets no cut from b either: most edges inside a
+    // footprint, walked once instead of twice.)
+    const double ra = moved(a) ? reach_from(pa, pb) : -1;
+    const double rb = moved(b) && ra < len ? reach_from(pb, pa) : -1;
+    // Cut points, half a sample past the edits, as fractions of a -> b.
+    double fa = ra >= 0 ? (ra + 0.5 * spacing) / len : 2;
+    double fb = rb >= 0 ? 1 - (rb + 0.5 * spacing) / len : -1;
     const double margin = 0.25 * spacing / len;
     if (!(fa < 1 - margin)) fa = 2;  // (beyond the far end: no cut from a)
     if (!(fb > margin)) fb = -1;
@@ -236,9 +289,11 @@ void Executor::edit_coarse_tile(const PlanTile& t, TileWork& w) {
     }
   auto apply = [&](TileWork& x) {
     x.inserted = own;
+    x.buckets = std::make_shared<VertexBuckets>(x.mesh);  // (the edits move no vertex in x, y)
     for (size_t e : t.edits)
       std::visit([&](const auto& op) { ops::edit_coarse(*this, t.key, e, op, x); },
                  plan.edits[e].op);
+    x.buckets.reset();
   };
   // (No early return for a tile without probe points, such as one with patch regions alone:
   // splits of its border edges must be decided as in the tile across, which may have probes.)

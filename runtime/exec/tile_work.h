@@ -5,12 +5,14 @@
 #include <array>
 #include <cmath>
 #include <cstdint>
+#include <memory>
 #include <osg/MatrixTransform>
 #include <vector>
 
 #include "runtime/kernels/boundary_insert.h"
 #include "runtime/kernels/boundary_pass.h"
 #include "runtime/kernels/height_ops.h"
+#include "runtime/kernels/vertex_buckets.h"
 #include "runtime/plan.h"
 #include "runtime/tile_io.h"
 
@@ -33,6 +35,9 @@ struct TileWork {
   // band, 2 inside a footprint (weight 1). thin_flat spends its budget only where a band moved
   // the surface.
   std::vector<uint8_t> touch;
+  // Where set, the mesh's vertices bucketed (made for a run of edits that move no vertex in the
+  // plane; apply_heights ignores buckets of another vertex count).
+  std::shared_ptr<const VertexBuckets> buckets;
   uint8_t touch_at(size_t v) const { return v < touch.size() ? touch[v] : 0; }
 
   // Original vertex v (< original.vertex_count()) has the height it was read with.
@@ -72,11 +77,11 @@ void insert_edit_boundaries(TileWork& w, const std::vector<const Segments*>& bou
 template <class ZFn>
 void apply_heights(TileWork& w, const HeightOp& op, ZFn z_of) {
   const std::array<double, 4> b = op.bounds();  // weight 0 outside: skip the ring distances
-  for (size_t v = 0; v < w.mesh.size(); ++v) {
+  auto at = [&](size_t v) {
     const double x = w.mesh.x[v], y = w.mesh.y[v];
-    if (x < b[0] || x > b[2] || y < b[1] || y > b[3]) continue;
+    if (x < b[0] || x > b[2] || y < b[1] || y > b[3]) return;
     const double weight = op.weight(x, y);
-    if (!(weight > 0)) continue;
+    if (!(weight > 0)) return;
     const double z = z_of(w.mesh.x[v], w.mesh.y[v], w.mesh.z[v]);
     // (A vertex on or snapped onto a band's outer edge has a weight of nearly 0: it counts as
     // reached only if its height changed by more than 1 µm, else its triangles beyond the band
@@ -87,7 +92,12 @@ void apply_heights(TileWork& w, const HeightOp& op, ZFn z_of) {
     // crosses an earlier footprint makes the ground there a blend again, no longer flat.
     if (weight >= 1 || moved) w.touch[v] = weight >= 1 ? 2 : 1;
     w.mesh.z[v] = z;
-  }
+  };
+  // (Each vertex on its own: the order they are visited in cannot change the result.)
+  if (w.buckets && w.buckets->count() == w.mesh.size())
+    w.buckets->visit(b, at);
+  else
+    for (size_t v = 0; v < w.mesh.size(); ++v) at(v);
 }
 
 // All the boundaries of a tile's edits (or of a run of them between patches) inserted ahead,

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "runtime/kernels/geom2.h"
 
@@ -66,6 +67,35 @@ double HeightOp::weight(double x, double y) const {
   if (blend <= 0 || d2 >= blend * blend) return 0.0;
   const double t = 1.0 - std::sqrt(d2) / blend;
   return t * t * (3 - 2 * t);
+}
+
+double HeightOp::touch_radius(double x, double y) const {
+  const Indexes& ix = indexes();
+  const double reach = std::max(blend, kOnEdge);
+  auto dist2 = [&](const RingIndex* i, const Ring& r) {
+    return i ? i->dist2({x, y}) : dist2_ring(x, y, r);
+  };
+  double d2 = 1e300;  // to the nearest ring, over all polygons
+  bool inside = false;
+  for (size_t p = 0; p < outers.size(); ++p) {
+    bool in = ix.outers[p] ? ix.outers[p]->inside({x, y}) : point_in_ring({x, y}, outers[p]);
+    for (size_t h = 0; h < holes[p].size(); ++h)
+      in = in &&
+           !(ix.holes[p][h] ? ix.holes[p][h]->inside({x, y}) : point_in_ring({x, y}, holes[p][h]));
+    inside = inside || in;
+    d2 = std::min(d2, dist2(ix.outers[p].get(), outers[p]));
+    for (size_t h = 0; h < holes[p].size(); ++h)
+      d2 = std::min(d2, dist2(ix.holes[p][h].get(), holes[p][h]));
+  }
+  // (An index reports distances beyond its reach as the reach or more: the reach, then.)
+  const double d = std::min(std::sqrt(d2), 1e300);
+  constexpr double kMargin = 1e-6;
+  // Inside: the points up to the edge, then the band (or the edge's own kOnEdge) beyond it.
+  if (inside) return std::max(0.0, std::min(d, reach) + reach - kMargin);
+  if (!(weight(x, y) > 0)) return 0.0;
+  // Outside within the band: what is left of it (the point itself at least, a touched point's
+  // radius is never 0).
+  return std::max(reach - d - kMargin, std::numeric_limits<double>::min());
 }
 
 double HeightOp::apply(double x, double y, double z) const {

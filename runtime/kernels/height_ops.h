@@ -32,6 +32,12 @@ struct HeightOp {
   double apply(double x, double y, double z) const;
   // Whether (x, y) is inside the region the operator may change (footprint + blend).
   bool touches(double x, double y) const { return weight(x, y) > 0; }
+  // A radius r such that every point closer than r to (x, y) touches(): 0 exactly where (x, y)
+  // does not: the blend left beyond the point, plus, inside the footprint, its distance to the edge
+  // (at least the index's reach where a large ring is indexed). Less than the exact radius by a
+  // micrometre, so that rounding cannot make a point within it untouched: a walk may skip the
+  // points within it without evaluating them.
+  double touch_radius(double x, double y) const;
   // xmin ymin xmax ymax of footprint + max(blend, kOnEdge): where the weight may be > 0.
   std::array<double, 4> bounds() const;
 

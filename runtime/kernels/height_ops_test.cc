@@ -79,5 +79,51 @@ TEST(HeightOps, BoundsAreTheFootprintGrownByTheBand) {
   EXPECT_EQ(b[3], 11.5);
 }
 
+// touch_radius is what lets a walk skip points (coarse_tile.cc's exit points): every point
+// closer than it must be touched, and it is 0 exactly where the point is not. Checked around
+// random points of a footprint with a hole, a second polygon, a large (indexed) ring, and
+// blends from none to wide, with candidates at the radius's edge where rounding would show.
+TEST(HeightOps, TouchRadiusHoldsOnlyTouchedPoints) {
+  std::vector<std::array<double, 2>> big;  // a 200-point ring: indexed
+  for (int i = 0; i < 200; ++i) {
+    const double a = 2 * M_PI * i / 200, r = 6 + std::sin(7 * a);
+    big.push_back({30 + r * std::cos(a), 5 + r * std::sin(a)});
+  }
+  uint64_t seed = 12345;
+  auto uniform = [&](double lo, double hi) {
+    seed = seed * 6364136223846793005ull + 1442695040888963407ull;
+    return lo + (hi - lo) * double(seed >> 11) / double(1ull << 53);
+  };
+  size_t inside = 0, band = 0, outside = 0;
+  for (double blend : {0.0, 0.5, 4.0}) {
+    HeightOp op = square_op(HeightOp::Kind::kFlatten, blend);
+    op.outers.push_back(big);
+    op.holes.emplace_back();
+    // (Right at the band's outer edge and the footprint's: the radius is tiny but not 0.)
+    for (double d : {1e-9, 1e-7, 5e-5})
+      for (const double x : {10 + std::max(blend, kOnEdge) - d, 10 + d})
+        EXPECT_GT(op.touch_radius(x, 5), 0.0) << x << " blend " << blend;
+    for (int i = 0; i < 4000; ++i) {
+      const double x = uniform(-6, 42), y = uniform(-6, 16);
+      const double r = op.touch_radius(x, y);
+      ASSERT_EQ(r > 0, op.touches(x, y)) << x << ", " << y << " blend " << blend;
+      if (!(r > 0)) {
+        ++outside;
+        continue;
+      }
+      (op.weight(x, y) >= 1 ? inside : band) += 1;
+      for (int k = 0; k < 16; ++k) {
+        const double a = uniform(0, 2 * M_PI), t = k < 8 ? 1 - 1e-12 : uniform(0, 1);
+        const double qx = x + t * r * std::cos(a), qy = y + t * r * std::sin(a);
+        EXPECT_TRUE(op.touches(qx, qy)) << qx << ", " << qy << " within " << r << " of " << x
+                                        << ", " << y << " blend " << blend;
+      }
+    }
+  }
+  EXPECT_GT(inside, 1000u);
+  EXPECT_GT(band, 500u);
+  EXPECT_GT(outside, 1000u);
+}
+
 }  // namespace
 }  // namespace r3dm
