@@ -116,26 +116,29 @@ bool link_of(Work& w, uint32_t v, std::vector<uint32_t>& link, std::vector<uint3
   const size_t n = next.size();
   std::array<uint32_t, kMaxLink> a;
   for (size_t i = 0; i < n; ++i) a[i] = next[i][0];
-  bool twice = false;  // (no branch per pair: most stars are manifold)
-  for (size_t i = 0; i < n; ++i)
-    for (size_t j = i + 1; j < n; ++j) twice |= a[i] == a[j];
-  if (twice) return false;  // not manifold
-  // The walk starts at the smallest first corner, as it did when `next` was sorted.
+  // The walk starts at the smallest first corner, as it did when `next` was sorted. A star that
+  // is not manifold (two triangles with one first corner) is found by the walk itself: it
+  // reaches only the first of the two, so it cannot visit all n triangles once and close.
   size_t k = 0;
   for (size_t i = 1; i < n; ++i)
     if (a[i] < a[k]) k = i;
-  link.assign(1, a[k]);
-  tris.clear();
+  static_assert(kMaxLink <= 64, "one bit per star triangle");
+  uint64_t seen = 0;
+  link.resize(n), tris.resize(n);
+  link[0] = a[k];
   for (size_t step = 0; step < n; ++step) {
-    tris.push_back(next[k][2]);
+    if (seen >> k & 1) return false;  // a triangle twice: not manifold
+    seen |= uint64_t(1) << k;
+    tris[step] = next[k][2];
     const uint32_t b = next[k][1];
-    if (b == link.front()) {
+    if (b == link[0]) {
       if (step + 1 != n) return false;
-      w.at.clear();
-      for (uint32_t q : link) w.at.push_back(w.rel(q, v));
+      w.at.resize(n);
+      for (size_t i = 0; i < n; ++i) w.at[i] = w.rel(link[i], v);
       return true;
     }
-    link.push_back(b);
+    if (step + 1 == n) return false;  // (not closed after n triangles)
+    link[step + 1] = b;
     k = 0;
     while (k < n && a[k] != b) ++k;
     if (k == n) return false;  // open fan: on the outline
@@ -355,16 +358,19 @@ void props_of(const Work& w, const std::vector<uint32_t>& tris, const std::vecto
   for (const PTri& t : fp) {
     const PT A{at[t[0]], at[t[1]], at[t[2]]};
     std::array<double, 2> p{1e300, 0};
-    for (bool all : {false, true}) {
-      for (size_t k = 0; k < n; ++k) {
-        const double tk = w.tol[tris[k]], ek = w.err[tris[k]] + dz[k];
-        // (An old triangle that cannot change p needs no overlap test: p alone decides.)
-        if (!all && !(tk < p[0]) && !(p[1] < ek)) continue;
-        if (all || overlap(A, {w.origin, at[k], at[(k + 1) % n]}))
-          p = {std::min(p[0], tk), std::max(p[1], ek)};
-      }
-      if (p[0] != 1e300) break;
+    auto take = [&](size_t k) {
+      p = {std::min(p[0], w.tol[tris[k]]), std::max(p[1], w.err[tris[k]] + dz[k])};
+    };
+    // p is a min and a max over the old triangles it overlaps: the same in any order, and an
+    // old triangle that cannot change p needs no overlap test. So those from the new triangle's
+    // first corner round come first (it lies over them), and the rest once p is at its bounds.
+    for (size_t j = 0, k = t[0]; j < n && !(p[0] <= tlo && p[1] >= ehi); ++j) {
+      const double tk = w.tol[tris[k]], ek = w.err[tris[k]] + dz[k];
+      if ((tk < p[0] || p[1] < ek) && overlap(A, {w.origin, at[k], at[(k + 1) % n]})) take(k);
+      k = k + 1 == n ? 0 : k + 1;
     }
+    if (p[0] == 1e300)  // (none found: a numerical corner case; all of them)
+      for (size_t k = 0; k < n; ++k) take(k);
     props.push_back(p);
   }
 }
