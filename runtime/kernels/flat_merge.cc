@@ -48,7 +48,7 @@ struct Work {
 
   explicit Work(WorldMesh& mesh)
       : m(mesh), first(mesh.size() + 1, 0), ends(mesh.size(), {kNone, kNone}) {
-    t.reserve(m.tri.size() / 3 * 2);
+    t.reserve(m.tri.size() / 3 * 3);
     for (size_t i = 0; i + 2 < m.tri.size(); i += 3)
       t.push_back({m.tri[i], m.tri[i + 1], m.tri[i + 2]});
     for (const Tri& tr : t)
@@ -60,7 +60,7 @@ struct Work {
       for (uint32_t v : t[i]) csr[fill_at[v]++] = uint32_t(i);
     dead.assign(t.size(), 0);
     err.assign(t.size(), 0), tol.assign(t.size(), 0);
-    // (Room for as many triangles again from fills, without regrowing on the way.)
+    // (Room for twice as many triangles again from fills, without regrowing on the way.)
     dead.reserve(t.capacity()), err.reserve(t.capacity()), tol.reserve(t.capacity());
     node.reserve(3 * (t.capacity() - t.size()));
   }
