@@ -420,5 +420,64 @@ TEST(BuildReal, AutzenFeetFlatten) {
   EXPECT_GT(inside, 10u);
 }
 
+// A red-team pile on the IGN LiDAR HD DSM: 50 nested, touching and overlapping flattens and
+// offsets (tests/manifests/ign_pile.toml). Along one edge of the plane flatten e587 the boundary
+// pass crossed more than 4096 slivers of near-coincident edges, gave up, and left a 1.9 m dent
+// inside the flattened pad (inspect --check saw nothing). Every finest-level sample of e587's
+// footprint, 1 cm in from its edge and more, must be on its plane.
+TEST(BuildReal, IgnPileKeepsEveryFootprintEdge) {
+  const std::string dem = test::shared_data("ign_lidarhd/ign_lidarhd_dsm_0.5m.tif");
+  if (dem.empty()) GTEST_SKIP() << "../shared/data not present";
+  const fs::path dir = test::temp_dir("build_ign_pile");
+  SynthOptions o;
+  o.out = dir / "src";
+  o.dem = dem;
+  o.texture_size = 32;
+  o.jobs = 2;
+  ASSERT_TRUE(synth(o).ok());
+  Diagnostics d;
+  auto p = plan_manifest_file(std::string(R3DM_SOURCE_DIR) + "/tests/manifests/ign_pile.toml",
+                              o.out.string(), d);
+  ASSERT_TRUE(p) << d.render();
+  BuildOptions bo;
+  bo.out = dir / "out";
+  bo.jobs = 2;
+  auto built = build(*p, bo);
+  ASSERT_TRUE(built.ok()) << built.status().message();
+  size_t e = p->edits.size();
+  for (size_t i = 0; i < p->edits.size(); ++i)
+    if (p->edits[i].id == "e587") e = i;
+  ASSERT_LT(e, p->edits.size());
+  const FlattenOp& f = std::get<FlattenOp>(p->edits[e].op);
+  const auto& ring = p->edits[e].polygons[0].outer;
+  HeightOp inner;  // the footprint 1 cm in: its inside is what must be on the plane
+  inner.outers = {ring};
+  inner.holes = {{}};
+  const int leaf = p->info.grid.leaf_level;
+  std::vector<std::unique_ptr<WorldMesh>> keep;
+  std::map<TileKey, std::unique_ptr<MeshSurface>> finest;
+  for (const auto& [k, m] : test::level_meshes(bo.out, leaf)) {
+    keep.push_back(std::make_unique<WorldMesh>(exec::load_work(m).mesh));
+    finest[k] = std::make_unique<MeshSurface>(*keep.back());
+  }
+  const std::array<double, 4> b = inner.bounds();
+  double worst = 0;
+  size_t checked = 0;
+  for (double x = b[0] + 0.013; x < b[2]; x += 0.1)
+    for (double y = b[1] + 0.017; y < b[3]; y += 0.1) {
+      bool deep = inner.weight(x, y) == 1.0;
+      for (double dx : {-0.01, 0.01})
+        for (double dy : {-0.01, 0.01}) deep = deep && inner.weight(x + dx, y + dy) == 1.0;
+      auto it = finest.find(p->info.grid.key_at(leaf, x, y));
+      if (!deep || it == finest.end()) continue;
+      const auto z = it->second->height(x, y);
+      ASSERT_TRUE(z);
+      worst = std::max(worst, std::fabs(*z - (f.a * x + f.b * y + f.c)));
+      ++checked;
+    }
+  EXPECT_GT(checked, 40000u);
+  EXPECT_LT(worst, 1e-3) << "e587's flattened pad is off its plane";
+}
+
 }  // namespace
 }  // namespace r3dm

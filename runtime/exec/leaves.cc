@@ -59,6 +59,13 @@ Status Executor::leaves_phase() {
   parallel_for(work.size(), shared ? 1 : opt.jobs, [&](size_t i) {
     edit_leaf(work[i].first, leaf_edits.at(work[i].first), work[i].second);
   });
+  for (const auto& [k, w] : work)
+    if (w.boundary_failures)
+      return Status::error(leaf_file[k] + ": " + k.name() + ": " +
+                           std::to_string(w.boundary_failures) +
+                           " piece(s) of the edits' boundaries could not be inserted into the "
+                           "tile's TIN, so it would not follow the edits there; nothing was "
+                           "published (a defect of r3dm-edit: please report it with the manifest)");
   for (auto& [k, w] : work) leaves.emplace(k, std::move(w));
   thin_leaves();
   const TileGrid& g = plan.info.grid;

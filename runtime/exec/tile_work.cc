@@ -60,7 +60,7 @@ void insert_edit_boundaries(TileWork& w, const std::vector<const Segments*>& bou
         continue;
       segs.push_back(s);
     }
-  insert_boundaries(w.mesh, segs);
+  w.boundary_failures += insert_boundaries(w.mesh, segs).walk_failures;
 }
 
 void insert_ahead(TileWork& w, const std::vector<const Segments*>& boundaries,

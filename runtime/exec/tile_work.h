@@ -38,6 +38,9 @@ struct TileWork {
   // Where set, the mesh's vertices bucketed (made for a run of edits that move no vertex in the
   // plane; apply_heights ignores buckets of another vertex count).
   std::shared_ptr<const VertexBuckets> buckets;
+  // Pieces of edit boundaries the boundary pass could not insert (BoundaryPassStats::
+  // walk_failures): the mesh does not follow those edits there, so the build must not publish it.
+  size_t boundary_failures = 0;
   uint8_t touch_at(size_t v) const { return v < touch.size() ? touch[v] : 0; }
 
   // Original vertex v (< original.vertex_count()) has the height it was read with.

@@ -211,7 +211,7 @@ class Pass {
   // off it) the line is aimed again from the vertex reached, once per vertex.
   //
   // When the walk still gets stuck (the line grazes a vertex, or runs along an earlier path just
-  // beyond the snap distance), the rest is done by scanning (scan_join): slow, but rare.
+  // beyond the snap distance), the rest follows one fixed line from there (scan_join).
   void join(uint32_t u, uint32_t v) {
     seen_.clear();
     Line line(tm_.pt(u), tm_.pt(v));
@@ -230,47 +230,58 @@ class Pass {
     }
   }
 
-  // The fallback of join: from w, the nearest event along the line to v among the triangles
-  // along it (near_line): a vertex within the snap distance of the line, else the nearest proper
-  // crossing of an edge, which is split; until v is reached. O(triangles along the line) per
-  // event.
+  // The rest of a stuck walk, along the fixed line from w to v: a step of the walk where it makes
+  // progress, else the next event found by scanning the triangles along the line (scan_step).
+  // Every move goes forward along that one line, so it ends; the guard only bounds a defect. (A
+  // scan for every event was quadratic: a line along a pile of footprint edges drawn to touch
+  // crosses thousands of slivers, and a cap of 4096 events left such an edge out, a 1.9 m dent
+  // in a flattened pad.)
   void scan_join(uint32_t w, uint32_t v) {
     const Line line(tm_.pt(w), tm_.pt(v));
     for (size_t guard = 0; w != v; ++guard) {
-      if (guard > 4096) return ++st_.walk_failures, void();
-      const double sw = line.along(tm_.pt(w));
-      double best = 2;
-      int64_t vert = -1;
-      int32_t et = -1;
-      int ek = -1;
-      P2 cross{0, 0};  // the crossing of edge ek of et
-      for (int32_t t : near_line(w, line)) {
-        const TriMesh::Tri& T = tm_.tri(t);
-        for (int k = 0; k < 3; ++k) {
-          const uint32_t a = T.v[size_t(k)], b = T.v[size_t((k + 1) % 3)];
-          const P2 pa = tm_.pt(a), pb = tm_.pt(b);
-          const double sa = a == v ? 1 : line.along(pa);
-          if (a != w && (a == v || std::fabs(line.off(pa)) < kSnap) && sa > sw + 1e-12 &&
-              sa * line.len < line.len + kSnap && sa < best)
-            best = sa, vert = a, et = -1;
-          const double da = line.off(pa), db = line.off(pb);
-          if (!((da < 0 && db > 0) || (da > 0 && db < 0))) continue;
-          const double r = da / (da - db);
-          const P2 c{pa[0] + r * (pb[0] - pa[0]), pa[1] + r * (pb[1] - pa[1])};
-          const double sc = line.along(c);
-          if (sc > sw + 1e-12 && sc < 1 && sc < best && dist(c, pa) >= kSnap &&
-              dist(c, pb) >= kSnap)
-            best = sc, vert = -1, et = t, ek = k, cross = c;
-        }
-      }
-      if (vert >= 0) {
-        w = uint32_t(vert);
-        continue;
-      }
-      if (et < 0 || tm_.tri(et).n[size_t(ek)] < 0 || in_band(cross))
-        return ++st_.walk_failures, void();
-      w = tm_.split_edge(et, ek, tm_.edge_param(et, ek, cross));
+      if (guard > 4 * tm_.triangles() + 4096) return ++st_.walk_failures, void();
+      int64_t next = step(line, w, v);
+      if (next < 0) next = scan_step(line, w, v);
+      if (next < 0) return ++st_.walk_failures, void();
+      w = uint32_t(next);
     }
+  }
+
+  // The walk's fallback: from w, the nearest event along the line to v among the triangles along
+  // it (near_line): a vertex within the snap distance of the line, else the nearest proper
+  // crossing of an edge, which is split. -1 when there is none, or it would split a border edge
+  // or go into the border band. O(triangles along the line).
+  int64_t scan_step(const Line& line, uint32_t w, uint32_t v) {
+    const double sw = line.along(tm_.pt(w));
+    double best = 2;
+    int64_t vert = -1;
+    int32_t et = -1;
+    int ek = -1;
+    P2 cross{0, 0};  // the crossing of edge ek of et
+    for (int32_t t : near_line(w, line)) {
+      const TriMesh::Tri& T = tm_.tri(t);
+      for (int k = 0; k < 3; ++k) {
+        const uint32_t a = T.v[size_t(k)], b = T.v[size_t((k + 1) % 3)];
+        const P2 pa = tm_.pt(a), pb = tm_.pt(b);
+        const double sa = a == v ? 1 : line.along(pa);
+        // (v itself even from a little past it: a vertex the walk reached within the snap
+        // distance beyond v, which no edge joins to it, ends the line there.)
+        if (a != w && sa < best &&
+            (a == v || (std::fabs(line.off(pa)) < kSnap && sa > sw + 1e-12 &&
+                        sa * line.len < line.len + kSnap)))
+          best = sa, vert = a, et = -1;
+        const double da = line.off(pa), db = line.off(pb);
+        if (!((da < 0 && db > 0) || (da > 0 && db < 0))) continue;
+        const double r = da / (da - db);
+        const P2 c{pa[0] + r * (pb[0] - pa[0]), pa[1] + r * (pb[1] - pa[1])};
+        const double sc = line.along(c);
+        if (sc > sw + 1e-12 && sc < 1 && sc < best && dist(c, pa) >= kSnap && dist(c, pb) >= kSnap)
+          best = sc, vert = -1, et = t, ek = k, cross = c;
+      }
+    }
+    if (vert >= 0) return vert;
+    if (et < 0 || tm_.tri(et).n[size_t(ek)] < 0 || in_band(cross)) return -1;
+    return tm_.split_edge(et, ek, tm_.edge_param(et, ek, cross));
   }
 
   // The triangles that meet the line's corridor (within the snap distance of it, between its
@@ -346,11 +357,14 @@ class Pass {
     const P2 c{a[0] + s * (b[0] - a[0]), a[1] + s * (b[1] - a[1])};
     const double sc = line.along(c);
     if (sc <= sw || sc * line.len > line.len + kSnap) return -1;
-    if (dist(c, a) < kSnap) return ia;  // through a vertex of the edge
-    if (dist(c, b) < kSnap) return ib;
+    // Through a vertex of the edge, when it lies ahead: one behind (two vertices closer than the
+    // snap, one on each side of the crossing) would send the walk back and forth between them.
+    auto ahead = [&](uint32_t x2) { return line.along(tm_.pt(x2)) > sw ? int64_t(x2) : -1; };
+    if (dist(c, a) < kSnap) return ahead(ia);
+    if (dist(c, b) < kSnap) return ahead(ib);
     // An edge almost parallel to the line: the crossing is ill-conditioned and may land far from
     // the line; go through the edge's end nearer the line instead (within about the snap).
-    if (std::fabs(line.off(c)) > kSnap) return std::fabs(da) <= std::fabs(db) ? ia : ib;
+    if (std::fabs(line.off(c)) > kSnap) return ahead(std::fabs(da) <= std::fabs(db) ? ia : ib);
     if (T.n[size_t(ck)] < 0) return -1;  // would leave the tile
     if (in_band(c))  // (even one a little behind: the path stays within the band's width)
       if (int64_t bv = band_vertex(c, {x, y}); bv >= 0 && !band_seen(uint32_t(bv))) return bv;

@@ -168,5 +168,34 @@ TEST(BoundaryPass, NoVertexJustInsideTheOutline) {
     }
 }
 
+// Footprints drawn by hand and nested or touching (a city's corrections): edges a few
+// millimetres apart, and one vertex behind another within the snap distance. A walk along such
+// a pile crosses thousands of slivers; it must still follow every segment (the footprint edge it
+// lost left a 1.9 m dent in a flattened pad) and stay fast.
+TEST(BoundaryPass, APileOfNearlyCoincidentEdgesIsFollowed) {
+  WorldMesh m = grid(0, 0, 16, 4.0);
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> u(0, 1);
+  std::vector<Segment2> segs;
+  for (int k = 0; k < 60; ++k) {  // rectangles sharing their east edge within a centimetre
+    const double x0 = 6 + 20 * u(rng), x1 = 40.5 + 0.01 * u(rng) + 1e-5 * k;
+    const double y0 = 3 + 25 * u(rng), y1 = y0 + 5 + 28 * u(rng);
+    for (const auto& s : ring({{x0, y0}, {x1, y0}, {x1, y1}, {x0, y1}})) segs.push_back(s);
+  }
+  for (int k = 0; k < 60; ++k) {  // and lines across the pile at all angles
+    const double a = 3.14159 * u(rng), cx = 40.5 + 2 * (u(rng) - 0.5), cy = 10 + 40 * u(rng);
+    const double r = 3 + 10 * u(rng);
+    segs.push_back({{{cx - r * std::cos(a), cy - r * std::sin(a)},
+                     {cx + r * std::cos(a), cy + r * std::sin(a)}}});
+  }
+  const BoundaryPassStats st = insert_boundaries(m, segs);
+  EXPECT_EQ(st.walk_failures, 0u);
+  expect_valid(m, 64.0 * 64.0);
+  size_t crossing = 0;
+  for (size_t t = 0; t < m.tri.size(); t += 3)
+    for (const auto& s : segs) crossing += crosses_interior(m, t, s, 1e-3);
+  EXPECT_EQ(crossing, 0u);
+}
+
 }  // namespace
 }  // namespace r3dm
