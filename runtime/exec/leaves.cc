@@ -14,9 +14,11 @@ void Executor::edit_leaf(const TileKey& k, const std::vector<size_t>& edits, Til
   for (size_t i = 0; i < edits.size(); ++i) {
     if (i == 0 || is_patch(edits[i - 1])) {
       std::vector<const Segments*> run;
+      std::vector<const HeightOp*> run_ops;
       for (size_t j = i; j < edits.size() && !is_patch(edits[j]); ++j)
-        if (auto h = heights.find(edits[j]); h != heights.end()) run.push_back(&h->second.finest);
-      insert_ahead(w, run, tile_box(k, 1e-9));
+        if (auto h = heights.find(edits[j]); h != heights.end())
+          run.push_back(&h->second.finest), run_ops.push_back(&h->second.op);
+      insert_ahead(w, run, tile_box(k, 1e-9), run_ops);
     }
     std::visit([&](const auto& op) { ops::edit_leaf(*this, k, edits[i], op, w); },
                plan.edits[edits[i]].op);

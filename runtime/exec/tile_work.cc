@@ -6,6 +6,7 @@
 #include <osg/Geode>
 #include <osg/Geometry>
 
+#include "runtime/kernels/covered_clip.h"
 #include "runtime/kernels/flat_merge.h"
 #include "runtime/kernels/point_insert.h"
 
@@ -64,8 +65,12 @@ void insert_edit_boundaries(TileWork& w, const std::vector<const Segments*>& bou
 }
 
 void insert_ahead(TileWork& w, const std::vector<const Segments*>& boundaries,
-                  const std::array<double, 4>& tile_box) {
-  insert_edit_boundaries(w, boundaries, tile_box);
+                  const std::array<double, 4>& tile_box, const std::vector<const HeightOp*>& ops) {
+  // (Only what a later flatten leaves visible: clip_covered.)
+  const std::vector<Segments> visible = clip_covered(boundaries, ops);
+  std::vector<const Segments*> in;
+  for (const Segments& s : visible) in.push_back(&s);
+  insert_edit_boundaries(w, in, tile_box);
   w.inserted = boundaries;
 }
 

@@ -104,9 +104,11 @@ void apply_heights(TileWork& w, const HeightOp& op, ZFn z_of) {
 }
 
 // All the boundaries of a tile's edits (or of a run of them between patches) inserted ahead,
-// in one pass; the edits' edit_tile then only apply their operators. Replaces w.inserted.
+// in one pass, less the parts a later flatten hides (clip_covered, runtime/kernels/
+// covered_clip.h; ops[i]: boundaries[i]'s operator); the edits' edit_tile then only apply their
+// operators. Replaces w.inserted.
 void insert_ahead(TileWork& w, const std::vector<const Segments*>& boundaries,
-                  const std::array<double, 4>& tile_box);
+                  const std::array<double, 4>& tile_box, const std::vector<const HeightOp*>& ops);
 
 // One edit on the tile: its boundary segments inserted where they reach the tile (unless
 // insert_ahead did), then `z_of` applied to every vertex the edit may touch.
