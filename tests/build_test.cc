@@ -364,17 +364,23 @@ TEST_F(Build, RefusesOutputsInsideTheSourceAndForeignFolders) {
 namespace r3dm {
 namespace {
 
+// A dataset synthesized from a real DEM into dir/src (small textures).
+SynthOptions real_options(const std::string& dem, const fs::path& dir) {
+  SynthOptions o;
+  o.out = dir / "src";
+  o.dem = dem;
+  o.texture_size = 32;
+  o.jobs = 2;
+  return o;
+}
+
 // A real DEM in international feet: the manifest is in EPSG:2994 (feet) too, the dataset in
 // the same projection converted to metres; PROJ does the conversion.
 TEST(BuildReal, AutzenFeetFlatten) {
   const std::string dem = test::shared_data("autzen/autzen_trim_dsm_3ft.tif");
   if (dem.empty()) GTEST_SKIP() << "../shared/data not present";
   const fs::path dir = test::temp_dir("build_autzen");
-  SynthOptions o;
-  o.out = dir / "src";
-  o.dem = dem;
-  o.texture_size = 32;
-  o.jobs = 2;
+  const SynthOptions o = real_options(dem, dir);
   ASSERT_TRUE(synth(o).ok());
   Diagnostics d;
   auto p = test::plan_manifest(
@@ -429,11 +435,7 @@ TEST(BuildReal, IgnPileKeepsEveryFootprintEdge) {
   const std::string dem = test::shared_data("ign_lidarhd/ign_lidarhd_dsm_0.5m.tif");
   if (dem.empty()) GTEST_SKIP() << "../shared/data not present";
   const fs::path dir = test::temp_dir("build_ign_pile");
-  SynthOptions o;
-  o.out = dir / "src";
-  o.dem = dem;
-  o.texture_size = 32;
-  o.jobs = 2;
+  const SynthOptions o = real_options(dem, dir);
   ASSERT_TRUE(synth(o).ok());
   Diagnostics d;
   auto p = plan_manifest_file(std::string(R3DM_SOURCE_DIR) + "/tests/manifests/ign_pile.toml",
