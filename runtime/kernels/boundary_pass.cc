@@ -265,9 +265,10 @@ class Pass {
         const P2 pa = tm_.pt(a), pb = tm_.pt(b);
         const double sa = a == v ? 1 : line.along(pa);
         // (v itself even from a little past it: a vertex the walk reached within the snap
-        // distance beyond v, which no edge joins to it, ends the line there.)
+        // distance of v, which no edge joins to it, ends the line there.)
+        const bool v_here = a == v && (sa > sw + 1e-12 || dist(pa, tm_.pt(w)) <= kSnap);
         if (a != w && sa < best &&
-            (a == v || (std::fabs(line.off(pa)) < kSnap && sa > sw + 1e-12 &&
+            (v_here || (a != v && std::fabs(line.off(pa)) < kSnap && sa > sw + 1e-12 &&
                         sa * line.len < line.len + kSnap)))
           best = sa, vert = a, et = -1;
         const double da = line.off(pa), db = line.off(pb);

@@ -10,22 +10,82 @@ namespace {
 
 using P = std::array<double, 2>;
 
-// Parameters along p -> q where it meets the edges of op's rings (proper crossings and touches).
+// Closer than this (metres) to a footprint's ring is on it: neither a cut missed by rounding
+// nor a part along the edge can then be taken for hidden.
+constexpr double kNear = 1e-6;
+
+// Parameters along p -> q where it meets the edges of ring r: proper crossings, touches (a
+// little beyond the edge's ends too: an extra cut is harmless, a missed one is not), and where a
+// ring vertex lies on the segment (a corner on it, an edge along it, rounding or not).
 void ring_cuts(const P& p, const P& q, const std::vector<P>& r, std::vector<double>& cuts) {
-  const double dx = q[0] - p[0], dy = q[1] - p[1];
+  const double dx = q[0] - p[0], dy = q[1] - p[1], len2 = dx * dx + dy * dy;
+  if (!(len2 > 0)) return;
   for (size_t i = 0; i < r.size(); ++i) {
     const P& a = r[i];
     const P& b = r[(i + 1) % r.size()];
     const double ex = b[0] - a[0], ey = b[1] - a[1];
     const double den = dx * ey - dy * ex;
-    if (den == 0) continue;  // (parallel: an overlap along the edge is decided by midpoints)
-    const double t = ((a[0] - p[0]) * ey - (a[1] - p[1]) * ex) / den;
-    const double u = ((a[0] - p[0]) * dy - (a[1] - p[1]) * dx) / den;
-    if (t > 0 && t < 1 && u >= 0 && u <= 1) cuts.push_back(t);
+    if (den != 0) {
+      const double t = ((a[0] - p[0]) * ey - (a[1] - p[1]) * ex) / den;
+      const double u = ((a[0] - p[0]) * dy - (a[1] - p[1]) * dx) / den;
+      if (t > 0 && t < 1 && u >= -1e-9 && u <= 1 + 1e-9) cuts.push_back(t);
+    }
+    const double t = ((a[0] - p[0]) * dx + (a[1] - p[1]) * dy) / len2;
+    if (t > 0 && t < 1 && seg_dist2(a, p, q) < kNear * kNear) cuts.push_back(t);
   }
 }
 
-// The parts of segment s outside op's weight-1 region, appended to `out`.
+// Strictly inside op's footprint (its polygons less their holes), farther than kNear from
+// every ring: where the footprint hides a boundary whatever the rounding (on its edge, or
+// within kOnEdge outside, it does not: a visible edge along it must stay).
+bool deep_inside(const P& x, const HeightOp& op) {
+  bool in = false;
+  for (size_t k = 0; k < op.outers.size() && !in; ++k) {
+    in = point_in_ring(x, op.outers[k]);
+    if (k < op.holes.size())
+      for (const auto& h : op.holes[k]) in = in && !point_in_ring(x, h);
+  }
+  if (!in) return false;
+  auto clear = [&](const std::vector<P>& r) {
+    for (size_t i = 0; i < r.size(); ++i)
+      if (seg_dist2(x, r[i], r[(i + 1) % r.size()]) <= kNear * kNear) return false;
+    return true;
+  };
+  for (size_t k = 0; k < op.outers.size(); ++k) {
+    if (!clear(op.outers[k])) return false;
+    if (k < op.holes.size())
+      for (const auto& h : op.holes[k])
+        if (!clear(h)) return false;
+  }
+  return true;
+}
+
+// Inside or on op's footprint (within kNear of a ring): where a hidden piece may end.
+bool inside_or_on(const P& x, const HeightOp& op) {
+  for (size_t k = 0; k < op.outers.size(); ++k) {
+    bool in = point_in_ring(x, op.outers[k]);
+    if (k < op.holes.size())
+      for (const auto& h : op.holes[k]) in = in && !point_in_ring(x, h);
+    if (in) return true;
+  }
+  auto near = [&](const std::vector<P>& r) {
+    for (size_t i = 0; i < r.size(); ++i)
+      if (seg_dist2(x, r[i], r[(i + 1) % r.size()]) <= kNear * kNear) return true;
+    return false;
+  };
+  for (size_t k = 0; k < op.outers.size(); ++k) {
+    if (near(op.outers[k])) return true;
+    if (k < op.holes.size())
+      for (const auto& h : op.holes[k])
+        if (near(h)) return true;
+  }
+  return false;
+}
+
+// The parts of segment s that op's footprint does not hide, appended to `out`. A part between
+// two cuts is hidden when its ends are inside or on the footprint and its points at a quarter,
+// a half and three quarters are deep inside: so a missed cut, or a part along the footprint's
+// edge, keeps the part (a few vertices more), never drops a visible one.
 void clip_one(const ClipSegment& s, const HeightOp& op, std::vector<ClipSegment>& out) {
   const P& p = s[0];
   const P& q = s[1];
@@ -40,11 +100,12 @@ void clip_one(const ClipSegment& s, const HeightOp& op, std::vector<ClipSegment>
   const double len = std::hypot(q[0] - p[0], q[1] - p[1]);
   double from = -1;  // start of the kept run being built (-1: none)
   for (size_t i = 0; i + 1 < cuts.size(); ++i) {
-    const P mid = at(0.5 * (cuts[i] + cuts[i + 1]));
-    const bool hidden = op.weight(mid[0], mid[1]) >= 1;
-    if (!hidden && from < 0) from = cuts[i];
+    const double t0 = cuts[i], t1 = cuts[i + 1];
+    bool hidden = inside_or_on(at(t0), op) && inside_or_on(at(t1), op);
+    for (double f : {0.25, 0.5, 0.75}) hidden = hidden && deep_inside(at(t0 + f * (t1 - t0)), op);
+    if (!hidden && from < 0) from = t0;
     if (hidden && from >= 0) {
-      if ((cuts[i] - from) * len > 1e-9) out.push_back({from == 0 ? p : at(from), at(cuts[i])});
+      if ((t0 - from) * len > 1e-9) out.push_back({from == 0 ? p : at(from), at(t0)});
       from = -1;
     }
   }

@@ -18,10 +18,12 @@ using ClipSegment = std::array<std::array<double, 2>, 2>;
 // mode both. Offsets, and cut or fill flattens, keep what came before somewhere inside.
 bool overwrites_inside(const HeightOp& op);
 
-// For each edit i (in application order; ops[i] may be null for an edit with no operator), its
-// segments less their parts inside the footprint of any later edit j > i that
-// overwrites_inside: where that footprint's weight is 1 (inside or within kOnEdge of its edge).
-// A kept part keeps the segment's direction; parts shorter than 1e-9 m are dropped. The later
+// For each edit i (in application order; ops[i] may be null for an edit with no operator, or one
+// that must hide nothing), its segments less their parts inside the footprint of any later edit
+// j > i that overwrites_inside: parts strictly inside it, farther than 1e-6 m from its rings at
+// their quarter points (a part on or along the footprint's edge, or one a cut missed by rounding
+// lets out of it, stays). A kept part keeps the segment's direction; parts shorter than 1e-9 m
+// are dropped. The later
 // edits' own boundaries are not clipped by them, so every visible edge, and every point where
 // a visible edge meets a hidden one's kept part, is still inserted. Deterministic: the result
 // depends on the segments and ops alone.

@@ -2,6 +2,9 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <cstdint>
+
 namespace r3dm {
 namespace {
 
@@ -60,6 +63,41 @@ TEST(CoveredClip, AHoleKeepsWhatLiesInIt) {
   ASSERT_EQ(out[0].size(), 1u);
   EXPECT_NEAR(out[0][0][0][0], 4, 1e-12);
   EXPECT_NEAR(out[0][0][1][0], 6, 1e-12);
+}
+
+// A boundary just outside a later footprint, or along its edge, stays: the weight's 0.1 mm
+// tolerance must not hide it, nor a cut at a corner that rounding misses (projected
+// coordinates, any rotation).
+TEST(CoveredClip, WhatRunsAlongOrJustOutsideTheFootprintStays) {
+  const Segs none;
+  {
+    const HeightOp j = square(0, 0, 10, 10, HeightOp::Kind::kFlatten);
+    const Segs near = {{{{-5, -5e-5}, {15, -5e-5}}}};
+    const auto out = clip_covered({&near, &none}, {nullptr, &j});
+    ASSERT_EQ(out[0].size(), 1u);
+    EXPECT_EQ(out[0][0], near[0]);
+  }
+  uint64_t seed = 7;
+  auto uniform = [&] {
+    seed = seed * 6364136223846793005ull + 1442695040888963407ull;
+    return double(seed >> 11) / double(1ull << 53);
+  };
+  for (int trial = 0; trial < 2000; ++trial) {
+    const double a = 2 * M_PI * uniform(), c = std::cos(a), sn = std::sin(a);
+    const double ox = 6.5e5 + 1000 * uniform(), oy = 6.86e6 + 1000 * uniform();
+    auto at = [&](double x, double y) {
+      return std::array<double, 2>{ox + c * x - sn * y, oy + sn * x + c * y};
+    };
+    HeightOp j;
+    j.kind = HeightOp::Kind::kFlatten;
+    j.outers = {{at(0, 0), at(10, 0), at(10, 10), at(0, 10)}};
+    j.holes = {{}};
+    const Segs along = {{at(15, 0), at(-5, 0)}};  // J's front edge is part of it
+    const auto out = clip_covered({&along, &none}, {nullptr, &j});
+    double kept = 0;
+    for (const auto& s : out[0]) kept += std::hypot(s[1][0] - s[0][0], s[1][1] - s[0][1]);
+    ASSERT_GE(kept, 10.0 - 1e-6) << "trial " << trial << ": the parts beyond J's corners";
+  }
 }
 
 }  // namespace
