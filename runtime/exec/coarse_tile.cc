@@ -111,7 +111,7 @@ class OpGrid {
       x0_ = std::min(x0_, m.x[v]), y0_ = std::min(y0_, m.y[v]), x1 = std::max(x1, m.x[v]),
       y1 = std::max(y1, m.y[v]);
     cell_ = std::max({(x1 - x0_) / kCells, (y1 - y0_) / kCells, 1e-9});
-    if (!std::isfinite(cell_)) cell_ = 1e300;  // (no vertex: one cell)
+    if (!std::isfinite(cell_)) cell_ = 1e300;  // (a box without a finite size: one cell)
     cells_.resize(kCells * kCells);
     for (size_t k = 0; k < bounds.size(); ++k)
       for_cells(bounds[k], [&](size_t c) { cells_[c].push_back(uint32_t(k)); });

@@ -41,8 +41,8 @@ class VertexBuckets {
 
  private:
   int cell_of(double w, double origin, int n) const {
-    const double c = std::floor((w - origin) / cell_);
-    return int(std::clamp(c, 0.0, double(n - 1)));
+    const double c = std::floor((w - origin) / cell_);  // (NaN: the first cell)
+    return c >= double(n - 1) ? n - 1 : c > 0 ? int(c) : 0;
   }
   size_t count_ = 0;
   bool all_ = false;
