@@ -39,47 +39,14 @@ void ring_cuts(const P& p, const P& q, const std::vector<P>& r, std::vector<doub
 // every ring: where the footprint hides a boundary whatever the rounding (on its edge, or
 // within kOnEdge outside, it does not: a visible edge along it must stay).
 bool deep_inside(const P& x, const HeightOp& op) {
-  bool in = false;
-  for (size_t k = 0; k < op.outers.size() && !in; ++k) {
-    in = point_in_ring(x, op.outers[k]);
-    if (k < op.holes.size())
-      for (const auto& h : op.holes[k]) in = in && !point_in_ring(x, h);
-  }
-  if (!in) return false;
-  auto clear = [&](const std::vector<P>& r) {
-    for (size_t i = 0; i < r.size(); ++i)
-      if (seg_dist2(x, r[i], r[(i + 1) % r.size()]) <= kNear * kNear) return false;
-    return true;
-  };
-  for (size_t k = 0; k < op.outers.size(); ++k) {
-    if (!clear(op.outers[k])) return false;
-    if (k < op.holes.size())
-      for (const auto& h : op.holes[k])
-        if (!clear(h)) return false;
-  }
-  return true;
+  const HeightOp::Place at = op.place(x[0], x[1]);
+  return at.inside && at.d2 > kNear * kNear;
 }
 
 // Inside or on op's footprint (within kNear of a ring): where a hidden piece may end.
 bool inside_or_on(const P& x, const HeightOp& op) {
-  for (size_t k = 0; k < op.outers.size(); ++k) {
-    bool in = point_in_ring(x, op.outers[k]);
-    if (k < op.holes.size())
-      for (const auto& h : op.holes[k]) in = in && !point_in_ring(x, h);
-    if (in) return true;
-  }
-  auto near = [&](const std::vector<P>& r) {
-    for (size_t i = 0; i < r.size(); ++i)
-      if (seg_dist2(x, r[i], r[(i + 1) % r.size()]) <= kNear * kNear) return true;
-    return false;
-  };
-  for (size_t k = 0; k < op.outers.size(); ++k) {
-    if (near(op.outers[k])) return true;
-    if (k < op.holes.size())
-      for (const auto& h : op.holes[k])
-        if (near(h)) return true;
-  }
-  return false;
+  const HeightOp::Place at = op.place(x[0], x[1]);
+  return at.inside || at.d2 <= kNear * kNear;
 }
 
 // The parts of segment s that op's footprint does not hide, appended to `out`. A part between

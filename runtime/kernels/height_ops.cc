@@ -40,26 +40,31 @@ const HeightOp::Indexes& HeightOp::indexes() const {
   return *lazy_.owned;
 }
 
-double HeightOp::weight(double x, double y) const {
+HeightOp::Place HeightOp::locate(double x, double y, bool distance_inside) const {
   const Indexes& ix = indexes();
   auto in = [&](const RingIndex* i, const Ring& r) {
     return i ? i->inside({x, y}) : point_in_ring({x, y}, r);
   };
   // An index gives the exact distance below the reach and at least the reach beyond it, where
-  // the weight below is 0 whatever the exact value.
+  // the weight is 0 whatever the exact value.
   auto dist2 = [&](const RingIndex* i, const Ring& r) {
     return i ? i->dist2({x, y}) : dist2_ring(x, y, r);
   };
-  double d2 = 1e300;
+  Place at;
   for (size_t p = 0; p < outers.size(); ++p) {
     bool inside = in(ix.outers[p].get(), outers[p]);
     for (size_t h = 0; h < holes[p].size(); ++h)
       inside = inside && !in(ix.holes[p][h].get(), holes[p][h]);
-    if (inside) return 1.0;
-    d2 = std::min(d2, dist2(ix.outers[p].get(), outers[p]));
+    at.inside = at.inside || inside;
+    if (at.inside && !distance_inside) return at;
+    at.d2 = std::min(at.d2, dist2(ix.outers[p].get(), outers[p]));
     for (size_t h = 0; h < holes[p].size(); ++h)
-      d2 = std::min(d2, dist2(ix.holes[p][h].get(), holes[p][h]));
+      at.d2 = std::min(at.d2, dist2(ix.holes[p][h].get(), holes[p][h]));
   }
+  return at;
+}
+
+double HeightOp::weight_outside(double d2) const {
   // On the edge (the vertices a boundary insertion put there, up to its snap distance off the
   // line): inside, so that a footprint without blend has its edge at the target too, whichever
   // way the even-odd test happens to fall for a point on the line.
@@ -69,30 +74,20 @@ double HeightOp::weight(double x, double y) const {
   return t * t * (3 - 2 * t);
 }
 
+double HeightOp::weight(double x, double y) const {
+  const Place at = locate(x, y, false);
+  return at.inside ? 1.0 : weight_outside(at.d2);
+}
+
 double HeightOp::touch_radius(double x, double y) const {
-  const Indexes& ix = indexes();
+  const Place at = place(x, y);
   const double reach = std::max(blend, kOnEdge);
-  auto dist2 = [&](const RingIndex* i, const Ring& r) {
-    return i ? i->dist2({x, y}) : dist2_ring(x, y, r);
-  };
-  double d2 = 1e300;  // to the nearest ring, over all polygons
-  bool inside = false;
-  for (size_t p = 0; p < outers.size(); ++p) {
-    bool in = ix.outers[p] ? ix.outers[p]->inside({x, y}) : point_in_ring({x, y}, outers[p]);
-    for (size_t h = 0; h < holes[p].size(); ++h)
-      in = in &&
-           !(ix.holes[p][h] ? ix.holes[p][h]->inside({x, y}) : point_in_ring({x, y}, holes[p][h]));
-    inside = inside || in;
-    d2 = std::min(d2, dist2(ix.outers[p].get(), outers[p]));
-    for (size_t h = 0; h < holes[p].size(); ++h)
-      d2 = std::min(d2, dist2(ix.holes[p][h].get(), holes[p][h]));
-  }
   // (An index reports distances beyond its reach as the reach or more: the reach, then.)
-  const double d = std::min(std::sqrt(d2), 1e300);
+  const double d = std::min(std::sqrt(at.d2), 1e300);
   constexpr double kMargin = 1e-6;
   // Inside: the points up to the edge, then the band (or the edge's own kOnEdge) beyond it.
-  if (inside) return std::max(0.0, std::min(d, reach) + reach - kMargin);
-  if (!(weight(x, y) > 0)) return 0.0;
+  if (at.inside) return std::max(0.0, std::min(d, reach) + reach - kMargin);
+  if (!(weight_outside(at.d2) > 0)) return 0.0;
   // Outside within the band: what is left of it (the point itself at least, a touched point's
   // radius is never 0).
   return std::max(reach - d - kMargin, std::numeric_limits<double>::min());

@@ -38,6 +38,14 @@ struct HeightOp {
   // micrometre, so that rounding cannot make a point within it untouched: a walk may skip the
   // points within it without evaluating them.
   double touch_radius(double x, double y) const;
+  // Whether (x, y) lies inside one of the polygons (less its holes), and the squared distance to
+  // the nearest ring of any polygon: exact below max(blend, kOnEdge)^2; where a large ring is
+  // indexed, at least that beyond (ring_index.h).
+  struct Place {
+    bool inside = false;
+    double d2 = 1e300;
+  };
+  Place place(double x, double y) const { return locate(x, y, true); }
   // xmin ymin xmax ymax of footprint + max(blend, kOnEdge): where the weight may be > 0.
   std::array<double, 4> bounds() const;
 
@@ -47,6 +55,12 @@ struct HeightOp {
   static constexpr size_t kIndexFrom = 64;
 
  private:
+  // place(); without `distance_inside` it stops at the first polygon that holds the point (the
+  // weight is 1 there whatever the distances), d2 then covering the polygons before it only.
+  Place locate(double x, double y, bool distance_inside) const;
+  // The weight of a point outside every polygon at squared distance d2 from the nearest ring.
+  double weight_outside(double d2) const;
+
   struct Indexes {
     std::vector<std::unique_ptr<RingIndex>> outers;              // nullptr: a small ring
     std::vector<std::vector<std::unique_ptr<RingIndex>>> holes;  // per polygon
