@@ -17,12 +17,11 @@ void Executor::edit_leaf(const TileKey& k, const std::vector<size_t>& edits, Til
       std::vector<const HeightOp*> run_ops;
       for (size_t j = i; j < edits.size() && !is_patch(edits[j]); ++j)
         if (auto h = heights.find(edits[j]); h != heights.end()) {
-          // (A flatten whose coarse levels read the finest change, propagate != direct, hides
-          // nothing: its change there is measured against the surface before it, which the
-          // earlier boundaries shape.)
-          const auto* f = std::get_if<FlattenOp>(&plan.edits[edits[j]].op);
-          const bool direct = !f || f->propagate == Propagation::kDirect;
-          run.push_back(&h->second.finest), run_ops.push_back(direct ? &h->second.op : nullptr);
+          // (An edit whose coarse levels read its finest change, propagate != direct, hides
+          // nothing: that change is measured against the surface before it, which the earlier
+          // boundaries shape.)
+          const bool reads = reads_finest(plan.edits[edits[j]]);
+          run.push_back(&h->second.finest), run_ops.push_back(reads ? nullptr : &h->second.op);
         }
       insert_ahead(w, run, tile_box(k, 1e-9), run_ops);
     }
