@@ -20,6 +20,7 @@
 #include <cmath>
 
 #include "runtime/exec/executor_state.h"
+#include "runtime/kernels/box_grid.h"
 #include "runtime/kernels/geom2.h"
 #include "runtime/kernels/point_insert.h"
 #include "runtime/kernels/tin_locator.h"
@@ -101,44 +102,6 @@ struct OutlineExit {
   double f;
 };
 
-// The edits' bounds in a grid over the mesh's box: an edge looks only at the edits whose bounds
-// its box may meet (a root tile holds the whole city's).
-class OpGrid {
- public:
-  OpGrid(const std::vector<std::array<double, 4>>& bounds, const WorldMesh& m) {
-    double x1 = -1e300, y1 = -1e300;
-    for (size_t v = 0; v < m.size(); ++v)
-      x0_ = std::min(x0_, m.x[v]), y0_ = std::min(y0_, m.y[v]), x1 = std::max(x1, m.x[v]),
-      y1 = std::max(y1, m.y[v]);
-    cell_ = std::max({(x1 - x0_) / kCells, (y1 - y0_) / kCells, 1e-9});
-    if (!std::isfinite(cell_)) cell_ = 1e300;  // (a box without a finite size: one cell)
-    cells_.resize(kCells * kCells);
-    for (size_t k = 0; k < bounds.size(); ++k)
-      for_cells(bounds[k], [&](size_t c) { cells_[c].push_back(uint32_t(k)); });
-  }
-  // The edits whose bounds may meet box b, in index order, into `out`.
-  void query(const std::array<double, 4>& b, std::vector<uint32_t>& out) const {
-    out.clear();
-    for_cells(b, [&](size_t c) { out.insert(out.end(), cells_[c].begin(), cells_[c].end()); });
-    std::sort(out.begin(), out.end());
-    out.erase(std::unique(out.begin(), out.end()), out.end());
-  }
-
- private:
-  static constexpr int kCells = 32;
-  int index(double w, double origin) const {
-    const double c = std::floor((w - origin) / cell_);  // (NaN: the first cell)
-    return c >= kCells - 1 ? kCells - 1 : c > 0 ? int(c) : 0;
-  }
-  template <class F>
-  void for_cells(const std::array<double, 4>& b, F f) const {
-    for (int j = index(b[1], y0_); j <= index(b[3], y0_); ++j)
-      for (int i = index(b[0], x0_); i <= index(b[2], x0_); ++i) f(size_t(j) * kCells + size_t(i));
-  }
-  double x0_ = 1e300, y0_ = 1e300, cell_ = 1;
-  std::vector<std::vector<uint32_t>> cells_;
-};
-
 // Where the edits stop along the edges out of the vertices they moved (by more than
 // `min_move`): a point half a sample beyond, so that no triangle of a moved vertex reaches
 // farther. A coarse TIN's triangles span many samples: without the cut, one pit sagged the level
@@ -158,7 +121,13 @@ void exit_points(const WorldMesh& m, const std::vector<double>& z0,
       if (moved(a) || moved(b)) edges.push_back(uint64_t(std::min(a, b)) << 32 | std::max(a, b));
     }
   std::sort(edges.begin(), edges.end());
-  const OpGrid grid(bounds, m);
+  // (The edits near an edge found through a grid of their bounds over the mesh's box: a root
+  // tile holds the whole city's.)
+  BoxGrid::Box box{1e300, 1e300, -1e300, -1e300};
+  for (size_t v = 0; v < m.size(); ++v)
+    box = {std::min(box[0], m.x[v]), std::min(box[1], m.y[v]), std::max(box[2], m.x[v]),
+           std::max(box[3], m.y[v])};
+  const BoxGrid grid(bounds, box);
   std::vector<uint32_t> candidates;
   std::vector<std::pair<const HeightOp*, std::array<double, 4>>> near;  // (op, its bounds)
   for (size_t i = 0; i < edges.size(); ++i) {

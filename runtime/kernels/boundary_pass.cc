@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "runtime/kernels/box_grid.h"
 #include "runtime/kernels/tri_mesh.h"
 
 namespace r3dm {
@@ -13,52 +14,18 @@ constexpr double kSnap = kBoundarySnap;
 
 double dist(const P2& a, const P2& b) { return std::hypot(a[0] - b[0], a[1] - b[1]); }
 
-// Segments in uniform buckets over the square: the candidates near a border edge.
-class SegmentGrid {
- public:
-  SegmentGrid(const std::vector<Segment2>& s, const std::array<double, 4>& sq) : sq_(sq) {
-    cell_ = std::max({(sq[2] - sq[0]) / 32, (sq[3] - sq[1]) / 32, 1e-6});
-    nx_ = int(std::ceil((sq[2] - sq[0]) / cell_)) + 1,
-    ny_ = int(std::ceil((sq[3] - sq[1]) / cell_)) + 1;
-    cells_.resize(size_t(nx_) * size_t(ny_));
-    for (size_t i = 0; i < s.size(); ++i)
-      visit(bbox(s[i][0], s[i][1]), [&](std::vector<uint32_t>& c) { c.push_back(uint32_t(i)); });
-    stamp_.assign(s.size(), 0);
-  }
-  static std::array<double, 4> bbox(const P2& a, const P2& b) {
-    return {std::min(a[0], b[0]) - kSnap, std::min(a[1], b[1]) - kSnap,
-            std::max(a[0], b[0]) + kSnap, std::max(a[1], b[1]) + kSnap};
-  }
-  // The segments whose buckets meet box, each once, in increasing index.
-  std::vector<uint32_t> near(const std::array<double, 4>& box) {
-    std::vector<uint32_t> out;
-    ++round_;
-    visit(box, [&](std::vector<uint32_t>& c) {
-      for (uint32_t i : c)
-        if (stamp_[i] != round_) stamp_[i] = round_, out.push_back(i);
-    });
-    std::sort(out.begin(), out.end());
-    return out;
-  }
+// A segment's box grown by the snap distance: where it may make an event.
+BoxGrid::Box seg_box(const P2& a, const P2& b) {
+  return {std::min(a[0], b[0]) - kSnap, std::min(a[1], b[1]) - kSnap, std::max(a[0], b[0]) + kSnap,
+          std::max(a[1], b[1]) + kSnap};
+}
 
- private:
-  template <class F>
-  void visit(const std::array<double, 4>& b, F f) {
-    auto ix = [&](double x, int n, double o) {
-      return std::clamp(int(std::floor((x - o) / cell_)), 0, n - 1);
-    };
-    const int i0 = ix(b[0], nx_, sq_[0]), i1 = ix(b[2], nx_, sq_[0]);
-    const int j0 = ix(b[1], ny_, sq_[1]), j1 = ix(b[3], ny_, sq_[1]);
-    for (int j = j0; j <= j1; ++j)
-      for (int i = i0; i <= i1; ++i) f(cells_[size_t(j) * size_t(nx_) + size_t(i)]);
-  }
-  std::array<double, 4> sq_;
-  double cell_ = 1;
-  int nx_ = 1, ny_ = 1;
-  std::vector<std::vector<uint32_t>> cells_;
-  std::vector<uint32_t> stamp_;
-  uint32_t round_ = 0;
-};
+// The segments bucketed over the square: the candidates near a border edge.
+BoxGrid segment_grid(const std::vector<Segment2>& s, const BoxGrid::Box& sq) {
+  std::vector<BoxGrid::Box> boxes;
+  for (const Segment2& x : s) boxes.push_back(seg_box(x[0], x[1]));
+  return BoxGrid(boxes, sq);
+}
 
 // Where segment (p, q) crosses edge (a, b) (both in lexicographic order) properly, as a
 // parameter from a, by exact orientation signs; -1: nowhere. A segment that only touches the
@@ -83,7 +50,7 @@ class Pass {
         segs_(std::move(segs)),
         sq_(sq),
         band_(border_band(sq)),
-        grid_(segs_, sq),
+        grid_(segment_grid(segs_, sq)),
         st_(st) {}
 
   void run() {
@@ -104,7 +71,8 @@ class Pass {
       const P2 a = tm_.pt(lo), b = tm_.pt(hi);
       const double len = dist(a, b);
       std::vector<std::pair<double, uint32_t>> ev;  // (parameter from lo, segment)
-      for (uint32_t i : grid_.near(SegmentGrid::bbox(a, b))) {
+      grid_.query(seg_box(a, b), near_);
+      for (uint32_t i : near_) {
         const double s = border_event(a, b, segs_[i][0], segs_[i][1]);
         if (s >= 0) ev.push_back({s, i});
       }
@@ -376,7 +344,8 @@ class Pass {
   std::vector<Segment2> segs_;
   std::array<double, 4> sq_;
   double band_;
-  SegmentGrid grid_;
+  BoxGrid grid_;
+  std::vector<uint32_t> near_;  // scratch: grid_'s answer
   BoundaryPassStats& st_;
   std::vector<std::pair<int32_t, int>> around_;
   std::vector<uint32_t> seen_;        // border vertices the current walk moved to from the band
@@ -396,7 +365,7 @@ BoundaryPassStats insert_boundaries(WorldMesh& m, const std::vector<Segment2>& s
   std::vector<Segment2> segs;  // canonical, reaching the square, not shorter than the snap
   for (Segment2 s : segments) {
     if (lex_less2(s[1], s[0])) std::swap(s[0], s[1]);
-    const auto b = SegmentGrid::bbox(s[0], s[1]);
+    const auto b = seg_box(s[0], s[1]);
     if (b[2] < sq[0] || b[0] > sq[2] || b[3] < sq[1] || b[1] > sq[3]) continue;
     if (dist(s[0], s[1]) < kSnap) continue;
     segs.push_back(s);
