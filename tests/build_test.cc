@@ -310,6 +310,70 @@ TEST_F(Build, CoarseLevelsKeepTheGroundBetweenEdits) {
   expect_ground_kept(*dir_ / "src", *dir_, pits, "pits", 50000);
 }
 
+// Strips flattened across the coarse tiles' borders: on a border, inside a strip (a sample
+// and more from its sides), every coarse level meets the strip's height within its bound. A
+// border edge is split only by points both tiles compute alike; without the profile along it,
+// an edge whose ends lie beyond a strip kept its old height across it (by up to 6 m here).
+TEST_F(Build, CoarseBordersFollowAFlattenAcrossThem) {
+  auto info = Dataset::open(*dir_ / "src");
+  ASSERT_TRUE(info.ok());
+  const TileGrid& g = info->info.grid;
+  const double bx = 536576.0 + 384, by = 6474752.0 + 384;  // level 14's borders in the middle
+  struct Strip {
+    double x0, y0, x1, y1, z;
+  };
+  std::vector<Strip> strips;
+  for (int i = 0; i < 5; ++i) {  // across y = by, then across x = bx
+    strips.push_back({bx - 110 + 21.3 * i, by - 17.9, bx - 110 + 21.3 * i + 11.5, by + 22.1, 0});
+    strips.push_back({bx - 19.7, by + 12.2 + 21.7 * i, bx + 20.3, by + 12.2 + 21.7 * i + 11.5, 0});
+  }
+  std::string text = "schema_version = 1\ncrs = \"EPSG:3006+5613\"\n";
+  for (size_t i = 0; i < strips.size(); ++i) {
+    Strip& s = strips[i];
+    s.z = 55.0 + double(i);
+    auto pt = [](double x, double y) {
+      return "[" + std::to_string(x) + ", " + std::to_string(y) + "]";
+    };
+    text += "\n[[edit]]\nid = \"strip" + std::to_string(i) +
+            "\"\nkind = \"flatten\"\nheight = " + std::to_string(s.z) +
+            "\nblend = 2.0\n\n[edit.footprint]\npolygon = [" + pt(s.x0, s.y0) + ", " +
+            pt(s.x1, s.y0) + ", " + pt(s.x1, s.y1) + ", " + pt(s.x0, s.y1) + "]\n";
+  }
+  const fs::path out = run(make_plan(text, "strips.toml"), "strips");
+  EXPECT_EQ(problems(out), "");
+  size_t checked = 0;
+  for (int level = info->info.root_level; level < g.leaf_level; ++level) {
+    const double sp = g.tile_size(level) / info->info.grid_cells;
+    const double bound = info->info.tin_error * sp;
+    std::map<TileKey, std::unique_ptr<MeshSurface>> surface;
+    std::vector<std::unique_ptr<WorldMesh>> keep;
+    for (const auto& [k, m] : test::level_meshes(out, level)) {
+      keep.push_back(std::make_unique<WorldMesh>(exec::load_work(m).mesh));
+      surface[k] = std::make_unique<MeshSurface>(*keep.back());
+    }
+    for (const Strip& s : strips)
+      for (double t = 0; t <= 1; t += 1.0 / 64) {
+        // Along whichever border the strip crosses, both tiles' sides of it.
+        const bool across_y = s.y0 < by && s.y1 > by;
+        const double x = across_y ? s.x0 + t * (s.x1 - s.x0) : bx;
+        const double y = across_y ? by : s.y0 + t * (s.y1 - s.y0);
+        const double inside =
+            across_y ? std::min(x - s.x0, s.x1 - x) : std::min(y - s.y0, s.y1 - y);
+        if (inside < sp) continue;
+        for (double side : {-1e-7, 1e-7}) {
+          const double qx = across_y ? x : x + side, qy = across_y ? y + side : y;
+          auto it = surface.find(g.key_at(level, qx, qy));
+          ASSERT_NE(it, surface.end());
+          const auto z = it->second->height(qx, qy);
+          ASSERT_TRUE(z);
+          EXPECT_NEAR(*z, s.z, bound + 1e-3) << "level " << level << " at " << qx << ", " << qy;
+          ++checked;
+        }
+      }
+  }
+  EXPECT_GT(checked, 200u);
+}
+
 TEST_F(Build, DeterministicForAnyJobCount) {
   const Plan p = make_plan(kManifest);
   const auto a = test::read_tree(run(p, "j1", 1)), b = test::read_tree(run(p, "j2", 2)),

@@ -196,6 +196,110 @@ void exit_points(const WorldMesh& m, const std::vector<double>& z0,
   }
 }
 
+// Points every `spacing` along each edge of the mesh's outline (an edge of one triangle) that
+// an edit's bounds meet, both ends included, as fractions of the edge from its end first in
+// position order (an edge's points consecutive): where a border edge may be split for the level
+// to follow an edit along it. The tile across computes
+// the same points from the same two vertices, and the same edits near them (the edits that reach
+// a border reach both tiles); an exit point (exit_points) only marks where the edits stop, which
+// leaves an edge that they cover end to end but unevenly (a band along a flattened inside) or
+// touch only between its ends (a small edit on a long edge) unsplit.
+void outline_profile(const WorldMesh& m, const std::vector<std::array<double, 4>>& bounds,
+                     double spacing, std::vector<OutlineExit>& out) {
+  std::vector<uint64_t> edges;
+  for (size_t i = 0; i + 2 < m.tri.size(); i += 3)
+    for (size_t k = 0; k < 3; ++k) {
+      const uint32_t a = m.tri[i + k], b = m.tri[i + (k + 1) % 3];
+      edges.push_back(uint64_t(std::min(a, b)) << 32 | std::max(a, b));
+    }
+  std::sort(edges.begin(), edges.end());
+  BoxGrid::Box box{1e300, 1e300, -1e300, -1e300};
+  for (size_t v = 0; v < m.size(); ++v)
+    box = {std::min(box[0], m.x[v]), std::min(box[1], m.y[v]), std::max(box[2], m.x[v]),
+           std::max(box[3], m.y[v])};
+  const BoxGrid grid(bounds, box);
+  std::vector<uint32_t> near;
+  for (size_t i = 0; i < edges.size(); ++i) {
+    const uint64_t e = edges[i];
+    if ((i > 0 && edges[i - 1] == e) || (i + 1 < edges.size() && edges[i + 1] == e)) continue;
+    uint32_t a = uint32_t(e >> 32), b = uint32_t(e);
+    if (std::make_pair(m.x[b], m.y[b]) < std::make_pair(m.x[a], m.y[a])) std::swap(a, b);
+    const P2 pa{m.x[a], m.y[a]}, pb{m.x[b], m.y[b]};
+    const double len = std::hypot(pb[0] - pa[0], pb[1] - pa[1]);
+    if (!(len > spacing)) continue;
+    const BoxGrid::Box eb{std::min(pa[0], pb[0]), std::min(pa[1], pb[1]), std::max(pa[0], pb[0]),
+                          std::max(pa[1], pb[1])};
+    grid.query(eb, near);
+    bool any = false;
+    for (size_t k = 0; k < near.size() && !any; ++k) {
+      const std::array<double, 4>& bb = bounds[near[k]];
+      any = eb[2] >= bb[0] && eb[0] <= bb[2] && eb[3] >= bb[1] && eb[1] <= bb[3];
+    }
+    if (!any) continue;
+    const int n = int(std::min(std::ceil(len / spacing), 4096.0));
+    for (int j = 0; j <= n; ++j) {
+      const double f = double(j) / double(n);
+      out.push_back({{pa[0] + f * (pb[0] - pa[0]), pa[1] + f * (pb[1] - pa[1])}, a, b, f});
+    }
+  }
+}
+
+// Douglas-Peucker on one edge's profile points lo..hi (outline_profile), z their edited
+// heights: into `out`, the points where the edge is split so that the straight line between
+// consecutive splits (and the ends) stays within `tol` of every point's height.
+void simplify_profile(const std::vector<OutlineExit>& pts, const std::vector<double>& z, size_t lo,
+                      size_t hi, double tol, std::vector<P2>& out) {
+  std::vector<std::array<size_t, 2>> todo{{lo, hi}};
+  std::vector<size_t> cuts;
+  while (!todo.empty()) {
+    const auto [a, b] = todo.back();
+    todo.pop_back();
+    size_t worst = a;
+    double most = tol;
+    for (size_t k = a + 1; k < b; ++k) {
+      const double s = (pts[k].f - pts[a].f) / (pts[b].f - pts[a].f);
+      const double d = std::fabs(z[a] + s * (z[b] - z[a]) - z[k]);
+      if (d > most || std::isnan(d)) most = std::isnan(d) ? 1e300 : d, worst = k;
+    }
+    if (worst == a) continue;
+    cuts.push_back(worst);
+    todo.push_back({a, worst}), todo.push_back({worst, b});
+  }
+  std::sort(cuts.begin(), cuts.end());
+  for (size_t k : cuts) out.push_back(pts[k].p);
+}
+
+// Per point from `first`: whether the edits settle it exactly, every edit whose bounds hold it
+// having weight 0 or 1 there (none in its blend band), so the level must meet what they ask for
+// there whatever edit's probe the point came from. A point beyond one edit's band but deep inside
+// another's footprint is such a point: no probe of that footprint may lie between its inside
+// samples and the band, where a long triangle to the band's far side sags.
+std::vector<uint8_t> settled(const std::vector<P2>& pts, size_t first,
+                             const std::vector<const HeightOp*>& ops,
+                             const std::vector<std::array<double, 4>>& bounds) {
+  std::vector<uint8_t> out(pts.size(), 0);
+  if (first >= pts.size()) return out;
+  BoxGrid::Box box{1e300, 1e300, -1e300, -1e300};
+  for (size_t i = first; i < pts.size(); ++i)
+    box = {std::min(box[0], pts[i][0]), std::min(box[1], pts[i][1]), std::max(box[2], pts[i][0]),
+           std::max(box[3], pts[i][1])};
+  const BoxGrid grid(bounds, box);
+  std::vector<uint32_t> near;
+  for (size_t i = first; i < pts.size(); ++i) {
+    const P2& p = pts[i];
+    grid.query({p[0], p[1], p[0], p[1]}, near);
+    bool exact = true;
+    for (size_t k = 0; k < near.size() && exact; ++k) {
+      const std::array<double, 4>& b = bounds[near[k]];
+      if (!(p[0] >= b[0] && p[0] <= b[2] && p[1] >= b[1] && p[1] <= b[3])) continue;
+      const double wt = ops[near[k]]->weight(p[0], p[1]);
+      exact = wt == 0 || wt == 1;
+    }
+    out[i] = exact;
+  }
+  return out;
+}
+
 // Splits the edge of the mesh's outline that p lies on (within 1e-6 m), z, u and v interpolated
 // along it; nothing when p lies on none.
 void split_outline_edge(WorldMesh& m, const P2& p) {
@@ -207,12 +311,16 @@ void split_outline_edge(WorldMesh& m, const P2& p) {
   if (count != 1) return;  // (on an interior edge or at a vertex)
   const size_t t0 = hit / 3 * 3, k = hit % 3;
   const uint32_t a = m.tri[t0 + k], b = m.tri[t0 + (k + 1) % 3], c = m.tri[t0 + (k + 2) % 3];
-  const double len = std::hypot(m.x[b] - m.x[a], m.y[b] - m.y[a]);
-  const double f = std::hypot(p[0] - m.x[a], p[1] - m.y[a]) / len;
+  // (From the end first in position order: the tile across, which has the edge the other way
+  // round, interpolates the same bits.)
+  uint32_t lo = a, hi = b;
+  if (std::make_pair(m.x[hi], m.y[hi]) < std::make_pair(m.x[lo], m.y[lo])) std::swap(lo, hi);
+  const double len = std::hypot(m.x[hi] - m.x[lo], m.y[hi] - m.y[lo]);
+  const double f = std::hypot(p[0] - m.x[lo], p[1] - m.y[lo]) / len;
   if (!(f > 0 && f < 1)) return;
   auto lerp = [&](double u, double v) { return u + f * (v - u); };
-  const uint32_t q = m.add(p[0], p[1], lerp(m.z[a], m.z[b]), float(lerp(m.u[a], m.u[b])),
-                           float(lerp(m.v[a], m.v[b])));
+  const uint32_t q = m.add(p[0], p[1], lerp(m.z[lo], m.z[hi]), float(lerp(m.u[lo], m.u[hi])),
+                           float(lerp(m.v[lo], m.v[hi])));
   m.tri[t0] = a, m.tri[t0 + 1] = q, m.tri[t0 + 2] = c;
   m.tri.insert(m.tri.end(), {q, b, c});
 }
@@ -288,23 +396,27 @@ void Executor::edit_coarse_tile(const PlanTile& t, TileWork& w) {
     }
   const std::vector<double> as_read = probe.mesh.z;
   const size_t first_beyond = probe_pts.size() - beyond_count;
+  const std::vector<uint8_t> judged = settled(probe_pts, first_beyond, all_ops, all_bounds);
   apply(probe);
   // Whether a surface reading `zt` at p misses what the level should be there: within the bound
-  // of what the edits ask for where they reach p. Beyond them, the level may move by more than
-  // its bound from the level as read only towards the source's finest surface: a removed
+  // of what the edits ask for where they reach p. Beyond them, the level may move by half its
+  // bound from the level as read; farther only as long as it stays within the bound of the
+  // source's finest surface, or no farther from it than the level as read was: a removed
   // building's smear over the level may go, the ground beside a pit may not sag (the finest
   // surface is read only where the level moved that much). A point looked at only for the ground
   // beyond the edits (`beyond`) misses nothing where an edit reaches it: another edit's own
-  // points judge it there, and a blend band narrower than the samples cannot be followed.
+  // points judge it there, and a blend band narrower than the samples cannot be followed. (Unless
+  // the edits settle it exactly, `settled`: a probe point of this edit's is then as good as any.)
   // On the tile's outline the finest surface is not looked at (`outline`): the tile across
-  // decides the same split, and its finest tiles are not among this file's inputs.
+  // decides the same split, and its finest tiles are not among this file's inputs; half the
+  // bound is all a move may take there.
   auto misses = [&](const P2& p, double zt, double read, double target, bool beyond,
                     bool outline = false) {
     if (target != read) return !beyond && std::fabs(zt - target) > bound;
-    if (!(std::fabs(zt - read) > bound)) return false;
+    if (!(std::fabs(zt - read) > 0.5 * bound)) return false;
     const auto f =
         source_finest && !outline ? source_finest->height(p[0], p[1], t.key) : std::nullopt;
-    return !f || std::fabs(zt - *f) > std::fabs(read - *f);
+    return !f || std::fabs(zt - *f) > std::max(bound, std::fabs(read - *f));
   };
   // Where the edits stop along the edges of the vertices they moved, the points that miss.
   auto exits_missing = [&](const MeshSurface& trial_at, const std::vector<double>& z_before,
@@ -331,21 +443,42 @@ void Executor::edit_coarse_tile(const PlanTile& t, TileWork& w) {
       where.push_back(e.p), zt.push_back(lerp(w.mesh.z, e));
     }
     const std::vector<double> read = at.mesh.z;
+    const std::vector<uint8_t> exact = settled(where, 0, all_ops, all_bounds);
     apply(at);
     for (size_t i = 0; i < where.size(); ++i) {
-      if (!misses(where[i], zt[i], read[i], at.mesh.z[i], true, i >= first_outline)) continue;
+      if (!misses(where[i], zt[i], read[i], at.mesh.z[i], !exact[i], i >= first_outline)) continue;
       if (i >= first_outline)
         border.push_back(where[i]);
       else if (clear_of_border(where[i], box, band))
         inner.push_back(where[i]);
     }
   };
+  // The outline first, once: each of its edges near an edit split where the edits' heights
+  // along it (outline_profile) leave the straight line between its vertices by more than half the
+  // bound, as a polyline is simplified (Douglas-Peucker, from the end first in position order).
+  // The tile across makes the same splits from the same edge and edits; the rounds below split
+  // the outline only where the edits stop (exit points).
+  std::vector<P2> on_border;
+  {
+    std::vector<OutlineExit> profile;
+    outline_profile(w.mesh, all_bounds, spacing, profile);
+    TileWork at;
+    for (const OutlineExit& e : profile)
+      at.mesh.add(e.p[0], e.p[1], w.mesh.z[e.a] + e.f * (w.mesh.z[e.b] - w.mesh.z[e.a]), 0, 0);
+    apply(at);
+    for (size_t i = 0, j = 0; i < profile.size(); i = j) {
+      while (j < profile.size() && profile[j].a == profile[i].a && profile[j].b == profile[i].b)
+        ++j;
+      simplify_profile(profile, at.mesh.z, i, j - 1, 0.5 * bound, on_border);
+    }
+    for (const P2& p : on_border) split_outline_edge(w.mesh, p);
+  }
   std::vector<double> z0 = w.mesh.z;
   apply(w);  // the trial: the edits on the level's own vertices
   // Where the trial misses by more than the bound, the probe's point becomes a vertex; the edits
   // are applied again to the tile as read with all the points so far, and the points not yet in
   // are checked again (a new vertex reshapes its neighbours' triangles), a few rounds.
-  std::vector<P2> added, on_border;
+  std::vector<P2> added;
   std::vector<uint8_t> in(probe_pts.size(), 0);
   for (int round = 0; round < kRounds; ++round) {
     const MeshSurface trial_at(w.mesh);
@@ -354,7 +487,7 @@ void Executor::edit_coarse_tile(const PlanTile& t, TileWork& w) {
       if (in[i]) continue;
       const P2& p = probe_pts[i];
       const auto zt = trial_at.height(p[0], p[1]);
-      if (zt && misses(p, *zt, as_read[i], probe.mesh.z[i], i >= first_beyond))
+      if (zt && misses(p, *zt, as_read[i], probe.mesh.z[i], i >= first_beyond && !judged[i]))
         in[i] = 1, added.push_back(p), ++found;
     }
     const size_t had = added.size() + on_border.size();
