@@ -22,6 +22,7 @@
 
 #include "runtime/alloc_guard.h"
 #include "runtime/bounded_read.h"
+#include "runtime/kernels/tin_check.h"
 #include "runtime/safe_write.h"
 
 namespace r3dm {
@@ -405,6 +406,7 @@ Result<TileMesh> read_tile_mesh(const osg::MatrixTransform& t) {
   m.indices = triangle_indices(*geom);
   for (uint32_t i : m.indices)
     if (i >= v->size()) return Status::error(where + ": triangle index out of range");
+  if (auto p = tin_problem(m.xyz, m.indices)) return Status::error(where + ": " + *p);
   return m;
 }
 

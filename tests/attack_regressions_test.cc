@@ -7,8 +7,10 @@
 
 #include <filesystem>
 #include <fstream>
+#include <osg/Geometry>
 #include <osg/PagedLOD>
 #include <osgDB/ReadFile>
+#include <osgDB/WriteFile>
 
 #include "runtime/output_dir.h"
 #include "runtime/sha256.h"
@@ -102,6 +104,24 @@ TEST_F(Attack, HostileSourceFilesFailFastAndPublishNothing) {
          std::ofstream(f, std::ios::binary) << b;
        }},
   };
+  // Valid OpenSceneGraph, but the tile's triangle list drawn as strips or quads: not a TIN
+  // (once a heap overflow in the boundary pass).
+  for (const GLenum mode : {GLenum(GL_TRIANGLE_STRIP), GLenum(GL_QUADS)})
+    cases.push_back({"primitive mode " + std::to_string(mode), [mode](const fs::path& f) {
+                       osg::ref_ptr<osg::Node> n = osgDB::readNodeFile(f.string());
+                       ASSERT_TRUE(n);
+                       struct V : osg::NodeVisitor {
+                         explicit V(GLenum m) : osg::NodeVisitor(TRAVERSE_ALL_CHILDREN), mode(m) {}
+                         void apply(osg::Geometry& g) override {
+                           for (unsigned i = 0; i < g.getNumPrimitiveSets(); ++i)
+                             g.getPrimitiveSet(i)->setMode(mode);
+                         }
+                         GLenum mode;
+                       } v(mode);
+                       n->accept(v);
+                       fs::remove(f);
+                       ASSERT_TRUE(osgDB::writeNodeFile(*n, f.string()));
+                     }});
   for (const Case& c : cases) {
     const fs::path ds = copy_source("hostile");
     c.make(ds / rel);

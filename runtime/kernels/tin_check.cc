@@ -1,0 +1,64 @@
+#include "runtime/kernels/tin_check.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+
+namespace r3dm {
+namespace {
+
+// How far (metres) a triangle's third corner may lie on the wrong side of its other two, as
+// float storage of a sliver leaves it, before the triangle counts as clockwise.
+constexpr double kFlipHeight = 1e-4;
+
+}  // namespace
+
+std::optional<std::string> tin_problem(const std::vector<float>& xyz,
+                                       std::vector<uint32_t>& indices) {
+  size_t kept = 0;
+  for (size_t i = 0; i + 2 < indices.size(); i += 3) {
+    const uint32_t a = indices[i], b = indices[i + 1], c = indices[i + 2];
+    if (a == b || b == c || a == c) continue;
+    indices[kept++] = a, indices[kept++] = b, indices[kept++] = c;
+  }
+  indices.resize(kept);
+  auto x = [&](uint32_t v) { return double(xyz[3 * size_t(v)]); };
+  auto y = [&](uint32_t v) { return double(xyz[3 * size_t(v) + 1]); };
+  double area = 0;
+  std::vector<uint64_t> half;  // directed edges (a, b)
+  half.reserve(indices.size());
+  for (size_t i = 0; i < indices.size(); i += 3) {
+    const uint32_t a = indices[i], b = indices[i + 1], c = indices[i + 2];
+    const double twice = (x(b) - x(a)) * (y(c) - y(a)) - (y(b) - y(a)) * (x(c) - x(a));
+    // (A sliver whose float corners round it over by less than kFlipHeight is not folded: edited
+    // TINs, ours included, keep such slivers, whose exact corners were counter-clockwise.)
+    const double longest =
+        std::max({std::hypot(x(b) - x(a), y(b) - y(a)), std::hypot(x(c) - x(b), y(c) - y(b)),
+                  std::hypot(x(a) - x(c), y(a) - y(c))});
+    if (twice < -kFlipHeight * longest)
+      return "triangle " + std::to_string(i / 3) +
+             " is clockwise seen from above (a folded or flipped TIN, or triangles drawn with "
+             "another primitive mode)";
+    area += 0.5 * twice;
+    for (int k = 0; k < 3; ++k) {
+      const uint32_t p = indices[i + size_t(k)], q = indices[i + size_t(k + 1) % 3];
+      half.push_back(uint64_t(p) << 32 | q);
+    }
+  }
+  std::sort(half.begin(), half.end());
+  if (std::adjacent_find(half.begin(), half.end()) != half.end())
+    return std::string(
+        "two triangles share an edge in the same direction (more than two at one edge, or "
+        "folded): not a TIN");
+  double x0 = 1e300, y0 = 1e300, x1 = -1e300, y1 = -1e300;
+  for (uint32_t v : indices)
+    x0 = std::min(x0, x(v)), y0 = std::min(y0, y(v)), x1 = std::max(x1, x(v)),
+    y1 = std::max(y1, y(v));
+  const double box = indices.empty() ? 0 : (x1 - x0) * (y1 - y0);
+  if (area > box * (1 + 1e-5) + 1e-6)
+    return "the triangles cover more than their bounding box (" + std::to_string(area) + " m² in " +
+           std::to_string(box) + " m²): they overlap, not a TIN";
+  return std::nullopt;
+}
+
+}  // namespace r3dm
