@@ -33,7 +33,8 @@ namespace {
 // file to see whether it is there, which blocks forever on a FIFO: existence is a stat here, and
 // the read goes through read_input_file (a regular file within the model size limit).
 struct Confine {
-  fs::path root;  // real path of the model's folder
+  fs::path root;                         // real path of the model's folder
+  std::vector<std::string>* read_files;  // when set: the real path of each file read
   static bool exists(const std::string& file, void*) {
     std::error_code ec;
     return fs::exists(fs::symlink_status(file, ec)) && !ec;
@@ -54,6 +55,7 @@ struct Confine {
       return false;
     }
     out->assign(bytes->begin(), bytes->end());
+    if (auto* r = static_cast<Confine*>(self)->read_files) r->push_back(real.string());
     return true;
   }
 };
@@ -444,9 +446,11 @@ Result<osg::ref_ptr<osg::Node>> scene_of(const tinygltf::Model& model, const std
 
 }  // namespace
 
-Result<osg::ref_ptr<osg::Node>> read_gltf(const std::string& path) {
+Result<osg::ref_ptr<osg::Node>> read_gltf(const std::string& path,
+                                          std::vector<std::string>* files_read) {
   if (Status s = check_input_file(path, InputKind::kModel); !s.ok()) return s;
-  Confine confine{real_path(path).parent_path()};
+  std::vector<std::string> read;
+  Confine confine{real_path(path).parent_path(), &read};
   tinygltf::TinyGLTF loader;
   tinygltf::FsCallbacks cb{&Confine::exists, &tinygltf::ExpandFilePath, &Confine::read,
                            &tinygltf::WriteWholeFile, &confine};
@@ -463,11 +467,17 @@ Result<osg::ref_ptr<osg::Node>> read_gltf(const std::string& path) {
                          (err.empty() ? std::string() : " (" + err + ")"));
   }
   if (std::string e; !gltf_decode_buffer_images(model, e)) return Status::error(path + ": " + e);
+  if (files_read) {
+    const std::string self = real_path(path).string();
+    for (const std::string& f : read)
+      if (f != self) files_read->push_back(f);
+  }
   return scene_of(model, path);
 }
 
 Result<osg::ref_ptr<osg::Node>> read_glb_memory(const std::string& bytes, const std::string& name) {
-  Confine nowhere{fs::path("/nonexistent-r3dm-gltf-root")};  // no file outside the bytes is read
+  Confine nowhere{fs::path("/nonexistent-r3dm-gltf-root"),
+                  nullptr};  // no file outside the bytes is read
   tinygltf::TinyGLTF loader;
   tinygltf::FsCallbacks cb{&Confine::exists, &tinygltf::ExpandFilePath, &Confine::read,
                            &tinygltf::WriteWholeFile, &nowhere};

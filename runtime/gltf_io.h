@@ -4,6 +4,7 @@
 #include <osg/Node>
 #include <osg/ref_ptr>
 #include <string>
+#include <vector>
 
 #include "runtime/result.h"
 
@@ -25,7 +26,9 @@ bool is_gltf_path(const std::string& path);
 // Every buffer and image the file names must lie, after following symlinks, in the file's own
 // folder or below it; accessors are bounds-checked, indices checked against the vertex count.
 // Errors name the file.
-Result<osg::ref_ptr<osg::Node>> read_gltf(const std::string& path);
+// `files_read`, when set, gets the real path of every external buffer and image read.
+Result<osg::ref_ptr<osg::Node>> read_gltf(const std::string& path,
+                                          std::vector<std::string>* files_read = nullptr);
 
 // The same for GLB bytes in memory (fuzzing, tests); `name` names them in errors. Nothing
 // outside the bytes is read: a buffer or image given by a file URI is an error.

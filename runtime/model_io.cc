@@ -1,5 +1,6 @@
 #include "runtime/model_io.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <mutex>
@@ -24,6 +25,36 @@ namespace r3dm {
 namespace fs = std::filesystem;
 
 namespace {
+
+// Where osgDB finds a file a model names: as given when absolute, else along the reader's
+// database path list (osgdb_obj puts the OBJ's folder first) and then the model's own folder.
+// Never the working folder or OSG_FILE_PATH, where osgDB's default search looks first: a model
+// must read the same bytes wherever the build runs. Empty when it is in none of them.
+class BesideModel : public osgDB::FindFileCallback {
+ public:
+  explicit BesideModel(fs::path dir) : dir_(std::move(dir)) {}
+  std::string findDataFile(const std::string& file, const osgDB::Options* o,
+                           osgDB::CaseSensitivity) override {
+    std::error_code ec;
+    const fs::path p(file);
+    if (p.is_absolute()) return fs::exists(p, ec) ? file : std::string();
+    std::vector<fs::path> dirs;
+    if (o)
+      for (const std::string& d : o->getDatabasePathList())
+        if (!d.empty()) dirs.push_back(d);
+    dirs.push_back(dir_);
+    for (const fs::path& d : dirs)
+      if (fs::exists(d / p, ec)) return (d / p).string();
+    return {};
+  }
+  std::string findLibraryFile(const std::string& file, const osgDB::Options* o,
+                              osgDB::CaseSensitivity cs) override {
+    return osgDB::FindFileCallback::findLibraryFile(file, o, cs);  // (plugins: OSG's own)
+  }
+
+ private:
+  fs::path dir_;
+};
 
 // Checks each file osgDB is asked to open on behalf of one model; the first refusal is kept so
 // read_model can report it instead of the plugin's vaguer failure.
@@ -63,13 +94,21 @@ class ContainedReads : public osgDB::ReadFileCallback {
     std::lock_guard<std::mutex> lock(mutex_);
     return error_;
   }
+  // The real paths of the files read so far (the model itself not among them).
+  std::vector<std::string> read() const {
+    std::lock_guard<std::mutex> lock(mutex_);
+    return read_;
+  }
 
  private:
   bool allowed(const std::string& file, const osgDB::Options* o) {
-    std::string found = osgDB::findDataFile(file, o);
-    if (found.empty()) found = file;
+    const std::string found = osgDB::findDataFile(file, o);
+    // (A file not found is refused, with no error: a plugin may try more than one name, as
+    // osgdb_obj tries <its folder>/<map> and then <map>; a missing OBJ material or texture is
+    // check_obj_file's error. Where it would resolve outside the root, that is the error.)
+    const fs::path real =
+        real_path(found.empty() ? fs::path(top_).parent_path() / fs::path(file) : fs::path(found));
     std::string why;
-    const fs::path real = real_path(found);
     std::error_code ec;
     if (!root_.empty() && !is_inside(real, root_)) {
       why = "the model refers to '" + file + "', which resolves to " + real.string() +
@@ -86,8 +125,12 @@ class ContainedReads : public osgDB::ReadFileCallback {
         if (Status c = check_ply_file(found); !c.ok()) why = c.message();
       }
     }
-    if (why.empty()) return true;
     std::lock_guard<std::mutex> lock(mutex_);
+    if (why.empty() && found.empty()) return false;
+    if (why.empty()) {
+      if (found != top_) read_.push_back(real.string());
+      return true;
+    }
     if (error_.empty()) error_ = why;
     return false;
   }
@@ -110,6 +153,7 @@ class ContainedReads : public osgDB::ReadFileCallback {
   std::string top_;  // the model itself, checked by read_model
   mutable std::mutex mutex_;
   std::string error_;
+  std::vector<std::string> read_;
 };
 
 // External node references (ProxyNode, PagedLOD) that osgDB left unloaded: the model is copied
@@ -218,19 +262,27 @@ bool is_osg_native(const std::string& ext) {
 
 }  // namespace
 
-Result<osg::ref_ptr<osg::Node>> read_model(const std::string& path,
+Result<osg::ref_ptr<osg::Node>> read_model(const std::string& given,
                                            const ModelReadOptions& options) {
-  if (Status s = check_input_file(path, InputKind::kModel); !s.ok()) return s;
+  if (Status s = check_input_file(given, InputKind::kModel); !s.ok()) return s;
+  // (Absolute: osgdb_obj names a texture as <its database path>/<map> first, and a relative
+  // database path would be looked up again along the search path.)
+  std::error_code ec;
+  const fs::path abs = fs::absolute(given, ec);
+  const std::string path = ec ? given : abs.lexically_normal().string();
   const std::string ext = lowercase_extension(path);
   const fs::path root = options.root.empty() ? fs::path() : real_path(options.root);
+  std::vector<fs::path> referenced;
   if (ext == ".obj")
-    if (Status s = check_obj_file(path, ObjCheckOptions{root}); !s.ok()) return s;
+    if (Status s = check_obj_file(path, ObjCheckOptions{root, &referenced}); !s.ok()) return s;
   if (ext == ".ply")
     if (Status s = check_ply_file(path); !s.ok()) return s;
   osg::ref_ptr<osg::Node> n;
   if (is_gltf_path(path)) {
-    auto g = read_gltf(path);  // tinygltf, not osgDB (runtime/gltf_io.h)
+    std::vector<std::string> files;
+    auto g = read_gltf(path, &files);  // tinygltf, not osgDB (runtime/gltf_io.h)
     if (!g.ok()) return g.status();
+    for (const std::string& f : files) referenced.push_back(f);
     n = *g;
   } else {
     // OSG's OBJ reader turns models from y-up to z-up by itself; r3dm-edit reads them as written
@@ -238,6 +290,7 @@ Result<osg::ref_ptr<osg::Node>> read_model(const std::string& path,
     osg::ref_ptr<osgDB::Options> opt = new osgDB::Options(ext == ".obj" ? "noRotation" : "");
     osg::ref_ptr<ContainedReads> reads = new ContainedReads(root, path);
     opt->setReadFileCallback(reads.get());
+    opt->setFindFileCallback(new BesideModel(fs::path(path).parent_path()));
     Status parsed;
     try {
       if (is_osg_native(ext)) {
@@ -251,6 +304,7 @@ Result<osg::ref_ptr<osg::Node>> read_model(const std::string& path,
       return Status::error(path + ": out of memory while reading the model");
     }
     if (const std::string e = reads->error(); !e.empty()) return Status::error(path + ": " + e);
+    for (const std::string& f : reads->read()) referenced.push_back(f);
     if (!parsed.ok()) return parsed;
     if (!n)
       return Status::error(
@@ -266,6 +320,13 @@ Result<osg::ref_ptr<osg::Node>> read_model(const std::string& path,
   ExternalRefs refs(root, fs::path(path).parent_path());
   n->accept(refs);
   if (!refs.error.empty()) return Status::error(path + ": " + refs.error);
+  if (options.files_read) {
+    std::vector<std::string>& out = *options.files_read;
+    out.clear();
+    for (const fs::path& f : referenced) out.push_back(real_path(f).string());
+    std::sort(out.begin(), out.end());
+    out.erase(std::unique(out.begin(), out.end()), out.end());
+  }
   return n;
 }
 

@@ -4,6 +4,7 @@
 #include <osg/Node>
 #include <osg/ref_ptr>
 #include <string>
+#include <vector>
 
 #include "runtime/dataset.h"
 #include "runtime/result.h"
@@ -14,6 +15,9 @@ struct ModelReadOptions {
   // Real path every file osgDB opens for this model (the model, ProxyNode children, external
   // images, OBJ material libraries and textures) must resolve inside; empty: anywhere.
   std::filesystem::path root;
+  // When set: gets the real path of every further file the model was read with (material
+  // libraries, textures, external images), sorted, each once: what the model's content is.
+  std::vector<std::string>* files_read = nullptr;
 };
 
 // Largest |x|, |y| or |z| of a model's vertex, in its own coordinates (its transforms applied)
@@ -30,8 +34,10 @@ inline constexpr double kMaxModelExtent = 1e5;
 // ply_check.h); OSG-native files (.osgb .osgt .osg .ive) are parsed from memory under an
 // allocation budget (tile_io.h parse_node), other formats by their plugin under the same budget;
 // every further file osgDB is asked to open goes through a ReadFileCallback that applies the same
-// rules (and `options.root`). Before the node is returned (and before anything computes a bound
-// on it): every vertex, after the model's own transforms, is finite and within
+// rules (and `options.root`), and must exist. A file named relative is looked for along the
+// reader's database path (the model's folder) only, never in the working folder: the same model
+// reads the same bytes from anywhere. Before the node is returned (and before anything computes a
+// bound on it): every vertex, after the model's own transforms, is finite and within
 // kMaxModelCoordinate (at most 10^6 node instances are walked), and every geometry passes
 // check_model_geometries (tile_io.h: indices within the vertex array, per-vertex arrays as long
 // as it). Those two are input errors (Status::input()).

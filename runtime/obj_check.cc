@@ -46,6 +46,10 @@ struct Checker {
   std::string name;
   fs::path dir;
   const ObjCheckOptions& options;
+  // Where texture maps resolve: the OBJ's own folder, as osgdb_obj looks for them (first
+  // <OBJ folder>/<map>, then <map> along the same search path), also for a material library
+  // in another folder.
+  fs::path texture_dir;
   ObjProblem problem;
   bool failed = false;
 
@@ -91,17 +95,25 @@ struct Checker {
     return true;
   }
 
-  // A referenced file (material library or texture): inside root by real path.
+  // A referenced file (material library or texture, resolving against `from`): inside root by
+  // real path, and there (a model drawn without its material or texture is not what its author
+  // made); recorded in options.referenced.
   bool reference(const Line& l, size_t offset, std::string_view file, const char* what,
-                 fs::path* resolved = nullptr) {
+                 const fs::path& from, fs::path* resolved = nullptr) {
     fs::path p(std::string{file});
-    if (p.is_relative()) p = dir / p;
+    if (p.is_relative()) p = from / p;
     const fs::path real = real_path(p);
     if (!options.root.empty() && !is_inside(real, options.root))
       return fail(l, offset,
                   std::string(what) + " '" + std::string(file) + "' resolves to " + real.string() +
                       ", outside " + options.root.string() +
                       "; copy it beside the manifest or pass --allow-outside-paths");
+    std::error_code ec;
+    if (!fs::exists(p, ec))
+      return fail(l, offset,
+                  std::string(what) + " '" + std::string(file) + "' does not exist (looked for " +
+                      p.lexically_normal().string() + ")");
+    if (options.referenced) options.referenced->push_back(real);
     if (resolved) *resolved = p;
     return true;
   }
@@ -114,7 +126,7 @@ struct Checker {
       const std::string_view k = t[0];
       const bool map =
           k.substr(0, 4) == "map_" || k == "bump" || k == "disp" || k == "decal" || k == "refl";
-      if (map && t.size() >= 2) return reference(l, at.back(), t.back(), "texture");
+      if (map && t.size() >= 2) return reference(l, at.back(), t.back(), "texture", texture_dir);
       return true;
     });
     return !failed;
@@ -124,12 +136,10 @@ struct Checker {
               const std::vector<size_t>& at) {
     for (size_t i = 1; i < t.size(); ++i) {
       fs::path p;
-      if (!reference(l, at[i], t[i], "material library", &p)) return false;
-      std::error_code ec;
-      if (!fs::exists(p, ec)) continue;  // osgdb_obj warns and goes on without materials
+      if (!reference(l, at[i], t[i], "material library", dir, &p)) return false;
       auto text = read_input_file(p.string(), InputKind::kModel);
       if (!text.ok()) return fail(l, at[i], "material library: " + text.status().message());
-      Checker sub{p.string(), p.parent_path(), options};
+      Checker sub{p.string(), p.parent_path(), options, texture_dir};
       if (!sub.mtl(*text)) {
         failed = true;
         problem = sub.problem;
@@ -207,7 +217,7 @@ Status to_status(const ObjProblem& p, ObjProblem* where) {
 
 Status check_obj_text(const std::string& text, const std::string& name, const fs::path& dir,
                       const ObjCheckOptions& options, ObjProblem* where) {
-  Checker c{name, dir, options, {}};
+  Checker c{name, dir, options, dir, {}};
   if (!c.obj(text)) return to_status(c.problem, where);
   return Status();
 }

@@ -7,10 +7,12 @@
 //   - vertices that are not finite numbers or beyond the range of a float (the plugin keeps
 //     floats), vertex coordinates beyond kMaxModelCoordinate (model_io.h), faces with fewer
 //     than 3 corners;
-//   - mtllib files and their texture maps (map_Kd, bump, ...) that resolve, after symlinks,
-//     outside `root` (when root is set), and mtllib files that are not regular files or too big.
+//   - mtllib files and their texture maps (map_Kd, bump, ...) that do not exist or resolve, after
+//     symlinks, outside `root` (when root is set), and mtllib files that are not regular files or
+//     too big. Texture maps resolve against the OBJ's folder, as osgdb_obj looks for them.
 #include <filesystem>
 #include <string>
+#include <vector>
 
 #include "runtime/result.h"
 
@@ -18,6 +20,8 @@ namespace r3dm {
 
 struct ObjCheckOptions {
   std::filesystem::path root;  // real path every referenced file must stay inside; empty: any
+  // When set: gets the real path of every material library and texture the OBJ refers to.
+  std::vector<std::filesystem::path>* referenced = nullptr;
 };
 
 // Where a problem is: the file (the OBJ or one of its material files), 1-based line and column.

@@ -71,10 +71,15 @@ TEST(ObjCheck, MaterialLibrariesAndTexturesStayInsideTheRoot) {
   fs::create_directories(root / "in");
   std::ofstream(root / "in/ok.mtl") << "newmtl a\nmap_Kd tex.png\n";
   std::ofstream(root / "in/bad.mtl") << "newmtl a\nmap_Kd -s 1 1 1 /etc/passwd\n";
+  std::ofstream(root / "in/tex.png") << "png";
   std::ofstream(root / "out.mtl") << "newmtl a\n";
   const ObjCheckOptions contained{root / "in"};
   const std::string tri(kTriangle);
   EXPECT_TRUE(check_obj_text("mtllib ok.mtl\n" + tri, "m.obj", root / "in", contained).ok());
+  std::vector<fs::path> named;
+  EXPECT_TRUE(
+      check_obj_text("mtllib ok.mtl\n" + tri, "m.obj", root / "in", {root / "in", &named}).ok());
+  EXPECT_EQ(named, (std::vector<fs::path>{root / "in/ok.mtl", root / "in/tex.png"}));
   const Status outside =
       check_obj_text("mtllib ../out.mtl\n" + tri, "m.obj", root / "in", contained);
   ASSERT_FALSE(outside.ok());
@@ -91,6 +96,33 @@ TEST(ObjCheck, MaterialLibrariesAndTexturesStayInsideTheRoot) {
   EXPECT_NE(tex.message().find("texture '/etc/passwd' resolves to /etc/passwd"), std::string::npos);
   // Without a root (--allow-outside-paths) the same files pass.
   EXPECT_TRUE(check_obj_text("mtllib ../out.mtl\n" + tri, "m.obj", root / "in", {}).ok());
+  fs::remove_all(root);
+}
+
+// A model drawn without the material or texture its author gave it is not the model: both must
+// be there, the texture where osgdb_obj looks for it (beside the OBJ, also when the material
+// library is elsewhere).
+TEST(ObjCheck, MaterialLibrariesAndTexturesMustExist) {
+  const fs::path root = real_path(fs::temp_directory_path()) / "obj_check_exist_test";
+  fs::remove_all(root);
+  fs::create_directories(root / "in/mat");
+  std::ofstream(root / "in/mat/x.mtl") << "newmtl a\nmap_Kd t.png\n";
+  std::ofstream(root / "in/mat/t.png") << "png";
+  const std::string tri(kTriangle);
+  const Status lib = check_obj_text("mtllib gone.mtl\n" + tri, "m.obj", root / "in", {root});
+  EXPECT_NE(
+      lib.message().find("m.obj:1:8: material library 'gone.mtl' does not exist (looked for " +
+                         (root / "in/gone.mtl").string() + ")"),
+      std::string::npos)
+      << lib.message();
+  // t.png lies beside the material library, not beside the OBJ: osgdb_obj would not find it.
+  const Status tex = check_obj_text("mtllib mat/x.mtl\n" + tri, "m.obj", root / "in", {root});
+  EXPECT_NE(tex.message().find("x.mtl:2:8: texture 't.png' does not exist (looked for " +
+                               (root / "in/t.png").string() + ")"),
+            std::string::npos)
+      << tex.message();
+  std::ofstream(root / "in/t.png") << "png";
+  EXPECT_TRUE(check_obj_text("mtllib mat/x.mtl\n" + tri, "m.obj", root / "in", {root}).ok());
   fs::remove_all(root);
 }
 

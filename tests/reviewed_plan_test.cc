@@ -5,6 +5,8 @@
 
 #include <filesystem>
 #include <fstream>
+#include <osg/Image>
+#include <osgDB/WriteFile>
 #include <sstream>
 
 #include "runtime/synth/synth.h"
@@ -159,6 +161,63 @@ TEST_F(ReviewedPlan, AppliesFromAnyWorkingFolder) {
   EXPECT_TRUE(fs::exists(built / "r3dm-edit.lock"));
   const std::string plan = test::slurp(*dir_ / "review/plan.json");
   EXPECT_NE(plan.find("\"manifest\": \"../m.toml\""), std::string::npos) << plan.substr(0, 400);
+}
+
+// A textured OBJ model's material library and texture are its content: a change to either is
+// refused by build --plan and rebuilt by an incremental build, and the texture is the one beside
+// the model, whatever image of that name the working folder holds.
+TEST_F(ReviewedPlan, AModelsMaterialAndTextureAreItsContent) {
+  fs::create_directories(*dir_ / "models");
+  auto png = [&](const fs::path& f, unsigned char shade) {
+    osg::ref_ptr<osg::Image> im = new osg::Image;
+    im->allocateImage(4, 4, 1, GL_RGB, GL_UNSIGNED_BYTE);
+    std::fill(im->data(), im->data() + 48, shade);
+    ASSERT_TRUE(osgDB::writeImageFile(*im, f.string()));
+  };
+  png(*dir_ / "models/wall.png", 200);
+  spit(*dir_ / "models/box.mtl", "newmtl wall\nKd 1 1 1\nmap_Kd wall.png\n");
+  spit(*dir_ / "models/box.obj",
+       "mtllib box.mtl\nv 0 0 0\nv 8 0 0\nv 8 6 0\nv 0 6 0\nv 0 0 5\nv 8 0 5\nv 8 6 5\nv 0 6 "
+       "5\nvt 0 0\nvt 1 0\nvt 1 1\nvt 0 1\nusemtl wall\nf 1/1 2/2 6/3 5/4\nf 2/1 3/2 7/3 6/4\n"
+       "f 3/1 4/2 8/3 7/4\nf 4/1 1/2 5/3 8/4\nf 5/1 6/2 7/3 8/4\n");
+  spit(*dir_ / "box.toml", R"(schema_version = 1
+crs = "EPSG:3006+5613"
+
+[[edit]]
+id = "box"
+kind = "model"
+source = "models/box.obj"
+position = [536950.0, 6475120.0, "terrain"]
+)");
+  std::string out;
+  ASSERT_EQ(cli("plan box.toml --dataset src --out box-plan.json", &out), 0) << out;
+  ASSERT_EQ(cli("build -q box.toml --dataset src --out box-out", &out), 0) << out;
+  const auto first = test::read_tree(*dir_ / "box-out");
+  // Another image of the same name in the working folder changes nothing.
+  fs::create_directories(*dir_ / "cwd");
+  png(*dir_ / "cwd/wall.png", 10);
+  ASSERT_EQ(test::run("cd '" + (*dir_ / "cwd").string() + "' && " + kCli +
+                          " build -q --clean ../box.toml --dataset ../src --out ../box-cwd",
+                      &out),
+            0)
+      << out;
+  const std::set<std::string> except = {"r3dm-edit.explain.json", "r3dm-edit.lock"};
+  EXPECT_EQ(test::sha_tree(*dir_ / "box-cwd", except), test::sha_tree(*dir_ / "box-out", except));
+  for (int change = 0; change < 2; ++change) {
+    if (change == 0)
+      png(*dir_ / "models/wall.png", 90);
+    else
+      spit(*dir_ / "models/box.mtl", "newmtl wall\nKd 1 0 0\nmap_Kd wall.png\n");
+    EXPECT_EQ(cli("build --plan box-plan.json --out box-refused", &out), 1) << change << out;
+    ASSERT_EQ(cli("build box.toml --dataset src --out box-out", &out), 0) << out;
+    EXPECT_EQ(out.find("0 rebuilt"), std::string::npos) << change << out;
+    ASSERT_EQ(cli("build -q --clean box.toml --dataset src --out box-clean", &out), 0) << out;
+    EXPECT_EQ(test::sha_tree(*dir_ / "box-out", except),
+              test::sha_tree(*dir_ / "box-clean", except))
+        << change;
+  }
+  EXPECT_FALSE(test::read_tree(*dir_ / "box-out") == first);
+  EXPECT_FALSE(fs::exists(*dir_ / "box-refused"));
 }
 
 }  // namespace

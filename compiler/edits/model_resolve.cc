@@ -155,7 +155,9 @@ bool resolve_edit(Resolver& r, const Edit& ed, const ModelEdit& mo, std::vector<
   e.source = Resolver::loc_text(ed.loc);
   ModelOp op;
   op.file = mo.source;
-  auto node = read_model(mo.source, r.model_options());
+  ModelReadOptions read = r.model_options();
+  read.files_read = &op.side_files;
+  auto node = read_model(mo.source, read);
   if (!node.ok()) {
     r.diags.error(ed.loc, node.status().message());
     return false;

@@ -6,6 +6,7 @@
 #include <ostream>
 
 #include "runtime/exec/executor_state.h"
+#include "runtime/input_file.h"
 #include "runtime/json.h"
 #include "runtime/ops/op_util.h"
 
@@ -13,6 +14,18 @@ namespace r3dm::ops {
 
 void write_json(JsonWriter& j, const PlanEdit&, const ModelOp& op, bool for_hash) {
   j.key("model_file").value(file_field(op.file, for_hash));
+  if (!op.side_files.empty()) {
+    // By name from the model's folder (a checkout elsewhere reads the same), with the bytes'
+    // hash where the plan is hashed.
+    const std::filesystem::path dir = std::filesystem::path(op.file).parent_path();
+    j.key("model_side_files").begin_array();
+    for (const std::string& f : op.side_files) {
+      std::string name = std::filesystem::path(f).lexically_relative(real_path(dir)).string();
+      if (name.empty()) name = std::filesystem::path(f).filename().string();
+      j.value(for_hash ? file_field(f, true) + " " + name : name);
+    }
+    j.end_array();
+  }
   j.key("position").begin_array();
   for (double v : op.position) j.value(v, 4);
   j.end_array();

@@ -4,6 +4,7 @@
 // (docs/edits/model.md). PlanEdit::polygons is its ground footprint.
 #include <array>
 #include <string>
+#include <vector>
 
 #include "runtime/ops/op_api.h"
 
@@ -11,7 +12,10 @@ namespace r3dm {
 
 struct ModelOp {
   static constexpr const char* kKind = "model";
-  std::string file;                         // absolute path
+  std::string file;  // absolute path
+  // Real paths of the files the model was read with (material libraries, textures): part of
+  // its content, so their bytes are in the plan's hash (sorted; empty for most formats).
+  std::vector<std::string> side_files;
   std::array<double, 16> placement{};       // column-major 4x4, model -> dataset coordinates
   std::array<double, 3> position{0, 0, 0};  // dataset coordinates of the anchor
   double grid_heading = 0;                  // degrees clockwise from grid north, after convergence
