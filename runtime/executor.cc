@@ -66,6 +66,7 @@ struct Levels {
     r.sha_in = rec.inputs.source, r.sha_desc_in = rec.inputs.descriptor;
     r.sha_out = rec.out, r.sha_desc_out = rec.descriptor_out;
     r.zlo = rec.zlo, r.zhi = rec.zhi;
+    r.xy = rec.xy;
     r.boxes = rec.boxes;
     return {};
   }
@@ -104,6 +105,7 @@ struct Levels {
         if (Status s = keep_source(*jobs[i], r); !s.ok()) return s;
       for (const auto& [k, b] : r.boxes) x.child_boxes[k] = b;
       x.child_z[jobs[i]->key] = {r.zlo, r.zhi};
+      x.child_xy[jobs[i]->key] = r.xy;
       for (const auto& [lv, n] : r.tiles) sum.tiles_per_level[lv] += n;
       sum.vertices_moved += r.moved;
       sum.triangles_added += r.added;
@@ -111,7 +113,7 @@ struct Levels {
       hashes[jobs[i]->path] = {r.sha_in, r.sha_out};
       hashes[x.plan.info.descriptor_path(jobs[i]->key)] = {r.sha_desc_in, r.sha_desc_out};
       records[jobs[i]->path] = {
-          inputs.at(jobs[i]->path), r.sha_out, r.sha_desc_out, r.zlo, r.zhi, r.boxes};
+          inputs.at(jobs[i]->path), r.sha_out, r.sha_desc_out, r.zlo, r.zhi, r.xy, r.boxes};
       sum.files_kept += r.kept ? 1 : 0;
       if (!r.kept && !r.unchanged && x.hash_cache) {  // written here: known bytes, new inodes
         const std::string desc = x.plan.info.descriptor_path(jobs[i]->key);
@@ -236,7 +238,13 @@ Status write_metadata(const exec::Executor& x,
   info.extent.min[2] = w.zlo;
   info.extent.max[2] = w.zhi;
   if (Status s = write_dataset_info(x.staging / "dataset.xml", info); !s.ok()) return s;
-  if (Status s = write_root_file(x.staging, info); !s.ok()) return s;
+  SubtreeExtents roots;
+  for (const TileKey& k : info.roots)
+    if (auto xy = x.child_xy.find(k); xy != x.child_xy.end())
+      if (auto z = x.child_z.find(k); z != x.child_z.end())
+        roots[k] = {xy->second[0], xy->second[1], z->second.first,
+                    xy->second[2], xy->second[3], z->second.second};
+  if (Status s = write_root_file(x.staging, info, roots); !s.ok()) return s;
   LockContents lock = lock_contents(plan, x.edit_texts, x.src, x.staging, w.hashes, w.records);
   if (x.opt.shard_count > 0) {
     lock.shard = LockShard{x.opt.shard_index, x.opt.shard_count, {}};

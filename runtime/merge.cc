@@ -242,14 +242,19 @@ Result<MergeSummary> merge_shards(const std::vector<fs::path>& shards, const fs:
     info->extent.max[2] = std::max(info->extent.max[2], other->extent.max[2]);
   }
   if (Status s = write_dataset_info(staging / "dataset.xml", *info); !s.ok()) return s;
-  if (Status s = write_root_file(staging, *info); !s.ok()) return s;
   LockContents merged = locks[0];
   merged.shard.reset();
-  merged.dataset_out = sha256_file(staging / "dataset.xml");
   for (size_t i = 1; i < locks.size(); ++i) {
     for (const auto& [path, h] : locks[i].files) merged.files[path] = h;
     for (const auto& [path, r] : locks[i].records) merged.records[path] = r;
   }
+  SubtreeExtents roots;  // as the single build takes them, from its records of the root files
+  for (const TileKey& k : info->roots)
+    if (auto r = merged.records.find(info->file_path(k)); r != merged.records.end())
+      roots[k] = {r->second.xy[0], r->second.xy[1], r->second.zlo,
+                  r->second.xy[2], r->second.xy[3], r->second.zhi};
+  if (Status s = write_root_file(staging, *info, roots); !s.ok()) return s;
+  merged.dataset_out = sha256_file(staging / "dataset.xml");
   if (Status s = write_file_atomic(staging / "r3dm-edit.lock", lock_json(merged)); !s.ok())
     return s;
   if (Status s = write_file_atomic(staging / "r3dm-edit.explain.json", merged_explain(shards));

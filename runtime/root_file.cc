@@ -10,7 +10,8 @@
 
 namespace r3dm {
 
-Status write_root_file(const std::filesystem::path& dataset_dir, const DatasetInfo& info) {
+Status write_root_file(const std::filesystem::path& dataset_dir, const DatasetInfo& info,
+                       const SubtreeExtents& subtrees) {
   if (info.roots.empty())
     return Status::error(dataset_dir.string() + ": the dataset has no root tiles");
   osg::ref_ptr<osg::Group> root = new osg::Group;
@@ -27,7 +28,29 @@ Status write_root_file(const std::filesystem::path& dataset_dir, const DatasetIn
     plod->setName(k.name());
     plod->setCenterMode(osg::LOD::USER_DEFINED_CENTER);
     plod->setCenter(osg::Vec3d(info.grid.center_x(k), info.grid.center_y(k), zmid));
-    plod->setRadius(float(0.5 * std::sqrt(2 * s * s + dz * dz)));
+    const double square = 0.5 * std::sqrt(2 * s * s + dz * dz);
+    double holds = square;
+    // (Only a subtree reaching past the square or the extent's heights by more than a
+    // millimetre grows it: a dataset without models keeps its root.osgb bit for bit.)
+    constexpr double kPast = 1e-3;
+    auto past = [&](const std::array<double, 6>& e) {
+      return e[0] < info.grid.min_x(k) - kPast || e[1] < info.grid.min_y(k) - kPast ||
+             e[3] > info.grid.max_x(k) + kPast || e[4] > info.grid.max_y(k) + kPast ||
+             e[2] < zlo - kPast || e[5] > zhi + kPast;
+    };
+    if (auto e = subtrees.find(k); e != subtrees.end() && e->second[0] <= e->second[3] &&
+                                   e->second[1] <= e->second[4] && past(e->second)) {
+      const osg::Vec3d c = plod->getCenter();  // (as stored)
+      for (double x : {e->second[0], e->second[3]})
+        for (double y : {e->second[1], e->second[4]})
+          for (double z : {std::min(e->second[2], zlo), std::max(e->second[5], zhi)})
+            holds =
+                std::max(holds, std::sqrt((x - c.x()) * (x - c.x()) + (y - c.y()) * (y - c.y()) +
+                                          (z - c.z()) * (z - c.z())));
+    }
+    float r = float(holds);
+    if (double(r) < holds) r = std::nextafter(r, FLT_MAX);
+    plod->setRadius(holds > square ? r : float(square));
     plod->setFileName(0, info.file_path(k));
     plod->setRange(0, 0.0f, FLT_MAX);
     root->addChild(plod.get());

@@ -8,6 +8,7 @@
 #include <fstream>
 #include <osg/Geode>
 #include <osg/Geometry>
+#include <osg/MatrixTransform>
 #include <osg/PagedLOD>
 #include <sstream>
 
@@ -188,6 +189,72 @@ TEST_F(Models, AcrossATileCornerAndBoundsContainIt) {
   auto r = inspect(out, true);
   ASSERT_TRUE(r.ok());
   EXPECT_TRUE(r->problems.empty()) << r->problems[0].file << ": " << r->problems[0].message;
+}
+
+// World vertices of every Geometry below n (its transforms applied), and of every file its
+// PagedLODs page in, read as a viewer reads them (file names relative to `dir`, the folder of
+// the file holding them); each PagedLOD
+// on the way must hold all of its subtree in its bounding sphere: OSG culls it, children and
+// all, by that sphere.
+void expect_spheres_hold(osg::Node& n, const fs::path& dir, const osg::Matrixd& m,
+                         std::vector<osg::Vec3d>& out, size_t& checked) {
+  if (auto* plod = dynamic_cast<osg::PagedLOD*>(&n)) {
+    std::vector<osg::Vec3d> sub;
+    for (unsigned i = 0; i < plod->getNumChildren(); ++i)
+      expect_spheres_hold(*plod->getChild(i), dir, m, sub, checked);
+    for (unsigned i = 0; i < plod->getNumFileNames(); ++i) {
+      if (plod->getFileName(i).empty()) continue;
+      const fs::path file =
+          (dir / plod->getDatabasePath() / plod->getFileName(i)).lexically_normal();
+      auto child = read_node(file);
+      ASSERT_TRUE(child.ok()) << file;
+      expect_spheres_hold(**child, file.parent_path(), m, sub, checked);
+    }
+    const osg::Vec3d c = osg::Vec3d(plod->getCenter()) * m;
+    double worst = 0;
+    for (const osg::Vec3d& v : sub) worst = std::max(worst, (v - c).length());
+    EXPECT_LE(worst, double(plod->getRadius()) + 1e-3) << plod->getName();
+    ++checked;
+    out.insert(out.end(), sub.begin(), sub.end());
+    return;
+  }
+  if (auto* t = dynamic_cast<osg::MatrixTransform*>(&n)) {
+    for (unsigned i = 0; i < t->getNumChildren(); ++i)
+      expect_spheres_hold(*t->getChild(i), dir, t->getMatrix() * m, out, checked);
+    return;
+  }
+  if (auto* g = n.asGeode()) {
+    for (unsigned i = 0; i < g->getNumDrawables(); ++i)
+      if (osg::Geometry* geom = g->getDrawable(i)->asGeometry())
+        if (const auto* v = dynamic_cast<const osg::Vec3Array*>(geom->getVertexArray()))
+          for (const osg::Vec3& q : *v) out.push_back(osg::Vec3d(q) * m);
+    return;
+  }
+  if (osg::Group* gr = n.asGroup())
+    for (unsigned i = 0; i < gr->getNumChildren(); ++i)
+      expect_spheres_hold(*gr->getChild(i), dir, m, out, checked);
+}
+
+// A long model (a 220 m bar across the dataset, each face two long triangles): each triangle
+// goes to the tile of its centroid and reaches far past it. Every sphere, root.osgb's too, holds
+// what its subtree draws (root.osgb's kept the square's: 560 m of the bar were culled with it).
+TEST_F(Models, EveryBoundingSphereHoldsItsSubtree) {
+  test::spit(*dir_ / "bar.obj",
+             "v -110 -2 0\nv 110 -2 0\nv 110 2 0\nv -110 2 0\nv -110 -2 4\nv 110 -2 4\nv 110 2 "
+             "4\nv -110 2 4\nf 1 3 2\nf 1 4 3\nf 5 6 7\nf 5 7 8\nf 1 2 6\nf 1 6 5\nf 2 3 7\n"
+             "f 2 7 6\nf 3 4 8\nf 3 8 7\nf 4 1 5\nf 4 5 8\n");
+  const Plan p = plan(
+      "[[edit]]\nid = \"bar\"\nkind = \"model\"\nsource = \"bar.obj\"\nposition = "
+      "[536850.0, 6475100.0, 90.0]\nheading = 35.0\n");
+  const fs::path out = run(p, "bar");
+  auto root = read_node(out / "root.osgb");
+  ASSERT_TRUE(root.ok());
+  std::vector<osg::Vec3d> all;
+  size_t checked = 0;
+  expect_spheres_hold(**root, out, osg::Matrixd::identity(), all, checked);
+  EXPECT_GE(checked, 5u);
+  const Placed bar = collect(out, "bar");
+  EXPECT_GT(bar.x1 - bar.x0, 100.0);  // (the bar is there, and long)
 }
 
 // A model at the dataset's edge, partly over finest tiles the dataset lacks (the level-14 tile

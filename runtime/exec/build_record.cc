@@ -43,6 +43,8 @@ FileRecord read_record(const JsonValue& f) {
   in.children = read_pairs(f["children"]);
   r.out = f["out"].str(), r.descriptor_out = f["descriptor_out"].str();
   if (f["z"].items.size() == 2) r.zlo = unhex(f["z"].items[0]), r.zhi = unhex(f["z"].items[1]);
+  if (f["xy"].items.size() == 4)
+    for (size_t i = 0; i < 4; ++i) r.xy[i] = unhex(f["xy"].items[i]);
   for (const auto& [name, b] : f["boxes"].members) {
     auto k = TileKey::parse(name);
     if (!k || b.items.size() != 6) continue;
@@ -84,6 +86,9 @@ void write_records(JsonWriter& j, const std::map<std::string, FileRecord>& files
     j.key("children");
     pairs(j, in.children);
     j.key("z").begin_array().value(hex(r.zlo)).value(hex(r.zhi)).end_array();
+    j.key("xy").begin_array();
+    for (double v : r.xy) j.value(hex(v));
+    j.end_array();
     j.key("boxes").begin_object();
     for (const auto& [k, b] : r.boxes) {
       j.key(k.name()).begin_array();

@@ -18,7 +18,10 @@ struct FileRecord {
   FileInputs inputs;
   std::string out, descriptor_out;  // SHA-256 of the file and descriptor written
   double zlo = 0, zhi = 0;          // world z range of the file's subtree
-  std::map<TileKey, Box3> boxes;    // local bounds of each of its transforms
+  // World x, y extent of the subtree (FileResult::xy); empty (min > max) in a lock file written
+  // before it was recorded, which then counts as the file's square.
+  std::array<double, 4> xy{1e300, 1e300, -1e300, -1e300};
+  std::map<TileKey, Box3> boxes;  // local bounds of each of its transforms
 };
 
 struct PreviousBuild {

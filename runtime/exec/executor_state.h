@@ -31,6 +31,9 @@ struct FileResult {
   std::map<int, size_t> tiles;
   size_t moved = 0, added = 0;
   double zlo = 1e300, zhi = -1e300;
+  // World x, y extent of the file's subtree (xmin ymin xmax ymax): its tiles' squares and
+  // everything drawn in them and below (an inserted model reaches past its tiles' squares).
+  std::array<double, 4> xy{1e300, 1e300, -1e300, -1e300};
   std::string sha_in, sha_out, sha_desc_in, sha_desc_out;
   bool unchanged = true;  // no transform of the file changed: the source file is kept as it is
   bool kept = false;      // taken from the previous build at OUT (its inputs did not change)
@@ -49,6 +52,7 @@ struct Executor {
   std::map<TileKey, TileWork> leaves;                    // phase 1 results
   std::map<TileKey, Box3> child_boxes;                   // rewritten, for parents' descriptors
   std::map<TileKey, std::pair<double, double>> child_z;  // world z range of a rewritten subtree
+  std::map<TileKey, std::array<double, 4>> child_xy;     // world x, y extent of one (FileResult)
   // New geometry per level, inserted into the tiles it overlaps: models, and what a patch
   // modelled that is no longer terrain.
   std::map<size_t, std::map<int, std::vector<ModelPiece>>> models;

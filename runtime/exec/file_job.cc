@@ -27,10 +27,21 @@ bool same_box(const Box3& a, const Box3& b) {
   return true;
 }
 
+// Widens an x, y extent (xmin ymin xmax ymax) by another.
+void widen_xy(std::array<double, 4>& a, const std::array<double, 4>& b) {
+  a = {std::min(a[0], b[0]), std::min(a[1], b[1]), std::max(a[2], b[2]), std::max(a[3], b[3])};
+}
+
 // The PagedLOD's bounding sphere follows the new geometry: the tile square, widened by anything
-// (an inserted model's triangles) that reaches past it, over the new height range [zlo, zhi].
-void update_sphere(osg::PagedLOD& plod, const TileGrid& g, const TileKey& key,
-                   const TileDescriptor& desc, double zlo, double zhi) {
+// (an inserted model's triangles) that reaches past it, over the new height range [zlo, zhi];
+// its ranges follow that sphere. Its radius then grows, if need be, to hold the whole subtree
+// `xy` (the finer levels a viewer pages in below it: a model's finer copies reach farther than
+// this file's own boxes): OSG culls the node, children and all, by that sphere. (The ranges do
+// not grow with it: when finer levels page in stays as for the tiles themselves.) Whether it
+// grew so (the file must then be written even if nothing else in it changed).
+bool update_sphere(osg::PagedLOD& plod, const TileGrid& g, const TileKey& key,
+                   const TileDescriptor& desc, double zlo, double zhi,
+                   const std::array<double, 4>& xy) {
   double x0 = g.min_x(key), y0 = g.min_y(key), x1 = g.max_x(key), y1 = g.max_y(key);
   auto widen = [&](const std::array<double, 3>& t, const Box3& b) {
     x0 = std::min(x0, t[0] + b.min[0]), x1 = std::max(x1, t[0] + b.max[0]);
@@ -46,7 +57,21 @@ void update_sphere(osg::PagedLOD& plod, const TileGrid& g, const TileKey& key,
   // (unwidened: keep synth's centre in x, y exactly)
   plod.setCenter(square ? osg::Vec3d(c.x(), c.y(), 0.5 * (zlo + zhi))
                         : osg::Vec3d(0.5 * (x0 + x1), 0.5 * (y0 + y1), 0.5 * (zlo + zhi)));
-  plod.setRadius(float(radius));
+  const osg::Vec3d at = plod.getCenter();
+  double holds = radius;  // the farthest corner of the subtree's box from the centre
+  // (Only where the subtree reaches past this file's own boxes, by more than a millimetre: a
+  // dataset without models keeps its spheres bit for bit.)
+  constexpr double kPast = 1e-3;
+  if (xy[0] < x0 - kPast || xy[1] < y0 - kPast || xy[2] > x1 + kPast || xy[3] > y1 + kPast)
+    for (double x : {std::min(x0, xy[0]), std::max(x1, xy[2])})
+      for (double y : {std::min(y0, xy[1]), std::max(y1, xy[3])})
+        for (double z : {zlo, zhi})
+          holds =
+              std::max(holds, std::sqrt((x - at.x()) * (x - at.x()) + (y - at.y()) * (y - at.y()) +
+                                        (z - at.z()) * (z - at.z())));
+  float r = float(holds);
+  if (double(r) < holds) r = std::nextafter(r, FLT_MAX);  // (as a float, still holding it)
+  plod.setRadius(holds > radius ? r : float(radius));
   const float range = float(kLodRangeFactor * radius);
   for (unsigned i = 0; i < plod.getNumRanges(); ++i) {
     if (plod.getMaxRange(i) >= FLT_MAX)
@@ -54,6 +79,7 @@ void update_sphere(osg::PagedLOD& plod, const TileGrid& g, const TileKey& key,
     else
       plod.setRange(i, 0.0f, range);
   }
+  return holds > radius;
 }
 
 }  // namespace
@@ -108,6 +134,11 @@ Status Executor::edit_transform(const PlanTile& t, osg::MatrixTransform& mt, Fil
   r.tiles[t.key.level] += 1;
   const Box3 b = geometry_bounds(mt);  // terrain and inserted models
   r.boxes[t.key] = b;
+  const TileGrid& g = plan.info.grid;
+  const std::array<double, 3>& a = copy.original.anchor;
+  widen_xy(r.xy, {g.min_x(t.key), g.min_y(t.key), g.max_x(t.key), g.max_y(t.key)});
+  if (b.min[0] <= b.max[0])
+    widen_xy(r.xy, {a[0] + b.min[0], a[1] + b.min[1], a[0] + b.max[0], a[1] + b.max[1]});
   r.zlo = std::min(r.zlo, copy.original.anchor[2] + b.min[2]);
   r.zhi = std::max(r.zhi, copy.original.anchor[2] + b.max[2]);
   return {};
@@ -137,6 +168,13 @@ Result<TileDescriptor> Executor::update_descriptor(const PlanFile& f, FileResult
   const TileDescriptor original = *desc;
   double zlo = desc->translate[2] + desc->bbox.min[2], zhi = desc->translate[2] + desc->bbox.max[2];
   if (auto b = r.boxes.find(f.key); b != r.boxes.end()) desc->bbox = b->second;
+  auto box_xy = [](const std::array<double, 3>& t, const Box3& b) {
+    return std::array<double, 4>{t[0] + b.min[0], t[1] + b.min[1], t[0] + b.max[0],
+                                 t[1] + b.max[1]};
+  };
+  const TileGrid& g = plan.info.grid;
+  widen_xy(r.xy, {g.min_x(f.key), g.min_y(f.key), g.max_x(f.key), g.max_y(f.key)});
+  widen_xy(r.xy, box_xy(desc->translate, desc->bbox));
   zlo = std::min(zlo, desc->translate[2] + desc->bbox.min[2]);
   zhi = std::max(zhi, desc->translate[2] + desc->bbox.max[2]);
   for (DescriptorLevel& c : desc->children) {
@@ -148,6 +186,8 @@ Result<TileDescriptor> Executor::update_descriptor(const PlanFile& f, FileResult
       c.bbox = cb->second;
     zlo = std::min(zlo, c.translate[2] + c.bbox.min[2]);
     zhi = std::max(zhi, c.translate[2] + c.bbox.max[2]);
+    widen_xy(r.xy, box_xy(c.translate, c.bbox));
+    if (auto cx = child_xy.find(*k); cx != child_xy.end()) widen_xy(r.xy, cx->second);
     if (auto cz = child_z.find(*k); cz != child_z.end())
       zlo = std::min(zlo, cz->second.first), zhi = std::max(zhi, cz->second.second);
   }
@@ -177,7 +217,7 @@ FileResult Executor::file_job(const PlanFile& f) {
   auto desc = update_descriptor(f, r);
   if (!desc.ok()) return r.status = desc.status(), r;
   if (auto* plod = dynamic_cast<osg::PagedLOD*>(node->get()))
-    update_sphere(*plod, plan.info.grid, f.key, *desc, r.zlo, r.zhi);
+    if (update_sphere(*plod, plan.info.grid, f.key, *desc, r.zlo, r.zhi, r.xy)) r.unchanged = false;
   if (r.unchanged) return r;  // e.g. a patch that changed nothing: keep the source bytes
   const fs::path out = staging / f.path, dout = staging / plan.info.descriptor_path(f.key);
   std::error_code ec;

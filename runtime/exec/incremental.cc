@@ -11,6 +11,9 @@ namespace {
 bool reusable(const Executor& x, const PlanFile& f, const FileInputs& in) {
   auto rec = x.previous.files.find(f.path);
   if (rec == x.previous.files.end() || rec->second.inputs.hash != in.hash) return false;
+  // (A record from before subtree extents were kept cannot feed its parent's bounding sphere.)
+  if (!(rec->second.xy[0] <= rec->second.xy[2] && rec->second.xy[1] <= rec->second.xy[3]))
+    return false;
   auto file = x.inside_previous(f.path),
        desc = x.inside_previous(x.plan.info.descriptor_path(f.key));
   auto sha = [&](const std::filesystem::path& p) {
