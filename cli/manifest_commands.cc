@@ -28,11 +28,19 @@ namespace r3dm::cli {
 
 namespace fs = std::filesystem;
 
-// The dataset a manifest is planned against: --dataset, else the manifest's own 'dataset' key.
+// The dataset a manifest is planned against: --dataset, else the manifest's own 'dataset' key,
+// relative to the manifest's folder as the operating system resolves it: through a symlinked
+// folder LINK, LINK/.. is the target's parent, not the link's (as for the files the manifest
+// names). Spelled as written, shortened, where that names the same folder.
 std::string dataset_for(const Manifest& m, const std::string& given) {
   if (!given.empty()) return given;
   if (m.dataset.empty()) return "";
-  return (fs::path(m.path).parent_path() / m.dataset).lexically_normal().string();
+  const fs::path joined = fs::path(m.path).parent_path() / m.dataset;
+  const fs::path lexical = joined.lexically_normal();
+  std::error_code e1, e2;
+  const fs::path physical = fs::weakly_canonical(joined, e1);
+  if (!e1 && fs::weakly_canonical(lexical, e2) != physical) return physical.string();
+  return lexical.string();
 }
 
 int validate(int argc, char** argv) {

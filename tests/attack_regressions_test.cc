@@ -61,6 +61,23 @@ TEST_F(Attack, DotDotAfterASymlinkNeverReplacesTheTextualFolder) {
   EXPECT_TRUE(fs::exists(*dir_ / "P" / "notes.txt"));
 }
 
+// A manifest reached through a symlinked folder: its relative 'dataset' is where the operating
+// system finds it (LINK/.. is the target's parent), as for every other path it names.
+TEST_F(Attack, AManifestThroughASymlinkedFolderFindsItsDataset) {
+  fs::create_directories(*dir_ / "real" / "edits"), fs::create_directories(*dir_ / "far" / "deep");
+  std::string text = kPad;
+  text.insert(text.find('\n') + 1, "dataset = \"../../src\"\n");
+  fs::create_directories(*dir_ / "real" / "edits" / "sub");
+  std::ofstream(*dir_ / "real" / "edits" / "sub" / "f.toml") << text;
+  fs::create_directory_symlink(*dir_ / "real" / "edits", *dir_ / "far" / "deep" / "edits");
+  fs::create_directory_symlink(*dir_ / "src", *dir_ / "real" / "src");
+  std::string log;
+  EXPECT_EQ(cli("build -q far/deep/edits/sub/f.toml --out via-link", &log), 0) << log;
+  EXPECT_EQ(cli("build -q real/edits/sub/f.toml --out direct", &log), 0) << log;
+  const std::set<std::string> except = {"r3dm-edit.explain.json", "r3dm-edit.lock"};
+  EXPECT_EQ(test::sha_tree(*dir_ / "via-link", except), test::sha_tree(*dir_ / "direct", except));
+}
+
 TEST_F(Attack, ASymlinkedOutIsRefusedBeforeAnyWork) {
   std::string log;
   ASSERT_EQ(cli("build -q m.toml --dataset src --out real", &log), 0) << log;
