@@ -5,6 +5,8 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <map>
+#include <memory>
 
 #include "compiler/region.h"
 #include "runtime/exec/tile_work.h"
@@ -131,6 +133,47 @@ TEST_F(ClearFootprint, WithZFromTerrainTheBaseSitsOnTheClearedGround) {
   EXPECT_EQ(clear.rule, HeightRule::kMin);
   // The base, not the origin (2 m below it), is set z_offset above the cleared ground.
   EXPECT_NEAR(model.position[2] + 2.0, clear.c + 0.25, 1e-9);
+}
+
+// Every coarse level meets the model's seat along its base outline, though the step of a
+// clear_footprint without blend (here a plinth 25 m above the ground, a 60 x 60 m L) lies within
+// one sample: the model neither floats over nor sinks into the level a viewer sees from afar
+// (the levels had the base corners up to 29 m above their ground).
+TEST_F(ClearFootprint, EveryLevelMeetsTheModelsBase) {
+  Diagnostics d;
+  const double base = 95.0;
+  const std::string m =
+      "schema_version = 1\ncrs = \"EPSG:3006+5613\"\n\n[[edit]]\nid = \"l\"\nkind = "
+      "\"model\"\nsource = \"l.obj\"\nposition = [536950.0, 6475120.0, 95.0]\nheading = 30.0\n"
+      "scale = 3.0\nclear_footprint = true\n";
+  auto p = test::plan_manifest(*dir_ / "seat.toml", m, *dir_ / "src", d);
+  ASSERT_TRUE(p) << d.render();
+  BuildOptions o;
+  o.out = *dir_ / "seat";
+  ASSERT_TRUE(build(*p, o).ok());
+  // The L's base corners, in the world: where the model's walls stand on the ground.
+  const double a = (90.0 - 30.0) * M_PI / 180;
+  std::vector<std::array<double, 2>> corners;
+  for (const auto& c : std::vector<std::array<double, 2>>{
+           {0, 0}, {20, 0}, {20, 6}, {6, 6}, {6, 20}, {0, 20}, {10, 0}, {0, 10}, {13, 6}})
+    corners.push_back({536950.0 + kScale * (c[0] * std::cos(a) - c[1] * std::sin(a)),
+                       6475120.0 + kScale * (c[0] * std::sin(a) + c[1] * std::cos(a))});
+  for (int level = p->info.root_level; level < p->info.grid.leaf_level; ++level) {
+    const double bound = p->info.tin_error * p->info.sample_spacing(level);
+    std::vector<std::unique_ptr<WorldMesh>> keep;
+    std::map<TileKey, std::unique_ptr<MeshSurface>> surface;
+    for (const auto& [k, mesh] : test::level_meshes(o.out, level)) {
+      keep.push_back(std::make_unique<WorldMesh>(exec::load_work(mesh).mesh));
+      surface[k] = std::make_unique<MeshSurface>(*keep.back());
+    }
+    for (const auto& c : corners) {
+      auto it = surface.find(p->info.grid.key_at(level, c[0], c[1]));
+      ASSERT_NE(it, surface.end());
+      const auto z = it->second->height(c[0], c[1]);
+      ASSERT_TRUE(z);
+      EXPECT_NEAR(*z, base, bound) << "level " << level << " at " << c[0] << ", " << c[1];
+    }
+  }
 }
 
 }  // namespace

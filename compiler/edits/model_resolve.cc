@@ -116,6 +116,7 @@ bool clear_edit(Resolver& r, const Edit& ed, const ModelEdit& mo, osg::Node& mod
   FlattenOp f;
   f.mode = cf.mode;
   f.blend = cf.blend;
+  f.seats_model = true;
   Resolver::influence(c, boundary_reach(f.blend));
   if (!r.tiles(c, boundary_reach(f.blend), r.ds.info.root_level, ed.loc)) return false;
   if (!mo.z_terrain && !cf.height_given && std::isfinite(base)) {

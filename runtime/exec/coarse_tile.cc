@@ -59,6 +59,25 @@ void box_samples(const std::array<double, 4>& b, double spacing, std::vector<P2>
   edge_samples(ring, spacing, 0, true, pts);
 }
 
+// A model's seat (FlattenOp::seats_model) as every level must meet it: the exact rings' corners
+// (a simplified ring cuts the corners the model's base stands on) and points every half sample
+// along their edges, on the edges (inside, for the operator).
+void seat_samples(const HeightOp& op, double spacing, std::vector<P2>& pts) {
+  auto ring = [&](const std::vector<P2>& r) {
+    Segments edges;
+    for (size_t i = 0; i < r.size(); ++i) {
+      pts.push_back(r[i]);
+      edges.push_back({r[i], r[(i + 1) % r.size()]});
+    }
+    edge_samples(edges, 0.5 * spacing, 0, false, pts);
+  };
+  for (size_t p = 0; p < op.outers.size(); ++p) {
+    ring(op.outers[p]);
+    if (p < op.holes.size())
+      for (const auto& h : op.holes[p]) ring(h);
+  }
+}
+
 // Where in its cell an inside sample lies: off the centre, so that no sample is equidistant from
 // the finer levels' grid vertices (propagation by the nearest finest vertex would then depend on
 // how a tie is broken).
@@ -339,6 +358,7 @@ void Executor::edit_coarse_tile(const PlanTile& t, TileWork& w) {
   std::vector<P2> outside;
   std::vector<const HeightOp*> all_ops;
   std::vector<std::array<double, 4>> all_bounds;  // each op's bounds(), once per tile
+  std::vector<P2> seats;  // on the outline of a model's seat, every half sample
   for (size_t e : t.edits)
     if (auto h = heights.find(e); h != heights.end()) {
       own.push_back(&h->second.coarse);
@@ -360,8 +380,11 @@ void Executor::edit_coarse_tile(const PlanTile& t, TileWork& w) {
       // A blend narrower than the level's samples makes the edge a step within one sample: the
       // level follows the edit's area (edge and inside samples), not the step's corners, where
       // no surface of this spacing can meet both sides (the source level does not either).
-      if (h->second.op.blend >= spacing)
+      // (A model's seat is followed along its outline whatever its blend: the model's base
+      // stands there, and would float over or sink into a level that smoothed the step.)
+      if (h->second.op.blend >= spacing || h->second.seats_model)
         all.corners.insert(all.corners.end(), o->second.corners.begin(), o->second.corners.end());
+      if (h->second.seats_model) seat_samples(h->second.op, spacing, seats);
       all.edges.insert(all.edges.end(), o->second.edges.begin(), o->second.edges.end());
     }
   auto apply = [&](TileWork& x) {
@@ -376,6 +399,7 @@ void Executor::edit_coarse_tile(const PlanTile& t, TileWork& w) {
   // splits of its border edges must be decided as in the tile across, which may have probes.)
   const WorldMesh plain = w.mesh;  // the tile as read, for the rounds
   std::vector<P2> pts = all.corners;
+  pts.insert(pts.end(), seats.begin(), seats.end());
   edge_samples(all.edges, spacing, 0.5 * spacing, false, pts);
   for (const HeightOp* op : outlined) inside_samples(*op, spacing, box, pts);
   pts.insert(pts.end(), outside.begin(), outside.end());

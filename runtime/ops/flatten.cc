@@ -20,6 +20,7 @@ void write_json(JsonWriter& j, const PlanEdit& e, const FlattenOp& op, bool) {
   j.key("target").begin_object().key("a").value(op.a, 9).key("b").value(op.b, 9);
   j.key("c").value(op.c, 4).end_object();
   j.key("height_samples").value(op.height_samples);
+  if (op.seats_model) j.key("seats_model").value(true);
 }
 
 void write_text(std::ostream& o, const PlanEdit& e, const FlattenOp& op, const DatasetInfo&) {
@@ -56,7 +57,9 @@ Status prepare(exec::Executor& x, size_t i, const FlattenOp& op) {
   h.mode = op.mode == FlattenMode::kCut    ? HeightOp::Mode::kCut
            : op.mode == FlattenMode::kFill ? HeightOp::Mode::kFill
                                            : HeightOp::Mode::kBoth;
-  x.heights.emplace(i, make_height_edit(x.plan.edits[i], x.plan.info, std::move(h), op.blend));
+  HeightEdit he = make_height_edit(x.plan.edits[i], x.plan.info, std::move(h), op.blend);
+  he.seats_model = op.seats_model;
+  x.heights.emplace(i, std::move(he));
   return {};
 }
 

@@ -14,6 +14,10 @@ struct FlattenOp {
   HeightRule rule = HeightRule::kValue;
   double a = 0, b = 0, c = 0;  // target z = a x + b y + c (a = b = 0 unless kPlane)
   size_t height_samples = 0;   // terrain samples the rule was computed from
+  // The ground a model stands on (its clear_footprint): every coarse level meets it along the
+  // whole outline, a step narrower than the level's samples too, so that the model's base neither
+  // floats over nor sinks into a coarse level (runtime/exec/coarse_tile.cc).
+  bool seats_model = false;
 };
 
 }  // namespace r3dm

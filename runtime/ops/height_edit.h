@@ -20,6 +20,7 @@ struct HeightEdit {
   // What each coarse level the edit reaches follows of its outline (runtime/exec/coarse_tile.cc),
   // made once here rather than in every tile.
   std::map<int, LevelOutline> outlines;
+  bool seats_model = false;  // FlattenOp::seats_model
 };
 
 // The operator of edit `e` with the kind-specific fields (kind, target or dz, mode) already set
