@@ -4,6 +4,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <osg/Geode>
 #include <osg/Geometry>
 #include <osgDB/ReadFile>
@@ -182,6 +183,80 @@ TEST_F(Sculpt, MovedBorderIsRefused) {
   EXPECT_NE(r.status().message().find("patch moves border vertices of"), std::string::npos)
       << r.status().message();
   EXPECT_FALSE(fs::exists(o.out));
+}
+
+// What a modelling tool can do to a sculpt that leaves no TIN over the square: each is refused
+// with the tile named, and nothing is published (each was once built and published, exit 0).
+TEST_F(Sculpt, FoldsHolesAndStrayGeometryAreRefused) {
+  const auto origin = do_extract(*dir_ / "f.osgt");
+  struct Case {
+    std::string what, expect;
+    std::function<void(osg::Geode&, osg::Geometry&)> change;
+  };
+  const std::vector<Case> cases = {
+      {"a vertex dragged 25 m across its neighbours", "is not a TIN",
+       [](osg::Geode&, osg::Geometry& g) {
+         auto* v = static_cast<osg::Vec3Array*>(g.getVertexArray());
+         osg::Vec3 lo = (*v)[0], hi = (*v)[0];
+         for (const osg::Vec3& p : *v)
+           for (int k = 0; k < 2; ++k) lo[k] = std::min(lo[k], p[k]), hi[k] = std::max(hi[k], p[k]);
+         const osg::Vec3 mid = (lo + hi) * 0.5f;
+         size_t best = 0;
+         for (size_t i = 0; i < v->size(); ++i)
+           if (((*v)[i] - mid).length2() < ((*v)[best] - mid).length2()) best = i;
+         (*v)[best].x() += 25.0f;
+         v->dirty();
+       }},
+      {"triangles deleted in the middle of a tile", "has a hole",
+       [](osg::Geode&, osg::Geometry& g) {
+         auto* v = static_cast<osg::Vec3Array*>(g.getVertexArray());
+         auto* idx = static_cast<osg::DrawElementsUInt*>(g.getPrimitiveSet(0));
+         osg::Vec3 c;
+         for (const osg::Vec3& p : *v) c += p;
+         c /= float(v->size());
+         osg::ref_ptr<osg::DrawElementsUInt> kept = new osg::DrawElementsUInt(GL_TRIANGLES);
+         for (size_t t = 0; t + 2 < idx->size(); t += 3) {
+           const osg::Vec3 m = ((*v)[(*idx)[t]] + (*v)[(*idx)[t + 1]] + (*v)[(*idx)[t + 2]]) / 3;
+           if (std::hypot(m.x() - c.x(), m.y() - c.y()) > 10)
+             kept->insert(kept->end(), idx->begin() + long(t), idx->begin() + long(t) + 3);
+         }
+         g.setPrimitiveSet(0, kept.get());
+       }},
+      {"a new piece 5 km away in a tile's group", "stands over",
+       [](osg::Geode& geode, osg::Geometry& g) {
+         const osg::Vec3 at =
+             (*static_cast<osg::Vec3Array*>(g.getVertexArray()))[0] + osg::Vec3(-5000, 0, 0);
+         osg::ref_ptr<osg::Geometry> box = new osg::Geometry;
+         osg::ref_ptr<osg::Vec3Array> v = new osg::Vec3Array;
+         for (const osg::Vec3& d :
+              {osg::Vec3(0, 0, 0), osg::Vec3(4, 0, 0), osg::Vec3(0, 4, 0), osg::Vec3(0, 0, 4)})
+           v->push_back(at + d);
+         box->setVertexArray(v.get());
+         const GLuint f[] = {0, 2, 1, 0, 1, 3, 1, 2, 3, 2, 0, 3};
+         box->addPrimitiveSet(new osg::DrawElementsUInt(GL_TRIANGLES, 12, f));
+         geode.addDrawable(box.get());
+       }},
+  };
+  for (size_t i = 0; i < cases.size(); ++i) {
+    osg::ref_ptr<osg::Node> n = osgDB::readRefNodeFile((*dir_ / "f.osgt").string());
+    ASSERT_TRUE(n);
+    osg::Geode* geode = n->asGroup()->getChild(1)->asGroup()->getChild(0)->asGeode();
+    cases[i].change(*geode, *geode->getDrawable(0)->asGeometry());
+    const std::string name = "f" + std::to_string(i) + ".osgt";
+    ASSERT_TRUE(osgDB::writeNodeFile(*n, (*dir_ / name).string(),
+                                     new osgDB::Options("WriteImageHint=IncludeData")));
+    Diagnostics d;
+    auto p = plan(name, origin, d);
+    ASSERT_TRUE(p) << d.render();
+    BuildOptions o;
+    o.out = *dir_ / ("refused-" + std::to_string(i));
+    auto r = build(*p, o);
+    ASSERT_FALSE(r.ok()) << cases[i].what;
+    EXPECT_NE(r.status().message().find(cases[i].expect), std::string::npos)
+        << cases[i].what << ": " << r.status().message();
+    EXPECT_NE(r.status().message().find("map_15_"), std::string::npos) << r.status().message();
+    EXPECT_FALSE(fs::exists(o.out)) << cases[i].what;
+  }
 }
 
 TEST_F(Sculpt, ExporterDamageIsRepaired) {

@@ -107,6 +107,8 @@ struct Executor {
  private:
   void edit_leaf(const TileKey& k, const std::vector<size_t>& edits, TileWork& w);
   Status check_patched_borders() const;
+  // Each patched tile still a TIN over the ground its source covered (runtime/exec/patch_check.cc).
+  Status check_patched_tins() const;
   Status edit_transform(const PlanTile& t, osg::MatrixTransform& mt, FileResult& r,
                         const std::string& path);
   // A coarse tile's edits (coarse_tile.cc): each outline followed to the level's error bound.

@@ -78,7 +78,8 @@ Status Executor::leaves_phase() {
   const TileGrid& g = plan.info.grid;
   for (auto& [e, d] : deltas) d->finish(g.tile_size(g.leaf_level), g.origin_x, g.origin_y);
   source_finest = std::make_unique<SourceFinest>(*this);
-  return check_patched_borders();
+  if (Status s = check_patched_borders(); !s.ok()) return s;
+  return check_patched_tins();
 }
 
 // Every leaf thinned (thin_flat), on opt.jobs threads: each tile on its own, so the result is the

@@ -30,10 +30,14 @@ std::vector<ModelPiece> split_new_geometry(WorldMesh& w, const std::array<double
     for (int k = 1; k < 3; ++k) parent[find(w.tri[t + size_t(k)])] = find(w.tri[t]);
   const double eps = 1e-6 * (sq[2] - sq[0]);
   std::set<uint32_t> terrain;
-  for (size_t v = 0; v < n; ++v)
-    if (std::fabs(w.x[v] - sq[0]) < eps || std::fabs(w.x[v] - sq[2]) < eps ||
-        std::fabs(w.y[v] - sq[1]) < eps || std::fabs(w.y[v] - sq[3]) < eps)
+  for (size_t v = 0; v < n; ++v) {
+    // (On the square's outline: on one of its four lines, within its extent.)
+    const bool within = w.x[v] > sq[0] - eps && w.x[v] < sq[2] + eps && w.y[v] > sq[1] - eps &&
+                        w.y[v] < sq[3] + eps;
+    if (within && (std::fabs(w.x[v] - sq[0]) < eps || std::fabs(w.x[v] - sq[2]) < eps ||
+                   std::fabs(w.y[v] - sq[1]) < eps || std::fabs(w.y[v] - sq[3]) < eps))
       terrain.insert(find(uint32_t(v)));
+  }
   std::map<uint32_t, ModelPiece> pieces;
   std::vector<uint32_t> keep;
   for (size_t t = 0; t + 2 < w.tri.size(); t += 3) {

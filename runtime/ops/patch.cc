@@ -1,6 +1,8 @@
 #include "runtime/ops/patch.h"
 
 #include <algorithm>
+#include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <ostream>
 
@@ -39,22 +41,42 @@ bool leaves_checked_together(const PatchOp&) { return true; }
 
 namespace {
 
-// The patch's new geometry, with each triangle kept in a patched tile: the one under its
-// centroid, else its own.
-std::vector<ModelPiece> new_pieces(exec::Executor& x, size_t i) {
+// The patch's new geometry, each triangle in the patched tile under its centroid, else in its
+// group's tile where it reaches a neighbour the sculpt does not hold (a building across the
+// extract's edge). A triangle farther than a tile from its group's square is an input error:
+// kept there it would stand far from the tile that draws it (paged in only near that tile).
+Result<std::vector<ModelPiece>> new_pieces(exec::Executor& x, size_t i) {
   std::vector<ModelPiece> fresh;
   const TileGrid& grid = x.plan.info.grid;
-  for (auto& [k, w] : x.patches[i])
-    for (ModelPiece& p : exec::split_new_geometry(w, x.tile_box(k, 0))) {
+  const double reach = grid.tile_size(grid.leaf_level);
+  for (auto& [k, w] : x.patches[i]) {
+    const std::array<double, 4> sq = x.tile_box(k, 0);
+    for (ModelPiece& p : exec::split_new_geometry(w, sq)) {
       for (size_t t = 0; t + 2 < p.tri.size(); t += 3) {
         double cx = 0, cy = 0;
         for (size_t c = 0; c < 3; ++c)
           cx += p.xyz[3 * p.tri[t + c]] / 3, cy += p.xyz[3 * p.tri[t + c] + 1] / 3;
         const TileKey under = grid.key_at(grid.leaf_level, cx, cy);
-        p.owner.push_back(x.patches[i].count(under) ? under : k);
+        if (x.patches[i].count(under)) {
+          p.owner.push_back(under);
+          continue;
+        }
+        const double dx = std::max({sq[0] - cx, 0.0, cx - sq[2]});
+        const double dy = std::max({sq[1] - cy, 0.0, cy - sq[3]});
+        if (!(std::hypot(dx, dy) <= reach)) {
+          char at[96];
+          std::snprintf(at, sizeof at, "(%.2f, %.2f)", cx, cy);
+          return Status::input_error(
+              x.plan.edits[i].source + ": new geometry in the group of " + k.name() +
+              " (a triangle at " + at + ") stands over " + under.name() +
+              ", more than a tile away, which the sculpt does not hold: extract that tile too, "
+              "or move the geometry onto the extracted tiles");
+        }
+        p.owner.push_back(k);
       }
       fresh.push_back(std::move(p));
     }
+  }
   return fresh;
 }
 
@@ -73,7 +95,9 @@ Status prepare(exec::Executor& x, size_t i, const PatchOp& op) {
   }
   x.heights.emplace(i, std::move(region));
   if (Status s = exec::load_patch(plan, i, op, x.patches[i]); !s.ok()) return s;
-  std::vector<ModelPiece> fresh = new_pieces(x, i);
+  auto pieces = new_pieces(x, i);
+  if (!pieces.ok()) return pieces.status();
+  std::vector<ModelPiece> fresh = std::move(*pieces);
   if (fresh.empty()) return {};
   Bounds3 b;
   for (const ModelPiece& p : fresh)
