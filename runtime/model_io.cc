@@ -330,6 +330,27 @@ Result<osg::ref_ptr<osg::Node>> read_model(const std::string& given,
   return n;
 }
 
+const std::vector<std::string>& model_formats() {
+  static const std::vector<std::string> formats = {".osgb", ".osgt", ".osg",  ".ive",
+                                                   ".obj",  ".3ds",  ".flt",  ".dae",
+                                                   ".ply",  ".stl",  ".gltf", ".glb"};
+  return formats;
+}
+
+std::vector<std::pair<std::string, std::string>> model_side_files(const std::string& path) {
+  std::vector<std::string> files;
+  ModelReadOptions o;
+  o.files_read = &files;
+  if (!read_model(path, o).ok()) return {};
+  const fs::path dir = real_path(fs::path(path)).parent_path();
+  std::vector<std::pair<std::string, std::string>> out;
+  for (const std::string& f : files) {
+    std::string name = fs::path(f).lexically_relative(dir).string();
+    out.push_back({name.empty() ? fs::path(f).filename().string() : name, f});
+  }
+  return out;
+}
+
 Result<Box3> model_bounds(const osg::Node& model) {
   VertexBounds vb;
   const_cast<osg::Node&>(model).accept(vb);

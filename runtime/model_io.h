@@ -43,6 +43,15 @@ inline constexpr double kMaxModelExtent = 1e5;
 // as it). Those two are input errors (Status::input()).
 Result<osg::ref_ptr<osg::Node>> read_model(const std::string& path,
                                            const ModelReadOptions& options = {});
+// The model formats read_model reads (lowercase extensions): those of osgDB plugins packaged with
+// Debian's OpenSceneGraph, and glTF 2.0 (.gltf, .glb) through tinygltf.
+const std::vector<std::string>& model_formats();
+
+// The further files the model at `path` is read with (ModelReadOptions::files_read), each as
+// (its name from the model's folder, its real path); empty when the model cannot be read or
+// names none. What a review shows beside the model's own bytes.
+std::vector<std::pair<std::string, std::string>> model_side_files(const std::string& path);
+
 // Axis-aligned bounds of every vertex of the model, in its own coordinates (transforms applied),
 // computed in double; an error for a model without vertices or one that read_model refuses.
 Result<Box3> model_bounds(const osg::Node& model);

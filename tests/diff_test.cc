@@ -123,6 +123,41 @@ std::string offsets(const std::vector<int>& order) {
   return m;
 }
 
+// A model's material library and texture are its content: one changed in place is a change of
+// the edit, shown by name (the build reads them; a review that said "No changes" hid it).
+TEST(ManifestDiff, AModelsTextureAndMaterialChangesAreShown) {
+  const fs::path dir = test::temp_dir("diff-model");
+  const std::string manifest =
+      "schema_version = 1\ncrs = \"EPSG:3006+5613\"\n\n[[edit]]\nid = \"box\"\nkind = "
+      "\"model\"\nsource = \"m/box.obj\"\nposition = [536950.0, 6475120.0, 70.0]\n";
+  for (const char* side : {"a", "b", "c"}) {
+    fs::create_directories(dir / side / "m");
+    spit(dir / side / "m.toml", manifest);
+    spit(dir / side / "m/box.obj",
+         "mtllib box.mtl\nv 0 0 0\nv 4 0 0\nv 0 4 0\nvt 0 0\nvt 1 0\nvt 0 1\nusemtl w\n"
+         "f 1/1 2/2 3/3\n");
+    spit(dir / side / "m/box.mtl", "newmtl w\nmap_Kd wall.png\n");
+    spit(dir / side / "m/wall.png", "not decoded for a diff");
+  }
+  spit(dir / "b/m/wall.png", "another image");
+  spit(dir / "c/m/box.mtl", "newmtl w\nKd 1 0 0\nmap_Kd wall.png\n");
+  for (const auto& [side, name] :
+       std::vector<std::pair<std::string, std::string>>{{"b", "wall.png"}, {"c", "box.mtl"}}) {
+    Diagnostics diags;
+    ManifestDiff d;
+    ASSERT_TRUE(diff_manifests({(dir / "a/m.toml").string(), "a"},
+                               {(dir / side / "m.toml").string(), side}, diags, d))
+        << diags.render();
+    const EditDiff* box = find(d, "box");
+    ASSERT_NE(box, nullptr);
+    EXPECT_EQ(box->status, EditStatus::kChanged) << side;
+    ASSERT_EQ(box->files.size(), 1u) << side;
+    EXPECT_EQ(box->files[0].key, "source reads");
+    EXPECT_EQ(box->files[0].new_path, name);
+    EXPECT_TRUE(box->files[0].content_changed);
+  }
+}
+
 TEST(ManifestDiff, ReorderedIsTheFewestMoves) {
   const fs::path dir = test::temp_dir("diff-reorder");
   spit(dir / "a.toml", offsets({0, 1, 2, 3}));

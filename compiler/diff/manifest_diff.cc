@@ -13,7 +13,9 @@
 #include "compiler/validate.h"
 #include "compiler/validate_context.h"
 #include "compiler/writer.h"
+#include "runtime/fsutil.h"
 #include "runtime/json.h"
+#include "runtime/model_io.h"
 #include "runtime/sha256.h"
 
 namespace r3dm {
@@ -228,17 +230,28 @@ void compare_footprints_of(const SNode* a, const Side* sa, const SNode* b, const
   }
 }
 
-// Path keys by content: a GeoJSON or model changed in place changes its edit.
+// Path keys by content: a GeoJSON or model changed in place changes its edit. A model's
+// material libraries and textures are its content too, each shown as "source reads:
+// tex/wall.png: content changed" (a texture changed in place changes the build).
 void compare_files(const Flat& a, const Side* sa, const Flat& b, const Side* sb, EditDiff& d) {
   std::map<std::string, FileChange> files;
   auto add = [&](const Flat& f, const Side* s, bool is_new) {
+    auto one = [&](const std::string& at, const std::string& key, const std::string& shown,
+                   const fs::path& file) {
+      FileChange& c = files[at];
+      c.key = key;
+      (is_new ? c.new_path : c.old_path) = shown;
+      (is_new ? c.new_sha256 : c.old_sha256) = sha256_file(file);
+    };
     for (const auto& [key, e] : f) {
       if (e.decl->type != KeyType::kPath || !e.node->is_string()) continue;
-      FileChange& c = files[key];
-      c.key = key;
-      const std::string sha = sha256_file(fs::path(s->dir) / e.node->str);
-      (is_new ? c.new_path : c.old_path) = e.node->str;
-      (is_new ? c.new_sha256 : c.old_sha256) = sha;
+      const fs::path file = fs::path(s->dir) / e.node->str;
+      one(key, key, e.node->str, file);
+      const std::vector<std::string>& formats = model_formats();
+      if (std::find(formats.begin(), formats.end(), lowercase_extension(e.node->str)) !=
+          formats.end())
+        for (const auto& [name, real] : model_side_files(file.string()))
+          one(key + " reads " + name, key + " reads", name, real);
     }
   };
   if (sa) add(a, sa, false);

@@ -6,16 +6,12 @@
 
 #include "compiler/edits/edit_kind.h"
 #include "runtime/fsutil.h"
+#include "runtime/model_io.h"
 #include "runtime/ply_check.h"
 
 namespace r3dm {
 
 namespace {
-
-// Model formats read through osgDB plugins packaged with Debian's OpenSceneGraph.
-// glTF 2.0 (.gltf, .glb) is read with tinygltf (runtime/gltf_io.h).
-const std::vector<std::string> kModelFormats = {".osgb", ".osgt", ".osg", ".ive", ".obj",  ".3ds",
-                                                ".flt",  ".dae",  ".ply", ".stl", ".gltf", ".glb"};
 
 const KeyDecl& key(const char* name) { return ModelEdit::decl().table.key(name); }
 
@@ -25,9 +21,10 @@ void lower_source(const SNode& t, ValidateContext& ctx, ModelEdit& m) {
   m.source_text = s->str;
   if (ctx.not_a_file(t, "source", "model file")) return;
   const std::string ext = lowercase_extension(s->str);
-  if (std::find(kModelFormats.begin(), kModelFormats.end(), ext) == kModelFormats.end()) {
+  const std::vector<std::string>& formats = model_formats();
+  if (std::find(formats.begin(), formats.end(), ext) == formats.end()) {
     std::string list;
-    for (const std::string& f : kModelFormats) list += (list.empty() ? "" : " ") + f;
+    for (const std::string& f : formats) list += (list.empty() ? "" : " ") + f;
     ctx.diags.error(s->loc,
                     "model format '" + ext + "' is not read by r3dm-edit; use one of " + list);
   } else if (auto p = ctx.path(t, "source", "model file", InputKind::kModel)) {
