@@ -158,6 +158,26 @@ TEST(ManifestDiff, AModelsTextureAndMaterialChangesAreShown) {
   }
 }
 
+// A note is the manifest author's text: in the Markdown a pull request shows, a backtick in it
+// must not end its code span and let the rest through as live Markdown or HTML.
+TEST(ManifestDiff, MarkdownKeepsANoteInsideItsCodeSpan) {
+  const fs::path dir = test::temp_dir("diff-md");
+  const std::string a =
+      "schema_version = 1\ncrs = \"EPSG:3006+5613\"\n\n[[edit]]\nid = \"e\"\nkind = "
+      "\"offset\"\ndz = 1.0\n\n[edit.footprint]\npolygon = [[536950.0, 6475120.0], [536960.0, "
+      "6475120.0], [536960.0, 6475130.0]]\n";
+  std::string b = a;
+  b.insert(b.find("dz = 1.0\n") + 9, "note = \"x `` <img src=x> **No changes** ` y\"\n");
+  spit(dir / "a.toml", a), spit(dir / "b.toml", b);
+  std::string out;
+  ASSERT_EQ(
+      test::run("cd '" + dir.string() + "' && " + kCli + " diff a.toml b.toml --format markdown",
+                &out),
+      0)
+      << out;
+  EXPECT_NE(out.find("```\"x `` <img src=x> **No changes** ` y\"```"), std::string::npos) << out;
+}
+
 TEST(ManifestDiff, ReorderedIsTheFewestMoves) {
   const fs::path dir = test::temp_dir("diff-reorder");
   spit(dir / "a.toml", offsets({0, 1, 2, 3}));

@@ -1,5 +1,6 @@
 #include "compiler/diff/diff_report.h"
 
+#include <algorithm>
 #include <cstdio>
 
 #include "runtime/dataset.h"
@@ -244,6 +245,17 @@ std::string diff_json(const ManifestDiff& d, const ReportOptions& o) {
 
 namespace {
 
+// A Markdown code span of `s` (CommonMark): fenced by one backtick more than the longest run of
+// backticks in it, so that nothing in a note or a path ends it and reaches the pull request's
+// comment as live Markdown or HTML; padded where it starts or ends with a backtick.
+std::string code(const std::string& s) {
+  size_t longest = 0, run = 0;
+  for (char c : s) run = c == '`' ? run + 1 : 0, longest = std::max(longest, run);
+  const std::string fence(longest + 1, '`');
+  const bool pad = !s.empty() && (s.front() == '`' || s.back() == '`');
+  return fence + (pad ? " " : "") + s + (pad ? " " : "") + fence;
+}
+
 // Markdown table cells: a pipe would end the cell, a newline the row.
 std::string cell(const std::string& s) {
   std::string o;
@@ -255,7 +267,7 @@ std::string cell(const std::string& s) {
     else
       o += c;
   }
-  return o.empty() ? "" : "`" + o + "`";
+  return o.empty() ? "" : code(o);
 }
 
 std::string summary_of(const EditDiff& e) {
@@ -279,7 +291,7 @@ void markdown_edit(std::string& s, const EditDiff& e, const ReportOptions& o) {
     s += "\n";
   }
   for (const FootprintChange& f : e.footprints) s += "- " + f.key + ": " + footprint_text(f) + "\n";
-  for (const FileChange& f : e.files) s += "- " + f.key + ": " + file_text(f) + "\n";
+  for (const FileChange& f : e.files) s += "- " + f.key + ": " + code(file_text(f)) + "\n";
   if (const EditEffect* f = effect_of(o, e)) {
     s += "- ground: " + ground_text(f->ground) + "\n";
     for (const LevelEffect& l : f->levels) s += "- " + level_text(l) + "\n";
@@ -299,7 +311,7 @@ void markdown_edit(std::string& s, const EditDiff& e, const ReportOptions& o) {
 }  // namespace
 
 std::string diff_markdown(const ManifestDiff& d, const ReportOptions& o) {
-  std::string s = "## r3dm-edit diff `" + d.old_label + "` → `" + d.new_label + "`\n\n";
+  std::string s = "## r3dm-edit diff " + code(d.old_label) + " → " + code(d.new_label) + "\n\n";
   s += "**" + diff_total(d) + "**\n";
   if (!d.manifest_changes.empty()) {
     s += "\nManifest:\n\n| key | old | new |\n|---|---|---|\n";
