@@ -423,6 +423,16 @@ bool parse_manifest_file(const std::string& path, SyntaxTree& tree, Diagnostics&
     return false;
   }
   const std::string ext = fs::path(path).extension().string();
+  // UTF-16 and UTF-32 (a byte-order mark, or NUL bytes between ASCII characters): said as such,
+  // not as the syntax errors and garbage bytes a UTF-8 reader makes of them.
+  const std::string& t = src->text;
+  if (t.rfind("\xFF\xFE", 0) == 0 || t.rfind("\xFE\xFF", 0) == 0 ||
+      t.find('\0') != std::string::npos) {
+    diags.error(Loc{std::make_shared<SourceFile>(*src), 0, 0},  // (no line: it would be garbage)
+                "the file is not UTF-8 (UTF-16 or UTF-32, or it holds NUL bytes): save the "
+                "manifest as UTF-8");
+    return false;
+  }
   if (ext == ".toml") return read_toml(src, tree, diags);
   if (ext == ".xml") return read_xml(src, tree, diags);
   auto f = std::make_shared<SourceFile>(*src);

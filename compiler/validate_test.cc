@@ -4,6 +4,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
+#include <fstream>
 #include <functional>
 
 #include "compiler/edits/edit_kind.h"
@@ -124,6 +126,21 @@ TEST(Validate, ChoicesBecomeEnumsOnce) {
   EXPECT_STREQ(m.edits[0].kind(), "offset");
   EXPECT_EQ(o->propagate, Propagation::kRaycast);
   EXPECT_EQ(o->dz, -1.0);
+}
+
+// A manifest saved as UTF-16 (with or without a byte-order mark) is said to be one, with no
+// line of garbage bytes under the message.
+TEST(ParseManifestFile, Utf16IsSaidSo) {
+  const std::filesystem::path f = std::filesystem::temp_directory_path() / "r3dm-utf16.toml";
+  for (const std::string& text : {std::string("\xFF\xFEs\0c\0", 6), std::string("s\0c\0h\0", 6)}) {
+    { std::ofstream(f, std::ios::binary) << text; }
+    SyntaxTree t;
+    Diagnostics d;
+    EXPECT_FALSE(parse_manifest_file(f.string(), t, d));
+    EXPECT_NE(d.render().find("is not UTF-8 (UTF-16"), std::string::npos) << d.render();
+    EXPECT_EQ(d.render().find('\0'), std::string::npos);
+  }
+  std::filesystem::remove(f);
 }
 
 }  // namespace

@@ -199,6 +199,10 @@ struct Reader {
     t.loc = t.key_loc = element_loc(e);
     collect_comments(e);
     for (const XMLAttribute* a = e->FirstAttribute(); a; a = a->Next()) {
+      // (Namespace declarations and XML Schema instance attributes are for XML tools, such as
+      // xsi:noNamespaceSchemaLocation pointing an editor at `r3dm-edit schema --xsd`.)
+      const std::string name = a->Name();
+      if (name == "xmlns" || name.rfind("xmlns:", 0) == 0 || name.rfind("xsi:", 0) == 0) continue;
       const KeyDecl* k = decl ? decl->find(a->Name()) : nullptr;
       Loc at{src, e->GetLineNum(), column(e->GetLineNum(), std::string(a->Name()) + "=")};
       SNode v = typed(a->Value(), k, at);
@@ -370,6 +374,11 @@ bool read_xml(std::shared_ptr<const SourceFile> source, SyntaxTree& out, Diagnos
         break;
       case tinyxml2::XML_ERROR_PARSING_COMMENT:
         what = "unterminated comment";
+        break;
+      case tinyxml2::XML_ERROR_PARSING_DECLARATION:
+        what =
+            "a declaration or processing instruction (<?...?>) that is not read: only the "
+            "<?xml ...?> declaration, first in the file, is; remove the others";
         break;
       default:
         what = doc.ErrorName();

@@ -40,6 +40,27 @@ TEST(XmlReader, TextSplitByACommentOrCdataIsReadWhole) {
   }
 }
 
+// An editor pointed at the shipped schema (`r3dm-edit schema --xsd`) the standard way: the
+// namespace declarations and xsi: attributes are for XML tools, not keys of the manifest.
+TEST(XmlReader, SchemaLocationAttributesAreForXmlTools) {
+  std::string text = manifest("<dz>2</dz>");
+  text.replace(text.find("<r3dm_edit "), 11,
+               "<r3dm_edit xmlns:xsi=\"http://www.w3.org/2001/XMLSchema-instance\" "
+               "xsi:noNamespaceSchemaLocation=\"manifest.xsd\" ");
+  Diagnostics d;
+  const Manifest m = read(text, d);
+  EXPECT_FALSE(d.has_errors()) << d.render();
+  ASSERT_EQ(m.edits.size(), 1u);
+}
+
+// A processing instruction inside the document is refused by name, not as a bare
+// XML_ERROR_PARSING_DECLARATION.
+TEST(XmlReader, AProcessingInstructionIsSaidSo) {
+  Diagnostics d;
+  read(manifest("<dz>1</dz><?editor keep?>"), d);
+  EXPECT_NE(d.render().find("processing instruction"), std::string::npos) << d.render();
+}
+
 TEST(XmlReader, AnElementInsideAValueIsAnError) {
   Diagnostics d;
   read(manifest("<dz>1<b>2</b>000</dz>"), d);
