@@ -286,17 +286,23 @@ struct FeatureFilter {
 bool feature_polygons(const OGRFeature& f, size_t feature_no, const SNode& key,
                       ValidateContext& ctx, bool geographic, Footprint& out) {
   const OGRGeometry* g = f.GetGeometryRef();
+  // (Its place in the file, 1-based, and the id feature_id matches: its "id" member, else GDAL's
+  // 0-based feature number, which is not its place.)
+  const int id_field = f.GetFieldIndex("id");
+  const std::string feature =
+      "feature " + std::to_string(feature_no) + " (id " +
+      (id_field >= 0 ? std::string(f.GetFieldAsString(id_field)) : std::to_string(f.GetFID())) +
+      ")";
   std::vector<const OGRPolygon*> polys;
   if (g && wkbFlatten(g->getGeometryType()) == wkbPolygon) {
     polys.push_back(g->toPolygon());
   } else if (g && wkbFlatten(g->getGeometryType()) == wkbMultiPolygon) {
     for (const OGRPolygon* p : *g->toMultiPolygon()) polys.push_back(p);
   } else {
-    ctx.diags.error(
-        key.loc,
-        "GeoJSON feature " + std::to_string(feature_no) + " of '" + key.str + "' is " +
-            (g ? std::string("a ") + g->getGeometryName() : std::string("without geometry")) +
-            ", not a Polygon or MultiPolygon");
+    ctx.diags.error(key.loc, "GeoJSON " + feature + " of '" + key.str + "' is " +
+                                 (g ? std::string("a ") + g->getGeometryName()
+                                    : std::string("without geometry")) +
+                                 ", not a Polygon or MultiPolygon");
     return false;
   }
   bool ok = true;
@@ -306,7 +312,7 @@ bool feature_polygons(const OGRFeature& f, size_t feature_no, const SNode& key,
       RawRing r;
       r.where = key.loc;
       r.must_close = true;
-      r.label = "GeoJSON '" + key.str + "' feature " + std::to_string(feature_no) +
+      r.label = "GeoJSON '" + key.str + "' " + feature +
                 (polys.size() > 1 ? " polygon " + std::to_string(pi + 1) : "") + " " + what;
       for (int k = 0; lr && k < lr->getNumPoints(); ++k)
         r.points.push_back({lr->getX(k), lr->getY(k)});
