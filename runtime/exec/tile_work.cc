@@ -198,11 +198,25 @@ Status check_anchor(const TileGrid& g, const TileKey& k, const std::array<double
 }
 
 bool unchanged(const TileWork& w) {
-  if (w.replaced || w.mesh.size() != w.original.vertex_count() || w.mesh.tri != w.original.indices)
-    return false;
+  if (w.replaced) return false;
+  const size_t n0 = w.original.vertex_count();
   for (size_t v = 0; v < w.mesh.size(); ++v)
-    if (!w.z_as_read(v)) return false;
-  return true;
+    if (v < n0 ? !w.kept(v) || !w.z_as_read(v) : w.kept(v)) return false;
+  if (w.mesh.tri == w.original.indices) return true;
+  // The same triangles in another order (an edit that changed nothing, whose boundary went in
+  // and was thinned out again): the tile is as it was, and keeps its bytes.
+  auto canonical = [](const std::vector<uint32_t>& t) {
+    std::vector<std::array<uint32_t, 3>> out;
+    for (size_t i = 0; i + 2 < t.size(); i += 3) {
+      std::array<uint32_t, 3> a{t[i], t[i + 1], t[i + 2]};
+      std::rotate(a.begin(), std::min_element(a.begin(), a.end()), a.end());
+      out.push_back(a);
+    }
+    std::sort(out.begin(), out.end());
+    return out;
+  };
+  return w.mesh.tri.size() == w.original.indices.size() &&
+         canonical(w.mesh.tri) == canonical(w.original.indices);
 }
 
 }  // namespace r3dm::exec

@@ -58,6 +58,14 @@ TEST(TileWork, LoadStoreRoundTripIsUnchanged) {
   TileWork w2 = load_work(t);
   w2.mesh.add(100.5, 200.5, 5, 0, 0);
   EXPECT_FALSE(unchanged(w2)) << "a vertex more";
+  // A boundary inserted and thinned out again: the vertex it added removed, the same triangles
+  // in another order and rotation. The tile is as it was (and keeps its bytes).
+  w2.removed.assign(w2.mesh.size(), 0);
+  w2.removed[4] = 1;
+  w2.mesh.tri = {2, 3, 0, 1, 2, 0};
+  EXPECT_TRUE(unchanged(w2));
+  w2.mesh.tri = {0, 2, 1, 0, 3, 2};  // (turned over: not the same surface)
+  EXPECT_FALSE(unchanged(w2));
 }
 
 TEST(TileWork, AnchorsAreCheckedToOneMillimetre) {
