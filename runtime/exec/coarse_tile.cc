@@ -319,29 +319,60 @@ std::vector<uint8_t> settled(const std::vector<P2>& pts, size_t first,
   return out;
 }
 
-// Splits the edge of the mesh's outline that p lies on (within 1e-6 m), z, u and v interpolated
-// along it; nothing when p lies on none.
-void split_outline_edge(WorldMesh& m, const P2& p) {
-  size_t hit = m.tri.size(), count = 0;
+// Splits, point by point, the edge of the mesh's outline that each point lies on (within
+// 1e-6 m), z, u and v interpolated along it; nothing for a point on no outline edge, or on more
+// than one (at a vertex). Only the outline's half-edges (those without a twin) are looked at:
+// an interior edge meets the outline at its vertices only.
+void split_outline_edges(WorldMesh& m, const std::vector<P2>& pts) {
+  if (pts.empty() || m.tri.empty()) return;
+  std::vector<std::pair<uint64_t, uint32_t>> edges;  // (undirected key, half-edge)
+  edges.reserve(m.tri.size());
   for (size_t i = 0; i < m.tri.size(); ++i) {
     const uint32_t a = m.tri[i], b = m.tri[i / 3 * 3 + (i % 3 + 1) % 3];
-    if (seg_dist2(p, {m.x[a], m.y[a]}, {m.x[b], m.y[b]}) <= 1e-12) hit = i, ++count;
+    edges.push_back({uint64_t(std::min(a, b)) << 32 | std::max(a, b), uint32_t(i)});
   }
-  if (count != 1) return;  // (on an interior edge or at a vertex)
-  const size_t t0 = hit / 3 * 3, k = hit % 3;
-  const uint32_t a = m.tri[t0 + k], b = m.tri[t0 + (k + 1) % 3], c = m.tri[t0 + (k + 2) % 3];
-  // (From the end first in position order: the tile across, which has the edge the other way
-  // round, interpolates the same bits.)
-  uint32_t lo = a, hi = b;
-  if (std::make_pair(m.x[hi], m.y[hi]) < std::make_pair(m.x[lo], m.y[lo])) std::swap(lo, hi);
-  const double len = std::hypot(m.x[hi] - m.x[lo], m.y[hi] - m.y[lo]);
-  const double f = std::hypot(p[0] - m.x[lo], p[1] - m.y[lo]) / len;
-  if (!(f > 0 && f < 1)) return;
-  auto lerp = [&](double u, double v) { return u + f * (v - u); };
-  const uint32_t q = m.add(p[0], p[1], lerp(m.z[lo], m.z[hi]), float(lerp(m.u[lo], m.u[hi])),
-                           float(lerp(m.v[lo], m.v[hi])));
-  m.tri[t0] = a, m.tri[t0 + 1] = q, m.tri[t0 + 2] = c;
-  m.tri.insert(m.tri.end(), {q, b, c});
+  std::sort(edges.begin(), edges.end());
+  std::vector<uint32_t> outline;  // half-edges: m.tri[i] -> the next corner of its triangle
+  for (size_t i = 0; i < edges.size(); ++i)
+    if ((i == 0 || edges[i - 1].first != edges[i].first) &&
+        (i + 1 == edges.size() || edges[i + 1].first != edges[i].first))
+      outline.push_back(edges[i].second);
+  for (const P2& p : pts) {
+    size_t hit = 0, count = 0;
+    for (size_t j = 0; j < outline.size(); ++j) {
+      const uint32_t i = outline[j];
+      const uint32_t a = m.tri[i], b = m.tri[i / 3 * 3 + (i % 3 + 1) % 3];
+      if (seg_dist2(p, {m.x[a], m.y[a]}, {m.x[b], m.y[b]}) <= 1e-12) hit = j, ++count;
+    }
+    if (count != 1) continue;  // (at a vertex: on two outline edges)
+    const uint32_t i = outline[hit];
+    const size_t t0 = i / 3 * 3, k = i % 3;
+    const uint32_t a = m.tri[t0 + k], b = m.tri[t0 + (k + 1) % 3], c = m.tri[t0 + (k + 2) % 3];
+    // (From the end first in position order: the tile across, which has the edge the other way
+    // round, interpolates the same bits.)
+    uint32_t lo = a, hi = b;
+    if (std::make_pair(m.x[hi], m.y[hi]) < std::make_pair(m.x[lo], m.y[lo])) std::swap(lo, hi);
+    const double len = std::hypot(m.x[hi] - m.x[lo], m.y[hi] - m.y[lo]);
+    const double f = std::hypot(p[0] - m.x[lo], p[1] - m.y[lo]) / len;
+    if (!(f > 0 && f < 1)) continue;
+    auto lerp = [&](double u, double v) { return u + f * (v - u); };
+    const uint32_t q = m.add(p[0], p[1], lerp(m.z[lo], m.z[hi]), float(lerp(m.u[lo], m.u[hi])),
+                             float(lerp(m.v[lo], m.v[hi])));
+    m.tri[t0] = a, m.tri[t0 + 1] = q, m.tri[t0 + 2] = c;
+    m.tri.insert(m.tri.end(), {q, b, c});
+    // The triangle's half-edges moved: a -> q at t0 (the hit), q -> b at the new triangle's
+    // first, and an outline edge among its other two (a corner triangle's) with them: c -> a to
+    // t0 + 2, b -> c to the new triangle's second.
+    const uint32_t bc = uint32_t(t0 + (k + 1) % 3), ca = uint32_t(t0 + (k + 2) % 3);
+    const uint32_t added = uint32_t(m.tri.size() - 3);
+    for (uint32_t& e : outline)
+      if (e == ca && e != i)
+        e = uint32_t(t0 + 2);
+      else if (e == bc && e != i)
+        e = added + 1;
+    outline[hit] = uint32_t(t0);
+    outline.push_back(added);
+  }
 }
 
 }  // namespace
@@ -495,7 +526,7 @@ void Executor::edit_coarse_tile(const PlanTile& t, TileWork& w) {
         ++j;
       simplify_profile(profile, at.mesh.z, i, j - 1, 0.5 * bound, on_border);
     }
-    for (const P2& p : on_border) split_outline_edge(w.mesh, p);
+    split_outline_edges(w.mesh, on_border);
   }
   std::vector<double> z0 = w.mesh.z;
   apply(w);  // the trial: the edits on the level's own vertices
@@ -520,7 +551,7 @@ void Executor::edit_coarse_tile(const PlanTile& t, TileWork& w) {
     if (found == 0) return;
     w.mesh = plain;  // (apply() sets everything else the trial changed in w)
     w.touch.clear();
-    for (const P2& p : on_border) split_outline_edge(w.mesh, p);
+    split_outline_edges(w.mesh, on_border);
     const size_t first_point = w.mesh.size();  // (border splits keep their edge's own height)
     insert_level_points(w, added, box, kFlipShare * bound);
     // Each new vertex starts at the tile's surface as read, as its probe point did (a flip

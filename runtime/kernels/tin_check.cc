@@ -25,8 +25,6 @@ std::optional<std::string> tin_problem(const std::vector<float>& xyz,
   auto x = [&](uint32_t v) { return double(xyz[3 * size_t(v)]); };
   auto y = [&](uint32_t v) { return double(xyz[3 * size_t(v) + 1]); };
   double area = 0;
-  std::vector<uint64_t> half;  // directed edges (a, b)
-  half.reserve(indices.size());
   for (size_t i = 0; i < indices.size(); i += 3) {
     const uint32_t a = indices[i], b = indices[i + 1], c = indices[i + 2];
     const double twice = (x(b) - x(a)) * (y(c) - y(a)) - (y(b) - y(a)) * (x(c) - x(a));
@@ -40,16 +38,30 @@ std::optional<std::string> tin_problem(const std::vector<float>& xyz,
              " is clockwise seen from above (a folded or flipped TIN, or triangles drawn with "
              "another primitive mode)";
     area += 0.5 * twice;
-    for (int k = 0; k < 3; ++k) {
-      const uint32_t p = indices[i + size_t(k)], q = indices[i + size_t(k + 1) % 3];
-      half.push_back(uint64_t(p) << 32 | q);
-    }
   }
-  std::sort(half.begin(), half.end());
-  if (std::adjacent_find(half.begin(), half.end()) != half.end())
-    return std::string(
-        "two triangles share an edge in the same direction (more than two at one edge, or "
-        "folded): not a TIN");
+  // Each directed edge once: half-edges bucketed by their first vertex (a counting sort, linear
+  // in the triangles; a vertex has a handful of them).
+  const size_t n = xyz.size() / 3;
+  std::vector<uint32_t> start(n + 1, 0), to(indices.size());
+  for (size_t e = 0; e < indices.size(); ++e) ++start[indices[e] + 1];
+  for (size_t v = 0; v < n; ++v) start[v + 1] += start[v];
+  std::vector<uint32_t> fill(start.begin(), start.end() - 1);
+  for (size_t e = 0; e < indices.size(); ++e)
+    to[fill[indices[e]]++] = indices[e % 3 == 2 ? e - 2 : e + 1];
+  const std::string twice =
+      "two triangles share an edge in the same direction (more than two at one edge, or "
+      "folded): not a TIN";
+  for (size_t v = 0; v < n; ++v) {
+    const auto first = to.begin() + start[v], last = to.begin() + start[v + 1];
+    if (last - first > 16) {  // (a hostile fan: sorted, not compared pair by pair)
+      std::sort(first, last);
+      if (std::adjacent_find(first, last) != last) return twice;
+      continue;
+    }
+    for (auto i = first; i < last; ++i)
+      for (auto j = first; j < i; ++j)
+        if (*i == *j) return twice;
+  }
   double x0 = 1e300, y0 = 1e300, x1 = -1e300, y1 = -1e300;
   for (uint32_t v : indices)
     x0 = std::min(x0, x(v)), y0 = std::min(y0, y(v)), x1 = std::max(x1, x(v)),
