@@ -209,6 +209,10 @@ position = [536950.0, 6475120.0, "terrain"]
     else
       spit(*dir_ / "models/box.mtl", "newmtl wall\nKd 1 0 0\nmap_Kd wall.png\n");
     EXPECT_EQ(cli("build --plan box-plan.json --out box-refused", &out), 1) << change << out;
+    EXPECT_NE(out.find(std::string("input file models/box.obj reads ") +
+                       (change == 0 ? "wall.png" : "box.mtl") + " changed"),
+              std::string::npos)
+        << out;
     ASSERT_EQ(cli("build box.toml --dataset src --out box-out", &out), 0) << out;
     EXPECT_EQ(out.find("0 rebuilt"), std::string::npos) << change << out;
     ASSERT_EQ(cli("build -q --clean box.toml --dataset src --out box-clean", &out), 0) << out;

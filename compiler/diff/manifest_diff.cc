@@ -347,10 +347,19 @@ std::map<std::string, std::string> manifest_input_files(const SyntaxTree& tree) 
   const SNode* edits = tree.root.get("edit");
   if (!edits || !tree.source) return out;
   const fs::path dir = fs::path(tree.source->path).parent_path();
+  const std::vector<std::string>& formats = model_formats();
   for (const SNode& e : edits->items)
     for (const auto& [key, entry] : edit_keys(e, nullptr))
-      if (entry.decl->type == KeyType::kPath && entry.node->is_string())
-        out[entry.node->str] = (dir / entry.node->str).lexically_normal().string();
+      if (entry.decl->type == KeyType::kPath && entry.node->is_string()) {
+        const std::string file = (dir / entry.node->str).lexically_normal().string();
+        out[entry.node->str] = file;
+        // A model's material libraries and textures, by name: a review names the one that
+        // changed ("input file m/box.obj reads wall.png changed").
+        if (std::find(formats.begin(), formats.end(), lowercase_extension(entry.node->str)) !=
+            formats.end())
+          for (const auto& [name, real] : model_side_files(file))
+            out[entry.node->str + " reads " + name] = real;
+      }
   return out;
 }
 
