@@ -126,19 +126,47 @@ struct Checker {
       const std::string_view k = t[0];
       const bool map =
           k.substr(0, 4) == "map_" || k == "bump" || k == "disp" || k == "decal" || k == "refl";
-      if (map && t.size() >= 2) return reference(l, at.back(), t.back(), "texture", texture_dir);
+      if (map && t.size() >= 2) {
+        // (A file name with spaces: the longest tail of the line that names a file, after the
+        // map's options, is the one, as a reader taking the rest of the line reads it.)
+        for (size_t i = 1; i + 1 < t.size(); ++i)
+          if (const std::string_view tail = rest(l, at[i]); exists(tail, texture_dir))
+            return reference(l, at[i], tail, "texture", texture_dir);
+        return reference(l, at.back(), t.back(), "texture", texture_dir);
+      }
       return true;
     });
     return !failed;
   }
 
+  // The line from byte `offset` on, without trailing blanks.
+  static std::string_view rest(const Line& l, size_t offset) {
+    std::string_view r = l.text.substr(offset);
+    while (!r.empty() && (r.back() == ' ' || r.back() == '\t' || r.back() == '\r'))
+      r.remove_suffix(1);
+    return r;
+  }
+  static bool exists(std::string_view file, const fs::path& from) {
+    fs::path p(std::string{file});
+    if (p.is_relative()) p = from / p;
+    std::error_code ec;
+    return fs::is_regular_file(p, ec);
+  }
+
   bool mtllib(const Line& l, const std::vector<std::string_view>& t,
               const std::vector<size_t>& at) {
-    for (size_t i = 1; i < t.size(); ++i) {
+    // One name with spaces (osgdb_obj reads the rest of the line as one), else one or more
+    // names separated by blanks.
+    std::vector<std::pair<size_t, std::string_view>> names;
+    if (t.size() > 2 && exists(rest(l, at[1]), dir))
+      names.push_back({at[1], rest(l, at[1])});
+    else
+      for (size_t i = 1; i < t.size(); ++i) names.push_back({at[i], t[i]});
+    for (const auto& [offset, file] : names) {
       fs::path p;
-      if (!reference(l, at[i], t[i], "material library", dir, &p)) return false;
+      if (!reference(l, offset, file, "material library", dir, &p)) return false;
       auto text = read_input_file(p.string(), InputKind::kModel);
-      if (!text.ok()) return fail(l, at[i], "material library: " + text.status().message());
+      if (!text.ok()) return fail(l, offset, "material library: " + text.status().message());
       Checker sub{p.string(), p.parent_path(), options, texture_dir};
       if (!sub.mtl(*text)) {
         failed = true;

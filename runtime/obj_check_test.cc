@@ -123,6 +123,14 @@ TEST(ObjCheck, MaterialLibrariesAndTexturesMustExist) {
       << tex.message();
   std::ofstream(root / "in/t.png") << "png";
   EXPECT_TRUE(check_obj_text("mtllib mat/x.mtl\n" + tri, "m.obj", root / "in", {root}).ok());
+  // Names with spaces, as exporters write them: a material library read as the rest of the line
+  // (as osgdb_obj reads it), a texture as the longest tail after the map's options.
+  std::ofstream(root / "in/my mat.mtl") << "newmtl a\nmap_Kd -s 1 1 1 wall paint.png\n";
+  std::ofstream(root / "in/wall paint.png") << "png";
+  std::vector<fs::path> named;
+  EXPECT_TRUE(
+      check_obj_text("mtllib my mat.mtl\n" + tri, "m.obj", root / "in", {root, &named}).ok());
+  EXPECT_EQ(named, (std::vector<fs::path>{root / "in/my mat.mtl", root / "in/wall paint.png"}));
   fs::remove_all(root);
 }
 
