@@ -19,6 +19,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "runtime/exec/coarse_outline.h"
 #include "runtime/exec/executor_state.h"
 #include "runtime/kernels/box_grid.h"
 #include "runtime/kernels/geom2.h"
@@ -28,8 +29,6 @@
 
 namespace r3dm::exec {
 namespace {
-
-using P2 = std::array<double, 2>;
 
 // Points every `spacing` along each edge, moved `offset` to its left (the polygon's inside:
 // outer rings run counter-clockwise, holes clockwise; a negative offset is outside), and with
@@ -114,13 +113,6 @@ constexpr double kFlipShare = 0.25;
 // of the bound, and two rounds rarely in a row).
 constexpr int kRounds = 3;
 
-// A point on an edge of the mesh's outline: p = a + f (b - a).
-struct OutlineExit {
-  P2 p;
-  uint32_t a, b;
-  double f;
-};
-
 // Where the edits stop along the edges out of the vertices they moved (by more than
 // `min_move`): a point half a sample beyond, so that no triangle of a moved vertex reaches
 // farther. A coarse TIN's triangles span many samples: without the cut, one pit sagged the level
@@ -142,11 +134,7 @@ void exit_points(const WorldMesh& m, const std::vector<double>& z0,
   std::sort(edges.begin(), edges.end());
   // (The edits near an edge found through a grid of their bounds over the mesh's box: a root
   // tile holds the whole city's.)
-  BoxGrid::Box box{1e300, 1e300, -1e300, -1e300};
-  for (size_t v = 0; v < m.size(); ++v)
-    box = {std::min(box[0], m.x[v]), std::min(box[1], m.y[v]), std::max(box[2], m.x[v]),
-           std::max(box[3], m.y[v])};
-  const BoxGrid grid(bounds, box);
+  const BoxGrid grid(bounds, mesh_box(m));
   std::vector<uint32_t> candidates;
   std::vector<std::pair<const HeightOp*, std::array<double, 4>>> near;  // (op, its bounds)
   for (size_t i = 0; i < edges.size(); ++i) {
@@ -215,79 +203,6 @@ void exit_points(const WorldMesh& m, const std::vector<double>& z0,
   }
 }
 
-// Points every `spacing` along each edge of the mesh's outline (an edge of one triangle) that
-// an edit's bounds meet, both ends included, as fractions of the edge from its end first in
-// position order (an edge's points consecutive): where a border edge may be split for the level
-// to follow an edit along it. The tile across computes
-// the same points from the same two vertices, and the same edits near them (the edits that reach
-// a border reach both tiles); an exit point (exit_points) only marks where the edits stop, which
-// leaves an edge that they cover end to end but unevenly (a band along a flattened inside) or
-// touch only between its ends (a small edit on a long edge) unsplit.
-void outline_profile(const WorldMesh& m, const std::vector<std::array<double, 4>>& bounds,
-                     double spacing, std::vector<OutlineExit>& out) {
-  std::vector<uint64_t> edges;
-  for (size_t i = 0; i + 2 < m.tri.size(); i += 3)
-    for (size_t k = 0; k < 3; ++k) {
-      const uint32_t a = m.tri[i + k], b = m.tri[i + (k + 1) % 3];
-      edges.push_back(uint64_t(std::min(a, b)) << 32 | std::max(a, b));
-    }
-  std::sort(edges.begin(), edges.end());
-  BoxGrid::Box box{1e300, 1e300, -1e300, -1e300};
-  for (size_t v = 0; v < m.size(); ++v)
-    box = {std::min(box[0], m.x[v]), std::min(box[1], m.y[v]), std::max(box[2], m.x[v]),
-           std::max(box[3], m.y[v])};
-  const BoxGrid grid(bounds, box);
-  std::vector<uint32_t> near;
-  for (size_t i = 0; i < edges.size(); ++i) {
-    const uint64_t e = edges[i];
-    if ((i > 0 && edges[i - 1] == e) || (i + 1 < edges.size() && edges[i + 1] == e)) continue;
-    uint32_t a = uint32_t(e >> 32), b = uint32_t(e);
-    if (std::make_pair(m.x[b], m.y[b]) < std::make_pair(m.x[a], m.y[a])) std::swap(a, b);
-    const P2 pa{m.x[a], m.y[a]}, pb{m.x[b], m.y[b]};
-    const double len = std::hypot(pb[0] - pa[0], pb[1] - pa[1]);
-    if (!(len > spacing)) continue;
-    const BoxGrid::Box eb{std::min(pa[0], pb[0]), std::min(pa[1], pb[1]), std::max(pa[0], pb[0]),
-                          std::max(pa[1], pb[1])};
-    grid.query(eb, near);
-    bool any = false;
-    for (size_t k = 0; k < near.size() && !any; ++k) {
-      const std::array<double, 4>& bb = bounds[near[k]];
-      any = eb[2] >= bb[0] && eb[0] <= bb[2] && eb[3] >= bb[1] && eb[1] <= bb[3];
-    }
-    if (!any) continue;
-    const int n = int(std::min(std::ceil(len / spacing), 4096.0));
-    for (int j = 0; j <= n; ++j) {
-      const double f = double(j) / double(n);
-      out.push_back({{pa[0] + f * (pb[0] - pa[0]), pa[1] + f * (pb[1] - pa[1])}, a, b, f});
-    }
-  }
-}
-
-// Douglas-Peucker on one edge's profile points lo..hi (outline_profile), z their edited
-// heights: into `out`, the points where the edge is split so that the straight line between
-// consecutive splits (and the ends) stays within `tol` of every point's height.
-void simplify_profile(const std::vector<OutlineExit>& pts, const std::vector<double>& z, size_t lo,
-                      size_t hi, double tol, std::vector<P2>& out) {
-  std::vector<std::array<size_t, 2>> todo{{lo, hi}};
-  std::vector<size_t> cuts;
-  while (!todo.empty()) {
-    const auto [a, b] = todo.back();
-    todo.pop_back();
-    size_t worst = a;
-    double most = tol;
-    for (size_t k = a + 1; k < b; ++k) {
-      const double s = (pts[k].f - pts[a].f) / (pts[b].f - pts[a].f);
-      const double d = std::fabs(z[a] + s * (z[b] - z[a]) - z[k]);
-      if (d > most || std::isnan(d)) most = std::isnan(d) ? 1e300 : d, worst = k;
-    }
-    if (worst == a) continue;
-    cuts.push_back(worst);
-    todo.push_back({a, worst}), todo.push_back({worst, b});
-  }
-  std::sort(cuts.begin(), cuts.end());
-  for (size_t k : cuts) out.push_back(pts[k].p);
-}
-
 // Per point from `first`: whether the edits settle it exactly, every edit whose bounds hold it
 // having weight 0 or 1 there (none in its blend band), so the level must meet what they ask for
 // there whatever edit's probe the point came from. A point beyond one edit's band but deep inside
@@ -317,62 +232,6 @@ std::vector<uint8_t> settled(const std::vector<P2>& pts, size_t first,
     out[i] = exact;
   }
   return out;
-}
-
-// Splits, point by point, the edge of the mesh's outline that each point lies on (within
-// 1e-6 m), z, u and v interpolated along it; nothing for a point on no outline edge, or on more
-// than one (at a vertex). Only the outline's half-edges (those without a twin) are looked at:
-// an interior edge meets the outline at its vertices only.
-void split_outline_edges(WorldMesh& m, const std::vector<P2>& pts) {
-  if (pts.empty() || m.tri.empty()) return;
-  std::vector<std::pair<uint64_t, uint32_t>> edges;  // (undirected key, half-edge)
-  edges.reserve(m.tri.size());
-  for (size_t i = 0; i < m.tri.size(); ++i) {
-    const uint32_t a = m.tri[i], b = m.tri[i / 3 * 3 + (i % 3 + 1) % 3];
-    edges.push_back({uint64_t(std::min(a, b)) << 32 | std::max(a, b), uint32_t(i)});
-  }
-  std::sort(edges.begin(), edges.end());
-  std::vector<uint32_t> outline;  // half-edges: m.tri[i] -> the next corner of its triangle
-  for (size_t i = 0; i < edges.size(); ++i)
-    if ((i == 0 || edges[i - 1].first != edges[i].first) &&
-        (i + 1 == edges.size() || edges[i + 1].first != edges[i].first))
-      outline.push_back(edges[i].second);
-  for (const P2& p : pts) {
-    size_t hit = 0, count = 0;
-    for (size_t j = 0; j < outline.size(); ++j) {
-      const uint32_t i = outline[j];
-      const uint32_t a = m.tri[i], b = m.tri[i / 3 * 3 + (i % 3 + 1) % 3];
-      if (seg_dist2(p, {m.x[a], m.y[a]}, {m.x[b], m.y[b]}) <= 1e-12) hit = j, ++count;
-    }
-    if (count != 1) continue;  // (at a vertex: on two outline edges)
-    const uint32_t i = outline[hit];
-    const size_t t0 = i / 3 * 3, k = i % 3;
-    const uint32_t a = m.tri[t0 + k], b = m.tri[t0 + (k + 1) % 3], c = m.tri[t0 + (k + 2) % 3];
-    // (From the end first in position order: the tile across, which has the edge the other way
-    // round, interpolates the same bits.)
-    uint32_t lo = a, hi = b;
-    if (std::make_pair(m.x[hi], m.y[hi]) < std::make_pair(m.x[lo], m.y[lo])) std::swap(lo, hi);
-    const double len = std::hypot(m.x[hi] - m.x[lo], m.y[hi] - m.y[lo]);
-    const double f = std::hypot(p[0] - m.x[lo], p[1] - m.y[lo]) / len;
-    if (!(f > 0 && f < 1)) continue;
-    auto lerp = [&](double u, double v) { return u + f * (v - u); };
-    const uint32_t q = m.add(p[0], p[1], lerp(m.z[lo], m.z[hi]), float(lerp(m.u[lo], m.u[hi])),
-                             float(lerp(m.v[lo], m.v[hi])));
-    m.tri[t0] = a, m.tri[t0 + 1] = q, m.tri[t0 + 2] = c;
-    m.tri.insert(m.tri.end(), {q, b, c});
-    // The triangle's half-edges moved: a -> q at t0 (the hit), q -> b at the new triangle's
-    // first, and an outline edge among its other two (a corner triangle's) with them: c -> a to
-    // t0 + 2, b -> c to the new triangle's second.
-    const uint32_t bc = uint32_t(t0 + (k + 1) % 3), ca = uint32_t(t0 + (k + 2) % 3);
-    const uint32_t added = uint32_t(m.tri.size() - 3);
-    for (uint32_t& e : outline)
-      if (e == ca && e != i)
-        e = uint32_t(t0 + 2);
-      else if (e == bc && e != i)
-        e = added + 1;
-    outline[hit] = uint32_t(t0);
-    outline.push_back(added);
-  }
 }
 
 }  // namespace
