@@ -3,6 +3,8 @@
 // footprints, models and meshes are made with. Empty until the first point.
 #include <algorithm>
 #include <array>
+#include <cfloat>
+#include <cmath>
 #include <limits>
 
 namespace r3dm {
@@ -46,5 +48,24 @@ struct Bounds3 {
     return std::max({max[0] - min[0], max[1] - min[1], max[2] - min[2]});
   }
 };
+
+// The distance from `c` to the farthest corner of `box` (xmin ymin zmin xmax ymax zmax): the
+// radius of the sphere about c that holds the box.
+inline double farthest_corner(const std::array<double, 3>& c, const std::array<double, 6>& box) {
+  double far = 0;
+  for (double x : {box[0], box[3]})
+    for (double y : {box[1], box[4]})
+      for (double z : {box[2], box[5]})
+        far = std::max(far, std::sqrt((x - c[0]) * (x - c[0]) + (y - c[1]) * (y - c[1]) +
+                                      (z - c[2]) * (z - c[2])));
+  return far;
+}
+
+// The least float not below v: a radius stored as a float that still holds what v holds.
+inline float float_at_least(double v) {
+  float f = float(v);
+  if (double(f) < v) f = std::nextafter(f, FLT_MAX);
+  return f;
+}
 
 }  // namespace r3dm

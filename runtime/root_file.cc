@@ -6,6 +6,7 @@
 #include <osg/Group>
 #include <osg/PagedLOD>
 
+#include "runtime/bounds.h"
 #include "runtime/tile_io.h"
 
 namespace r3dm {
@@ -41,16 +42,11 @@ Status write_root_file(const std::filesystem::path& dataset_dir, const DatasetIn
     if (auto e = subtrees.find(k); e != subtrees.end() && e->second[0] <= e->second[3] &&
                                    e->second[1] <= e->second[4] && past(e->second)) {
       const osg::Vec3d c = plod->getCenter();  // (as stored)
-      for (double x : {e->second[0], e->second[3]})
-        for (double y : {e->second[1], e->second[4]})
-          for (double z : {std::min(e->second[2], zlo), std::max(e->second[5], zhi)})
-            holds =
-                std::max(holds, std::sqrt((x - c.x()) * (x - c.x()) + (y - c.y()) * (y - c.y()) +
-                                          (z - c.z()) * (z - c.z())));
+      std::array<double, 6> box = e->second;
+      box[2] = std::min(box[2], zlo), box[5] = std::max(box[5], zhi);
+      holds = std::max(holds, farthest_corner({c.x(), c.y(), c.z()}, box));
     }
-    float r = float(holds);
-    if (double(r) < holds) r = std::nextafter(r, FLT_MAX);
-    plod->setRadius(holds > square ? r : float(square));
+    plod->setRadius(holds > square ? float_at_least(holds) : float(square));
     plod->setFileName(0, info.file_path(k));
     plod->setRange(0, 0.0f, FLT_MAX);
     root->addChild(plod.get());

@@ -3,16 +3,15 @@
 #include <algorithm>
 #include <cmath>
 
+#include "runtime/bounds.h"
 #include "runtime/kernels/geom2.h"
 
 namespace r3dm::exec {
 
 BoxGrid::Box mesh_box(const WorldMesh& m) {
-  BoxGrid::Box box{1e300, 1e300, -1e300, -1e300};
-  for (size_t v = 0; v < m.size(); ++v)
-    box = {std::min(box[0], m.x[v]), std::min(box[1], m.y[v]), std::max(box[2], m.x[v]),
-           std::max(box[3], m.y[v])};
-  return box;
+  Bounds2 b;
+  for (size_t v = 0; v < m.size(); ++v) b.add(m.x[v], m.y[v]);
+  return b.box();
 }
 
 std::vector<uint32_t> outline_half_edges(const WorldMesh& m) {

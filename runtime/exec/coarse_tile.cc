@@ -19,6 +19,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "runtime/bounds.h"
 #include "runtime/exec/coarse_outline.h"
 #include "runtime/exec/executor_state.h"
 #include "runtime/kernels/box_grid.h"
@@ -213,11 +214,9 @@ std::vector<uint8_t> settled(const std::vector<P2>& pts, size_t first,
                              const std::vector<std::array<double, 4>>& bounds) {
   std::vector<uint8_t> out(pts.size(), 0);
   if (first >= pts.size()) return out;
-  BoxGrid::Box box{1e300, 1e300, -1e300, -1e300};
-  for (size_t i = first; i < pts.size(); ++i)
-    box = {std::min(box[0], pts[i][0]), std::min(box[1], pts[i][1]), std::max(box[2], pts[i][0]),
-           std::max(box[3], pts[i][1])};
-  const BoxGrid grid(bounds, box);
+  Bounds2 box;
+  for (size_t i = first; i < pts.size(); ++i) box.add(pts[i]);
+  const BoxGrid grid(bounds, box.box());
   std::vector<uint32_t> near;
   for (size_t i = first; i < pts.size(); ++i) {
     const P2& p = pts[i];

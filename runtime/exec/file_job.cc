@@ -7,6 +7,7 @@
 #include <osg/Geometry>
 #include <osg/PagedLOD>
 
+#include "runtime/bounds.h"
 #include "runtime/exec/executor_state.h"
 #include "runtime/exec/link_check.h"
 #include "runtime/safe_write.h"
@@ -63,15 +64,10 @@ bool update_sphere(osg::PagedLOD& plod, const TileGrid& g, const TileKey& key,
   // dataset without models keeps its spheres bit for bit.)
   constexpr double kPast = 1e-3;
   if (xy[0] < x0 - kPast || xy[1] < y0 - kPast || xy[2] > x1 + kPast || xy[3] > y1 + kPast)
-    for (double x : {std::min(x0, xy[0]), std::max(x1, xy[2])})
-      for (double y : {std::min(y0, xy[1]), std::max(y1, xy[3])})
-        for (double z : {zlo, zhi})
-          holds =
-              std::max(holds, std::sqrt((x - at.x()) * (x - at.x()) + (y - at.y()) * (y - at.y()) +
-                                        (z - at.z()) * (z - at.z())));
-  float r = float(holds);
-  if (double(r) < holds) r = std::nextafter(r, FLT_MAX);  // (as a float, still holding it)
-  plod.setRadius(holds > radius ? r : float(radius));
+    holds = std::max(holds, farthest_corner({at.x(), at.y(), at.z()},
+                                            {std::min(x0, xy[0]), std::min(y0, xy[1]), zlo,
+                                             std::max(x1, xy[2]), std::max(y1, xy[3]), zhi}));
+  plod.setRadius(holds > radius ? float_at_least(holds) : float(radius));
   const float range = float(kLodRangeFactor * radius);
   for (unsigned i = 0; i < plod.getNumRanges(); ++i) {
     if (plod.getMaxRange(i) >= FLT_MAX)

@@ -4,6 +4,8 @@
 #include <cmath>
 #include <cstdint>
 
+#include "runtime/bounds.h"
+
 namespace r3dm {
 namespace {
 
@@ -62,11 +64,9 @@ std::optional<std::string> tin_problem(const std::vector<float>& xyz,
       for (auto j = first; j < i; ++j)
         if (*i == *j) return twice;
   }
-  double x0 = 1e300, y0 = 1e300, x1 = -1e300, y1 = -1e300;
-  for (uint32_t v : indices)
-    x0 = std::min(x0, x(v)), y0 = std::min(y0, y(v)), x1 = std::max(x1, x(v)),
-    y1 = std::max(y1, y(v));
-  const double box = indices.empty() ? 0 : (x1 - x0) * (y1 - y0);
+  Bounds2 b;
+  for (uint32_t v : indices) b.add(x(v), y(v));
+  const double box = b.empty() ? 0 : (b.max[0] - b.min[0]) * (b.max[1] - b.min[1]);
   if (area > box * (1 + 1e-5) + 1e-6)
     return "the triangles cover more than their bounding box (" + std::to_string(area) + " m² in " +
            std::to_string(box) + " m²): they overlap, not a TIN";
