@@ -338,6 +338,9 @@ const std::vector<std::string>& model_formats() {
 }
 
 std::vector<std::pair<std::string, std::string>> model_side_files(const std::string& path) {
+  const std::vector<std::string>& formats = model_formats();
+  if (std::find(formats.begin(), formats.end(), lowercase_extension(path)) == formats.end())
+    return {};  // (a GeoJSON, a CSV: no model)
   std::vector<std::string> files;
   ModelReadOptions o;
   o.files_read = &files;

@@ -48,8 +48,9 @@ Result<osg::ref_ptr<osg::Node>> read_model(const std::string& path,
 const std::vector<std::string>& model_formats();
 
 // The further files the model at `path` is read with (ModelReadOptions::files_read), each as
-// (its name from the model's folder, its real path); empty when the model cannot be read or
-// names none. What a review shows beside the model's own bytes.
+// (its name from the model's folder, its real path); empty for a file not in model_formats(),
+// and when the model cannot be read or names none. What a review shows beside the model's own
+// bytes.
 std::vector<std::pair<std::string, std::string>> model_side_files(const std::string& path);
 
 // Axis-aligned bounds of every vertex of the model, in its own coordinates (transforms applied),

@@ -13,7 +13,6 @@
 #include "compiler/validate.h"
 #include "compiler/validate_context.h"
 #include "compiler/writer.h"
-#include "runtime/fsutil.h"
 #include "runtime/json.h"
 #include "runtime/model_io.h"
 #include "runtime/sha256.h"
@@ -247,11 +246,8 @@ void compare_files(const Flat& a, const Side* sa, const Flat& b, const Side* sb,
       if (e.decl->type != KeyType::kPath || !e.node->is_string()) continue;
       const fs::path file = fs::path(s->dir) / e.node->str;
       one(key, key, e.node->str, file);
-      const std::vector<std::string>& formats = model_formats();
-      if (std::find(formats.begin(), formats.end(), lowercase_extension(e.node->str)) !=
-          formats.end())
-        for (const auto& [name, real] : model_side_files(file.string()))
-          one(key + " reads " + name, key + " reads", name, real);
+      for (const auto& [name, real] : model_side_files(file.string()))
+        one(key + " reads " + name, key + " reads", name, real);
     }
   };
   if (sa) add(a, sa, false);
@@ -347,7 +343,6 @@ std::map<std::string, std::string> manifest_input_files(const SyntaxTree& tree) 
   const SNode* edits = tree.root.get("edit");
   if (!edits || !tree.source) return out;
   const fs::path dir = fs::path(tree.source->path).parent_path();
-  const std::vector<std::string>& formats = model_formats();
   for (const SNode& e : edits->items)
     for (const auto& [key, entry] : edit_keys(e, nullptr))
       if (entry.decl->type == KeyType::kPath && entry.node->is_string()) {
@@ -355,10 +350,8 @@ std::map<std::string, std::string> manifest_input_files(const SyntaxTree& tree) 
         out[entry.node->str] = file;
         // A model's material libraries and textures, by name: a review names the one that
         // changed ("input file m/box.obj reads wall.png changed").
-        if (std::find(formats.begin(), formats.end(), lowercase_extension(entry.node->str)) !=
-            formats.end())
-          for (const auto& [name, real] : model_side_files(file))
-            out[entry.node->str + " reads " + name] = real;
+        for (const auto& [name, real] : model_side_files(file))
+          out[entry.node->str + " reads " + name] = real;
       }
   return out;
 }
