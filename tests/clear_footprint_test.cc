@@ -7,6 +7,7 @@
 #include <fstream>
 #include <map>
 #include <memory>
+#include <optional>
 
 #include "compiler/region.h"
 #include "runtime/exec/tile_work.h"
@@ -76,6 +77,24 @@ class ClearFootprint : public ::testing::Test {
     write_l_model(*dir_ / "l_raised.obj", 2.0);  // its origin 2 m below its base
   }
   static void TearDownTestSuite() { delete dir_; }
+  // The L model placed by `keys` (after its source), planned into `p` and built into
+  // dir/<name>; the output folder.
+  static fs::path build_l(const std::string& name, const std::string& keys,
+                          std::optional<Plan>& p) {
+    Diagnostics d;
+    p = test::plan_manifest(*dir_ / (name + ".toml"),
+                            "schema_version = 1\ncrs = \"EPSG:3006+5613\"\n\n[[edit]]\nid = "
+                            "\"l\"\nkind = \"model\"\nsource = \"l.obj\"\n" +
+                                keys,
+                            *dir_ / "src", d);
+    EXPECT_TRUE(p) << d.render();
+    BuildOptions o;
+    o.out = *dir_ / name;
+    if (p) {
+      EXPECT_TRUE(build(*p, o).ok());
+    }
+    return o.out;
+  }
   static fs::path* dir_;
 };
 fs::path* ClearFootprint::dir_ = nullptr;
@@ -83,18 +102,13 @@ fs::path* ClearFootprint::dir_ = nullptr;
 constexpr double kX = 536960, kY = 6475136, kHeading = 30, kMargin = 0.5, kScale = 3;
 
 TEST_F(ClearFootprint, FollowsTheModelsOutlineAndClearsToItsBase) {
-  Diagnostics d;
-  const std::string m =
-      "schema_version = 1\ncrs = \"EPSG:3006+5613\"\n\n[[edit]]\nid = \"l\"\nkind = "
-      "\"model\"\nsource = \"l.obj\"\nposition = [536960.0, 6475136.0, 50.0]\nheading = 30.0\n"
-      "scale = 3.0\n"
-      "[edit.clear_footprint]\nmargin = 0.5\n";
-  auto p = test::plan_manifest(*dir_ / "m.toml", m, *dir_ / "src", d);
-  ASSERT_TRUE(p) << d.render();
-  BuildOptions o;
-  o.out = *dir_ / "out";
-  ASSERT_TRUE(build(*p, o).ok());
-  const Terrain t = finest_terrain(*p, *dir_ / "src", o.out);
+  std::optional<Plan> p;
+  const fs::path out = build_l("out",
+                               "position = [536960.0, 6475136.0, 50.0]\nheading = 30.0\nscale = "
+                               "3.0\n[edit.clear_footprint]\nmargin = 0.5\n",
+                               p);
+  ASSERT_TRUE(p);
+  const Terrain t = finest_terrain(*p, *dir_ / "src", out);
   ASSERT_EQ(t.before.size(), t.after.size());
   size_t inside = 0, notch = 0;
   for (size_t i = 0; i < t.before.size(); ++i) {
@@ -140,17 +154,13 @@ TEST_F(ClearFootprint, WithZFromTerrainTheBaseSitsOnTheClearedGround) {
 // one sample: the model neither floats over nor sinks into the level a viewer sees from afar
 // (the levels had the base corners up to 29 m above their ground).
 TEST_F(ClearFootprint, EveryLevelMeetsTheModelsBase) {
-  Diagnostics d;
   const double base = 95.0;
-  const std::string m =
-      "schema_version = 1\ncrs = \"EPSG:3006+5613\"\n\n[[edit]]\nid = \"l\"\nkind = "
-      "\"model\"\nsource = \"l.obj\"\nposition = [536950.0, 6475120.0, 95.0]\nheading = 30.0\n"
-      "scale = 3.0\nclear_footprint = true\n";
-  auto p = test::plan_manifest(*dir_ / "seat.toml", m, *dir_ / "src", d);
-  ASSERT_TRUE(p) << d.render();
-  BuildOptions o;
-  o.out = *dir_ / "seat";
-  ASSERT_TRUE(build(*p, o).ok());
+  std::optional<Plan> p;
+  const fs::path out = build_l("seat",
+                               "position = [536950.0, 6475120.0, 95.0]\nheading = 30.0\nscale = "
+                               "3.0\nclear_footprint = true\n",
+                               p);
+  ASSERT_TRUE(p);
   // The L's base corners, in the world: where the model's walls stand on the ground.
   const double a = (90.0 - 30.0) * M_PI / 180;
   std::vector<std::array<double, 2>> corners;
@@ -162,7 +172,7 @@ TEST_F(ClearFootprint, EveryLevelMeetsTheModelsBase) {
     const double bound = p->info.tin_error * p->info.sample_spacing(level);
     std::vector<std::unique_ptr<WorldMesh>> keep;
     std::map<TileKey, std::unique_ptr<MeshSurface>> surface;
-    for (const auto& [k, mesh] : test::level_meshes(o.out, level)) {
+    for (const auto& [k, mesh] : test::level_meshes(out, level)) {
       keep.push_back(std::make_unique<WorldMesh>(exec::load_work(mesh).mesh));
       surface[k] = std::make_unique<MeshSurface>(*keep.back());
     }
