@@ -46,31 +46,57 @@ void Diagnostics::append(const Diagnostics& o) {
 
 namespace {
 
+bool continuation(char c) { return (static_cast<unsigned char>(c) & 0xC0) == 0x80; }
+
+// Characters (UTF-8 code points) in line[from, to).
+size_t chars_in(const std::string& line, size_t from, size_t to) {
+  size_t n = 0;
+  for (size_t i = from; i < to && i < line.size(); ++i) n += !continuation(line[i]);
+  return n + (to > line.size() ? to - std::max(from, line.size()) : 0);
+}
+
+}  // namespace
+
+int char_column(const Loc& l) {
+  if (!l.file || l.line < 1 || l.col < 1) return l.col;
+  return int(chars_in(l.file->line_text(l.line), 0, size_t(l.col - 1))) + 1;
+}
+
+int byte_column(const std::string& line, int char_col) {
+  size_t i = 0;
+  for (int c = 1; c < char_col; ++c) {
+    if (i >= line.size()) return int(line.size()) + 1 + (char_col - c);  // (past the end)
+    ++i;
+    while (i < line.size() && continuation(line[i])) ++i;
+  }
+  return int(i) + 1;
+}
+
+namespace {
+
 // The part of a source line shown under a diagnostic: the whole line when it is short, else
 // kWindow bytes around the caret with "…" where text was cut (a 62 MB one-line manifest must not
-// be echoed once per error). `caret` is the caret's display column (0-based) in the result.
+// be echoed once per error). `col` counts bytes (Loc); `caret` is the caret's display column
+// (0-based, in characters) in the result.
 constexpr size_t kWindow = 120;
 
 std::string line_window(const std::string& line, int col, size_t& caret) {
   const size_t at = size_t(std::max(col, 1) - 1);
   if (line.size() <= kWindow) {
-    caret = at;
+    caret = chars_in(line, 0, at);
     return line;
   }
   size_t start = at > kWindow / 2 ? at - kWindow / 2 : 0;
   if (start + kWindow > line.size()) start = line.size() > kWindow ? line.size() - kWindow : 0;
   size_t end = std::min(line.size(), start + kWindow);
   // Whole UTF-8 characters only: never start or stop inside one.
-  auto continuation = [&](size_t i) {
-    return (static_cast<unsigned char>(line[i]) & 0xC0) == 0x80;
-  };
-  while (start > 0 && start < line.size() && continuation(start)) --start;
-  while (end < line.size() && continuation(end)) ++end;
+  while (start > 0 && start < line.size() && continuation(line[start])) --start;
+  while (end < line.size() && continuation(line[end])) ++end;
   std::string out;
   if (start > 0) out += "\u2026";
   out += line.substr(start, end - start);
   if (end < line.size()) out += "\u2026";
-  caret = at - start + (start > 0 ? 1 : 0);
+  caret = chars_in(line, start, at) + (start > 0 ? 1 : 0);
   return out;
 }
 
@@ -99,7 +125,7 @@ std::string Diagnostics::render() const {
                                                             : "note";
       if (d->loc.file) {
         o << d->loc.file->path;
-        if (d->loc.line > 0) o << ":" << d->loc.line << ":" << std::max(d->loc.col, 1);
+        if (d->loc.line > 0) o << ":" << d->loc.line << ":" << std::max(char_column(d->loc), 1);
         o << ": ";
       }
       o << sev << ": " << d->message << "\n";

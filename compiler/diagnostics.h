@@ -34,6 +34,15 @@ struct Loc {
   int col = 0;
 };
 
+// The column as a reader counts it: the characters (UTF-8 code points) before the position on
+// its line, plus 1 (what rustc prints, and what the caret lines up with); Loc.col itself counts
+// bytes, which is what the readers find positions by. l.col when the line is not known.
+int char_column(const Loc& l);
+
+// A byte column of `line` from a character column (char_column's inverse): what a parser that
+// counts code points (toml++) reports, as a Loc's column.
+int byte_column(const std::string& line, int char_col);
+
 enum class Severity { kError, kWarning, kNote };
 
 struct Diagnostic {

@@ -26,6 +26,23 @@ TEST(Diagnostics, ShortLinesAreShownWhole) {
   EXPECT_EQ(caret, "  " + std::string(12, ' ') + "^");
 }
 
+// A Loc counts bytes; the printed column and the caret count characters (UTF-8 code points), as
+// toml++ and a reader do. byte_column is char_column's inverse, also past the line's end.
+TEST(Diagnostics, ColumnsArePrintedInCharacters) {
+  const std::string line = "note = \"\u00e9t\u00e9\"; x";  // (the ';' is the 13th character)
+  const int semi = int(line.find(';')) + 1;
+  EXPECT_EQ(semi, 15);
+  EXPECT_EQ(byte_column(line, 13), semi);
+  EXPECT_EQ(byte_column(line, 20), int(line.size()) + 1 + 4);  // (char 16: the end)
+  auto src = std::make_shared<SourceFile>();
+  src->path = "m.toml";
+  src->text = line + "\n";
+  EXPECT_EQ(char_column(Loc{src, 1, semi}), 13);
+  EXPECT_EQ(char_column(Loc{src, 1, int(line.size()) + 1 + 4}), 20);
+  const auto [text, caret] = excerpt(line, semi);
+  EXPECT_EQ(caret, "  " + std::string(12, ' ') + "^");
+}
+
 TEST(Diagnostics, LongLinesAreShownAsAWindowAroundTheCaret) {
   // A 10 MB one-line manifest must not be echoed whole under every error.
   std::string line;

@@ -27,7 +27,7 @@ Resolver::Resolver(const Manifest& manifest, const Dataset& dataset, Diagnostics
 
 std::string Resolver::loc_text(const Loc& l) {
   return (l.file ? l.file->path : std::string()) + ":" + std::to_string(l.line) + ":" +
-         std::to_string(l.col);
+         std::to_string(char_column(l));
 }
 
 ModelReadOptions Resolver::model_options() const {

@@ -11,8 +11,10 @@ namespace r3dm {
 
 namespace {
 
+// (toml++ counts a column in code points; a Loc's counts bytes.)
 Loc loc_of(const std::shared_ptr<const SourceFile>& f, const toml::source_region& r) {
-  return Loc{f, int(r.begin.line), int(r.begin.column)};
+  const int line = int(r.begin.line), col = int(r.begin.column);
+  return Loc{f, line, line > 0 && col > 0 ? byte_column(f->line_text(line), col) : col};
 }
 
 SNode convert(const toml::node& n, const std::shared_ptr<const SourceFile>& f) {

@@ -346,9 +346,27 @@ bool declarations_or_entities(const std::shared_ptr<const SourceFile>& source, D
   return false;
 }
 
+// XML ends a line at CR LF, LF or a lone CR (XML 1.0, 2.11); tinyxml2 and the line index count
+// LF only, so a file saved with CR alone (classic Mac OS) would be one line to them. The copy read
+// instead has each lone CR as an LF: the same bytes otherwise, so positions are unchanged.
+std::shared_ptr<const SourceFile> lone_cr_as_lf(std::shared_ptr<const SourceFile> source) {
+  const std::string& t = source->text;
+  bool lone = false;
+  for (size_t i = 0; i < t.size() && !lone; ++i)
+    lone = t[i] == '\r' && (i + 1 == t.size() || t[i + 1] != '\n');
+  if (!lone) return source;
+  auto copy = std::make_shared<SourceFile>();
+  copy->path = source->path;
+  copy->text = t;
+  for (size_t i = 0; i < t.size(); ++i)
+    if (t[i] == '\r' && (i + 1 == t.size() || t[i + 1] != '\n')) copy->text[i] = '\n';
+  return copy;
+}
+
 }  // namespace
 
 bool read_xml(std::shared_ptr<const SourceFile> source, SyntaxTree& out, Diagnostics& diags) {
+  source = lone_cr_as_lf(std::move(source));
   out.source = source;
   out.syntax = "xml";
   if (control_references(source, diags)) return false;

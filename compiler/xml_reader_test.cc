@@ -97,5 +97,28 @@ TEST(XmlReader, DtdsAndUndefinedEntitiesAreErrorsAtTheirPosition) {
   EXPECT_EQ(std::get<OffsetEdit>(m.edits[0].body).dz, 1000);
 }
 
+// A column counts characters, as a reader does, and the caret stands under the value: "é" is two
+// bytes, and a note of them before the error on its line must not push either to the right.
+TEST(XmlReader, ColumnsCountCharactersNotBytes) {
+  Diagnostics d;
+  read(manifest("<note>\u00e9\u00e9\u00e9</note><dz>x</dz>"), d);
+  const std::string r = d.render();
+  EXPECT_NE(r.find("m.xml:6:25: error: 'dz' must be a number"), std::string::npos) << r;
+  const size_t caret = r.find('^'), line = r.rfind('\n', caret);
+  EXPECT_EQ(caret - line - 1, 2u + 24u) << r;  // ("  " before the quoted line)
+}
+
+// A file saved with lone CRs (classic Mac OS line ends) has its lines as XML defines them, not
+// one line: positions name the line of the problem.
+TEST(XmlReader, ALoneCarriageReturnEndsALine) {
+  std::string text = manifest("<dz>x</dz>");
+  for (char& c : text)
+    if (c == '\n') c = '\r';
+  Diagnostics d;
+  read(text, d);
+  EXPECT_NE(d.render().find("m.xml:6:9: error: 'dz' must be a number"), std::string::npos)
+      << d.render();
+}
+
 }  // namespace
 }  // namespace r3dm

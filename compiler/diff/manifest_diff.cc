@@ -159,7 +159,7 @@ std::string where(const Side& s, size_t index) {
   const SNode* edits = s.original.root.get("edit");
   if (!edits || index >= edits->items.size()) return s.names.label;
   const Loc& l = edits->items[index].key_loc;
-  return s.names.label + ":" + std::to_string(l.line) + ":" + std::to_string(l.col);
+  return s.names.label + ":" + std::to_string(l.line) + ":" + std::to_string(char_column(l));
 }
 
 // The footprint's polygons in the manifest's CRS; "" or why not.
