@@ -72,8 +72,8 @@ int plan_side(const Input& in, const std::string& dataset, std::optional<Plan>& 
   return plan ? -1 : exit_code::kFailed;
 }
 
-// The effect of every added, removed or changed edit on the dataset (both versions planned,
-// only their finest tiles executed, in memory).
+// The effect of every added, removed, changed or reordered edit on the dataset (both versions
+// planned, only their finest tiles executed, in memory).
 int effects_of(const ManifestDiff& d, const Input& a, const Input& b, const std::string& dataset,
                std::map<std::string, EditEffect>& out, exec::Preview* preview,
                const std::string& images, std::optional<Plan>& new_plan) {
@@ -83,9 +83,7 @@ int effects_of(const ManifestDiff& d, const Input& a, const Input& b, const std:
   if (int rc = plan_side(b, dataset, new_plan); rc >= 0) return rc;
   std::vector<std::string> ids;
   for (const EditDiff& e : d.edits)
-    if (e.status == EditStatus::kAdded || e.status == EditStatus::kRemoved ||
-        e.status == EditStatus::kChanged)
-      ids.push_back(e.id);
+    if (e.status != EditStatus::kUnchanged) ids.push_back(e.id);  // (reordered: its effect too)
   auto effects = exec::edit_effects(*pa, *new_plan, ids, preview, kPictureMargin);
   if (!effects.ok()) {
     std::fprintf(stderr, "r3dm-edit diff: error: %s\n", effects.status().message().c_str());
@@ -96,7 +94,9 @@ int effects_of(const ManifestDiff& d, const Input& a, const Input& b, const std:
   // The pictures: one colour range for every before and after picture of the review.
   const std::array<double, 2> zrange{new_plan->info.extent.min[2], new_plan->info.extent.max[2]};
   for (const EditDiff& e : d.edits) {
-    if (e.status != EditStatus::kAdded && e.status != EditStatus::kChanged) continue;
+    if (e.status != EditStatus::kAdded && e.status != EditStatus::kChanged &&
+        e.status != EditStatus::kReordered)
+      continue;
     auto pics = write_edit_pictures(*preview, *pa, *new_plan, e.id, images, zrange);
     if (!pics.ok()) {
       std::fprintf(stderr, "r3dm-edit diff: error: %s\n", pics.status().message().c_str());

@@ -57,8 +57,8 @@ TEST(ManifestDiff, StatusesKeysFootprintsAndFiles) {
   for (size_t i = 0; i < ids.size(); ++i) EXPECT_EQ(d.edits[i].id, ids[i]);
   const EditDiff* runway = find(d, "runway");
   EXPECT_EQ(runway->status, EditStatus::kChanged);
-  EXPECT_EQ(changes(*runway),
-            "blend:12.0->20.0;footprint.polygon:[4 points]->[5 points];mode:->\"cut\";");
+  // (The polygon's change is its geometry, below, not a "[4 points] -> [5 points]" key.)
+  EXPECT_EQ(changes(*runway), "blend:12.0->20.0;mode:->\"cut\";");
   ASSERT_EQ(runway->footprints.size(), 1u);
   const FootprintChange& f = runway->footprints[0];
   EXPECT_EQ(f.vertices_added, 1u);
@@ -121,6 +121,53 @@ std::string offsets(const std::vector<int>& order) {
          "\"\nkind = \"offset\"\ndz = 1.0\n\n[edit.footprint]\n" +
          "polygon = [[0.0, 0.0], [10.0, 0.0], [10.0, 10.0]]\n";
   return m;
+}
+
+// The footprint's geometry and the manifest's crs and units are an edit's content: a vertex
+// moved with the vertex count kept (TOML points, a hole) is a change, a closing point added is
+// not, and units = "ft" rescales every edit. A review that said "No changes" for these hid a
+// change the build makes.
+TEST(ManifestDiff, GeometryUnitsAndCrsChangesAreChanges) {
+  const fs::path dir = test::temp_dir("diff-geometry");
+  const std::string head = "schema_version = 1\ncrs = \"EPSG:3006+5613\"\n";
+  const std::string edit =
+      "\n[[edit]]\nid = \"e\"\nkind = \"offset\"\ndz = 1.0\n\n[edit.footprint]\npolygon = "
+      "[[0.0, 0.0], [30.0, 0.0], [30.0, 30.0], [0.0, 30.0]]\nholes = [[[10.0, 10.0], [20.0, "
+      "10.0], [20.0, 20.0]]]\n";
+  auto diff_to = [&](const std::string& b_text) {
+    spit(dir / "a.toml", head + edit);
+    spit(dir / "b.toml", b_text);
+    Diagnostics diags;
+    ManifestDiff d;
+    EXPECT_TRUE(diff_manifests({(dir / "a.toml").string(), "a"}, {(dir / "b.toml").string(), "b"},
+                               diags, d))
+        << diags.render();
+    return d;
+  };
+  auto replaced = [&](std::string t, const std::string& from, const std::string& to) {
+    const size_t at = t.find(from);
+    EXPECT_NE(at, std::string::npos) << from;
+    return at == std::string::npos ? t : t.replace(at, from.size(), to);
+  };
+  for (const auto& [from, to] : std::vector<std::pair<std::string, std::string>>{
+           {"[30.0, 30.0]", "[40.0, 40.0]"}, {"[20.0, 20.0]", "[15.0, 20.0]"}}) {
+    const ManifestDiff d = diff_to(head + replaced(edit, from, to));
+    ASSERT_EQ(d.edits.size(), 1u);
+    EXPECT_EQ(d.edits[0].status, EditStatus::kChanged) << to;
+    ASSERT_EQ(d.edits[0].footprints.size(), 1u) << to;
+    EXPECT_GT(d.edits[0].footprints[0].hausdorff, 1.0) << to;
+    EXPECT_FALSE(d.empty());
+  }
+  const ManifestDiff closed =
+      diff_to(head + replaced(edit, "[0.0, 30.0]]", "[0.0, 30.0], [0.0, 0.0]]"));
+  EXPECT_TRUE(closed.empty()) << diff_text(closed);
+  const ManifestDiff ft = diff_to(head + "units = \"ft\"\n" + edit);
+  ASSERT_EQ(ft.edits.size(), 1u);
+  EXPECT_EQ(ft.edits[0].status, EditStatus::kChanged);
+  EXPECT_EQ(changes(ft.edits[0]), "manifest units:->\"ft\";");
+  EXPECT_TRUE(diff_to(head + "units = \"m\"\n" + edit).edits[0].status == EditStatus::kUnchanged);
+  const ManifestDiff crs = diff_to(replaced(head, "+5613", "") + edit);
+  EXPECT_EQ(crs.edits[0].status, EditStatus::kChanged);
 }
 
 // A model's material library and texture are its content: one changed in place is a change of

@@ -44,7 +44,8 @@ std::string file_text(const FileChange& f) {
 }
 
 bool has_pictures(const EditDiff& e) {
-  return e.status == EditStatus::kAdded || e.status == EditStatus::kChanged;
+  return e.status == EditStatus::kAdded || e.status == EditStatus::kChanged ||
+         e.status == EditStatus::kReordered;
 }
 
 const EditEffect* effect_of(const ReportOptions& o, const EditDiff& e) {
@@ -278,6 +279,10 @@ std::string summary_of(const EditDiff& e) {
     s += (s.empty() ? "" : ", ") + c.key;
   }
   for (const FileChange& f : e.files) s += (s.empty() ? "" : ", ") + f.key + " (file)";
+  // (An added or removed edit's point lists are among its keys already.)
+  if (e.status == EditStatus::kChanged)
+    for (const FootprintChange& f : e.footprints)
+      if (s.find(f.key) == std::string::npos) s += (s.empty() ? "" : ", ") + f.key + " (geometry)";
   return s;
 }
 
@@ -333,8 +338,10 @@ std::string diff_markdown(const ManifestDiff& d, const ReportOptions& o) {
     }
     s += "\n";
   }
+  // (A reordered edit has a section only for its effect: it has no key changes to list.)
   for (const EditDiff& e : d.edits)
-    if (e.status != EditStatus::kUnchanged && e.status != EditStatus::kReordered)
+    if (e.status != EditStatus::kUnchanged &&
+        (e.status != EditStatus::kReordered || effect_of(o, e)))
       markdown_edit(s, e, o);
   return s;
 }

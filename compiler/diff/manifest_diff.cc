@@ -107,8 +107,10 @@ void flatten(const SNode& t, const TableDecl& decl, const std::string& prefix, F
 }
 
 // An edit's effective keys: its own, plus the defaults its kind declares and it does not set
-// (changing a default changes every edit that inherits it).
-Flat edit_keys(const SNode& edit, const SNode* defaults) {
+// (changing a default changes every edit that inherits it), plus the manifest's `crs` and
+// `units` (`root`, when given), which every edit's coordinates and lengths are read in: a
+// change of either moves or scales every edit ("units (unset) -> "ft""; units "m" is unset).
+Flat edit_keys(const SNode& edit, const SNode* defaults, const SNode* root = nullptr) {
   Flat out;
   const SNode* kind = edit.get("kind");
   const EditKind* k = kind && kind->is_string() ? find_edit_kind(kind->str) : nullptr;
@@ -119,14 +121,29 @@ Flat edit_keys(const SNode& edit, const SNode* defaults) {
     for (const SNode& d : defaults->members)
       if (const KeyDecl* decl = k->table.find(d.key); decl && !edit.get(d.key))
         out.emplace(d.key, Entry{&d, decl});
+  for (const char* key : {"crs", "units"})
+    if (const SNode* v = root ? root->get(key) : nullptr)
+      if (const KeyDecl* decl = manifest_decl().find(key);
+          decl && !(v->is_string() && decl->def.type == KeyDefault::Type::kWord &&
+                    v->str == decl->def.word))
+        out.emplace(std::string("manifest ") + key, Entry{v, decl});
   return out;
 }
 
-std::vector<KeyChange> compare_flat(const Flat& a, const Flat& b) {
+// Point lists are left out with `geometry` false: two versions of an edit compare their
+// footprints' geometry instead (compare_footprints_of), where a moved vertex is a change and an
+// optional closing point is not.
+std::vector<KeyChange> compare_flat(const Flat& a, const Flat& b, bool geometry = true) {
   std::vector<KeyChange> out;
   std::map<std::string, std::pair<std::string, std::string>> all;
-  for (const auto& [key, e] : a) all[key].first = value_text(*e.node, e.decl);
-  for (const auto& [key, e] : b) all[key].second = value_text(*e.node, e.decl);
+  auto listed = [&](const Entry& e) {
+    return geometry || !e.decl ||
+           (e.decl->type != KeyType::kPoints && e.decl->type != KeyType::kRings);
+  };
+  for (const auto& [key, e] : a)
+    if (listed(e)) all[key].first = value_text(*e.node, e.decl);
+  for (const auto& [key, e] : b)
+    if (listed(e)) all[key].second = value_text(*e.node, e.decl);
   for (const auto& [key, v] : all)
     if (v.first != v.second) out.push_back({key, v.first, v.second});
   return out;
@@ -290,9 +307,12 @@ void diff_edits(const Side& a, const Side& b, ManifestDiff& out) {
     d.id = e.id, d.kind = e.kind();
     d.new_where = where(b, e.index);
     const SNode& nb = edit_node(b.canonical, e.index);
-    const Flat fb = edit_keys(nb, db);
     const auto it = old_index.find(e.id);
-    if (it == old_index.end()) {
+    // (The manifest's crs and units count for an edit compared with its old self; an added one
+    // lists its own keys.)
+    const bool common = it != old_index.end();
+    const Flat fb = edit_keys(nb, db, common ? &b.canonical.root : nullptr);
+    if (!common) {
       d.status = EditStatus::kAdded;
       d.changes = compare_flat({}, without_kind(fb));
       compare_files({}, nullptr, fb, &b, d);
@@ -301,14 +321,15 @@ void diff_edits(const Side& a, const Side& b, ManifestDiff& out) {
       const Edit& o = a.model.edits[it->second];
       d.old_where = where(a, o.index);
       const SNode& na = edit_node(a.canonical, o.index);
-      const Flat fa = edit_keys(na, da);
-      d.changes = compare_flat(fa, fb);
+      const Flat fa = edit_keys(na, da, &a.canonical.root);
+      d.changes = compare_flat(fa, fb, false);
       compare_files(fa, &a, fb, &b, d);
       compare_footprints_of(&na, &a, &nb, &b, d);
       const bool files_changed = std::any_of(d.files.begin(), d.files.end(),
                                              [](const FileChange& f) { return f.content_changed; });
-      d.status =
-          d.changes.empty() && !files_changed ? EditStatus::kUnchanged : EditStatus::kChanged;
+      d.status = d.changes.empty() && !files_changed && d.footprints.empty()
+                     ? EditStatus::kUnchanged
+                     : EditStatus::kChanged;
       common_old.push_back(it->second);
       common_out.push_back(out.edits.size());
     }

@@ -96,7 +96,7 @@ double sample_step(const DatasetInfo& info) {
 
 GroundEffect measure_ground(const std::map<TileKey, WorldMesh>& before,
                             const std::map<TileKey, WorldMesh>& after, const TileGrid& grid,
-                            double step) {
+                            double step, const std::array<double, 4>& box) {
   GroundEffect g;
   g.measured = true;
   const double cell = step * step;
@@ -109,6 +109,7 @@ GroundEffect measure_ground(const std::map<TileKey, WorldMesh>& before,
     for (int j = 0; j < n; ++j)
       for (int i = 0; i < n; ++i) {
         const double x = grid.min_x(k) + (i + 0.5) * step, y = grid.min_y(k) + (j + 0.5) * step;
+        if (!(x >= box[0] && x <= box[2] && y >= box[1] && y <= box[3])) continue;
         const auto za = a.height(x, y), zb = b.height(x, y);
         if (!za || !zb) continue;
         const double dz = *zb - *za;
@@ -159,7 +160,9 @@ Result<std::map<std::string, EditEffect>> edit_effects(const Plan& old_plan, con
       if (auto it = before->tiles.find(k); it != before->tiles.end()) b[k] = it->second;
       if (auto it = after->tiles.find(k); it != after->tiles.end()) a[k] = it->second;
     }
-    out[id].ground = measure_ground(b, a, new_plan.info.grid, step);
+    // (Within the edit's own influence box: another changed edit in the same tiles is its own.)
+    out[id].ground =
+        measure_ground(b, a, new_plan.info.grid, step, edit_box(&old_plan, &new_plan, id));
   }
   if (preview) *preview = {std::move(*before), std::move(*after)};
   return out;

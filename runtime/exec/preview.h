@@ -30,11 +30,13 @@ Result<Surfaces> preview_leaves(const Plan& plan, const std::set<TileKey>& leave
 std::set<TileKey> finest_tiles_of(const Plan* a, const Plan* b, const std::string& id);
 
 // New minus old, cell by cell on a lattice of cell `step` over each tile of `before` (heights
-// interpolated in each TIN at the cell centres): area where |dz| > 1 mm, cut and fill volumes,
-// the largest |dz|.
+// interpolated in each TIN at the cell centres), at the cells whose centre lies in `box` (xmin
+// ymin xmax ymax: an edit's influence box, so that another edit's change in the same tiles is
+// not counted as this one's): area where |dz| > 1 mm, cut and fill volumes, the largest |dz|.
 GroundEffect measure_ground(const std::map<TileKey, WorldMesh>& before,
                             const std::map<TileKey, WorldMesh>& after, const TileGrid& grid,
-                            double step);
+                            double step,
+                            const std::array<double, 4>& box = {-1e300, -1e300, 1e300, 1e300});
 
 // The lattice cell used for measures and pictures: the dataset's sample spacing.
 double sample_step(const DatasetInfo& info);
