@@ -7,6 +7,7 @@
 #include <mutex>
 
 #include "compiler/crs.h"
+#include "compiler/geojson_ids.h"
 #include "compiler/ring_check.h"
 #include "compiler/wkt.h"
 #include "runtime/bounded_read.h"
@@ -263,16 +264,24 @@ struct FeatureFilter {
   const SNode* prop = nullptr;
   const SNode* val = nullptr;
   std::vector<std::string> seen_ids;  // the first few, for "no feature with id ..."
+  // The features' ids as written (geojson_ids.h), when the text was read for them.
+  std::optional<std::vector<std::optional<std::string>>> ids;
 
   std::string wanted_id() const {
     return fid->is_string() ? fid->str : std::to_string(fid->integer);
   }
-  bool selects(OGRFeature& f) {
+  // Feature `no` (1-based, file order)'s id: as written, else GDAL's "id" field, else its FID
+  // (an integer "id" member; GDAL's own number when there is none); "" for none written.
+  std::string id_of(OGRFeature& f, size_t no) const {
+    if (ids) return no - 1 < ids->size() ? (*ids)[no - 1].value_or("") : "";
+    const int idx = f.GetFieldIndex("id");
+    return idx >= 0 ? f.GetFieldAsString(idx) : std::to_string(f.GetFID());
+  }
+  bool selects(OGRFeature& f, size_t no) {
     if (fid) {
-      const int idx = f.GetFieldIndex("id");
-      const std::string have = idx >= 0 ? f.GetFieldAsString(idx) : std::to_string(f.GetFID());
-      if (seen_ids.size() < 5) seen_ids.push_back(have);
-      if (have != wanted_id() && std::to_string(f.GetFID()) != wanted_id()) return false;
+      const std::string have = id_of(f, no);
+      if (seen_ids.size() < 5) seen_ids.push_back(have.empty() ? "(none)" : have);
+      if (have.empty() || have != wanted_id()) return false;
     }
     if (prop) {
       const int idx = f.GetFieldIndex(prop->str.c_str());
@@ -282,17 +291,14 @@ struct FeatureFilter {
   }
 };
 
-// The polygons of one selected feature into `out`; false after an error.
-bool feature_polygons(const OGRFeature& f, size_t feature_no, const SNode& key,
-                      ValidateContext& ctx, bool geographic, Footprint& out) {
+// The polygons of one selected feature into `out`; false after an error. `id`: the id
+// feature_id matches (FeatureFilter::id_of), "" for none.
+bool feature_polygons(const OGRFeature& f, size_t feature_no, const std::string& id,
+                      const SNode& key, ValidateContext& ctx, bool geographic, Footprint& out) {
   const OGRGeometry* g = f.GetGeometryRef();
-  // (Its place in the file, 1-based, and the id feature_id matches: its "id" member, else GDAL's
-  // 0-based feature number, which is not its place.)
-  const int id_field = f.GetFieldIndex("id");
+  // (Its place in the file, 1-based, and the id feature_id matches.)
   const std::string feature =
-      "feature " + std::to_string(feature_no) + " (id " +
-      (id_field >= 0 ? std::string(f.GetFieldAsString(id_field)) : std::to_string(f.GetFID())) +
-      ")";
+      "feature " + std::to_string(feature_no) + (id.empty() ? "" : " (id " + id + ")");
   std::vector<const OGRPolygon*> polys;
   if (g && wkbFlatten(g->getGeometryType()) == wkbPolygon) {
     polys.push_back(g->toPolygon());
@@ -338,7 +344,12 @@ bool read_geojson(const SNode& t, const std::string& file, ValidateContext& ctx,
     out.crs = geojson_crs(*layer);
     geographic = describe_crs(out.crs).geographic;
   }
-  FeatureFilter filter{t.get("feature_id"), t.get("property"), t.get("value"), {}};
+  FeatureFilter filter{t.get("feature_id"), t.get("property"), t.get("value"), {}, {}};
+  // (The ids as written, from the text: up to a size whose JSON tree stays small; beyond it,
+  // GDAL's id field, else its FID.)
+  constexpr size_t kIdsReadUpTo = size_t(16) << 20;
+  if (auto text = read_file_bounded(file, kIdsReadUpTo); text.ok())
+    filter.ids = geojson_feature_ids(*text);
   if ((filter.prop != nullptr) != (filter.val != nullptr)) {
     ctx.diags.error((filter.prop ? filter.prop : filter.val)->key_loc,
                     "'property' and 'value' go together: give both to filter GeoJSON features");
@@ -349,9 +360,11 @@ bool read_geojson(const SNode& t, const std::string& file, ValidateContext& ctx,
   layer->ResetReading();
   for (auto& f : *layer) {
     ++feature_no;
-    if (!filter.selects(*f)) continue;
+    if (!filter.selects(*f, feature_no)) continue;
     ++matched;
-    ok = feature_polygons(*f, feature_no, *key, ctx, geographic, out) && ok;
+    ok = feature_polygons(*f, feature_no, filter.id_of(*f, feature_no), *key, ctx, geographic,
+                          out) &&
+         ok;
   }
   if (matched == 0 && filter.fid && !filter.prop) {
     std::string list;
