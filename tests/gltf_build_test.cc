@@ -65,11 +65,11 @@ TEST(GltfBuild, TexturedGlbIsBakedStandingUpWithItsTexture) {
   ASSERT_LT(zmin, zmax) << "no geometry of the model at the finest level";
   EXPECT_NEAR(zmin, 80.0, 0.01);
   EXPECT_NEAR(zmax, 82.0, 0.01);  // glTF +y (2 m) became +z
-  // Heading 0 points the model's +x (its 2 m width, 10..12 m from its origin) grid north, so the
-  // standing quad is flat in x and spans y + 10 .. y + 12.
-  EXPECT_NEAR(xmax - xmin, 0.0, 0.01);
-  EXPECT_NEAR(ymin, 6475100.0 + 10, 0.01);
-  EXPECT_NEAR(ymax, 6475100.0 + 12, 0.01);
+  // No heading: as modelled (heading 90: the model's +x, its 2 m width, 10..12 m from its
+  // origin, points grid east), so the standing quad spans x + 10 .. x + 12 and is flat in y.
+  EXPECT_NEAR(ymax - ymin, 0.0, 0.01);
+  EXPECT_NEAR(xmin, 536900.0 + 10, 0.01);
+  EXPECT_NEAR(xmax, 536900.0 + 12, 0.01);
   EXPECT_TRUE(textured);
 }
 

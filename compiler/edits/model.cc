@@ -171,10 +171,11 @@ std::vector<KeyDecl> model_keys() {
        .def = 0.0},
       {.name = "heading",
        .type = KeyType::kNumber,
-       .doc = "degrees clockwise from grid north",
+       .doc = "degrees clockwise from grid north that the model's +x points; default 90: as "
+              "modelled (+x east)",
        .min = -360.0,
        .max = 360.0,
-       .def = 0.0},
+       .def = 90.0},
       {.name = "pitch",
        .type = KeyType::kNumber,
        .doc = "degrees, nose up positive (rotation about the model's x axis)",
