@@ -118,7 +118,20 @@ std::string Diagnostics::render() const {
   std::stable_sort(groups.begin(), groups.end(),
                    [&](const auto& a, const auto& b) { return key(a[0]) < key(b[0]); });
   std::ostringstream o;
-  for (const auto& g : groups) {
+  // The first kShown problems in source order: one mistake repeated (a key misspelt in 5000
+  // edits by a search and replace) must not bury the terminal; the count line after the render
+  // still says how many there are.
+  constexpr size_t kShown = 50;
+  size_t errors_left = errors_, warnings_left = warnings_;
+  for (size_t gi = 0; gi < groups.size(); ++gi) {
+    const auto& g = groups[gi];
+    if (gi == kShown) {
+      o << "note: " << errors_left << " more error(s) and " << warnings_left
+        << " more warning(s) not shown; the first " << kShown << " problems are above\n";
+      break;
+    }
+    if (g[0]->severity == Severity::kError && errors_left > 0) --errors_left;
+    if (g[0]->severity == Severity::kWarning && warnings_left > 0) --warnings_left;
     for (const Diagnostic* d : g) {
       const char* sev = d->severity == Severity::kError     ? "error"
                         : d->severity == Severity::kWarning ? "warning"

@@ -66,24 +66,40 @@ std::string pt(const Point2& p) {
 
 // Checks one ring and returns it cleaned (no closing point, no repeats); false on error.
 bool clean_ring(const RawRing& raw, ValidateContext& ctx, bool geographic, Ring& out) {
-  bool ok = true;
+  // (One error per ring, at its first vertex out of range, with how many more are.)
+  size_t bad = 0, first = 0;
   for (size_t i = 0; i < raw.points.size(); ++i) {
     const Point2& p = raw.points[i];
-    if (!std::isfinite(p[0]) || !std::isfinite(p[1])) {
-      ctx.diags.error(raw.at(i),
-                      raw.label + ": vertex " + std::to_string(i + 1) + " is not a finite number");
-      ok = false;
-    } else if (geographic ? (std::fabs(p[0]) > 180 || std::fabs(p[1]) > 90)
-                          : (std::fabs(p[0]) > 1e8 || std::fabs(p[1]) > 1e8)) {
-      ctx.diags.error(raw.at(i),
-                      raw.label + ": vertex " + std::to_string(i + 1) + " " + pt(p) +
-                          " is out of range for " +
-                          (geographic ? "a geographic CRS (longitude -180..180, latitude -90..90)"
-                                      : "a projected CRS (|x|, |y| <= 1e8 m)"));
-      ok = false;
-    }
+    const bool finite = std::isfinite(p[0]) && std::isfinite(p[1]);
+    if (finite && (geographic ? std::fabs(p[0]) <= 180 && std::fabs(p[1]) <= 90
+                              : std::fabs(p[0]) <= 1e8 && std::fabs(p[1]) <= 1e8))
+      continue;
+    if (bad++ == 0) first = i;
   }
-  if (!ok) return false;
+  if (bad > 0) {
+    const Point2& p = raw.points[first];
+    const std::string more =
+        bad > 1 ? (bad == 2 ? "; so is 1 more of its "
+                            : "; so are " + std::to_string(bad - 1) + " more of its ") +
+                      "" + std::to_string(raw.points.size()) + " vertices"
+                : "";
+    const bool finite = std::isfinite(p[0]) && std::isfinite(p[1]);
+    ctx.diags.error(
+        raw.at(first),
+        raw.label + ": vertex " + std::to_string(first + 1) +
+            (!finite ? " is not a finite number" + more
+                     : " " + pt(p) + " is out of range for " +
+                           (geographic ? "a geographic CRS (longitude -180..180, latitude "
+                                         "-90..90)" +
+                                             more +
+                                             (std::fabs(p[0]) > 360 || std::fabs(p[1]) > 360
+                                                  ? "; projected coordinates? give their CRS "
+                                                    "with the footprint's 'crs' key (GeoJSON "
+                                                    "without a crs member is longitude, latitude)"
+                                                  : "")
+                                       : "a projected CRS (|x|, |y| <= 1e8 m)" + more)));
+    return false;
+  }
   Ring r = raw.points;
   if (raw.must_close) {
     if (r.size() < 2 || r.front() != r.back()) {

@@ -120,20 +120,38 @@ struct Checker {
       diags.error(v.loc, what + " must be an array of [x, y] points, not " + v.type_name());
       return;
     }
+    // One error per ring, at its first bad point, with how many more are like it: a ring of
+    // 300 x, y, z points pasted from a 3-D export is one mistake, not 300.
+    size_t bad = 0, first = 0;
     for (size_t i = 0; i < v.items.size(); ++i) {
       const SNode& p = v.items[i];
-      if (!p.is_array() || p.items.size() != 2) {
-        diags.error(p.loc, what + ": point " + std::to_string(i + 1) + " must be [x, y]" +
-                               (p.is_array() ? " (has " + std::to_string(p.items.size()) +
-                                                   (p.items.size() == 1 ? " value)" : " values)")
-                                             : ", not " + std::string(p.type_name())));
-        continue;
-      }
-      for (const SNode& c : p.items)
-        if (!c.is_number())
-          diags.error(c.loc,
-                      what + ": coordinates must be numbers, not " + std::string(c.type_name()));
+      const bool shape = p.is_array() && p.items.size() == 2;
+      const bool numbers = shape && p.items[0].is_number() && p.items[1].is_number();
+      if (numbers) continue;
+      if (bad++ > 0) continue;
+      first = i;
     }
+    if (bad == 0) return;
+    const SNode& p = v.items[first];
+    const std::string more =
+        bad > 1 ? (bad == 2 ? "; so is 1 more of its "
+                            : "; so are " + std::to_string(bad - 1) + " more of its ") +
+                      "" + std::to_string(v.items.size()) + " points"
+                : "";
+    if (p.is_array() && p.items.size() == 2) {
+      const SNode& c = p.items[0].is_number() ? p.items[1] : p.items[0];
+      diags.error(c.loc,
+                  what + ": coordinates must be numbers, not " + std::string(c.type_name()) + more);
+      return;
+    }
+    std::string why = p.is_array() ? " (has " + std::to_string(p.items.size()) +
+                                         (p.items.size() == 1 ? " value)" : " values)")
+                                   : ", not " + std::string(p.type_name());
+    if (p.is_array() && p.items.size() == 3)
+      why += more + " (x, y, z from a 3-D export? a footprint is 2-D: drop the third value)";
+    else
+      why += more;
+    diags.error(p.loc, what + ": point " + std::to_string(first + 1) + " must be [x, y]" + why);
   }
 
   void text(const SNode& v, const std::string& what) {
@@ -225,6 +243,12 @@ struct Checker {
       case KeyType::kRings:
         if (!v.is_array())
           diags.error(v.loc, what + " must be an array of rings, not " + v.type_name());
+        else if (!v.items.empty() && v.items[0].is_array() && !v.items[0].items.empty() &&
+                 v.items[0].items[0].is_number())
+          diags.error(v.loc, what +
+                                 " is a list of rings, each [[x, y], ...]: this is one ring "
+                                 "of points (write " +
+                                 k.name + " = [[[x, y], ...]])");
         else
           for (const SNode& r : v.items) points(r, what);
         break;

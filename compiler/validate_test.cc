@@ -143,5 +143,44 @@ TEST(ParseManifestFile, Utf16IsSaidSo) {
   std::filesystem::remove(f);
 }
 
+// One mistake is one error: a ring of x, y, z points pasted from a 3-D export, holes written
+// as one ring, a GeoJSON's projected coordinates read as longitude, latitude. And a mistake
+// repeated in thousands of edits shows its first 50, then how many more there are.
+TEST(Validate, OneMistakeIsOneError) {
+  std::string ring = "polygon = [";
+  for (int i = 0; i < 300; ++i)
+    ring += "[" + std::to_string(std::cos(i * 0.02) * 10) + ", " +
+            std::to_string(std::sin(i * 0.02) * 10) + ", 60.0], ";
+  ring += "]";
+  Diagnostics d;
+  validate_text(std::string(kHead) +
+                    "[[edit]]\nid = \"e\"\nkind = \"offset\"\ndz = 1.0\nfootprint = { " + ring +
+                    " }\n",
+                d);
+  EXPECT_EQ(d.error_count(), 1u) << d.render();
+  EXPECT_NE(d.render().find("so are 299 more of its 300 points (x, y, z from a 3-D export?"),
+            std::string::npos)
+      << d.render();
+  Diagnostics h;
+  validate_text(std::string(kHead) +
+                    "[[edit]]\nid = \"e\"\nkind = \"offset\"\ndz = 1.0\nfootprint = { polygon = "
+                    "[[0.0, 0.0], [10.0, 0.0], [10.0, 10.0]], holes = [[1.0, 1.0], [2.0, 1.0], "
+                    "[2.0, 2.0]] }\n",
+                h);
+  EXPECT_EQ(h.error_count(), 1u) << h.render();
+  EXPECT_NE(h.render().find("'holes' is a list of rings"), std::string::npos) << h.render();
+  std::string many = kHead;
+  for (int i = 0; i < 200; ++i)
+    many += "[[edit]]\nid = \"e" + std::to_string(i) +
+            "\"\nkind = \"offset\"\ndz = 1.0\nbelnd = 2.0\n" + kSquare;
+  Diagnostics m;
+  validate_text(many, m);
+  EXPECT_EQ(m.error_count(), 200u);
+  const std::string r = m.render();
+  EXPECT_NE(r.find("note: 150 more error(s) and 0 more warning(s) not shown"), std::string::npos)
+      << r.substr(r.size() - 300);
+  EXPECT_EQ(r.find("'e50'"), std::string::npos);
+}
+
 }  // namespace
 }  // namespace r3dm

@@ -175,9 +175,12 @@ struct Reader {
     return arr;
   }
 
-  void add_member(SNode& table, const std::string& key, SNode v) {
+  // A key twice is an error in a declared table; an undeclared one (a misspelt <footprnt>, an
+  // edit of an unknown kind) is an error of its own, and what it holds is never read: its
+  // repeated <point>s must not add one "duplicate key" error each.
+  void add_member(SNode& table, const std::string& key, SNode v, bool declared = true) {
     for (const SNode& existing : table.members)
-      if (existing.key == key) {
+      if (declared && existing.key == key) {
         diags.error(v.key_loc, "duplicate key '" + key + "'");
         diags.note(existing.key_loc, "first set here");
         return;
@@ -210,7 +213,7 @@ struct Reader {
       vat.col += int(std::string(a->Name()).size()) + 2;
       v.loc = vat;
       v.key_loc = at;
-      add_member(t, a->Name(), std::move(v));
+      add_member(t, a->Name(), std::move(v), decl != nullptr);
     }
     SNode holes, edits;
     holes.type = edits.type = SNode::Type::kArray;
@@ -245,7 +248,7 @@ struct Reader {
         v = typed(text_of(c), k, text_loc(c));
       }
       v.key_loc = at;
-      add_member(t, name, std::move(v));
+      add_member(t, name, std::move(v), decl != nullptr);
     }
     if (!holes.items.empty()) add_member(t, "holes", std::move(holes));
     if (!edits.items.empty()) add_member(t, "edit", std::move(edits));

@@ -108,6 +108,19 @@ TEST(XmlReader, ColumnsCountCharactersNotBytes) {
   EXPECT_EQ(caret - line - 1, 2u + 24u) << r;  // ("  " before the quoted line)
 }
 
+// A misspelt element is one error: what it holds is not read, so its 3 <point>s add no
+// "duplicate key 'point'" errors.
+TEST(XmlReader, AMisspeltElementIsOneError) {
+  std::string text = manifest("<dz>1</dz>");
+  const size_t at = text.find("<footprint>"), end = text.find("</footprint>");
+  text.replace(end, 12, "</footprnt>");
+  text.replace(at, 11, "<footprnt>");
+  Diagnostics d;
+  read(text, d);
+  EXPECT_EQ(d.error_count(), 1u) << d.render();
+  EXPECT_NE(d.render().find("unknown key 'footprnt'"), std::string::npos) << d.render();
+}
+
 // A file saved with lone CRs (classic Mac OS line ends) has its lines as XML defines them, not
 // one line: positions name the line of the problem.
 TEST(XmlReader, ALoneCarriageReturnEndsALine) {
