@@ -62,18 +62,19 @@ TEST_F(Attack, DotDotAfterASymlinkNeverReplacesTheTextualFolder) {
 }
 
 // A manifest reached through a symlinked folder: its relative 'dataset' is where the operating
-// system finds it (LINK/.. is the target's parent), as for every other path it names.
+// system finds it (LINK/.. is the target's parent), as for every other path it names. (The
+// suite shares one folder: names of its own.)
 TEST_F(Attack, AManifestThroughASymlinkedFolderFindsItsDataset) {
-  fs::create_directories(*dir_ / "real" / "edits"), fs::create_directories(*dir_ / "far" / "deep");
+  fs::create_directories(*dir_ / "linked-real" / "edits"), fs::create_directories(*dir_ / "far" / "deep");
   std::string text = kPad;
   text.insert(text.find('\n') + 1, "dataset = \"../../src\"\n");
-  fs::create_directories(*dir_ / "real" / "edits" / "sub");
-  std::ofstream(*dir_ / "real" / "edits" / "sub" / "f.toml") << text;
-  fs::create_directory_symlink(*dir_ / "real" / "edits", *dir_ / "far" / "deep" / "edits");
-  fs::create_directory_symlink(*dir_ / "src", *dir_ / "real" / "src");
+  fs::create_directories(*dir_ / "linked-real" / "edits" / "sub");
+  std::ofstream(*dir_ / "linked-real" / "edits" / "sub" / "f.toml") << text;
+  fs::create_directory_symlink(*dir_ / "linked-real" / "edits", *dir_ / "far" / "deep" / "edits");
+  fs::create_directory_symlink(*dir_ / "src", *dir_ / "linked-real" / "src");
   std::string log;
   EXPECT_EQ(cli("build -q far/deep/edits/sub/f.toml --out via-link", &log), 0) << log;
-  EXPECT_EQ(cli("build -q real/edits/sub/f.toml --out direct", &log), 0) << log;
+  EXPECT_EQ(cli("build -q linked-real/edits/sub/f.toml --out direct", &log), 0) << log;
   const std::set<std::string> except = {"r3dm-edit.explain.json", "r3dm-edit.lock"};
   EXPECT_EQ(test::sha_tree(*dir_ / "via-link", except), test::sha_tree(*dir_ / "direct", except));
 }
