@@ -21,6 +21,7 @@
 #include "runtime/dataset.h"
 #include "runtime/executor.h"
 #include "runtime/extract.h"
+#include "runtime/input_file.h"
 #include "runtime/plan.h"
 #include "runtime/safe_write.h"
 
@@ -100,7 +101,8 @@ int fmt(int argc, char** argv) {
   app.add_option("MANIFEST", file, "manifest file (.toml or .xml)")->required();
   app.add_option("--to", to, "convert to this syntax")->check(CLI::IsMember({"toml", "xml"}));
   app.add_flag("--check", check,
-               "exit 1 when the file is not canonical (comments allowed); print nothing else");
+               "exit 1 when the file is not canonical (comments allowed), saying so; print no "
+               "manifest");
   app.add_flag("-i,--in-place", in_place,
                "rewrite the file (with --to: write the converted file beside it)");
   app.add_flag("--drop-comments", drop_comments, "allow -i / --to to drop comments");
@@ -108,14 +110,24 @@ int fmt(int argc, char** argv) {
   bool syntax_only = false;
   app.add_flag("--syntax-only", syntax_only,
                "check keys and types only, read no input file: for git's textconv, which passes a "
-               "temporary copy "
-               "of the manifest without its GeoJSON and models (docs/workflows/review.md)");
+               "temporary copy of the manifest without its GeoJSON and models "
+               "(docs/workflows/review.md); a manifest with errors is printed as it is");
   if (int rc = parse(app, argc, argv); rc >= 0) return rc;
   Diagnostics d;
   Manifest m;
   SyntaxTree tree;
   const bool loaded = syntax_only ? parse_manifest_file(file, tree, d) && check_types(tree, d)
                                   : load_manifest(file, ValidateOptions{outside}, d, m, &tree);
+  if (!loaded && syntax_only && !check && !in_place && to.empty()) {
+    // A textconv must not fail: git would show no diff at all ("unable to read files to diff"),
+    // least of all of the change that broke the manifest. Its text as it is, then.
+    std::fputs(rendered(d).c_str(), stderr);
+    if (auto raw = read_input_file(file, InputKind::kManifest); raw.ok()) {
+      std::fputs(raw->c_str(), stdout);
+      return exit_code::kOk;
+    }
+    return exit_code::kFailed;
+  }
   if (!loaded) {
     std::fputs(rendered(d).c_str(), stderr);
     std::fprintf(stderr, "r3dm-edit fmt: %s has errors; fix them first\n", file.c_str());
@@ -130,8 +142,15 @@ int fmt(int argc, char** argv) {
       return exit_code::kUsage;
     }
     if (strip_comments(tree) == text) return exit_code::kOk;
-    std::fprintf(stderr, "%s: not in canonical form; run: r3dm-edit fmt -i %s\n", file.c_str(),
-                 file.c_str());
+    if (tree.comments.empty())
+      std::fprintf(stderr, "%s: not in canonical form; run: r3dm-edit fmt -i %s\n", file.c_str(),
+                   file.c_str());
+    else  // (fmt -i would drop them: it refuses to)
+      std::fprintf(stderr,
+                   "%s: not in canonical form; 'r3dm-edit fmt %s | diff %s -' shows where (its "
+                   "%zu comment(s) are allowed; fmt -i would drop them: move them into 'note' "
+                   "keys first, or edit by hand)\n",
+                   file.c_str(), file.c_str(), file.c_str(), tree.comments.size());
     return exit_code::kFailed;
   }
   if (in_place) {

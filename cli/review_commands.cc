@@ -64,6 +64,13 @@ int write_reviewed_plan(const std::string& file, const std::string& dataset, boo
   exec::PlanInputs in;
   if (int rc = resolve_with_inputs("plan", file, dataset, outside, p, in); rc >= 0) return rc;
   const fs::path dir = fs::path(out).parent_path();
+  // (As --images does: "--out review/plan.json" in a fresh clone makes review/.)
+  if (std::error_code ec;
+      !dir.empty() && !fs::is_directory(dir) && !fs::create_directories(dir, ec) && ec) {
+    std::fprintf(stderr, "r3dm-edit plan: cannot make %s: %s\n", dir.string().c_str(),
+                 ec.message().c_str());
+    return exit_code::kRuntime;
+  }
   in.manifest = relative_to(in.manifest, dir);
   in.dataset = relative_to(in.dataset, dir);
   if (Status s = write_file_atomic(out, exec::reviewed_plan_json(in, *p)); !s.ok()) {
@@ -97,8 +104,8 @@ int load_reviewed_plan(const std::string& plan_file, std::string file, std::stri
     std::fprintf(stderr,
                  "r3dm-edit build: error: %s: its plan is not the one its hashes stand for (the "
                  "file was edited after 'r3dm-edit plan' wrote it); write it again: r3dm-edit "
-                 "plan %s --out %s\n",
-                 plan_file.c_str(), file.c_str(), plan_file.c_str());
+                 "plan %s --dataset %s --out %s\n",
+                 plan_file.c_str(), file.c_str(), dataset.c_str(), plan_file.c_str());
     return exit_code::kFailed;
   }
   if (changed.empty()) {
@@ -109,8 +116,10 @@ int load_reviewed_plan(const std::string& plan_file, std::string file, std::stri
                "r3dm-edit build: error: %s is not what would be built now; %zu input(s) differ:\n",
                plan_file.c_str(), changed.size());
   for (const std::string& c : changed) std::fprintf(stderr, "  %s\n", c.c_str());
-  std::fprintf(stderr, "review the change and write the plan again: r3dm-edit plan %s --out %s\n",
-               file.c_str(), plan_file.c_str());
+  std::fprintf(stderr,
+               "review the change and write the plan again: r3dm-edit plan %s --dataset %s --out "
+               "%s\n",
+               file.c_str(), dataset.c_str(), plan_file.c_str());
   return exit_code::kFailed;
 }
 

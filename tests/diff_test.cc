@@ -225,6 +225,23 @@ TEST(ManifestDiff, MarkdownKeepsANoteInsideItsCodeSpan) {
   EXPECT_NE(out.find("```\"x `` <img src=x> **No changes** ` y\"```"), std::string::npos) << out;
 }
 
+// An id is free text: its pictures' links escape what a Markdown link target would read as a
+// fragment, an escape, its end or a title.
+TEST(ManifestDiff, MarkdownPictureLinksEscapeTheId) {
+  ManifestDiff d;
+  for (const char* id : {"lot#12", "a%20b", "x)y", "two words"}) {
+    EditDiff e;
+    e.id = id, e.kind = "offset", e.status = EditStatus::kAdded;
+    d.edits.push_back(e);
+  }
+  ReportOptions o;
+  o.images = "pics";
+  const std::string md = diff_markdown(d, o);
+  for (const char* link : {"(pics/lot%2312-before.png)", "(pics/a%2520b-after.png)",
+                           "(pics/x%29y-dz.png)", "(pics/two%20words-before.png)"})
+    EXPECT_NE(md.find(link), std::string::npos) << link << "\n" << md;
+}
+
 TEST(ManifestDiff, ReorderedIsTheFewestMoves) {
   const fs::path dir = test::temp_dir("diff-reorder");
   spit(dir / "a.toml", offsets({0, 1, 2, 3}));

@@ -1,6 +1,7 @@
 #include "compiler/diff/diff_report.h"
 
 #include <algorithm>
+#include <cctype>
 #include <cstdio>
 
 #include "runtime/dataset.h"
@@ -286,6 +287,21 @@ std::string summary_of(const EditDiff& e) {
   return s;
 }
 
+// A file path as a Markdown link target: an id may hold '#', '%', ')' or a space, which a link
+// reads as a fragment, an escape, its end or its title (the pictures of "lot#12" were not found).
+std::string url_path(const std::string& path) {
+  static const char* kHex = "0123456789ABCDEF";
+  std::string out;
+  for (const char c : path) {
+    const unsigned char u = static_cast<unsigned char>(c);
+    if (std::isalnum(u) || c == '/' || c == '.' || c == '-' || c == '_' || c == '~')
+      out += c;
+    else
+      out += {'%', kHex[u >> 4], kHex[u & 15]};
+  }
+  return out;
+}
+
 void markdown_edit(std::string& s, const EditDiff& e, const ReportOptions& o) {
   s += "\n### " + std::string(sign(e.status)) + " `" + e.id + "` (" + e.kind + ", " +
        status_name(e.status) + ")\n\n";
@@ -307,7 +323,7 @@ void markdown_edit(std::string& s, const EditDiff& e, const ReportOptions& o) {
     }
   }
   if (!o.images.empty() && has_pictures(e)) {
-    const std::string b = o.images + "/" + e.id;
+    const std::string b = url_path(o.images + "/" + e.id);
     s += "\n| before | after | dz |\n|---|---|---|\n| ![before](" + b + "-before.png) | ![after](" +
          b + "-after.png) | ![dz](" + b + "-dz.png) |\n";
   }

@@ -11,9 +11,9 @@ namespace r3dm {
 
 struct ReportOptions {
   // Folder of the pictures as the report links them ("" = no pictures): <id>-before.png,
-  // <id>-after.png and <id>-dz.png for every added or changed edit.
+  // <id>-after.png and <id>-dz.png for every added, changed or reordered edit.
   std::string images;
-  // With --dataset: the effect of each added, removed or changed edit, by id.
+  // With --dataset: the effect of each added, removed, changed or reordered edit, by id.
   const std::map<std::string, EditEffect>* effects = nullptr;
 };
 
