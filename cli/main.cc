@@ -72,7 +72,7 @@ void usage(FILE* f) {
       f,
       "Usage: r3dm-edit [-q|-v] COMMAND [options]   (r3dm-edit COMMAND --help for its options)\n\n"
       "commands:\n");
-  for (const auto& c : kCommands) std::fprintf(f, "  %-10s %s\n", c.name, c.summary);
+  for (const auto& c : kCommands) std::fprintf(f, "  %-11s %s\n", c.name, c.summary);
   std::fprintf(
       f,
       "\noptions (also accepted after COMMAND):\n"
