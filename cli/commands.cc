@@ -335,7 +335,10 @@ int demo(int argc, char** argv) {
     return fn(int(av.size()), av.data());
   };
   if (int rc = call(validate, v_args); rc != 0) return rc;
-  if (int rc = call(plan, p_args); rc != 0) return rc;
+  // (The plan is plan's output, not a progress message: -q shows none of it; build resolves the
+  // same plan again anyway.)
+  if (!quiet())
+    if (int rc = call(plan, p_args); rc != 0) return rc;
   if (int rc = call(build, b_args); rc != 0) return rc;
   auto e = r3dm::inspect(edited, true);
   if (!e.ok()) {

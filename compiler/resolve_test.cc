@@ -158,6 +158,17 @@ TEST_F(Resolve, WhollyOutsideIsAnErrorPartlyAWarning) {
   EXPECT_NE(d.render().find("m.toml:4:1: error: edit 'far' lies wholly outside the dataset"),
             std::string::npos)
       << d.render();
+  // The dataset's own coordinates under another CRS's name (a manifest copied from elsewhere):
+  // the error says that read as the dataset's CRS they would lie inside.
+  Diagnostics d1;
+  EXPECT_FALSE(
+      plan("[[edit]]\nid = \"copied\"\nkind = \"offset\"\ndz = 1.0\n\n[edit.footprint]\npolygon = "
+           "[[536900.0, 6475100.0], [536950.0, 6475100.0], [536950.0, 6475150.0]]\n",
+           d1, "EPSG:2154"));
+  EXPECT_NE(d1.render().find("instead of EPSG:2154, the coordinates would lie inside: is the crs "
+                             "right?"),
+            std::string::npos)
+      << d1.render();
   Diagnostics d2;
   p = plan(
       "[[edit]]\nid = \"edge\"\nkind = \"offset\"\ndz = 1.0\n\n[edit.footprint]\npolygon = "

@@ -93,7 +93,17 @@ std::string Resolver::outside_hint(const GroundPoints& g) {
   if (it == to_dataset.end() || !it->second) return "";
   std::vector<std::array<double, 3>> pts;
   for (const Point2& q : g.points) pts.push_back({q[0], q[1], 0});
-  return swapped_axes_hint(pts, *it->second, ds.info.extent);
+  if (std::string h = swapped_axes_hint(pts, *it->second, ds.info.extent); !h.empty()) return h;
+  // Coordinates in the dataset's CRS under another name (a manifest copied from another city):
+  // as they are, they would lie inside.
+  const std::string& crs = g.crs.empty() ? m.crs : g.crs;
+  const Box3& x = ds.info.extent;
+  const bool as_is = !pts.empty() && std::all_of(pts.begin(), pts.end(), [&](const auto& p) {
+    return p[0] >= x.min[0] && p[0] <= x.max[0] && p[1] >= x.min[1] && p[1] <= x.max[1];
+  });
+  return as_is ? "; read in the dataset's own CRS (" + crs_display_name(ds.info.hcs) +
+                     ") instead of " + crs + ", the coordinates would lie inside: is the crs right?"
+               : "";
 }
 
 namespace {
@@ -247,11 +257,20 @@ bool Resolver::tiles(PlanEdit& e, double reach, int coarsest, const Loc& at, con
     char ext[160];
     std::snprintf(ext, sizeof ext, "x %.2f..%.2f, y %.2f..%.2f", ds.info.extent.min[0],
                   ds.info.extent.max[0], ds.info.extent.min[1], ds.info.extent.max[1]);
-    diags.error(at, name +
-                        " lies wholly outside the dataset (no finest-level tile under it; the "
-                        "dataset covers " +
-                        ext + " in " + crs_display_name(ds.info.hcs) + ")" +
-                        (hint ? outside_hint(*hint) : ""));
+    // (Inside the extent, the tiles are missing there: a gap, nodata, an area left out.)
+    const Box3& x = ds.info.extent;
+    const bool in_extent = e.bbox[2] >= x.min[0] && e.bbox[0] <= x.max[0] &&
+                           e.bbox[3] >= x.min[1] && e.bbox[1] <= x.max[1];
+    diags.error(
+        at, name +
+                (in_extent ? " lies where the dataset has no finest-level tile: inside "
+                             "its extent (" +
+                                 std::string(ext) + " in " + crs_display_name(ds.info.hcs) +
+                                 "), but in a gap of its tiles (no data there)"
+                           : " lies wholly outside the dataset (no finest-level tile "
+                             "under it; the dataset covers " +
+                                 std::string(ext) + " in " + crs_display_name(ds.info.hcs) + ")") +
+                (hint ? outside_hint(*hint) : ""));
     return false;
   }
   const KeyRange& leaf = range.back();
