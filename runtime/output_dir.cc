@@ -49,12 +49,13 @@ bool our_name(const std::string& n, const std::string& out_name, const char* kin
   return true;
 }
 
-// Reads "key value" lines.
+// Reads "key value" lines: the value is the rest of the line (a folder name may hold spaces).
 std::string journal_value(const std::string& text, const std::string& key) {
   std::istringstream in(text);
-  std::string k, v;
-  while (in >> k >> v)
-    if (k == key) return v;
+  for (std::string line; std::getline(in, line);)
+    if (line.size() > key.size() && line.compare(0, key.size(), key) == 0 &&
+        line[key.size()] == ' ')
+      return line.substr(key.size() + 1);
   return "";
 }
 
@@ -125,6 +126,8 @@ Result<std::unique_ptr<OutputDir>> OutputDir::open(const fs::path& out,
   d->out_ = *resolved;
   d->parent_ = d->out_.parent_path();
   d->name_ = d->out_.filename().string();
+  if (d->name_.find_first_of("\n\r") != std::string::npos)  // (the journal is one name a line)
+    return Status::input_error(d->out_.string() + ": an output folder's name has no line breaks");
   std::error_code sec;
   if (fs::is_symlink(d->out_, sec))
     return Status::input_error(d->out_.string() +
@@ -231,16 +234,18 @@ Status OutputDir::recover() {
   };
   // Only what is provably ours: S carries the marker; B was an output (its lock file, its
   // dataset.xml).
-  const fs::path S =
-      our_name(sname, name_, "staging") && real_dir(parent_ / sname) && has_marker(parent_ / sname)
-          ? parent_ / sname
-          : fs::path();
+  const bool out_there = fs::exists(fs::symlink_status(out_, ec));
+  // (S without the marker, beside OUT, is the previous OUT a swap put under S's name.)
+  const bool swapped_old = out_there && fs::exists(parent_ / sname / "r3dm-edit.lock", ec);
+  const fs::path S = our_name(sname, name_, "staging") && real_dir(parent_ / sname) &&
+                             (has_marker(parent_ / sname) || swapped_old)
+                         ? parent_ / sname
+                         : fs::path();
   const fs::path B = our_name(bname, name_, "old") && real_dir(parent_ / bname) &&
                              fs::exists(parent_ / bname / "r3dm-edit.lock", ec) &&
                              fs::exists(parent_ / bname / "dataset.xml", ec)
                          ? parent_ / bname
                          : fs::path();
-  const bool out_there = fs::exists(fs::symlink_status(out_, ec));
   if (!out_there && !S.empty() && fs::exists(S / "r3dm-edit.lock", ec) &&
       fs::exists(S / "dataset.xml", ec)) {
     if (Status s = rename_path(S, out_); !s.ok()) return s;
@@ -257,8 +262,15 @@ Status OutputDir::recover() {
     recovered_.push_back("removed the previous output an interrupted publish had left beside " +
                          out_.string());
   }
-  if (!S.empty() && fs::exists(S, ec))
+  if (!S.empty() && fs::exists(S, ec)) {
+    const bool was_out = !has_marker(S);  // (else an unpublished build, removed as ever)
     if (Status s = remove_ours(S); !s.ok()) return s;
+    recovered_.push_back(was_out ? "removed the previous output an interrupted publish had "
+                                   "swapped out of " +
+                                       out_.string()
+                                 : "removed the staging folder of an interrupted build (" +
+                                       S.filename().string() + ")");
+  }
   if (Status s = fsync_dir(parent_); !s.ok()) return s;
   fs::remove(journal_, ec);
   return {};
@@ -284,8 +296,21 @@ Status OutputDir::publish_steps(bool replace) {
       "staging " + staging_.filename().string() + "\nold " + old.filename().string() + "\n";
   if (Status s = write_file_atomic(journal_, journal); !s.ok()) return s;
   if (Status s = fsync_dir(parent_); !s.ok()) return s;
-  if (exists)
+  if (exists) {
+    // One swap where the file system can: OUT is never absent, not even for a reader between
+    // two renames. The previous OUT is then under the staging name, without the marker.
+    bool swapped = false;
+    if (Status s = exchange_paths(staging_, out_, &swapped); !s.ok()) return s;
+    if (swapped) {
+      published_ = true;
+      fs::remove(out_ / kMarker, ec);
+      if (Status s = fsync_dir(parent_); !s.ok()) return s;
+      fs::remove_all(staging_, ec);
+      fs::remove(journal_, ec);
+      return {};
+    }
     if (Status s = rename_path(out_, old); !s.ok()) return s;
+  }
   if (Status s = rename_path(staging_, out_); !s.ok()) return s;
   published_ = true;
   fs::remove(out_ / kMarker, ec);  // (a crash before this line: the next recovery removes it)

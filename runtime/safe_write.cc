@@ -1,6 +1,7 @@
 #include "runtime/safe_write.h"
 
 #include <fcntl.h>
+#include <stdio.h>  // renameat2
 #include <unistd.h>
 
 #include <atomic>
@@ -101,6 +102,18 @@ Status rename_path(const fs::path& from, const fs::path& to) {
     return Status::error("cannot rename " + from.string() + " to " + to.string() + ": " +
                          std::strerror(errno));
   return {};
+}
+
+Status exchange_paths(const fs::path& a, const fs::path& b, bool* swapped) {
+  *swapped = false;
+  if (Status s = fault_point("rename", b); !s.ok()) return s;
+  if (::renameat2(AT_FDCWD, a.c_str(), AT_FDCWD, b.c_str(), RENAME_EXCHANGE) == 0) {
+    *swapped = true;
+    return {};
+  }
+  if (errno == EINVAL || errno == ENOSYS || errno == ENOTSUP) return {};  // (not here: rename)
+  return Status::error("cannot swap " + a.string() + " and " + b.string() + ": " +
+                       std::strerror(errno));
 }
 
 Status fsync_dir(const fs::path& dir) {

@@ -23,6 +23,12 @@ Status write_file_atomic(const std::filesystem::path& file, std::string_view byt
 // rename(2) with the fault hook and an error naming both paths.
 Status rename_path(const std::filesystem::path& from, const std::filesystem::path& to);
 
+// Swaps two existing paths in one step (renameat2 RENAME_EXCHANGE), with the fault hook: what
+// makes a publish leave no moment without OUT. `*swapped` false (and ok) where the file system
+// cannot (the caller then renames twice).
+Status exchange_paths(const std::filesystem::path& a, const std::filesystem::path& b,
+                      bool* swapped);
+
 // fsync(2) of a folder, so that renames into it survive a power cut.
 Status fsync_dir(const std::filesystem::path& dir);
 
