@@ -296,9 +296,14 @@ int build(int argc, char** argv) {
   if (!shard.empty()) {
     int i = 0, n = 0;
     char tail = 0;
-    if (std::sscanf(shard.c_str(), "%d/%d%c", &i, &n, &tail) != 2 || n < 1 || i < 1 || i > n) {
-      std::fprintf(stderr, "r3dm-edit build: --shard must be I/N with 1 <= I <= N, not '%s'\n",
-                   shard.c_str());
+    // (N up to kMaxShards: a batch array larger than that is no use, and the share of each
+    // costs memory by N.)
+    constexpr int kMaxShards = 10000;
+    if (std::sscanf(shard.c_str(), "%d/%d%c", &i, &n, &tail) != 2 || n < 1 || i < 1 || i > n ||
+        n > kMaxShards) {
+      std::fprintf(stderr,
+                   "r3dm-edit build: --shard must be I/N with 1 <= I <= N <= %d, not '%s'\n",
+                   kMaxShards, shard.c_str());
       return exit_code::kUsage;
     }
     o.shard_index = i - 1, o.shard_count = n;

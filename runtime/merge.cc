@@ -1,5 +1,6 @@
 #include "runtime/merge.h"
 
+#include <algorithm>
 #include <map>
 #include <set>
 
@@ -116,8 +117,8 @@ Status check_hashes(const std::vector<fs::path>& shards, const std::vector<LockC
 
 // Every shard holds the same untouched files (the source's, hard links where it could): a file
 // that one shard has and another lacks, or that differs, was put there or changed since.
-Status check_untouched(const std::vector<fs::path>& shards, const std::set<std::string>& own,
-                       const fs::path& out) {
+Status check_untouched(const std::vector<fs::path>& shards, const std::vector<LockContents>& locks,
+                       const std::set<std::string>& own, const fs::path& out) {
   std::vector<std::map<std::string, fs::path>> trees(shards.size());
   for (size_t i = 0; i < shards.size(); ++i) {
     const fs::path root = fs::canonical(shards[i]);
@@ -130,17 +131,21 @@ Status check_untouched(const std::vector<fs::path>& shards, const std::set<std::
     }
     if (ec) return Status::error(root.string() + ": cannot list: " + ec.message());
   }
-  // OUT holding the very files the parts link to is their source (an earlier build's output
-  // used as the source): replacing it would remove the user's dataset.
-  size_t looked = 0;
-  for (const auto& [rel, p] : trees[0]) {
+  // OUT holding, where the parts rebuilt files, the very bytes they read is their source (an
+  // earlier build's output used as the source): replacing it would remove the user's dataset. A
+  // previous output of that source holds its own files there, and is replaced.
+  size_t looked = 0, same = 0;
+  for (const auto& [rel, h] : locks[0].files) {
+    if (h.in.empty()) continue;
     std::error_code e;
-    if (fs::equivalent(p, out / rel, e) && !e)
-      return Status::input_error(out.string() +
-                                 ": the shards' source dataset (their untouched files are its "
-                                 "files); choose another --out");
+    if (!fs::is_regular_file(out / rel, e)) break;
+    same += sha256_file(out / rel) == h.in;
     if (++looked == 16) break;
   }
+  if (looked > 0 && same == looked)
+    return Status::input_error(out.string() +
+                               ": the shards' source dataset (it holds the files they were made "
+                               "from); choose another --out");
   for (size_t i = 1; i < shards.size(); ++i) {
     for (const auto& [rel, p] : trees[i])
       if (!trees[0].count(rel))
@@ -160,14 +165,50 @@ Status check_untouched(const std::vector<fs::path>& shards, const std::set<std::
   return {};
 }
 
-// The union of the shards' explanations, in the layout explain_json writes.
-std::string merged_explain(const std::vector<fs::path>& shards) {
+// One source for all parts. Each part's records name the inputs of what their files were made
+// from, other parts' files among them (a coarse file's children by their inputs hash, an edit's
+// finest tiles by one hash): where the part that built such a file recorded other inputs, the
+// parts were built from two versions of the source (a tile replaced between two shards' builds),
+// which no single build makes. (Untouched files are compared by check_untouched.)
+Status check_one_source(const std::vector<fs::path>& shards,
+                        const std::vector<LockContents>& locks) {
+  std::map<std::string, std::pair<std::string, size_t>> inputs_of;    // file -> (hash, part)
+  std::map<std::string, std::pair<std::string, size_t>> propagation;  // edit id -> (hash, part)
+  for (size_t i = 0; i < locks.size(); ++i)
+    for (const auto& [path, r] : locks[i].records) inputs_of[path] = {r.inputs.hash, i};
+  auto two = [&](size_t a, size_t b, const std::string& what) {
+    return Status::input_error(shards[a].string() + " and " + shards[b].string() +
+                               " were built from two versions of the source (" + what +
+                               " differ): build every shard from one source");
+  };
+  for (size_t i = 0; i < locks.size(); ++i)
+    for (const auto& [path, r] : locks[i].records) {
+      for (const auto& [child, h] : r.inputs.children)
+        if (auto it = inputs_of.find(child);
+            it != inputs_of.end() && h.rfind("source:", 0) != 0 && it->second.first != h)
+          return two(i, it->second.second, "the inputs of " + child);
+      for (const auto& [edit, h] : r.inputs.propagation) {
+        const auto [it, fresh] = propagation.try_emplace(edit, h, i);
+        if (!fresh && it->second.first != h)
+          return two(i, it->second.second, "the finest tiles under edit '" + edit + "'");
+      }
+    }
+  return {};
+}
+
+// The union of the shards' explanations, in the layout explain_json writes; an error when one
+// is missing or unreadable (the merged one would explain part of the build only).
+Result<std::string> merged_explain(const std::vector<fs::path>& shards) {
   std::map<std::string, JsonValue> files;
   JsonValue dropped;
   for (const fs::path& s : shards) {
     auto text = read_file_bounded(s / "r3dm-edit.explain.json", uint64_t(1) << 30);
     auto v = text.ok() ? parse_json(*text) : Result<JsonValue>(text.status());
-    if (!v.ok()) continue;
+    if (!v.ok() || !v->is_object())
+      return Status::input_error((s / "r3dm-edit.explain.json").string() +
+                                 ": missing or unreadable (" +
+                                 (v.ok() ? std::string("not an object") : v.status().message()) +
+                                 "); build the shard again");
     for (const auto& [path, f] : (*v)["files"].members) files[path] = f;
     if (dropped.items.empty()) dropped = (*v)["dropped"];
   }
@@ -208,6 +249,37 @@ Status stage_files(const std::vector<fs::path>& shards, const std::vector<LockCo
 
 Result<MergeSummary> merge_shards(const std::vector<fs::path>& shards, const fs::path& out) {
   if (shards.empty()) return Status::input_error("no shards to merge");
+  // Every part read-locked for the whole merge, as a build locks its source: a shard rebuilt
+  // meanwhile waits (else its new files were linked beside the old ones' checked hashes: a mix).
+  // In path order, OUT's lock with them, as builds take theirs: no two processes wait on each
+  // other.
+  std::vector<std::pair<fs::path, int>> order;  // (real path, part index or -1 for OUT)
+  for (size_t i = 0; i < shards.size(); ++i) {
+    std::error_code ec;
+    const fs::path real = fs::canonical(shards[i], ec);
+    if (ec) return Status::input_error(shards[i].string() + ": " + ec.message());
+    order.push_back({real, int(i)});
+  }
+  auto resolved_out = resolve_output_path(out);
+  if (!resolved_out.ok()) return resolved_out.status();
+  order.push_back({*resolved_out, -1});
+  std::sort(order.begin(), order.end());
+  OutputDirOptions options;
+  for (const fs::path& s : shards) options.protect.push_back(fs::canonical(s));
+  std::vector<std::unique_ptr<ReadLock>> part_locks;
+  std::unique_ptr<OutputDir> dir;
+  for (const auto& [path, index] : order) {
+    if (index < 0) {
+      if (Status s = check_out(out, shards); !s.ok()) return s;
+      auto d = OutputDir::open(out, options);
+      if (!d.ok()) return d.status();
+      dir = std::move(*d);
+      continue;
+    }
+    auto l = ReadLock::acquire(path, options);
+    if (!l.ok()) return l.status();
+    part_locks.push_back(std::move(*l));
+  }
   std::vector<LockContents> locks;
   for (const fs::path& s : shards) {
     auto l = read_lock(s / "r3dm-edit.lock");
@@ -215,22 +287,20 @@ Result<MergeSummary> merge_shards(const std::vector<fs::path>& shards, const fs:
     locks.push_back(std::move(*l));
   }
   if (Status s = check_cover(shards, locks); !s.ok()) return s;
-  if (Status s = check_out(out, shards); !s.ok()) return s;
   if (Status s = check_hashes(shards, locks); !s.ok()) return s;
+  if (Status s = check_one_source(shards, locks); !s.ok()) return s;
   std::set<std::string> own;
   for (const LockContents& l : locks)
     for (const auto& [path, r] : l.records) own.insert(path), own.insert(descriptor_of(path));
-  if (Status s = check_untouched(shards, own, out); !s.ok()) return s;
-  OutputDirOptions options;
-  for (const fs::path& s : shards) options.protect.push_back(fs::canonical(s));
-  auto dir = OutputDir::open(out, options);
-  if (!dir.ok()) return dir.status();
+  if (Status s = check_untouched(shards, locks, own, out); !s.ok()) return s;
+  auto explain = merged_explain(shards);
+  if (!explain.ok()) return explain.status();
   std::error_code ec;
   if (fs::exists(out, ec) && !fs::exists(out / "r3dm-edit.lock", ec))
     return Status::input_error(
         out.string() +
         ": exists and is not an r3dm-edit build output (no r3dm-edit.lock); choose another --out");
-  const fs::path staging = (*dir)->staging();
+  const fs::path staging = dir->staging();
   if (Status s = stage_files(shards, locks, staging); !s.ok()) return s;
   // dataset.xml: each shard's extent covers the source and its own files; together, all of them.
   auto info = read_dataset_info(shards[0] / "dataset.xml");
@@ -257,10 +327,8 @@ Result<MergeSummary> merge_shards(const std::vector<fs::path>& shards, const fs:
   merged.dataset_out = sha256_file(staging / "dataset.xml");
   if (Status s = write_file_atomic(staging / "r3dm-edit.lock", lock_json(merged)); !s.ok())
     return s;
-  if (Status s = write_file_atomic(staging / "r3dm-edit.explain.json", merged_explain(shards));
-      !s.ok())
-    return s;
-  if (Status s = (*dir)->publish(true); !s.ok()) return s;
+  if (Status s = write_file_atomic(staging / "r3dm-edit.explain.json", *explain); !s.ok()) return s;
+  if (Status s = dir->publish(true); !s.ok()) return s;
   return MergeSummary{shards.size(), merged.records.size()};
 }
 

@@ -191,6 +191,50 @@ TEST_F(Shards, MergeRefusesTamperedShardsAndOutsideOuts) {
   EXPECT_FALSE(fs::exists(*dir_ / "m"));
   EXPECT_EQ(run("merge t-1 t-2 --out m", &log), 0) << log;
   EXPECT_TRUE(test::read_tree(*dir_ / "m") == test::read_tree(*dir_ / "single"));
+  // Merged again into the same OUT (a job array's second run, a merge after a crash): the
+  // previous output is replaced, not taken for the source.
+  EXPECT_EQ(run("merge t-1 t-2 --out m", &log), 0) << log;
+  EXPECT_TRUE(test::read_tree(*dir_ / "m") == test::read_tree(*dir_ / "single"));
+  // A part without its explanation would publish an explanation of part of the build.
+  fs::rename(*dir_ / "t-2" / "r3dm-edit.explain.json", *dir_ / "t-2.explain");
+  expect_refused("--out m2", "r3dm-edit.explain.json: missing or unreadable");
+  fs::rename(*dir_ / "t-2.explain", *dir_ / "t-2" / "r3dm-edit.explain.json");
+  EXPECT_FALSE(fs::exists(*dir_ / "m2"));
+}
+
+// Parts built from two versions of the source (a tile replaced between two shards' builds, by a
+// new file as a dataset update does) make what no single build makes: refused. (An edit that
+// propagates from the finest tiles records them by one hash in every part it reaches.)
+TEST_F(Shards, MergeRefusesPartsOfTwoSourceVersions) {
+  std::string log;
+  test::spit(*dir_ / "pad.toml",
+             "schema_version = 1\ncrs = \"EPSG:3006+5613\"\n\n[[edit]]\nid = \"pad\"\nkind = "
+             "\"flatten\"\nheight = 70.0\nblend = 10.0\npropagate = \"raycast\"\n\n"
+             "[edit.footprint]\npolygon = [[536800.0, 6474980.0], [536870.0, 6474980.0], "
+             "[536870.0, 6475040.0], [536800.0, 6475040.0]]\n");
+  fs::remove_all(*dir_ / "v-src");
+  fs::copy(*dir_ / "src", *dir_ / "v-src", fs::copy_options::recursive);
+  for (int i : {1, 2})
+    ASSERT_EQ(run("build -q pad.toml --dataset v-src --out v-" + std::to_string(i) + " --shard " +
+                      std::to_string(i) + "/4",
+                  &log),
+              0)
+        << log;
+  // A finest tile under the pad, updated in the source before shards 3 and 4 are built.
+  const fs::path f = *dir_ / "v-src" / "14/4194/map_14_4194_50586.osgb";
+  ASSERT_TRUE(fs::exists(f));
+  const std::string bytes = test::slurp(f);
+  fs::remove(f);
+  test::spit(f, bytes + "x");
+  for (int i : {3, 4})
+    ASSERT_EQ(run("build -q pad.toml --dataset v-src --out v-" + std::to_string(i) + " --shard " +
+                      std::to_string(i) + "/4",
+                  &log),
+              0)
+        << log;
+  EXPECT_EQ(run("merge v-1 v-2 v-3 v-4 --out v-m", &log), 1) << log;
+  EXPECT_NE(log.find("were built from two versions of the source"), std::string::npos) << log;
+  EXPECT_FALSE(fs::exists(*dir_ / "v-m"));
 }
 
 }  // namespace
