@@ -53,6 +53,9 @@ std::string lock_json(const LockContents& c) {
   for (const auto& [path, h] : c.files) j.key(path).value(h.out);
   j.end_object();
   exec::write_records(j, c.records, c.edits);
+  // (A checksum of the records, which an incremental build trusts for the bounds of the files
+  // it keeps: a lock file edited or damaged since is not used.)
+  j.key("records_sha256").value(exec::records_sha256(c.records, c.edits));
   if (c.shard) {
     j.key("shard")
         .begin_object()

@@ -199,6 +199,34 @@ TEST(Incremental, AChildsSourceChangeRebuildsItsParent) {
   EXPECT_NE(log.find("the source tile file changed"), std::string::npos) << log;
 }
 
+// A kept file's bounds come from the previous lock file: a value changed in it (by hand, by a
+// damaged copy) must not reach the rebuilt parent. The records carry their checksum; a lock
+// whose records no longer match is not used, and the build is a clean one.
+TEST(Incremental, AnEditedLockFileIsNotTrusted) {
+  const fs::path dir = test::temp_dir("incremental_lock");
+  ASSERT_TRUE(synth(test::small_options(dir / "src")).ok());
+  EditSpec a{"pad", "flatten", 536870, 6475040, 40, 1.0, 6.0};
+  std::ofstream(dir / "m.toml") << toml({a});
+  const std::string build =
+      "cd '" + dir.string() + "' && " + kCli + " build -q m.toml --dataset src ";
+  std::string log;
+  ASSERT_EQ(test::run(build + "--out inc", &log), 0) << log;
+  // One z bound of a record, changed in place (the lock is a new file: OUT's may be links).
+  std::string lock = test::slurp(dir / "inc" / "r3dm-edit.lock");
+  const size_t z = lock.find("\"z\": [");
+  ASSERT_NE(z, std::string::npos);
+  const size_t digit = lock.find("0x1.", z) + 4;  // (hex floats: the first fraction digit)
+  ASSERT_LT(digit, lock.size());
+  lock[digit] = lock[digit] == '0' ? '1' : '0';
+  fs::remove(dir / "inc" / "r3dm-edit.lock");
+  test::spit(dir / "inc" / "r3dm-edit.lock", lock);
+  ASSERT_EQ(test::run(build + "--out inc", &log), 0) << log;
+  ASSERT_EQ(test::run(build + "--clean --out clean", &log), 0) << log;
+  EXPECT_TRUE(result_of(dir / "inc") == result_of(dir / "clean"));
+  ASSERT_EQ(test::run(kCli + " explain " + (dir / "inc").string(), &log), 0) << log;
+  EXPECT_NE(log.find("do not match their checksum"), std::string::npos) << log;
+}
+
 TEST(Incremental, ExplainSaysWhatChanged) {
   const fs::path dir = test::temp_dir("explain");
   ASSERT_TRUE(synth(test::small_options(dir / "src")).ok());

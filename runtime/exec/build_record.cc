@@ -5,6 +5,7 @@
 
 #include "runtime/bounded_read.h"
 #include "runtime/json.h"
+#include "runtime/sha256.h"
 
 namespace r3dm::exec {
 
@@ -100,6 +101,15 @@ void write_records(JsonWriter& j, const std::map<std::string, FileRecord>& files
   j.end_object();
 }
 
+std::string records_sha256(const std::map<std::string, FileRecord>& files,
+                           const std::map<std::string, std::string>& edits) {
+  JsonWriter j;
+  j.begin_object();
+  write_records(j, files, edits);
+  j.end_object();
+  return sha256_hex(j.str());
+}
+
 PreviousBuild read_previous_build(const fs::path& out) {
   PreviousBuild p;
   std::error_code ec;
@@ -115,9 +125,20 @@ PreviousBuild read_previous_build(const fs::path& out) {
         (json.ok() ? std::string("written by an older r3dm-edit") : json.status().message()) + ")";
     return p;
   }
-  p.present = true;
   for (const auto& [path, f] : (*json)["files"].members) p.files[path] = read_record(f);
   for (const auto& [id, t] : (*json)["edits"].members) p.edits[id] = t.str();
+  // The records as read must be the records written: the bounds of a kept file feed its
+  // rebuilt parent, and a value changed in the lock would reach the output unseen.
+  if ((*json)["records_sha256"].str() != records_sha256(p.files, p.edits)) {
+    p.files.clear(), p.edits.clear();
+    p.absent_because =
+        (*json)["records_sha256"].str().empty()
+            ? "the previous lock file cannot be used (written by an older r3dm-edit)"
+            : "the previous lock file was changed since its build (its records do not match "
+              "their checksum)";
+    return p;
+  }
+  p.present = true;
   return p;
 }
 

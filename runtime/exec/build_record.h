@@ -35,11 +35,16 @@ struct PreviousBuild {
 void write_records(JsonWriter& j, const std::map<std::string, FileRecord>& files,
                    const std::map<std::string, std::string>& edits);
 
+// SHA-256 of what write_records writes for these records: the lock file's "records_sha256".
+std::string records_sha256(const std::map<std::string, FileRecord>& files,
+                           const std::map<std::string, std::string>& edits);
+
 // One file's record as write_records wrote it.
 FileRecord read_record(const JsonValue& f);
 
 // The previous build at `out`, from its lock file. Never an error: a missing, unreadable or
-// foreign lock file means there is no previous build to reuse (absent_because says why).
+// foreign lock file, or one whose records no longer match their checksum (edited or damaged
+// since), means there is no previous build to reuse (absent_because says why).
 PreviousBuild read_previous_build(const std::filesystem::path& out);
 
 }  // namespace r3dm::exec
