@@ -1,6 +1,7 @@
 #include "runtime/ops/height_edit.h"
 
 #include "runtime/exec/executor_state.h"
+#include "runtime/kernels/target_contour.h"
 #include "runtime/ops/op_util.h"
 
 namespace r3dm::ops {
@@ -26,6 +27,12 @@ HeightEdit make_height_edit(const PlanEdit& e, const DatasetInfo& info, HeightOp
 void edit_height_leaf(exec::Executor& x, const TileKey& k, size_t i, exec::TileWork& w) {
   const HeightEdit& h = x.heights.at(i);
   auto delta = x.deltas.find(i);
+  // A cut or fill flatten: the line where the ground meets the target goes in first
+  // (target_contour.h), on the surface as the earlier edits left it.
+  if (h.op.kind == HeightOp::Kind::kFlatten && h.op.mode != HeightOp::Mode::kBoth) {
+    const exec::Segments contour = target_contour(w.mesh, h.op);
+    if (!contour.empty()) exec::insert_edit_boundaries(w, {&contour}, x.tile_box(k, 1e-9));
+  }
   WorldMesh before;
   if (delta != x.deltas.end()) before = w.mesh;
   exec::edit_tile(w, h.finest, h.op, x.tile_box(k, 1e-9),
