@@ -65,7 +65,8 @@ TEST_F(Attack, DotDotAfterASymlinkNeverReplacesTheTextualFolder) {
 // system finds it (LINK/.. is the target's parent), as for every other path it names. (The
 // suite shares one folder: names of its own.)
 TEST_F(Attack, AManifestThroughASymlinkedFolderFindsItsDataset) {
-  fs::create_directories(*dir_ / "linked-real" / "edits"), fs::create_directories(*dir_ / "far" / "deep");
+  fs::create_directories(*dir_ / "linked-real" / "edits"),
+      fs::create_directories(*dir_ / "far" / "deep");
   std::string text = kPad;
   text.insert(text.find('\n') + 1, "dataset = \"../../src\"\n");
   fs::create_directories(*dir_ / "linked-real" / "edits" / "sub");
