@@ -31,6 +31,8 @@ struct Placed {
   double x0 = 1e300, y0 = 1e300, z0 = 1e300, x1 = -1e300, y1 = -1e300,
          z1 = -1e300;                         // finest level, world
   std::vector<std::array<double, 3>> finest;  // world vertices at the finest level
+  // Per level, the box (x0 y0 z0 x1 y1 z1) of the vertices its triangles use.
+  std::map<int, std::array<double, 6>> box;
   double max_normal_error = 0;
 };
 
@@ -49,7 +51,19 @@ Placed collect(const fs::path& ds, const std::string& id) {
         osg::Geometry* geom = g->getDrawable(i)->asGeometry();
         if (!geom || geom->getName() != "r3dm-edit:" + id) continue;
         any = true;
-        p.triangles[k->level] += geom->getPrimitiveSet(0)->getNumIndices() / 3;
+        const osg::PrimitiveSet* ps = geom->getPrimitiveSet(0);
+        p.triangles[k->level] += ps->getNumIndices() / 3;
+        const auto* va = static_cast<const osg::Vec3Array*>(geom->getVertexArray());
+        auto& b = p.box
+                      .try_emplace(k->level, std::array<double, 6>{1e300, 1e300, 1e300, -1e300,
+                                                                   -1e300, -1e300})
+                      .first->second;
+        for (unsigned j = 0; j < ps->getNumIndices(); ++j) {
+          const osg::Vec3& q = (*va)[ps->index(j)];
+          const double w[3] = {a.x() + q.x(), a.y() + q.y(), a.z() + q.z()};
+          for (int c = 0; c < 3; ++c)
+            b[c] = std::min(b[c], w[c]), b[c + 3] = std::max(b[c + 3], w[c]);
+        }
         if (const auto* nv = dynamic_cast<const osg::Vec3Array*>(geom->getNormalArray()))
           for (const osg::Vec3& q : *nv)
             p.max_normal_error = std::max(p.max_normal_error, std::fabs(double(q.length()) - 1));
@@ -303,6 +317,42 @@ TEST_F(Models, TerrainUntouchedWithoutClearFootprint) {
   }
 }
 
+// A coarse copy stays within its level's error of the model: simplification stops there rather
+// than drop part of it (a position-only pass with no bound cut the top 67 m off the 82-triangle
+// Part-Dieu LOD2 at levels 12 and 13). Errors double per level from simplify.error.
+TEST(ModelsReal, CoarseCopiesKeepTheModelWithinTheirError) {
+  const std::string obj = test::shared_data("part_dieu/tour_part_dieu_2.obj");
+  if (obj.empty()) GTEST_SKIP() << "../shared/data not present";
+  const fs::path dir = test::temp_dir("partdieu2");
+  SynthOptions o;
+  o.out = dir / "src";
+  o.levels = 4;
+  o.texture_size = 32;
+  o.extent = std::array<double, 4>{536576.0, 6474752.0, 537088.0, 6475264.0};
+  ASSERT_TRUE(synth(o).ok());
+  fs::copy_file(obj, dir / "tower.obj");
+  Diagnostics d;
+  auto p = test::plan_manifest(
+      dir / "m.toml",
+      "schema_version = 1\ncrs = \"EPSG:3006+5613\"\n\n[[edit]]\nid = \"pd\"\nkind = \"model\"\n"
+      "source = \"tower.obj\"\nposition = [536830.0, 6475010.0, 60.0]\nmin_level = 12\n\n"
+      "[edit.simplify]\nerror = 0.5\n",
+      o.out, d);
+  ASSERT_TRUE(p) << d.render();
+  BuildOptions bo;
+  bo.out = dir / "out";
+  ASSERT_TRUE(build(*p, bo).ok());
+  const Placed pl = collect(bo.out, "pd");
+  ASSERT_TRUE(pl.box.count(15));
+  for (int L = 12; L <= 14; ++L) {
+    ASSERT_TRUE(pl.box.count(L)) << L;
+    for (int c = 0; c < 6; ++c)
+      EXPECT_NEAR(pl.box.at(L)[size_t(c)], pl.box.at(15)[size_t(c)],
+                  0.5 * std::ldexp(1.0, 15 - L) + 1e-3)
+          << "level " << L << ", box side " << c;
+  }
+}
+
 TEST(ModelsReal, PartDieuLevelsHalveDownToMinLevel) {
   const std::string obj = test::shared_data("part_dieu/tour_part_dieu_0.obj");
   if (obj.empty()) GTEST_SKIP() << "../shared/data not present";
@@ -331,8 +381,10 @@ TEST(ModelsReal, PartDieuLevelsHalveDownToMinLevel) {
   ASSERT_TRUE(pl.triangles.count(15) && pl.triangles.count(14) && pl.triangles.count(13));
   EXPECT_EQ(pl.triangles.count(12), 0u) << "levels coarser than min_level carry no copy";
   EXPECT_GE(pl.triangles.at(15), 1100u);  // LOD0: 1176 faces, split into tiles
-  EXPECT_LE(pl.triangles.at(14), pl.triangles.at(15) / 2 + 12);
-  EXPECT_LE(pl.triangles.at(13), pl.triangles.at(14) / 2 + 12);
+  // Lighter per level, as far as each level's error allows (the ratio 0.5 is a target; the
+  // error bound wins, so a level keeps more than half where halving would deform the tower).
+  EXPECT_LE(pl.triangles.at(14), pl.triangles.at(15) * 3 / 4);
+  EXPECT_LE(pl.triangles.at(13), pl.triangles.at(14) * 3 / 4);
   // The placed height range is the model's own z range (z up, metres): nothing rotated it.
   double zmin = 1e300, zmax = -1e300;
   std::ifstream f(obj);

@@ -40,8 +40,14 @@ std::vector<uint32_t> simplify_triangles(const std::vector<float>& xyz,
   size_t n = meshopt_simplify(out.data(), welded.data(), welded.size(), xyz.data(), xyz.size() / 3,
                               3 * sizeof(float), target_triangles * 3, rel, 0, nullptr);
   if (n / 3 > target_triangles) {
-    n = meshopt_simplifySloppy(out.data(), welded.data(), welded.size(), xyz.data(), xyz.size() / 3,
-                               3 * sizeof(float), target_triangles * 3, 1.0f, nullptr);
+    // Short of the target within the error: a position-only pass may get closer, but only
+    // within the same error (unbounded, it dropped 67 m of a tower's top on a coarse level).
+    std::vector<uint32_t> sloppy(welded.size());
+    float err = 0;
+    const size_t m =
+        meshopt_simplifySloppy(sloppy.data(), welded.data(), welded.size(), xyz.data(),
+                               xyz.size() / 3, 3 * sizeof(float), target_triangles * 3, rel, &err);
+    if (m < n && m > 0 && err <= rel) out.swap(sloppy), n = m;
   }
   out.resize(n);
   if (out.size() > indices.size()) return indices;

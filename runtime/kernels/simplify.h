@@ -8,9 +8,10 @@
 namespace r3dm {
 
 // Simplifies triangles over float positions (3 per vertex) towards `target_triangles` with at
-// most `max_error` metres of geometric error where the topology allows; when that does not reach
-// the target (e.g. flat-shaded models whose faces share no vertices), a position-only ("sloppy")
-// pass does. Never returns more triangles than it was given. Vertices are shared by position.
+// most `max_error` metres of geometric error (meshoptimizer's estimate); when that does not reach
+// the target, a position-only ("sloppy") pass is taken instead only where it is smaller and
+// within the same error. The error wins over the target: the result may keep more triangles.
+// Never returns more triangles than it was given. Vertices are shared by position.
 std::vector<uint32_t> simplify_triangles(const std::vector<float>& xyz,
                                          const std::vector<uint32_t>& indices,
                                          size_t target_triangles, float max_error);

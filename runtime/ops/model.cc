@@ -104,7 +104,9 @@ Status prepare(exec::Executor& x, size_t i, const ModelOp& op) {
     const double err = op.simplify_error > 0
                            ? op.simplify_error * std::ldexp(1.0, info.grid.leaf_level - L)
                            : info.resolution(L);
-    levels[L] = simplify_pieces(levels[L + 1], op.simplify_ratio, err);
+    // Each copy is made from the finer one, so the errors add up: half the level's error per
+    // step keeps the sum (err / 2 + err / 4 + ... as the errors double per level) within it.
+    levels[L] = simplify_pieces(levels[L + 1], op.simplify_ratio, 0.5 * err);
   }
   for (auto& [L, at_level] : levels) adopt_orphans(info, x.plan.edits[i], L, at_level);
   return {};
