@@ -56,7 +56,10 @@ double DeltaField::raycast(double x, double y) const {
       const auto zb = it->second->before.height(x, y), za = it->second->after.height(x, y);
       if (zb && za) return *za - *zb;
     }
-  return 0.0;
+  // No finest tile under the point (a nodata hole, the dataset's edge): the change of the
+  // nearest finest vertex, not none (an unmoved coarse vertex there dragged its triangles into
+  // ground the edit moved by metres).
+  return nearest(x, y);
 }
 
 double DeltaField::nearest(double x, double y) const {

@@ -2,7 +2,8 @@
 // How coarser levels follow an edit that is not evaluated directly on them: the change of the
 // finest surface, sampled at a coarse vertex's (x, y).
 //  - raycast: edited minus original finest surface at (x, y), by point location in each
-//    finest TIN (a 2-D bucket grid, see TinLocator) - the seed's "line intersection";
+//    finest TIN (a 2-D bucket grid, see TinLocator) - the seed's "line intersection"; where no
+//    finest tile holds (x, y), as nearest;
 //  - nearest: the change at the nearest finest vertex (nanoflann kd-tree) - the seed's
 //    nearest-neighbour method;
 //  - linear: the same by brute force, kept only as the benchmark baseline.

@@ -34,7 +34,15 @@ TEST(Propagate, RaycastIsTheChangeOfTheFinestSurfaceUnderThePoint) {
   EXPECT_NEAR(f.raycast(32, 32), 4.0, 1e-9);  // the lifted vertex
   EXPECT_NEAR(f.raycast(16, 32), 2.0, 1e-9);  // half way to it along a triangle edge
   EXPECT_NEAR(f.raycast(0.5, 63.5), 0.0, 1e-9) << "a corner triangle the lift does not reach";
-  EXPECT_EQ(f.raycast(200, 200), 0.0) << "outside every tile of the edit";
+  EXPECT_EQ(f.raycast(200, 200), 0.0) << "outside every tile of the edit (nearest: a corner)";
+  // Where no finest tile lies (a nodata hole beside the lifted one): the nearest vertex's change,
+  // not none.
+  auto lifted = std::make_unique<DeltaField>();
+  WorldMesh up = tile_mesh(0);
+  for (double& z : up.z) z += 3;
+  lifted->add_tile(0, 0, tile_mesh(0), up);
+  lifted->finish(64, 0, 0);
+  EXPECT_NEAR(lifted->raycast(70, 32), 3.0, 1e-9);
 }
 
 TEST(Propagate, NearestAndLinearAgree) {
