@@ -30,22 +30,17 @@ Status write_root_file(const std::filesystem::path& dataset_dir, const DatasetIn
     plod->setCenterMode(osg::LOD::USER_DEFINED_CENTER);
     plod->setCenter(osg::Vec3d(info.grid.center_x(k), info.grid.center_y(k), zmid));
     const double square = 0.5 * std::sqrt(2 * s * s + dz * dz);
-    double holds = square;
-    // (Only a subtree reaching past the square or the extent's heights by more than a
-    // millimetre grows it: a dataset without models keeps its root.osgb bit for bit.)
-    constexpr double kPast = 1e-3;
-    auto past = [&](const std::array<double, 6>& e) {
-      return e[0] < info.grid.min_x(k) - kPast || e[1] < info.grid.min_y(k) - kPast ||
-             e[3] > info.grid.max_x(k) + kPast || e[4] > info.grid.max_y(k) + kPast ||
-             e[2] < zlo - kPast || e[5] > zhi + kPast;
-    };
-    if (auto e = subtrees.find(k); e != subtrees.end() && e->second[0] <= e->second[3] &&
-                                   e->second[1] <= e->second[4] && past(e->second)) {
-      const osg::Vec3d c = plod->getCenter();  // (as stored)
-      std::array<double, 6> box = e->second;
-      box[2] = std::min(box[2], zlo), box[5] = std::max(box[5], zhi);
-      holds = std::max(holds, farthest_corner({c.x(), c.y(), c.z()}, box));
-    }
+    // The farthest corner of the square (the extent's heights) and of what the subtree reaches,
+    // from the centre as stored (a float: a radius around the unrounded centre missed corners).
+    std::array<double, 6> box{info.grid.min_x(k), info.grid.min_y(k), zlo,
+                              info.grid.max_x(k), info.grid.max_y(k), zhi};
+    if (auto e = subtrees.find(k);
+        e != subtrees.end() && e->second[0] <= e->second[3] && e->second[1] <= e->second[4])
+      for (int c = 0; c < 3; ++c)
+        box[size_t(c)] = std::min(box[size_t(c)], e->second[size_t(c)]),
+        box[size_t(c + 3)] = std::max(box[size_t(c + 3)], e->second[size_t(c + 3)]);
+    const osg::Vec3d c = plod->getCenter();  // (as stored)
+    const double holds = std::max(square, farthest_corner({c.x(), c.y(), c.z()}, box));
     plod->setRadius(holds > square ? float_at_least(holds) : float(square));
     plod->setFileName(0, info.file_path(k));
     plod->setRange(0, 0.0f, FLT_MAX);

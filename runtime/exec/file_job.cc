@@ -59,14 +59,13 @@ bool update_sphere(osg::PagedLOD& plod, const TileGrid& g, const TileKey& key,
   plod.setCenter(square ? osg::Vec3d(c.x(), c.y(), 0.5 * (zlo + zhi))
                         : osg::Vec3d(0.5 * (x0 + x1), 0.5 * (y0 + y1), 0.5 * (zlo + zhi)));
   const osg::Vec3d at = plod.getCenter();
-  double holds = radius;  // the farthest corner of the subtree's box from the centre
-  // (Only where the subtree reaches past this file's own boxes, by more than a millimetre: a
-  // dataset without models keeps its spheres bit for bit.)
-  constexpr double kPast = 1e-3;
-  if (xy[0] < x0 - kPast || xy[1] < y0 - kPast || xy[2] > x1 + kPast || xy[3] > y1 + kPast)
-    holds = std::max(holds, farthest_corner({at.x(), at.y(), at.z()},
-                                            {std::min(x0, xy[0]), std::min(y0, xy[1]), zlo,
-                                             std::max(x1, xy[2]), std::max(y1, xy[3]), zhi}));
+  // The farthest corner of the subtree's box (this file's boxes and what its subtree reaches)
+  // from the centre as stored: a float, up to 0.25 m from the box's middle at y ~ 6.6e6, so a
+  // radius taken around the unrounded middle missed corners by as much.
+  const double holds = std::max(
+      radius,
+      farthest_corner({at.x(), at.y(), at.z()}, {std::min(x0, xy[0]), std::min(y0, xy[1]), zlo,
+                                                 std::max(x1, xy[2]), std::max(y1, xy[3]), zhi}));
   plod.setRadius(holds > radius ? float_at_least(holds) : float(radius));
   const float range = float(kLodRangeFactor * radius);
   for (unsigned i = 0; i < plod.getNumRanges(); ++i) {
