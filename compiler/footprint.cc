@@ -156,7 +156,7 @@ bool make_polygon(const std::vector<RawRing>& rings, ValidateContext& ctx, bool 
   if (signed_area(out.outer) < 0) std::reverse(out.outer.begin(), out.outer.end());
   for (size_t i = 1; i < clean.size(); ++i) {
     Ring h = clean[i];
-    const bool inside = !rings_meet(out.outer, h) && point_in_ring(h[0], out.outer);
+    const bool inside = relate_rings(out.outer, h) == RingRelation::kInside;
     if (!inside) {
       if (ordered_rings && point_in_ring(out.outer[0], h))
         ctx.diags.error(rings[i].where,
@@ -168,8 +168,7 @@ bool make_polygon(const std::vector<RawRing>& rings, ValidateContext& ctx, bool 
       continue;
     }
     for (size_t j = 1; j < i; ++j)
-      if (rings_meet(h, clean[j]) || point_in_ring(h[0], clean[j]) ||
-          point_in_ring(clean[j][0], h)) {
+      if (relate_rings(clean[j], h) != RingRelation::kApart) {
         ctx.diags.error(rings[i].where, rings[i].label + " overlaps " + rings[j].label);
         ok = false;
       }

@@ -96,4 +96,25 @@ bool rings_meet(const Ring& a, const Ring& b) {
   return GEOSIntersects_r(geos(), la.get(), lb.get()) == 1;
 }
 
+RingRelation relate_rings(const Ring& a, const Ring& b) {
+  if (a.size() < 3 || b.size() < 3) return RingRelation::kOverlap;
+  auto polygon = [](const Ring& r) {
+    GEOSGeometry* shell = GEOSGeom_createLinearRing_r(geos(), sequence(r, true));
+    return Geom(shell ? GEOSGeom_createPolygon_r(geos(), shell, nullptr, 0) : nullptr);
+  };
+  Geom pa = polygon(a), pb = polygon(b);
+  if (!pa || !pb) return RingRelation::kOverlap;
+  char* m = GEOSRelate_r(geos(), pa.get(), pb.get());
+  if (!m) return RingRelation::kOverlap;
+  const std::string de9im(m);
+  GEOSFree_r(geos(), m);
+  if (de9im.size() != 9) return RingRelation::kOverlap;
+  // (DE-9IM, a's interior, boundary, exterior by b's: boundaries meet in points at most.)
+  const bool points_only = de9im[4] == 'F' || de9im[4] == '0';
+  if (!points_only) return RingRelation::kOverlap;
+  if (de9im[0] != 'F' && de9im[6] == 'F' && de9im[7] == 'F') return RingRelation::kInside;
+  if (de9im[0] == 'F') return RingRelation::kApart;
+  return RingRelation::kOverlap;
+}
+
 }  // namespace r3dm

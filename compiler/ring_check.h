@@ -25,6 +25,14 @@ RingCrossing ring_crossing(const Ring& r);
 // True when an edge of `a` meets an edge of `b` (crossing or touching).
 bool rings_meet(const Ring& a, const Ring& b);
 
+// How the area of ring `b` lies against the area of ring `a` (both simple), as OGC validity
+// judges holes: kInside when b lies within a, kApart when their areas do not overlap, each
+// touching a's edge at most at single points (a hole touching its shell or another hole at a
+// point is valid: QGIS and GEOS accept it); kOverlap otherwise (areas overlap, or edges share a
+// line).
+enum class RingRelation { kInside, kApart, kOverlap };
+RingRelation relate_rings(const Ring& a, const Ring& b);
+
 // Whether segments a-b and c-d intersect (touching counts); exact for the inputs' doubles.
 bool segments_intersect(const Point2& a, const Point2& b, const Point2& c, const Point2& d);
 

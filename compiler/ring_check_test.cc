@@ -68,5 +68,20 @@ TEST(RingCheck, RingsMeet) {
   EXPECT_TRUE(rings_meet(outer, {{10, 2}, {8, 2}, {8, 4}}));  // touching counts
 }
 
+// Holes as OGC validity (and QGIS, GEOS) allow them: touching the shell or each other at a
+// point is fine; sharing a line or overlapping is not.
+TEST(RingCheck, HolesMayTouchAtAPoint) {
+  const Ring outer = {{0, 0}, {10, 0}, {10, 10}, {0, 10}};
+  EXPECT_EQ(relate_rings(outer, {{2, 2}, {4, 2}, {4, 4}}), RingRelation::kInside);
+  EXPECT_EQ(relate_rings(outer, {{10, 5}, {8, 4}, {8, 6}}), RingRelation::kInside);    // a point
+  EXPECT_EQ(relate_rings(outer, {{10, 2}, {10, 4}, {8, 3}}), RingRelation::kOverlap);  // a line
+  EXPECT_EQ(relate_rings(outer, {{8, 2}, {12, 2}, {12, 4}}), RingRelation::kOverlap);
+  const Ring h1 = {{2, 2}, {4, 2}, {4, 4}, {2, 4}};
+  EXPECT_EQ(relate_rings(h1, {{4, 4}, {6, 4}, {6, 6}}), RingRelation::kApart);    // a corner
+  EXPECT_EQ(relate_rings(h1, {{4, 2}, {6, 2}, {4, 4}}), RingRelation::kOverlap);  // an edge
+  EXPECT_EQ(relate_rings(h1, {{3, 3}, {6, 3}, {6, 6}}), RingRelation::kOverlap);
+  EXPECT_EQ(relate_rings(h1, {{6, 6}, {7, 6}, {7, 7}}), RingRelation::kApart);
+}
+
 }  // namespace
 }  // namespace r3dm
