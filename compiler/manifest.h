@@ -45,8 +45,9 @@ struct Manifest {
   std::string units = "m";
   bool allow_outside_paths = false;  // inputs may resolve outside the manifest's folder
   std::vector<Edit> edits;           // in application order (order, then file position)
-  // SHA-256 of the canonical TOML form: the same for any spelling, comment or syntax (TOML or
-  // XML) of the same content. Set by load_manifest.
+  // SHA-256 of the canonical TOML form without `dataset` (where the source is, not what): the
+  // same for any spelling, comment or syntax (TOML or XML) of the same content. Set by
+  // load_manifest.
   std::string canonical_sha256;
 };
 

@@ -469,7 +469,15 @@ bool load_manifest(const std::string& path, const ValidateOptions& options, Diag
   SyntaxTree tree;
   if (!parse_manifest_file(path, tree, diags)) return false;
   out = validate(tree, options, diags);
-  if (!diags.has_errors()) out.canonical_sha256 = sha256_hex(write_toml(tree));
+  if (!diags.has_errors()) {
+    // Content only: `dataset` says where the source is (its bytes are hashed on their own), so
+    // "../ds", "../ds/" and an absolute path give the same hash, the same lock file.
+    SyntaxTree content = tree;
+    auto& m = content.root.members;
+    m.erase(std::remove_if(m.begin(), m.end(), [](const SNode& n) { return n.key == "dataset"; }),
+            m.end());
+    out.canonical_sha256 = sha256_hex(write_toml(content));
+  }
   if (tree_out) *tree_out = std::move(tree);
   return !diags.has_errors();
 }

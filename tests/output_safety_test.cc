@@ -102,6 +102,19 @@ TEST(Reproducible, PathSpellingAndRelocationGiveTheSameBytes) {
   test::run("cat " + (proj / "a" / "r3dm-edit.lock").string(), &lock_a);
   test::run("cat " + (proj / "e" / "r3dm-edit.lock").string(), &lock_e);
   EXPECT_EQ(lock_a, lock_e);
+  // The manifest's own `dataset` key spelled three ways: where the source is, not what it is.
+  const std::string text = test::slurp(proj / "m.toml");
+  const size_t at = text.find('\n') + 1;
+  std::string first;
+  int n = 0;
+  for (const std::string& d :
+       {std::string("src"), std::string("./src/"), (proj / "src").string()}) {
+    const std::string name = "k" + std::to_string(n++);
+    test::spit(proj / "k.toml", text.substr(0, at) + "dataset = \"" + d + "\"\n" + text.substr(at));
+    ASSERT_EQ(build_in(proj, "k.toml --out " + name, &log), 0) << log;
+    if (first.empty()) first = sha_tree(proj / name);
+    EXPECT_EQ(sha_tree(proj / name), first) << d;
+  }
 }
 
 TEST(SourceSafety, SymlinkedTileOutsideTheSourceIsRefused) {
