@@ -41,7 +41,8 @@ Status write_root_file(const std::filesystem::path& dataset_dir, const DatasetIn
         box[size_t(c + 3)] = std::max(box[size_t(c + 3)], e->second[size_t(c + 3)]);
     const osg::Vec3d c = plod->getCenter();  // (as stored)
     const double holds = std::max(square, farthest_corner({c.x(), c.y(), c.z()}, box));
-    plod->setRadius(holds > square ? float_at_least(holds) : float(square));
+    // (Grown only past a millimetre: a dataset without models keeps its root.osgb bit for bit.)
+    plod->setRadius(holds > square + 1e-3 ? float_at_least(holds) : float(square));
     plod->setFileName(0, info.file_path(k));
     plod->setRange(0, 0.0f, FLT_MAX);
     root->addChild(plod.get());

@@ -66,7 +66,10 @@ bool update_sphere(osg::PagedLOD& plod, const TileGrid& g, const TileKey& key,
       radius,
       farthest_corner({at.x(), at.y(), at.z()}, {std::min(x0, xy[0]), std::min(y0, xy[1]), zlo,
                                                  std::max(x1, xy[2]), std::max(y1, xy[3]), zhi}));
-  plod.setRadius(holds > radius ? float_at_least(holds) : float(radius));
+  // (Grown only past a millimetre: a file no model widened keeps its sphere bit for bit, as
+  // the float rounding of a centre on the box's middle moves a corner by micrometres.)
+  const bool grows = holds > radius + 1e-3;
+  plod.setRadius(grows ? float_at_least(holds) : float(radius));
   const float range = float(kLodRangeFactor * radius);
   for (unsigned i = 0; i < plod.getNumRanges(); ++i) {
     if (plod.getMaxRange(i) >= FLT_MAX)
@@ -74,7 +77,7 @@ bool update_sphere(osg::PagedLOD& plod, const TileGrid& g, const TileKey& key,
     else
       plod.setRange(i, 0.0f, range);
   }
-  return holds > radius;
+  return grows;
 }
 
 }  // namespace
