@@ -3,6 +3,7 @@
 #include <Eigen/Dense>
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 
 #include "compiler/footprint.h"
 #include "compiler/region.h"
@@ -126,6 +127,21 @@ bool Resolver::target(const PlanEdit& e, FlattenOp& op, HeightRule rule, double 
     auto z = absolute_height(cx, cy, value, at);
     if (!z) return false;
     op.c = *z;
+    // A height far beyond every height the dataset has (more than its own range, and 50 m, past
+    // it) is most often a length in another unit: 420 "m" meant as feet over 124..158 m ground.
+    const double lo = ds.info.extent.min[2], hi = ds.info.extent.max[2];
+    const double room = std::max(50.0, hi - lo);
+    if (lo <= hi && (op.c > hi + room || op.c < lo - room)) {
+      char b[200];
+      std::snprintf(b, sizeof b,
+                    "target %.2f m of '%s' lies %.0f m %s the dataset's heights "
+                    "(%.2f .. %.2f m)",
+                    op.c, e.id.c_str(), op.c > hi ? op.c - hi : lo - op.c,
+                    op.c > hi ? "above" : "below", lo, hi);
+      diags.warning(at, std::string(b) + (m.units == "m" ? "; is the manifest's units right "
+                                                           "(units = \"ft\" for feet)?"
+                                                         : ""));
+    }
     return true;
   }
   std::vector<std::array<double, 3>> samples;

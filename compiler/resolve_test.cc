@@ -148,6 +148,24 @@ TEST_F(Resolve, ForeignCrsMatchesCs2cs) {
   }
 }
 
+// A flatten height far beyond the dataset's heights is most often feet taken for metres.
+TEST_F(Resolve, AHeightFarBeyondTheDatasetsIsAWarning) {
+  const std::string edit =
+      "[[edit]]\nid = \"pad\"\nkind = \"flatten\"\nheight = H\n\n[edit.footprint]\npolygon = "
+      "[[536900.0, 6475100.0], [536950.0, 6475100.0], [536950.0, 6475150.0]]\n";
+  auto with = [&](const std::string& h) {
+    std::string t = edit;
+    t.replace(t.find('H'), 1, h);
+    return t;
+  };
+  Diagnostics far, near;
+  EXPECT_TRUE(plan(with("1000.0"), far));
+  EXPECT_NE(far.render().find("above the dataset's heights"), std::string::npos) << far.render();
+  EXPECT_NE(far.render().find("units = \"ft\""), std::string::npos) << far.render();
+  EXPECT_TRUE(plan(with("75.0"), near));
+  EXPECT_EQ(near.warning_count(), 0u) << near.render();
+}
+
 TEST_F(Resolve, WhollyOutsideIsAnErrorPartlyAWarning) {
   Diagnostics d;
   auto p = plan(
