@@ -141,7 +141,9 @@ int fmt(int argc, char** argv) {
                    "r3dm-edit fmt: --check compares a file with its own syntax; drop --to\n");
       return exit_code::kUsage;
     }
-    if (strip_comments(tree) == text) return exit_code::kOk;
+    // (The canonical form ends its lines with LF: a CRLF file is rewritten by fmt -i.)
+    const bool crlf = tree.source && tree.source->text.find('\r') != std::string::npos;
+    if (!crlf && strip_comments(tree) == text) return exit_code::kOk;
     if (tree.comments.empty())
       std::fprintf(stderr, "%s: not in canonical form; run: r3dm-edit fmt -i %s\n", file.c_str(),
                    file.c_str());
