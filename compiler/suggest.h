@@ -6,7 +6,8 @@
 
 namespace r3dm {
 
-// Levenshtein distance (insert, delete, substitute, each cost 1).
+// Edit distance: insert, delete, substitute, and swap two neighbours ("blned" for "blend", the
+// commonest typo), each cost 1 (optimal string alignment).
 size_t edit_distance(std::string_view a, std::string_view b);
 
 // The candidate closest to `word` if it is close enough to be a plausible typo

@@ -10,6 +10,7 @@
 
 #include "compiler/edits/edit_kind.h"
 #include "compiler/footprint.h"
+#include "compiler/suggest.h"
 #include "compiler/toml_reader.h"
 
 namespace r3dm {
@@ -141,6 +142,15 @@ TEST(ParseManifestFile, Utf16IsSaidSo) {
     EXPECT_EQ(d.render().find('\0'), std::string::npos);
   }
   std::filesystem::remove(f);
+}
+
+// Did you mean: two letters swapped are one typo ("blned" had no suggestion, "hieght" had one).
+TEST(Suggest, ASwapOfNeighboursIsOneEdit) {
+  EXPECT_EQ(edit_distance("blned", "blend"), 1u);
+  EXPECT_EQ(edit_distance("ab", "ba"), 1u);
+  EXPECT_EQ(edit_distance("kitten", "sitting"), 3u);
+  EXPECT_EQ(suggest("blned", {"mode", "blend", "height"}), "blend");
+  EXPECT_EQ(suggest("zzzzz", {"blend"}), "");
 }
 
 // One mistake is one error: a ring of x, y, z points pasted from a 3-D export, holes written
