@@ -67,8 +67,10 @@ std::string relabel(std::string text, const Input& in) {
 int plan_side(const Input& in, const std::string& dataset, std::optional<Plan>& plan) {
   Diagnostics d, loaded;  // (the manifest's own warnings: diff_manifests printed them already)
   Manifest m;
-  if (load_manifest(in.side.path, ValidateOptions{}, loaded, m)) plan = resolve(m, dataset, d);
-  else d.append(loaded);
+  if (load_manifest(in.side.path, ValidateOptions{}, loaded, m))
+    plan = resolve(m, dataset, d);
+  else
+    d.append(loaded);
   std::fputs(relabel(rendered(d), in).c_str(), stderr);
   return plan ? -1 : exit_code::kFailed;
 }
