@@ -56,7 +56,9 @@ struct Ring {
     const double tab = -min_height * el[ia], tbc = -min_height * el[i], tca = -min_height * diag[i];
     for (size_t k = nxt[ic]; k != ia; k = nxt[k]) {
       const P2 p = pt(k);
-      if (!((orient2(a, b, p) <= tab) | (orient2(b, c, p) <= tbc) | (orient2(c, a, p) <= tca)))
+      // (Bitwise on purpose: all three tests, no branches; as ints, which clang wants said.)
+      if (!(int(orient2(a, b, p) <= tab) | int(orient2(b, c, p) <= tbc) |
+            int(orient2(c, a, p) <= tca)))
         return false;
     }
     return true;
@@ -68,7 +70,7 @@ struct Ring {
       size_t best = kSlots;
       double least = 0;  // q[best]
       for (size_t k = 0, i = head; k < n; ++k, i = nxt[i])
-        if (!(tried & bit(i)) & !std::isnan(q[i]) && (best == kSlots || q[i] < least))
+        if ((int(!(tried & bit(i))) & int(!std::isnan(q[i]))) && (best == kSlots || q[i] < least))
           best = i, least = q[i];
       if (best == kSlots) return kSlots;
       tried |= bit(best);
