@@ -72,6 +72,12 @@ int byte_column(const std::string& line, int char_col) {
   return int(i) + 1;
 }
 
+std::string more_like_it(size_t bad, size_t total, const std::string& things) {
+  if (bad <= 1) return "";
+  return (bad == 2 ? "; so is 1 more" : "; so are " + std::to_string(bad - 1) + " more") +
+         " of its " + std::to_string(total) + " " + things;
+}
+
 namespace {
 
 // The part of a source line shown under a diagnostic: the whole line when it is short, else

@@ -43,6 +43,10 @@ int char_column(const Loc& l);
 // counts code points (toml++) reports, as a Loc's column.
 int byte_column(const std::string& line, int char_col);
 
+// "; so are 299 more of its 300 points" ("; so is 1 more ..."), "" when `bad` <= 1: how many
+// more of a list are wrong like the one an error names (one error per ring, not one per point).
+std::string more_like_it(size_t bad, size_t total, const std::string& things);
+
 enum class Severity { kError, kWarning, kNote };
 
 struct Diagnostic {

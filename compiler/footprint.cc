@@ -66,26 +66,20 @@ bool clean_ring(const RawRing& raw, ValidateContext& ctx, bool geographic, Ring&
   }
   if (bad > 0) {
     const Point2& p = raw.points[first];
-    const std::string more =
-        bad > 1 ? (bad == 2 ? "; so is 1 more of its "
-                            : "; so are " + std::to_string(bad - 1) + " more of its ") +
-                      "" + std::to_string(raw.points.size()) + " vertices"
-                : "";
-    const bool finite = std::isfinite(p[0]) && std::isfinite(p[1]);
-    ctx.diags.error(
-        raw.at(first),
-        raw.label + ": vertex " + std::to_string(first + 1) +
-            (!finite ? " is not a finite number" + more
-                     : " " + pt(p) + " is out of range for " +
-                           (geographic ? "a geographic CRS (longitude -180..180, latitude "
-                                         "-90..90)" +
-                                             more +
-                                             (std::fabs(p[0]) > 360 || std::fabs(p[1]) > 360
-                                                  ? "; projected coordinates? give their CRS "
-                                                    "with the footprint's 'crs' key (GeoJSON "
-                                                    "without a crs member is longitude, latitude)"
-                                                  : "")
-                                       : "a projected CRS (|x|, |y| <= 1e8 m)" + more)));
+    const std::string more = more_like_it(bad, raw.points.size(), "vertices");
+    std::string why;
+    if (!std::isfinite(p[0]) || !std::isfinite(p[1]))
+      why = " is not a finite number" + more;
+    else if (!geographic)
+      why = " " + pt(p) + " is out of range for a projected CRS (|x|, |y| <= 1e8 m)" + more;
+    else
+      why = " " + pt(p) +
+            " is out of range for a geographic CRS (longitude -180..180, latitude -90..90)" + more +
+            (std::fabs(p[0]) > 360 || std::fabs(p[1]) > 360
+                 ? "; projected coordinates? give their CRS with the footprint's 'crs' key "
+                   "(GeoJSON without a crs member is longitude, latitude)"
+                 : "");
+    ctx.diags.error(raw.at(first), raw.label + ": vertex " + std::to_string(first + 1) + why);
     return false;
   }
   Ring r = raw.points;

@@ -133,11 +133,7 @@ struct Checker {
     }
     if (bad == 0) return;
     const SNode& p = v.items[first];
-    const std::string more =
-        bad > 1 ? (bad == 2 ? "; so is 1 more of its "
-                            : "; so are " + std::to_string(bad - 1) + " more of its ") +
-                      "" + std::to_string(v.items.size()) + " points"
-                : "";
+    const std::string more = more_like_it(bad, v.items.size(), "points");
     if (p.is_array() && p.items.size() == 2) {
       const SNode& c = p.items[0].is_number() ? p.items[1] : p.items[0];
       diags.error(c.loc,
