@@ -296,26 +296,20 @@ Status OutputDir::publish_steps(bool replace) {
       "staging " + staging_.filename().string() + "\nold " + old.filename().string() + "\n";
   if (Status s = write_file_atomic(journal_, journal); !s.ok()) return s;
   if (Status s = fsync_dir(parent_); !s.ok()) return s;
-  if (exists) {
-    // One swap where the file system can: OUT is never absent, not even for a reader between
-    // two renames. The previous OUT is then under the staging name, without the marker.
-    bool swapped = false;
+  // One swap where the file system can: OUT is never absent, not even for a reader between
+  // two renames. The previous OUT is then under the staging name, without the marker; else it
+  // is renamed to `old` first.
+  bool swapped = false;
+  if (exists)
     if (Status s = exchange_paths(staging_, out_, &swapped); !s.ok()) return s;
-    if (swapped) {
-      published_ = true;
-      fs::remove(out_ / kMarker, ec);
-      if (Status s = fsync_dir(parent_); !s.ok()) return s;
-      fs::remove_all(staging_, ec);
-      fs::remove(journal_, ec);
-      return {};
-    }
+  if (exists && !swapped)
     if (Status s = rename_path(out_, old); !s.ok()) return s;
-  }
-  if (Status s = rename_path(staging_, out_); !s.ok()) return s;
+  if (!swapped)
+    if (Status s = rename_path(staging_, out_); !s.ok()) return s;
   published_ = true;
   fs::remove(out_ / kMarker, ec);  // (a crash before this line: the next recovery removes it)
   if (Status s = fsync_dir(parent_); !s.ok()) return s;
-  if (exists) fs::remove_all(old, ec);
+  if (exists) fs::remove_all(swapped ? staging_ : old, ec);
   fs::remove(journal_, ec);
   return {};
 }
