@@ -68,6 +68,22 @@ class Faults : public ::testing::Test {
                          manifest + " --dataset src --out " + out,
                      log);
   }
+  // A copy of the previous build at `out`, then builds into it killed at every step in turn
+  // until one leaves the publish half done (its journal there); OUT must exist after every kill
+  // (the publish swaps it with the new build in one step). Whether one did.
+  static bool interrupt_a_publish(const std::string& out) {
+    fs::remove_all(*dir_ / out);
+    fs::copy(*dir_ / "prev", *dir_ / out, fs::copy_options::recursive);
+    std::string log;
+    for (int n = 1; n < 400; ++n) {
+      const int rc =
+          build("b.toml", "'" + out + "'", &log, "R3DM_FAULT=" + std::to_string(n) + ":kill");
+      EXPECT_TRUE(fs::exists(*dir_ / out / "r3dm-edit.lock")) << "step " << n << ": OUT is gone";
+      if (rc == 0) return false;
+      if (fs::exists(*dir_ / ("." + out + ".r3dm-journal"))) return true;
+    }
+    return false;
+  }
   static fs::path* dir_;
   static std::string* src_sha_;
 };
@@ -113,19 +129,8 @@ TEST_F(Faults, EveryWriteFsyncAndRenameStep) {
 
 // A kill between the two publish renames is recovered by the next build, which says so.
 TEST_F(Faults, RecoveryIsReported) {
-  fs::remove_all(*dir_ / "rec");
-  fs::copy(*dir_ / "prev", *dir_ / "rec", fs::copy_options::recursive);
+  ASSERT_TRUE(interrupt_a_publish("rec"));
   std::string log;
-  // Killed at every step in turn until one leaves the publish half done (its journal there):
-  // OUT exists after every kill (the publish swaps it with the new build in one step).
-  bool interrupted = false;
-  for (int n = 1; n < 400 && !interrupted; ++n) {
-    const int rc = build("b.toml", "rec", &log, "R3DM_FAULT=" + std::to_string(n) + ":kill");
-    ASSERT_TRUE(fs::exists(*dir_ / "rec" / "r3dm-edit.lock")) << "step " << n << ": OUT is gone";
-    if (rc == 0) break;
-    interrupted = fs::exists(*dir_ / ".rec.r3dm-journal");
-  }
-  ASSERT_TRUE(interrupted) << "never killed inside the publish";
   // (not -q: recovery is reported unless the user asked for errors only)
   ASSERT_EQ(
       test::run("cd '" + dir_->string() + "' && " + kCli + " build b.toml --dataset src --out rec",
@@ -140,15 +145,8 @@ TEST_F(Faults, RecoveryIsReported) {
 // half way is completed by the next build (it was cut at the space: the staging folder was taken
 // for a stranger's, the new build thrown away and the previous OUT left beside it for good).
 TEST_F(Faults, AnInterruptedPublishOfANameWithASpaceIsRecovered) {
-  fs::remove_all(*dir_ / "my rec");
-  fs::copy(*dir_ / "prev", *dir_ / "my rec", fs::copy_options::recursive);
+  ASSERT_TRUE(interrupt_a_publish("my rec"));
   std::string log;
-  bool interrupted = false;
-  for (int n = 1; n < 400 && !interrupted; ++n) {
-    if (build("b.toml", "'my rec'", &log, "R3DM_FAULT=" + std::to_string(n) + ":kill") == 0) break;
-    interrupted = fs::exists(*dir_ / ".my rec.r3dm-journal");
-  }
-  ASSERT_TRUE(interrupted);
   ASSERT_EQ(build("b.toml", "'my rec'", &log), 0) << log;
   EXPECT_EQ(sha_tree(*dir_ / "my rec"), sha_tree(*dir_ / "ref"));
   for (const std::string& l : leftovers(*dir_)) EXPECT_EQ(l.find("my rec"), std::string::npos) << l;
