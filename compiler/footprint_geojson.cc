@@ -27,17 +27,20 @@ void register_ogr() {
 
 // The file, opened with GDAL's GeoJSON driver only; nullptr after an error at `key`. A
 // "GeoJSON" that is really a VRT, a shapefile or a /vsi path must not make GDAL open other files
-// on the manifest's behalf.
+// on the manifest's behalf. `text` gets the file's bytes as read for the crs gate ("" when it
+// could not be read so: GDAL then reports why).
 std::unique_ptr<GDALDataset> open_geojson(const std::string& file, const SNode& key,
-                                          ValidateContext& ctx) {
+                                          ValidateContext& ctx, std::string& text) {
   register_ogr();
   // GDAL's driver reads every "crs" member while opening, and a grid file named there is
   // opened then (a FIFO blocks): the same gate as the manifest's crs, before GDAL sees it.
-  if (auto text = read_file_bounded(file, input_limit(InputKind::kGeoJson)); text.ok())
-    if (std::string why = geojson_crs_problem(*text); !why.empty()) {
+  if (auto read = read_file_bounded(file, input_limit(InputKind::kGeoJson)); read.ok()) {
+    text = std::move(*read);
+    if (std::string why = geojson_crs_problem(text); !why.empty()) {
       ctx.diags.error(key.loc, "GeoJSON '" + key.str + "': " + why);
       return nullptr;
     }
+  }
   static const char* const kDrivers[] = {"GeoJSON", nullptr};
   CPLErrorReset();
   std::unique_ptr<GDALDataset> ds(GDALDataset::Open(
@@ -152,7 +155,8 @@ bool feature_polygons(const OGRFeature& f, size_t feature_no, const std::string&
 bool read_geojson(const SNode& t, const std::string& file, ValidateContext& ctx, Footprint& out,
                   bool& geographic) {
   const SNode* key = t.get("geojson");
-  auto ds = open_geojson(file, *key, ctx);
+  std::string text;
+  auto ds = open_geojson(file, *key, ctx, text);
   if (!ds) return false;
   OGRLayer* layer = ds->GetLayer(0);
   if (out.crs.empty()) {
@@ -163,8 +167,7 @@ bool read_geojson(const SNode& t, const std::string& file, ValidateContext& ctx,
   // (The ids as written, from the text: up to a size whose JSON tree stays small; beyond it,
   // GDAL's id field, else its FID.)
   constexpr size_t kIdsReadUpTo = size_t(16) << 20;
-  if (auto text = read_file_bounded(file, kIdsReadUpTo); text.ok())
-    filter.ids = geojson_feature_ids(*text);
+  if (!text.empty() && text.size() <= kIdsReadUpTo) filter.ids = geojson_feature_ids(text);
   if ((filter.prop != nullptr) != (filter.val != nullptr)) {
     ctx.diags.error((filter.prop ? filter.prop : filter.val)->key_loc,
                     "'property' and 'value' go together: give both to filter GeoJSON features");
