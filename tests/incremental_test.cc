@@ -177,17 +177,25 @@ TEST(Incremental, FiftyRandomChangesEachEqualACleanBuild) {
   EXPECT_GT(kept_total, 50u) << "incremental builds kept almost nothing";
 }
 
-// Only a child's source changed (the parent's own inputs did not): the parent takes the child's
-// new bounds, so it must be rebuilt too.
-TEST(Incremental, AChildsSourceChangeRebuildsItsParent) {
-  const fs::path dir = test::temp_dir("incremental_child");
-  ASSERT_TRUE(synth(test::small_options(dir / "src")).ok());
+// A small dataset at dir/src and one pad flattened on it, built into dir/inc; the build command
+// for more builds of it (append "--out OUT").
+std::string pad_built_into_inc(const fs::path& dir) {
+  EXPECT_TRUE(synth(test::small_options(dir / "src")).ok());
   EditSpec a{"pad", "flatten", 536870, 6475040, 40, 1.0, 6.0};
   std::ofstream(dir / "m.toml") << toml({a});
   const std::string build =
       "cd '" + dir.string() + "' && " + kCli + " build -q m.toml --dataset src ";
   std::string log;
-  ASSERT_EQ(test::run(build + "--out inc", &log), 0) << log;
+  EXPECT_EQ(test::run(build + "--out inc", &log), 0) << log;
+  return build;
+}
+
+// Only a child's source changed (the parent's own inputs did not): the parent takes the child's
+// new bounds, so it must be rebuilt too.
+TEST(Incremental, AChildsSourceChangeRebuildsItsParent) {
+  const fs::path dir = test::temp_dir("incremental_child");
+  const std::string build = pad_built_into_inc(dir);
+  std::string log;
   raise_source_tile(dir / "src", dir / "inc", 0);
   ASSERT_EQ(test::run(build + "--out inc", &log), 0) << log;
   ASSERT_EQ(test::run(build + "--clean --out clean", &log), 0) << log;
@@ -204,13 +212,8 @@ TEST(Incremental, AChildsSourceChangeRebuildsItsParent) {
 // whose records no longer match is not used, and the build is a clean one.
 TEST(Incremental, AnEditedLockFileIsNotTrusted) {
   const fs::path dir = test::temp_dir("incremental_lock");
-  ASSERT_TRUE(synth(test::small_options(dir / "src")).ok());
-  EditSpec a{"pad", "flatten", 536870, 6475040, 40, 1.0, 6.0};
-  std::ofstream(dir / "m.toml") << toml({a});
-  const std::string build =
-      "cd '" + dir.string() + "' && " + kCli + " build -q m.toml --dataset src ";
+  const std::string build = pad_built_into_inc(dir);
   std::string log;
-  ASSERT_EQ(test::run(build + "--out inc", &log), 0) << log;
   // One z bound of a record, changed in place (the lock is a new file: OUT's may be links).
   std::string lock = test::slurp(dir / "inc" / "r3dm-edit.lock");
   const size_t z = lock.find("\"z\": [");
