@@ -317,32 +317,51 @@ TEST_F(Models, TerrainUntouchedWithoutClearFootprint) {
   }
 }
 
+// The OBJ `obj` placed as edit "pd" (model keys `keys` after its source) on a 4-level
+// dataset under temp_dir(name), built; the output folder, or "" after a failure (reported).
+fs::path build_tower(const std::string& name, const std::string& obj, const std::string& keys) {
+  const fs::path dir = test::temp_dir(name);
+  SynthOptions o;
+  o.out = dir / "src";
+  o.levels = 4;
+  o.texture_size = 32;
+  o.extent = std::array<double, 4>{536576.0, 6474752.0, 537088.0, 6475264.0};
+  if (!synth(o).ok()) {
+    ADD_FAILURE() << "synth";
+    return {};
+  }
+  fs::copy_file(obj, dir / "tower.obj");
+  Diagnostics d;
+  auto p = test::plan_manifest(dir / "m.toml",
+                               "schema_version = 1\ncrs = \"EPSG:3006+5613\"\n\n[[edit]]\nid = "
+                               "\"pd\"\nkind = \"model\"\nsource = \"tower.obj\"\n" +
+                                   keys,
+                               o.out, d);
+  if (!p) {
+    ADD_FAILURE() << d.render();
+    return {};
+  }
+  BuildOptions bo;
+  bo.out = dir / "out";
+  bo.jobs = 2;
+  if (auto r = build(*p, bo); !r.ok()) {
+    ADD_FAILURE() << r.status().message();
+    return {};
+  }
+  return bo.out;
+}
+
 // A coarse copy stays within its level's error of the model: simplification stops there rather
 // than drop part of it (a position-only pass with no bound cut the top 67 m off the 82-triangle
 // Part-Dieu LOD2 at levels 12 and 13). Errors double per level from simplify.error.
 TEST(ModelsReal, CoarseCopiesKeepTheModelWithinTheirError) {
   const std::string obj = test::shared_data("part_dieu/tour_part_dieu_2.obj");
   if (obj.empty()) GTEST_SKIP() << "../shared/data not present";
-  const fs::path dir = test::temp_dir("partdieu2");
-  SynthOptions o;
-  o.out = dir / "src";
-  o.levels = 4;
-  o.texture_size = 32;
-  o.extent = std::array<double, 4>{536576.0, 6474752.0, 537088.0, 6475264.0};
-  ASSERT_TRUE(synth(o).ok());
-  fs::copy_file(obj, dir / "tower.obj");
-  Diagnostics d;
-  auto p = test::plan_manifest(
-      dir / "m.toml",
-      "schema_version = 1\ncrs = \"EPSG:3006+5613\"\n\n[[edit]]\nid = \"pd\"\nkind = \"model\"\n"
-      "source = \"tower.obj\"\nposition = [536830.0, 6475010.0, 60.0]\nmin_level = 12\n\n"
-      "[edit.simplify]\nerror = 0.5\n",
-      o.out, d);
-  ASSERT_TRUE(p) << d.render();
-  BuildOptions bo;
-  bo.out = dir / "out";
-  ASSERT_TRUE(build(*p, bo).ok());
-  const Placed pl = collect(bo.out, "pd");
+  const fs::path out = build_tower(
+      "partdieu2", obj,
+      "position = [536830.0, 6475010.0, 60.0]\nmin_level = 12\n\n[edit.simplify]\nerror = 0.5\n");
+  ASSERT_FALSE(out.empty());
+  const Placed pl = collect(out, "pd");
   ASSERT_TRUE(pl.box.count(15));
   for (int L = 12; L <= 14; ++L) {
     ASSERT_TRUE(pl.box.count(L)) << L;
@@ -356,28 +375,11 @@ TEST(ModelsReal, CoarseCopiesKeepTheModelWithinTheirError) {
 TEST(ModelsReal, PartDieuLevelsHalveDownToMinLevel) {
   const std::string obj = test::shared_data("part_dieu/tour_part_dieu_0.obj");
   if (obj.empty()) GTEST_SKIP() << "../shared/data not present";
-  const fs::path dir = test::temp_dir("partdieu");
-  SynthOptions o;
-  o.out = dir / "src";
-  o.levels = 4;
-  o.texture_size = 32;
-  o.extent = std::array<double, 4>{536576.0, 6474752.0, 537088.0, 6475264.0};
-  ASSERT_TRUE(synth(o).ok());
-  fs::copy_file(obj, dir / "tower.obj");
-  Diagnostics d;
-  auto p = test::plan_manifest(
-      dir / "m.toml",
-      "schema_version = 1\ncrs = \"EPSG:3006+5613\"\n\n[[edit]]\nid = \"pd\"\nkind = \"model\"\n"
-      "source = \"tower.obj\"\nposition = [536830.0, 6475010.0, \"terrain\"]\nanchor = "
-      "\"base-center\"\n"
-      "min_level = 13\n",
-      o.out, d);
-  ASSERT_TRUE(p) << d.render();
-  BuildOptions bo;
-  bo.out = dir / "out";
-  bo.jobs = 2;
-  ASSERT_TRUE(build(*p, bo).ok());
-  const Placed pl = collect(bo.out, "pd");
+  const fs::path out = build_tower("partdieu", obj,
+                                   "position = [536830.0, 6475010.0, \"terrain\"]\nanchor = "
+                                   "\"base-center\"\nmin_level = 13\n");
+  ASSERT_FALSE(out.empty());
+  const Placed pl = collect(out, "pd");
   ASSERT_TRUE(pl.triangles.count(15) && pl.triangles.count(14) && pl.triangles.count(13));
   EXPECT_EQ(pl.triangles.count(12), 0u) << "levels coarser than min_level carry no copy";
   EXPECT_GE(pl.triangles.at(15), 1100u);  // LOD0: 1176 faces, split into tiles
@@ -396,7 +398,7 @@ TEST(ModelsReal, PartDieuLevelsHalveDownToMinLevel) {
     }
   EXPECT_NEAR(pl.z1 - pl.z0, zmax - zmin, 0.01);
   EXPECT_GT(zmax, 157.0);  // the real 158 m skyscraper
-  auto r = inspect(bo.out, true);
+  auto r = inspect(out, true);
   ASSERT_TRUE(r.ok());
   EXPECT_TRUE(r->problems.empty()) << r->problems[0].file << ": " << r->problems[0].message;
 }
