@@ -1,7 +1,7 @@
 # Unit tests live beside their code (x_test.cc); integration tests and fixtures live here.
 file(GLOB_RECURSE R3DM_TEST_SOURCES CONFIGURE_DEPENDS
   ${CMAKE_SOURCE_DIR}/runtime/*_test.cc ${CMAKE_SOURCE_DIR}/compiler/*_test.cc ${CMAKE_SOURCE_DIR}/tests/*_test.cc)
-list(APPEND R3DM_TEST_SOURCES ${CMAKE_SOURCE_DIR}/tests/test_util.cc)
+list(APPEND R3DM_TEST_SOURCES ${CMAKE_SOURCE_DIR}/tests/test_util.cc ${CMAKE_SOURCE_DIR}/tests/sculpt_tool.cc)
 add_executable(r3dm_tests ${R3DM_TEST_SOURCES})
 target_link_libraries(r3dm_tests PRIVATE r3dm_core GTest::gtest GTest::gmock GTest::gtest_main)
 target_compile_options(r3dm_tests PRIVATE ${R3DM_WARNINGS})

@@ -19,27 +19,12 @@ namespace {
 
 namespace fs = std::filesystem;
 
-struct Surface {
-  std::vector<std::unique_ptr<MeshSurface>> tiles;
-  std::vector<WorldMesh> meshes;
-  std::optional<double> at(double x, double y) const {
-    for (const auto& t : tiles)
-      if (auto z = t->height(x, y)) return z;
-    return std::nullopt;
-  }
-};
-
-Surface finest(const fs::path& ds) {
-  Surface s;
-  for (const auto& [k, m] : test::level_meshes(ds, 15)) s.meshes.push_back(exec::load_work(m).mesh);
-  for (const WorldMesh& m : s.meshes) s.tiles.push_back(std::make_unique<MeshSurface>(m));
-  return s;
-}
+test::LevelSurface finest(const fs::path& ds) { return test::level_surface(ds, 15); }
 
 TEST(FlattenModes, CutAndFillAreExactInsideTheFootprint) {
   const fs::path dir = test::temp_dir("flatten-modes");
   ASSERT_TRUE(synth(test::small_options(dir / "src")).ok());
-  const Surface src = finest(dir / "src");
+  const test::LevelSurface src = finest(dir / "src");
   // A 40 m square across a tile border, its target the mean ground under it: ground on both
   // sides of it.
   const double x0 = 536576.0 + 364, y0 = 6474752.0 + 364, side = 40;
@@ -66,7 +51,7 @@ TEST(FlattenModes, CutAndFillAreExactInsideTheFootprint) {
     BuildOptions o;
     o.out = dir / ("out-" + name);
     ASSERT_TRUE(build(*p, o).ok());
-    const Surface out = finest(o.out);
+    const test::LevelSurface out = finest(o.out);
     size_t looked = 0, crossed = 0;
     double worst = 0;
     for (double x = x0 + 0.05; x < x0 + side; x += 0.37)

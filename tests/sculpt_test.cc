@@ -19,43 +19,13 @@
 #include "runtime/inspect.h"
 #include "runtime/synth/synth.h"
 #include "runtime/tile_io.h"
+#include "tests/sculpt_tool.h"
 #include "tests/test_util.h"
 
 namespace r3dm {
 namespace {
 
 namespace fs = std::filesystem;
-
-// The modelling tool: lowers everything within `radius` of (cx, cy) (file coordinates) by up
-// to `depth` with a smooth bowl, optionally also moving `border_x` vertices, then saves.
-void sculpt(const fs::path& in, const fs::path& out, double cx, double cy, double radius,
-            double depth, double border_x = NAN) {
-  osg::ref_ptr<osgDB::Options> opt =
-      new osgDB::Options(in.extension() == ".obj" ? "noRotation" : "");
-  osg::ref_ptr<osg::Node> n = osgDB::readRefNodeFile(in.string(), opt.get());
-  ASSERT_TRUE(n);
-  struct V : osg::NodeVisitor {
-    V() : osg::NodeVisitor(TRAVERSE_ALL_CHILDREN) {}
-    void apply(osg::Geode& g) override {
-      for (unsigned i = 0; i < g.getNumDrawables(); ++i)
-        if (auto* geom = g.getDrawable(i)->asGeometry())
-          if (auto* v = dynamic_cast<osg::Vec3Array*>(geom->getVertexArray())) {
-            for (osg::Vec3& p : *v) {
-              const double r = std::hypot(p.x() - cx, p.y() - cy);
-              if (r < radius) p.z() -= float(depth * (1 - (r / radius) * (r / radius)));
-              if (std::isfinite(bx) && std::fabs(p.x() - bx) < 1e-3) p.z() += 1.0f;
-            }
-            v->dirty();
-          }
-    }
-    double cx, cy, radius, depth, bx;
-  } v;
-  v.cx = cx, v.cy = cy, v.radius = radius, v.depth = depth, v.bx = border_x;
-  n->accept(v);
-  ASSERT_TRUE(osgDB::writeNodeFile(
-      *n, out.string(),
-      new osgDB::Options(out.extension() == ".osgt" ? "WriteImageHint=IncludeData" : "")));
-}
 
 class Sculpt : public ::testing::Test {
  protected:
@@ -127,7 +97,7 @@ TEST_F(Sculpt, SculptPropagatesToEveryLevelWithoutCracks) {
     const auto origin = do_extract(*dir_ / ("base" + ext));
     // A 6 m deep bowl of radius 60 m around the corner the four extracted tiles share: the
     // borders between them move (the same way on both sides), the block's outer border not.
-    sculpt(*dir_ / ("base" + ext), *dir_ / ("bowl" + ext), 0, 0, 60, 6);
+    test::sculpt(*dir_ / ("base" + ext), *dir_ / ("bowl" + ext), 0, 0, 60, 6);
     Diagnostics d;
     auto p = plan("bowl" + ext, origin, d);
     ASSERT_TRUE(p) << d.render();
@@ -172,7 +142,7 @@ TEST_F(Sculpt, SculptPropagatesToEveryLevelWithoutCracks) {
 TEST_F(Sculpt, MovedBorderIsRefused) {
   const auto origin = do_extract(*dir_ / "b.osgt");
   // x = -64 is the west edge of the extract: its neighbours were not extracted.
-  sculpt(*dir_ / "b.osgt", *dir_ / "b2.osgt", 30, 30, 10, 1, -64.0);
+  test::sculpt(*dir_ / "b.osgt", *dir_ / "b2.osgt", 30, 30, 10, 1, -64.0);
   Diagnostics d;
   auto p = plan("b2.osgt", origin, d);
   ASSERT_TRUE(p) << d.render();
@@ -263,7 +233,7 @@ TEST_F(Sculpt, ExporterDamageIsRepaired) {
   // What an OpenFlight -> .ive round trip does (thesis 3.4): extra Group levels, one Geode per
   // Geometry, a tile's mesh split into several Geometries.
   const auto origin = do_extract(*dir_ / "d.osgt");
-  sculpt(*dir_ / "d.osgt", *dir_ / "d1.osgt", 30, 30, 20, 3);
+  test::sculpt(*dir_ / "d.osgt", *dir_ / "d1.osgt", 30, 30, 20, 3);
   osg::ref_ptr<osg::Node> n = osgDB::readRefNodeFile((*dir_ / "d1.osgt").string());
   osg::ref_ptr<osg::Group> damaged = new osg::Group;
   damaged->setDescriptions(n->getDescriptions());
@@ -449,11 +419,17 @@ TEST(SculptReal, IgnLidarRoundTripAndSculpt) {
     for (const auto& [path, bytes] : b)
       EXPECT_TRUE(a.count(path)) << ext << ": " << path << " is new";
   }
-  sculpt(dir / "ign.flt", dir / "bowl.flt", 0, 0, 50, 3);
+  test::sculpt(dir / "ign.flt", dir / "bowl.flt", 0, 0, 50, 3);
   run("bowl.flt", dir / "bowl");
   auto rep = inspect(dir / "bowl", true);
   ASSERT_TRUE(rep.ok());
   EXPECT_TRUE(rep->problems.empty()) << rep->problems[0].file << " " << rep->problems[0].message;
+  // Every coarser level follows the sculpt within its bound (sculpt_levels_test.cc).
+  for (const test::LevelMiss& m :
+       test::coarse_misses(so.out, dir / "bowl", {cx - 60, cy - 60, cx + 60, cy + 60}))
+    EXPECT_EQ(m.over, 0u) << "level " << m.level << ": " << m.over << " of " << m.points
+                          << " points over " << m.bound << " m, the worst " << m.worst << " m at "
+                          << m.worst_at;
 }
 
 // A tile group left without geometry is not a patched tile: the plan, not the build, says the

@@ -11,6 +11,7 @@
 
 #include "compiler/resolve.h"
 #include "compiler/validate.h"
+#include "runtime/exec/tile_work.h"
 #include "runtime/sha256.h"
 #include "runtime/tile_key.h"
 
@@ -153,6 +154,19 @@ std::map<TileKey, TileMesh> level_meshes(const std::filesystem::path& ds, int le
     }
   }
   return out;
+}
+
+std::optional<double> LevelSurface::at(double x, double y) const {
+  for (const auto& t : tiles)
+    if (auto z = t->height(x, y)) return z;
+  return std::nullopt;
+}
+
+LevelSurface level_surface(const std::filesystem::path& ds, int level) {
+  LevelSurface s;
+  for (const auto& [k, m] : level_meshes(ds, level)) s.meshes.push_back(exec::load_work(m).mesh);
+  for (const WorldMesh& m : s.meshes) s.tiles.push_back(std::make_unique<MeshSurface>(m));
+  return s;
 }
 
 int cli_in(const fs::path& dir, const std::string& args, std::string* output) {

@@ -2,11 +2,13 @@
 // Helpers shared by the integration tests: temporary folders, small datasets, file bytes.
 #include <filesystem>
 #include <map>
+#include <memory>
 #include <optional>
 #include <set>
 #include <string>
 
 #include "compiler/diagnostics.h"
+#include "runtime/kernels/tin_locator.h"
 #include "runtime/plan.h"
 #include "runtime/synth/synth.h"
 #include "runtime/tile_io.h"
@@ -53,6 +55,14 @@ std::string sha_tree(const std::filesystem::path& dir, const std::set<std::strin
 
 // Every transform of `level` in the dataset at `ds` (every .osgb file below it), with its mesh.
 std::map<TileKey, TileMesh> level_meshes(const std::filesystem::path& ds, int level);
+
+// One level's surface in world coordinates: height at (x, y) from the first tile holding it.
+struct LevelSurface {
+  std::vector<WorldMesh> meshes;
+  std::vector<std::unique_ptr<MeshSurface>> tiles;
+  std::optional<double> at(double x, double y) const;
+};
+LevelSurface level_surface(const std::filesystem::path& ds, int level);
 
 // Runs a shell command, returns its exit status and captures stdout+stderr into `output`.
 int run(const std::string& command, std::string* output = nullptr);

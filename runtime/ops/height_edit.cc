@@ -16,12 +16,18 @@ HeightEdit make_height_edit(const PlanEdit& e, const DatasetInfo& info, HeightOp
                boundary_segments(rings_of(e.polygons), blend),
                boundary_segments(rings_of(e.polygons), -1),
                {}};
+  h.outlines = level_outlines(e, info);
+  return h;
+}
+
+std::map<int, LevelOutline> level_outlines(const PlanEdit& e, const DatasetInfo& info) {
+  std::map<int, LevelOutline> out;
   for (int L = info.root_level; L < info.grid.leaf_level; ++L) {
     const size_t i = size_t(L - info.root_level);
     if (i < e.tiles_per_level.size() && !e.tiles_per_level[i].empty())
-      h.outlines[L] = level_outline(rings_of(e.polygons), info.sample_spacing(L));
+      out[L] = level_outline(rings_of(e.polygons), info.sample_spacing(L));
   }
-  return h;
+  return out;
 }
 
 void edit_height_leaf(exec::Executor& x, const TileKey& k, size_t i, exec::TileWork& w) {

@@ -27,6 +27,8 @@ struct HeightEdit {
 // in `op`: polygons and blend are added here, and the outline of every coarse level of `info`
 // that the edit has tiles at.
 HeightEdit make_height_edit(const PlanEdit& e, const DatasetInfo& info, HeightOp op, double blend);
+// The outline of every coarse level of `info` that edit `e` has tiles at (level_outline).
+std::map<int, LevelOutline> level_outlines(const PlanEdit& e, const DatasetInfo& info);
 // The finest tile `k`: boundary inserted, operator applied; the change recorded for propagation
 // when edit `i` has a delta field.
 void edit_height_leaf(exec::Executor& x, const TileKey& k, size_t i, exec::TileWork& w);

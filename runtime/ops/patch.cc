@@ -93,6 +93,9 @@ Status prepare(exec::Executor& x, size_t i, const PatchOp& op) {
     region.op.outers.push_back(p.outer);
     region.op.holes.push_back(p.holes);
   }
+  // Each coarse level follows the sculpt inside the squares as closely as its error bound asks
+  // (runtime/exec/coarse_tile.cc: probe points where the level misses the finest change).
+  region.outlines = level_outlines(plan.edits[i], plan.info);
   x.heights.emplace(i, std::move(region));
   if (Status s = exec::load_patch(plan, i, op, x.patches[i]); !s.ok()) return s;
   auto pieces = new_pieces(x, i);
