@@ -254,7 +254,7 @@ void Executor::edit_coarse_tile(const PlanTile& t, TileWork& w) {
       const HeightOp& op = h->second.op;
       all_ops.push_back(&op);
       all_bounds.push_back(op.bounds());
-      auto o = h->second.outlines.find(t.key.level);  // none for a patch's region
+      auto o = h->second.outlines.find(t.key.level);
       const bool has_outline = o != h->second.outlines.end() && !o->second.corners.empty();
       if (has_outline) {
         edge_samples(o->second.edges, spacing, -(op.blend + 0.5 * spacing), true, outside);
