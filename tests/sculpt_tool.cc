@@ -57,8 +57,10 @@ std::vector<LevelMiss> coarse_misses(const fs::path& src, const fs::path& out,
     const double s = info.sample_spacing(L);
     LevelMiss m;
     m.level = L, m.bound = info.tin_error * s;
-    for (double x = (std::floor(region[0] / s) + 0.5) * s; x < region[2]; x += s)
-      for (double y = (std::floor(region[1] / s) + 0.5) * s; y < region[3]; y += s) {
+    // (Every quarter sample: the level's own grid points, the cells' centres and between.)
+    const double q = s / 4;
+    for (double x = std::floor(region[0] / q) * q; x < region[2]; x += q)
+      for (double y = std::floor(region[1] / q) * q; y < region[3]; y += q) {
         if (x <= region[0] || y <= region[1]) continue;
         const auto a = was.at(x, y), b = now.at(x, y), fa = fine_src.at(x, y),
                    fb = fine_out.at(x, y);

@@ -14,10 +14,11 @@ namespace r3dm::test {
 void sculpt(const std::filesystem::path& in, const std::filesystem::path& out, double cx, double cy,
             double radius, double depth, double border_x = NAN);
 
-// One coarse level of `out` (a build of a patch on the dataset `src`) at its own sample grid
-// inside `region` (xmin ymin xmax ymax, world): each point's miss is |out's level - (src's level
-// + the finest level's change there)|, the change the level must follow within its bound
-// (tin_error x the level's sample spacing).
+// One coarse level of `out` (a build of a patch on the dataset `src`) every quarter of its
+// sample spacing inside `region` (xmin ymin xmax ymax, world): the level's own grid points, the
+// cells' centres and between. Each point's miss is |out's level - (src's level + the finest
+// level's change there)|, the change the level must follow within its bound (tin_error x the
+// level's sample spacing).
 struct LevelMiss {
   int level = 0;
   double bound = 0, worst = 0;

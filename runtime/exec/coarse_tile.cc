@@ -84,12 +84,16 @@ void seat_samples(const HeightOp& op, double spacing, std::vector<P2>& pts) {
 constexpr double kPhase = 0.5 + 0.0917;
 
 // Points of the level's sample grid inside the edit's footprint and the tile: where the level's
-// surface should be the edit's away from its edge. At most about kMaxInside of them: where the
-// footprint holds more cells of the grid (a dataset.xml may declare up to 65536 cells a side),
-// every k-th cell each way, so that no input makes a tile's probe unbounded.
+// surface should be the edit's away from its edge. `per_side` x `per_side` of them a cell: 1 for
+// a flatten or a direct offset (a plane, or the level's own surface moved: between two samples
+// the level is as good as the source's), 2 for an edit that follows the finest level's change
+// (a sculpt, a propagated offset: curved ground, which long triangles moved at their corners
+// cut through between one cell's sample and the next). At most about kMaxInside x per_side^2 of
+// them: where the footprint holds more cells of the grid (a dataset.xml may declare up to 65536
+// cells a side), every k-th cell each way, so that no input makes a tile's probe unbounded.
 constexpr double kMaxInside = 16384;
-void inside_samples(const HeightOp& op, double spacing, const std::array<double, 4>& tile,
-                    std::vector<P2>& pts) {
+void inside_samples(const HeightOp& op, double spacing, int per_side,
+                    const std::array<double, 4>& tile, std::vector<P2>& pts) {
   const std::array<double, 4> b = op.bounds();
   const double x0 = std::max(b[0], tile[0]), y0 = std::max(b[1], tile[1]);
   const double x1 = std::min(b[2], tile[2]), y1 = std::min(b[3], tile[3]);
@@ -98,17 +102,29 @@ void inside_samples(const HeightOp& op, double spacing, const std::array<double,
   const double ni = std::ceil(x1 / spacing) - i0, nj = std::ceil(y1 / spacing) - j0;
   if (!(ni * nj < 1e12)) return;  // (NaN, or far beyond any tile)
   const double k = std::max(1.0, std::ceil(std::sqrt(ni * nj / kMaxInside)));
+  // (Within a cell: kPhase for one sample; kPhase - 0.5 and kPhase for two a side.)
+  std::vector<double> at;
+  for (int m = 0; m < per_side; ++m) at.push_back(kPhase - 0.5 + double(m + 1) / per_side - 0.5);
   for (double i = 0; i < ni; i += k)
-    for (double j = 0; j < nj; j += k) {
-      const P2 p{(i0 + i + kPhase) * spacing, (j0 + j + kPhase) * spacing};
-      if (p[0] > x0 && p[0] < x1 && p[1] > y0 && p[1] < y1 && op.weight(p[0], p[1]) >= 1)
-        pts.push_back(p);
-    }
+    for (double j = 0; j < nj; j += k)
+      for (double fx : at)
+        for (double fy : at) {
+          const P2 p{(i0 + i + fx) * spacing, (j0 + j + fy) * spacing};
+          if (p[0] > x0 && p[0] < x1 && p[1] > y0 && p[1] < y1 && op.weight(p[0], p[1]) >= 1)
+            pts.push_back(p);
+        }
 }
 
 // How far a Delaunay flip around an inserted point may move the level's surface as read, as a
 // share of the level's bound (the thinning after the edits takes half of it).
 constexpr double kFlipShare = 0.25;
+
+// Inside an edit that follows the finest level's change (inside_samples' two a side), the share
+// of the bound a probe point may miss by: the level is then within its bound between the points
+// too (curved ground between them), and after the thinning's half. (A third, by measurement: a
+// 10 m mound 24 m across, subdivided finely, was 0.59 m off at level 14's grid points with half,
+// bound 0.5; none over with a third.)
+constexpr double kStrictShare = 0.35;
 
 // Rounds of points added where the level misses the edit (a point rarely pushes a neighbour out
 // of the bound, and two rounds rarely in a row).
@@ -242,6 +258,7 @@ void Executor::edit_coarse_tile(const PlanTile& t, TileWork& w) {
   LevelOutline all;
   std::vector<const Segments*> own;       // the edits' exact boundaries: never inserted here
   std::vector<const HeightOp*> outlined;  // the edits whose outline this level follows
+  std::vector<int> per_side;              // and their inside samples a cell side
   // Beyond each edit's blend band, half a sample out: there the level must keep its surface as
   // read, though a vertex the edit moved may span long triangles out to it.
   std::vector<P2> outside;
@@ -266,6 +283,7 @@ void Executor::edit_coarse_tile(const PlanTile& t, TileWork& w) {
       }
       if (!has_outline) continue;
       outlined.push_back(&op);
+      per_side.push_back(reads_finest(plan.edits[e]) ? 2 : 1);
       // A blend narrower than the level's samples makes the edge a step within one sample: the
       // level follows the edit's area (edge and inside samples), not the step's corners, where
       // no surface of this spacing can meet both sides (the source level does not either).
@@ -290,13 +308,20 @@ void Executor::edit_coarse_tile(const PlanTile& t, TileWork& w) {
   std::vector<P2> pts = all.corners;
   pts.insert(pts.end(), seats.begin(), seats.end());
   edge_samples(all.edges, spacing, 0.5 * spacing, false, pts);
-  for (const HeightOp* op : outlined) inside_samples(*op, spacing, box, pts);
+  // Inside an edit that follows the finest change, a probe point misses at kStrictShare of the
+  // bound.
+  std::vector<uint8_t> strict(pts.size(), 0);
+  for (size_t i = 0; i < outlined.size(); ++i) {
+    inside_samples(*outlined[i], spacing, per_side[i], box, pts);
+    strict.resize(pts.size(), per_side[i] > 1);
+  }
   pts.insert(pts.end(), outside.begin(), outside.end());
   // The probe: the points where a vertex could go (off the border band), each as a vertex of
   // no triangle at the tile's surface there; the edits then give it the height a vertex there
   // would get (they work vertex by vertex).
   TileWork probe;
   std::vector<P2> probe_pts;
+  std::vector<uint8_t> probe_strict;
   const MeshSurface before(plain);
   const double band = border_band(box);
   size_t beyond_count = 0;  // the last points: those of `outside`
@@ -305,6 +330,7 @@ void Executor::edit_coarse_tile(const PlanTile& t, TileWork& w) {
         z && clear_of_border(pts[i], box, band)) {
       probe.mesh.add(pts[i][0], pts[i][1], *z, 0, 0);
       probe_pts.push_back(pts[i]);
+      probe_strict.push_back(i < strict.size() && strict[i]);
       beyond_count += i >= pts.size() - outside.size();
     }
   const std::vector<double> as_read = probe.mesh.z;
@@ -324,8 +350,9 @@ void Executor::edit_coarse_tile(const PlanTile& t, TileWork& w) {
   // decides the same split, and its finest tiles are not among this file's inputs; half the
   // bound is all a move may take there.
   auto misses = [&](const P2& p, double zt, double read, double target, bool beyond,
-                    bool outline = false) {
-    if (target != read) return !beyond && std::fabs(zt - target) > bound;
+                    bool outline = false, bool half = false) {
+    if (target != read)
+      return !beyond && std::fabs(zt - target) > (half ? kStrictShare : 1.0) * bound;
     if (!(std::fabs(zt - read) > 0.5 * bound)) return false;
     const auto f =
         source_finest && !outline ? source_finest->height(p[0], p[1], t.key) : std::nullopt;
@@ -400,7 +427,8 @@ void Executor::edit_coarse_tile(const PlanTile& t, TileWork& w) {
       if (in[i]) continue;
       const P2& p = probe_pts[i];
       const auto zt = trial_at.height(p[0], p[1]);
-      if (zt && misses(p, *zt, as_read[i], probe.mesh.z[i], i >= first_beyond && !judged[i]))
+      if (zt && misses(p, *zt, as_read[i], probe.mesh.z[i], i >= first_beyond && !judged[i], false,
+                       probe_strict[i]))
         in[i] = 1, added.push_back(p), ++found;
     }
     const size_t had = added.size() + on_border.size();
