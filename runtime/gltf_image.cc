@@ -9,14 +9,16 @@ namespace r3dm {
 
 namespace {
 
-bool decode(const unsigned char* bytes, size_t size, tinygltf::Image& out, std::string& err) {
+// (`label` names the image in messages: its index, and its file where it has one.)
+bool decode(const unsigned char* bytes, size_t size, const std::string& label, tinygltf::Image& out,
+            std::string& err) {
   const char* ext = nullptr;
   if (size >= 8 && std::memcmp(bytes, "\x89PNG", 4) == 0)
     ext = "png";
   else if (size >= 3 && bytes[0] == 0xFF && bytes[1] == 0xD8)
     ext = "jpeg";
   if (!ext) {
-    err += "image " + out.name + " is neither PNG nor JPEG\n";
+    err += "image " + label + " is neither PNG nor JPEG\n";
     return false;
   }
   osgDB::ReaderWriter* rw = osgDB::Registry::instance()->getReaderWriterForExtension(ext);
@@ -29,7 +31,7 @@ bool decode(const unsigned char* bytes, size_t size, tinygltf::Image& out, std::
   osg::ref_ptr<osg::Image> img = r.getImage();
   if (!img || img->s() <= 0 || img->t() <= 0 || img->r() != 1 ||
       img->getDataType() != GL_UNSIGNED_BYTE) {
-    err += "image " + out.name + " does not decode as an 8-bit PNG or JPEG\n";
+    err += "image " + label + " does not decode as an 8-bit PNG or JPEG\n";
     return false;
   }
   int comps = 0;
@@ -47,7 +49,7 @@ bool decode(const unsigned char* bytes, size_t size, tinygltf::Image& out, std::
       comps = 4;
       break;
     default:
-      err += "image " + out.name + " has an unsupported pixel format\n";
+      err += "image " + label + " has an unsupported pixel format\n";
       return false;
   }
   img->flipVertical();  // osgDB puts the bottom row first; glTF's texture origin is the top
@@ -75,12 +77,17 @@ bool decode(const unsigned char* bytes, size_t size, tinygltf::Image& out, std::
 
 }  // namespace
 
-bool gltf_load_image(tinygltf::Image* image, int, std::string* err, std::string*, int, int,
+bool gltf_load_image(tinygltf::Image* image, int index, std::string* err, std::string*, int, int,
                      const unsigned char* bytes, int size, void*) {
   if (image->bufferView >= 0) return true;  // its view is checked first: gltf_decode_buffer_images
+  const std::string& uri = image->uri;
+  const std::string label =
+      std::to_string(index) + (uri.empty() || uri.size() > 200 || uri.rfind("data:", 0) == 0
+                                   ? std::string()
+                                   : " ('" + uri + "')");
   std::string e;
-  const bool ok = size > 0 && decode(bytes, size_t(size), *image, e);
-  if (!ok && err) *err += e.empty() ? "empty image\n" : e;
+  const bool ok = size > 0 && decode(bytes, size_t(size), label, *image, e);
+  if (!ok && err) *err += e.empty() ? "image " + label + " is empty\n" : e;
   return ok;
 }
 
@@ -104,7 +111,7 @@ bool gltf_decode_buffer_images(tinygltf::Model& model, std::string& err) {
       return false;
     }
     std::string e;
-    if (!decode(data.data() + bv.byteOffset, bv.byteLength, im, e)) {
+    if (!decode(data.data() + bv.byteOffset, bv.byteLength, std::to_string(i), im, e)) {
       err = e.substr(0, e.size() - 1);
       return false;
     }

@@ -239,6 +239,11 @@ struct Reader {
     if (t.source < 0 || size_t(t.source) >= m.images.size())
       return fail_null("texture " + std::to_string(index) + " has no image");
     const tinygltf::Image& im = m.images[size_t(t.source)];
+    if (im.image.empty())  // (tinygltf leaves an image it could not load empty, with a warning)
+      return fail_null("image " + std::to_string(t.source) +
+                       (im.uri.empty() || im.uri.size() > 200 ? std::string()
+                                                              : " ('" + im.uri + "')") +
+                       " was not loaded: its file is missing, empty or not a PNG/JPEG image");
     if (im.width <= 0 || im.height <= 0 || (im.component != 3 && im.component != 4) ||
         (im.bits != 8 && im.bits != 16))
       return fail_null("image " + std::to_string(t.source) + " is not 8- or 16-bit RGB(A)");
@@ -456,11 +461,20 @@ Result<osg::ref_ptr<osg::Node>> read_gltf(const std::string& path,
                            &tinygltf::WriteWholeFile, &confine};
   loader.SetFsCallbacks(cb);
   loader.SetImageLoader(&gltf_load_image, nullptr);
+  // (An empty .glb makes tinygltf index its empty buffer, which throws.)
+  std::error_code ec;
+  if (fs::file_size(path, ec) == 0 && !ec)
+    return Status::error(path + ": the file is empty (0 bytes), not a glTF 2.0 file");
   tinygltf::Model model;
   std::string err, warn;
-  const bool ok = lowercase_extension(path) == ".glb"
-                      ? loader.LoadBinaryFromFile(&model, &err, &warn, path)
-                      : loader.LoadASCIIFromFile(&model, &err, &warn, path);
+  bool ok = false;
+  try {
+    ok = lowercase_extension(path) == ".glb"
+             ? loader.LoadBinaryFromFile(&model, &err, &warn, path)
+             : loader.LoadASCIIFromFile(&model, &err, &warn, path);
+  } catch (const std::exception& e) {  // (a reader's defect on odd input: not a crash)
+    ok = false, err = e.what();
+  }
   if (!ok) {
     err = explain_uri_errors(err);
     return Status::error(path + ": not a readable glTF 2.0 file" +

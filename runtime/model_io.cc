@@ -68,8 +68,20 @@ class ContainedReads : public osgDB::ReadFileCallback {
   ReadResult readObject(const std::string& f, const osgDB::Options* o) override {
     return guarded(f, o, [&] { return ReadFileCallback::readObject(f, o); });
   }
+  // A texture found but not decoded is an error: the plugin (osgdb_obj) would drop it, and the
+  // model be published untextured.
   ReadResult readImage(const std::string& f, const osgDB::Options* o) override {
-    return guarded(f, o, [&] { return ReadFileCallback::readImage(f, o); });
+    if (!allowed(f, o)) return refused();
+    AllocationBudget b(budget(f, o));
+    ReadResult r = ReadFileCallback::readImage(f, o);
+    if (!r.validImage()) {
+      const std::string found = osgDB::findDataFile(f, o);
+      std::lock_guard<std::mutex> lock(mutex_);
+      if (error_.empty())
+        error_ = "the texture " + (found.empty() ? f : found) +
+                 " cannot be decoded (not an image OpenSceneGraph reads, or damaged)";
+    }
+    return r;
   }
   ReadResult readHeightField(const std::string& f, const osgDB::Options* o) override {
     return guarded(f, o, [&] { return ReadFileCallback::readHeightField(f, o); });

@@ -113,6 +113,9 @@ struct Checker {
       return fail(l, offset,
                   std::string(what) + " '" + std::string(file) + "' does not exist (looked for " +
                       p.lexically_normal().string() + ")");
+    if (std::string_view(what) == "texture" && fs::is_regular_file(p, ec) &&
+        fs::file_size(p, ec) == 0 && !ec)
+      return fail(l, offset, "texture '" + std::string(file) + "' is empty (0 bytes)");
     if (options.referenced) options.referenced->push_back(real);
     if (resolved) *resolved = p;
     return true;

@@ -225,5 +225,47 @@ TEST(ModelInput, ADirectoryOrADeviceAsSourceIsSaidSo) {
   }
 }
 
+// Empty and undecodable files a model uses: an error naming the file, never a crash (an empty
+// .glb made tinygltf throw) or a model published without its texture (osgdb_obj drops a texture
+// it cannot decode).
+TEST(ModelInput, EmptyOrUndecodableFilesAreErrorsNotCrashes) {
+  const fs::path dir = test::temp_dir("model_input_empty");
+  test::spit(dir / "empty.glb", "");
+  EXPECT_TRUE(has(read_error(dir / "empty.glb"), "empty.glb: the file is empty (0 bytes)"));
+  const std::string head = "schema_version = 1\ncrs = \"EPSG:3006+5613\"\n[[edit]]\nid = \"t\"\n";
+  test::spit(dir / "m.toml", head +
+                                 "kind = \"model\"\nsource = \"empty.glb\"\n"
+                                 "position = [537276.0, 6475362.0, 70.0]\n");
+  Diagnostics d;
+  Manifest m;
+  EXPECT_FALSE(load_manifest((dir / "m.toml").string(), ValidateOptions{}, d, m));
+  EXPECT_TRUE(has(d.render(), "m.toml:6:10: error: the model file empty.glb is empty (0 bytes)"))
+      << d.render();
+  // An OBJ whose texture is text named .png, then an empty one.
+  test::spit(dir / "t.mtl", "newmtl a\nmap_Kd tex.png\n");
+  test::spit(dir / "t.obj",
+             "mtllib t.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nvt 0 0\nvt 1 0\nvt 0 1\nusemtl a\n"
+             "f 1/1 2/2 3/3\n");
+  test::spit(dir / "tex.png", "this is not a PNG\n");
+  std::string got = read_error(dir / "t.obj");
+  EXPECT_TRUE(has(got, "tex.png cannot be decoded")) << got;
+  test::spit(dir / "tex.png", "");
+  got = read_error(dir / "t.obj");
+  EXPECT_TRUE(has(got, "t.mtl:2:8: texture 'tex.png' is empty (0 bytes)")) << got;
+  // A glTF texture whose image file is missing says which.
+  std::string g = gltf("ok.bin");
+  test::spit(dir / "ok.bin", triangle_bin(0));
+  const std::string position = R"("POSITION": 0})";
+  g.replace(g.find(position), position.size(), R"("POSITION": 0, "TEXCOORD_0": 2}, "material": 0)");
+  // (The accessor of the texture coordinates in the accessors, the last array; then the rest.)
+  g.insert(g.rfind(']'),
+           R"(, {"bufferView": 0, "componentType": 5126, "count": 3, "type": "VEC2"})");
+  g.insert(g.rfind('}'), R"(, "materials": [{"pbrMetallicRoughness": {"baseColorTexture":
+{"index": 0}}}], "textures": [{"source": 0}], "images": [{"uri": "gone.png"}])");
+  test::spit(dir / "t.gltf", g);
+  got = read_error(dir / "t.gltf");
+  EXPECT_TRUE(has(got, "image 0 ('gone.png') was not loaded")) << got;
+}
+
 }  // namespace
 }  // namespace r3dm

@@ -29,6 +29,9 @@ void lower_source(const SNode& t, ValidateContext& ctx, ModelEdit& m) {
                     "model format '" + ext + "' is not read by r3dm-edit; use one of " + list);
   } else if (auto p = ctx.path(t, "source", "model file", InputKind::kModel)) {
     m.source = *p;
+    std::error_code ec;
+    if (std::filesystem::file_size(*p, ec) == 0 && !ec)
+      return ctx.diags.error(s->loc, "the model file " + s->str + " is empty (0 bytes)");
     if (ext == ".obj") ctx.obj_file(*s, *p);
     if (ext == ".ply")  // its body too: osgdb_ply trusts every count and index in it
       if (Status c = check_ply_file(*p); !c.ok()) ctx.diags.error(s->loc, c.message());
