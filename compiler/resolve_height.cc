@@ -124,6 +124,15 @@ bool Resolver::target(const PlanEdit& e, FlattenOp& op, HeightRule rule, double 
     double cx = 0, cy = 0;
     for (const PlanPoint& q : e.polygons[0].outer) cx += q[0], cy += q[1];
     cx /= double(e.polygons[0].outer.size()), cy /= double(e.polygons[0].outer.size());
+    // (The polygon is in the dataset's CRS by now; the height's datum is looked up at the
+    // centroid in the manifest's, where absolute_height takes x and y.)
+    if (describe_crs(m.crs).has_vertical && m.crs != dataset_crs()) {
+      std::string err;
+      std::vector<std::array<double, 3>> c{{cx, cy, 0}};
+      if (auto back = CrsTransform::create(dataset_crs(), m.crs, &err);
+          back && back->apply(c, &err))
+        cx = c[0][0], cy = c[0][1];
+    }
     auto z = absolute_height(cx, cy, value, at);
     if (!z) return false;
     op.c = *z;

@@ -7,6 +7,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "compiler/crs.h"
 #include "compiler/validate.h"
 #include "runtime/dataset.h"
 #include "runtime/synth/synth.h"
@@ -271,6 +272,41 @@ TEST_F(Resolve, VerticalDatumWithoutTransformationIsAnError) {
   EXPECT_NE(d.render().find("PROJ cannot transform heights from 'ellipsoidal' to 'RH2000 height'"),
             std::string::npos)
       << d.render();
+}
+
+// A flatten height in a geographic 3-D CRS is turned into the dataset's heights at the
+// footprint's centroid in that CRS (it was looked up at the dataset coordinates read as degrees,
+// so PROJ failed, or would read the geoid at the wrong place): here EGM96, whose grid proj-data
+// holds, against PROJ's own transformation of the centroid.
+TEST_F(Resolve, AGeographicHeightIsTakenAtTheFootprint) {
+  const fs::path ds = test::fresh_copy(*dir_ / "ds", *dir_ / "egm96");
+  std::string xml = test::slurp(ds / "dataset.xml");
+  xml.replace(xml.find("<vcs>EPSG:5613</vcs>"), 20, "<vcs>EPSG:5773</vcs>");
+  test::spit(ds / "dataset.xml", xml);
+  std::string err;
+  auto to_ll = CrsTransform::create("EPSG:3006", "EPSG:4326", &err);
+  auto to_ds = CrsTransform::create("EPSG:4979", "EPSG:3006+5773", &err, false);
+  if (!to_ds) GTEST_SKIP() << "no EGM96 grid here: " << err;
+  std::vector<std::array<double, 3>> c{{536860, 6475030, 0}};
+  ASSERT_TRUE(to_ll->apply(c, &err)) << err;
+  const double lon = c[0][0], lat = c[0][1];
+  std::ostringstream poly;
+  poly.precision(12);
+  poly << "[[" << lon - 1e-4 << ", " << lat - 1e-4 << "], [" << lon + 1e-4 << ", " << lat - 1e-4
+       << "], [" << lon + 1e-4 << ", " << lat + 1e-4 << "], [" << lon - 1e-4 << ", " << lat + 1e-4
+       << "]]";
+  Diagnostics d;
+  auto p = test::plan_manifest(*dir_ / "g.toml",
+                               "schema_version = 1\ncrs = \"EPSG:4979\"\n\n[[edit]]\nid = "
+                               "\"h\"\nkind = \"flatten\"\nheight = 100.0\n\n[edit.footprint]\n"
+                               "polygon = " +
+                                   poly.str() + "\n",
+                               ds, d);
+  ASSERT_TRUE(p) << d.render();
+  std::vector<std::array<double, 3>> h{{lon, lat, 100.0}};
+  ASSERT_TRUE(to_ds->apply(h, &err)) << err;
+  EXPECT_NEAR(std::get<FlattenOp>(p->edits[0].op).c, h[0][2], 0.01);
+  EXPECT_GT(std::fabs(h[0][2] - 100.0), 10) << "EGM96 lies some 30 m above the ellipsoid there";
 }
 
 TEST_F(Resolve, HorizontalOnlyCrsWarnsAboutAssumedHeights) {
