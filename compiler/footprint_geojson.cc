@@ -2,6 +2,9 @@
 
 #include <ogrsf_frmts.h>
 
+#include <algorithm>
+#include <map>
+#include <memory>
 #include <mutex>
 #include <optional>
 
@@ -25,37 +28,6 @@ void register_ogr() {
   gdal_proj_offline();
 }
 
-// The file, opened with GDAL's GeoJSON driver only; nullptr after an error at `key`. A
-// "GeoJSON" that is really a VRT, a shapefile or a /vsi path must not make GDAL open other files
-// on the manifest's behalf. `text` gets the file's bytes as read for the crs gate ("" when it
-// could not be read so: GDAL then reports why).
-std::unique_ptr<GDALDataset> open_geojson(const std::string& file, const SNode& key,
-                                          ValidateContext& ctx, std::string& text) {
-  register_ogr();
-  // GDAL's driver reads every "crs" member while opening, and a grid file named there is
-  // opened then (a FIFO blocks): the same gate as the manifest's crs, before GDAL sees it.
-  if (auto read = read_file_bounded(file, input_limit(InputKind::kGeoJson)); read.ok()) {
-    text = std::move(*read);
-    if (std::string why = geojson_crs_problem(text); !why.empty()) {
-      ctx.diags.error(key.loc, "GeoJSON '" + key.str + "': " + why);
-      return nullptr;
-    }
-  }
-  static const char* const kDrivers[] = {"GeoJSON", nullptr};
-  CPLErrorReset();
-  std::unique_ptr<GDALDataset> ds(GDALDataset::Open(
-      file.c_str(), GDAL_OF_VECTOR | GDAL_OF_READONLY | GDAL_OF_VERBOSE_ERROR, kDrivers));
-  if (ds && ds->GetLayerCount() >= 1) return ds;
-  std::string m = CPLGetLastErrorMsg();
-  // GDAL names the file by its absolute path; the manifest's own spelling reads better.
-  for (size_t at; (at = m.find(file)) != std::string::npos;) m.replace(at, file.size(), key.str);
-  if (m.find("not recognized as a supported file format") != std::string::npos)
-    m = "it is not GeoJSON (only GDAL's GeoJSON driver is used for footprints)";
-  ctx.diags.error(key.loc,
-                  "cannot read GeoJSON '" + key.str + "'" + (m.empty() ? std::string() : ": " + m));
-  return nullptr;
-}
-
 // The layer's CRS: its authority code, else its WKT, else OGC:CRS84 (RFC 7946). EPSG:4326 is
 // read as OGC:CRS84, since GeoJSON's axis order is longitude, latitude.
 std::string geojson_crs(OGRLayer& layer) {
@@ -74,78 +46,143 @@ std::string geojson_crs(OGRLayer& layer) {
   return crs;
 }
 
-// The feature filter of a geojson footprint: feature_id, or property = value.
-struct FeatureFilter {
-  const SNode* fid = nullptr;
-  const SNode* prop = nullptr;
-  const SNode* val = nullptr;
-  std::vector<std::string> seen_ids;  // the first few, for "no feature with id ..."
-  // The features' ids as written (geojson_ids.h), when the text was read for them.
-  std::optional<std::vector<std::optional<std::string>>> ids;
+}  // namespace
 
-  std::string wanted_id() const {
-    return fid->is_string() ? fid->str : std::to_string(fid->integer);
-  }
-  // Feature `no` (1-based, file order)'s id: as written, else GDAL's "id" field, else its FID
-  // (an integer "id" member; GDAL's own number when there is none); "" for none written.
-  std::string id_of(OGRFeature& f, size_t no) const {
-    if (ids) return no - 1 < ids->size() ? (*ids)[no - 1].value_or("") : "";
-    const int idx = f.GetFieldIndex("id");
-    return idx >= 0 ? f.GetFieldAsString(idx) : std::to_string(f.GetFID());
-  }
-  bool selects(OGRFeature& f, size_t no) {
-    if (fid) {
-      const std::string have = id_of(f, no);
-      if (seen_ids.size() < 5) seen_ids.push_back(have.empty() ? "(none)" : have);
-      if (have.empty() || have != wanted_id()) return false;
-    }
-    if (prop) {
-      const int idx = f.GetFieldIndex(prop->str.c_str());
-      if (idx < 0 || val->str != f.GetFieldAsString(idx)) return false;
-    }
-    return true;
-  }
+// A GeoJSON footprint file as read once (ValidateContext::geojson_files): what every footprint
+// naming it selects from. Errors are kept to be reported at each footprint's own key.
+struct GeoJsonFile {
+  struct Feature {
+    std::string id;  // as written (geojson_ids.h), else GDAL's "id" field, else its FID
+    std::map<std::string, std::string> fields;  // each property as GDAL's string
+    std::string not_polygon;  // "a Point", "without geometry", ...; "" for a (Multi)Polygon
+    std::vector<std::vector<std::vector<P2>>> polygons;  // each: its outer ring, then its holes
+  };
+  std::string crs_problem;  // the crs gate's refusal
+  bool opened = false;
+  std::string open_error;  // GDAL's message, the file named by `file`
+  std::string file, crs;
+  std::vector<Feature> features;
+  std::map<std::string, std::vector<size_t>> by_id;  // feature indices, in file order
 };
 
-// The polygons of one selected feature into `out`; false after an error. `id`: the id
-// feature_id matches (FeatureFilter::id_of), "" for none.
-bool feature_polygons(const OGRFeature& f, size_t feature_no, const std::string& id,
-                      const SNode& key, ValidateContext& ctx, bool geographic, Footprint& out) {
+namespace {
+
+std::vector<P2> ring_points(const OGRLinearRing* lr) {
+  std::vector<P2> pts;
+  for (int k = 0; lr && k < lr->getNumPoints(); ++k) pts.push_back({lr->getX(k), lr->getY(k)});
+  return pts;
+}
+
+GeoJsonFile::Feature feature_of(OGRFeature& f, const std::optional<std::string>& written) {
+  GeoJsonFile::Feature out;
+  const int idx = f.GetFieldIndex("id");
+  out.id = written ? *written : idx >= 0 ? f.GetFieldAsString(idx) : std::to_string(f.GetFID());
+  for (int i = 0; i < f.GetFieldCount(); ++i)
+    if (f.IsFieldSetAndNotNull(i))
+      out.fields[f.GetFieldDefnRef(i)->GetNameRef()] = f.GetFieldAsString(i);
   const OGRGeometry* g = f.GetGeometryRef();
+  std::vector<const OGRPolygon*> polys;
+  if (g && wkbFlatten(g->getGeometryType()) == wkbPolygon)
+    polys.push_back(g->toPolygon());
+  else if (g && wkbFlatten(g->getGeometryType()) == wkbMultiPolygon)
+    for (const OGRPolygon* p : *g->toMultiPolygon()) polys.push_back(p);
+  else
+    out.not_polygon = g ? std::string("a ") + g->getGeometryName() : "without geometry";
+  for (const OGRPolygon* p : polys) {
+    std::vector<std::vector<P2>> rings{ring_points(p->getExteriorRing())};
+    for (int h = 0; h < p->getNumInteriorRings(); ++h)
+      rings.push_back(ring_points(p->getInteriorRing(h)));
+    out.polygons.push_back(std::move(rings));
+  }
+  return out;
+}
+
+// Reads `file` whole: its crs, and every feature's id, properties and polygons.
+std::shared_ptr<const GeoJsonFile> load_geojson(const std::string& file) {
+  auto out = std::make_shared<GeoJsonFile>();
+  out->file = file;
+  register_ogr();
+  std::string text;
+  // GDAL's driver reads every "crs" member while opening, and a grid file named there is
+  // opened then (a FIFO blocks): the same gate as the manifest's crs, before GDAL sees it.
+  if (auto read = read_file_bounded(file, input_limit(InputKind::kGeoJson)); read.ok()) {
+    text = std::move(*read);
+    if (out->crs_problem = geojson_crs_problem(text); !out->crs_problem.empty()) return out;
+  }
+  // (The GeoJSON driver only: a "GeoJSON" that is really a VRT, a shapefile or a /vsi path must
+  // not make GDAL open other files on the manifest's behalf.)
+  static const char* const kDrivers[] = {"GeoJSON", nullptr};
+  CPLErrorReset();
+  std::unique_ptr<GDALDataset> ds(GDALDataset::Open(
+      file.c_str(), GDAL_OF_VECTOR | GDAL_OF_READONLY | GDAL_OF_VERBOSE_ERROR, kDrivers));
+  if (!ds || ds->GetLayerCount() < 1) {
+    out->open_error = CPLGetLastErrorMsg();
+    return out;
+  }
+  out->opened = true;
+  OGRLayer* layer = ds->GetLayer(0);
+  out->crs = geojson_crs(*layer);
+  // (The ids as written, from the text: up to a size whose JSON tree stays small; beyond it,
+  // GDAL's id field, else its FID.)
+  constexpr size_t kIdsReadUpTo = size_t(16) << 20;
+  std::optional<std::vector<std::optional<std::string>>> ids;
+  if (!text.empty() && text.size() <= kIdsReadUpTo) ids = geojson_feature_ids(text);
+  layer->ResetReading();
+  for (auto& f : *layer) {
+    const size_t no = out->features.size();
+    std::optional<std::string> written;
+    if (ids) written = no < ids->size() ? (*ids)[no].value_or("") : "";
+    out->features.push_back(feature_of(*f, written));
+    if (!out->features.back().id.empty()) out->by_id[out->features.back().id].push_back(no);
+  }
+  return out;
+}
+
+// The polygons of selected feature `no` (0-based) into `out`; false after an error.
+bool feature_polygons(const GeoJsonFile::Feature& f, size_t no, const SNode& key,
+                      ValidateContext& ctx, bool geographic, Footprint& out) {
   // (Its place in the file, 1-based, and the id feature_id matches.)
   const std::string feature =
-      "feature " + std::to_string(feature_no) + (id.empty() ? "" : " (id " + id + ")");
-  std::vector<const OGRPolygon*> polys;
-  if (g && wkbFlatten(g->getGeometryType()) == wkbPolygon) {
-    polys.push_back(g->toPolygon());
-  } else if (g && wkbFlatten(g->getGeometryType()) == wkbMultiPolygon) {
-    for (const OGRPolygon* p : *g->toMultiPolygon()) polys.push_back(p);
-  } else {
-    ctx.diags.error(key.loc, "GeoJSON " + feature + " of '" + key.str + "' is " +
-                                 (g ? std::string("a ") + g->getGeometryName()
-                                    : std::string("without geometry")) +
+      "feature " + std::to_string(no + 1) + (f.id.empty() ? "" : " (id " + f.id + ")");
+  if (!f.not_polygon.empty()) {
+    ctx.diags.error(key.loc, "GeoJSON " + feature + " of '" + key.str + "' is " + f.not_polygon +
                                  ", not a Polygon or MultiPolygon");
     return false;
   }
   bool ok = true;
-  for (size_t pi = 0; pi < polys.size(); ++pi) {
+  for (size_t pi = 0; pi < f.polygons.size(); ++pi) {
     std::vector<RawRing> rings;
-    auto add = [&](const OGRLinearRing* lr, const std::string& what) {
-      RawRing r;
-      r.where = key.loc;
-      r.must_close = true;
-      r.label = "GeoJSON '" + key.str + "' " + feature +
-                (polys.size() > 1 ? " polygon " + std::to_string(pi + 1) : "") + " " + what;
-      for (int k = 0; lr && k < lr->getNumPoints(); ++k)
-        r.points.push_back({lr->getX(k), lr->getY(k)});
-      rings.push_back(std::move(r));
-    };
-    add(polys[pi]->getExteriorRing(), "outer ring");
-    for (int h = 0; h < polys[pi]->getNumInteriorRings(); ++h)
-      add(polys[pi]->getInteriorRing(h), "hole " + std::to_string(h + 1));
+    for (size_t r = 0; r < f.polygons[pi].size(); ++r) {
+      RawRing ring;
+      ring.where = key.loc;
+      ring.must_close = true;
+      ring.label = "GeoJSON '" + key.str + "' " + feature +
+                   (f.polygons.size() > 1 ? " polygon " + std::to_string(pi + 1) : "") + " " +
+                   (r == 0 ? std::string("outer ring") : "hole " + std::to_string(r));
+      ring.points = f.polygons[pi][r];
+      rings.push_back(std::move(ring));
+    }
     ok = add_polygon(rings, ctx, geographic, true, out) && ok;
   }
   return ok;
+}
+
+// The file's open errors, reported at `key` in the manifest's own spelling; false after one.
+bool opened(const GeoJsonFile& g, const SNode& key, ValidateContext& ctx) {
+  if (!g.crs_problem.empty()) {
+    ctx.diags.error(key.loc, "GeoJSON '" + key.str + "': " + g.crs_problem);
+    return false;
+  }
+  if (g.opened) return true;
+  std::string m = g.open_error;
+  // GDAL names the file by its absolute path; the manifest's own spelling reads better.
+  for (size_t at; (at = m.find(g.file)) != std::string::npos;)
+    m.replace(at, g.file.size(), key.str);
+  if (m.find("not recognized as a supported file format") != std::string::npos)
+    m = "it is not GeoJSON (only GDAL's GeoJSON driver is used for footprints)";
+  ctx.diags.error(key.loc,
+                  "cannot read GeoJSON '" + key.str + "'" + (m.empty() ? std::string() : ": " + m));
+  return false;
 }
 
 }  // namespace
@@ -155,52 +192,66 @@ bool feature_polygons(const OGRFeature& f, size_t feature_no, const std::string&
 bool read_geojson(const SNode& t, const std::string& file, ValidateContext& ctx, Footprint& out,
                   bool& geographic) {
   const SNode* key = t.get("geojson");
-  std::string text;
-  auto ds = open_geojson(file, *key, ctx, text);
-  if (!ds) return false;
-  OGRLayer* layer = ds->GetLayer(0);
+  std::shared_ptr<const GeoJsonFile>& cached = ctx.geojson_files[file];
+  if (!cached) cached = load_geojson(file);
+  const GeoJsonFile& g = *cached;
+  if (!opened(g, *key, ctx)) return false;
   if (out.crs.empty()) {
-    out.crs = geojson_crs(*layer);
+    out.crs = g.crs;
     geographic = describe_crs(out.crs).geographic;
   }
-  FeatureFilter filter{t.get("feature_id"), t.get("property"), t.get("value"), {}, {}};
-  // (The ids as written, from the text: up to a size whose JSON tree stays small; beyond it,
-  // GDAL's id field, else its FID.)
-  constexpr size_t kIdsReadUpTo = size_t(16) << 20;
-  if (!text.empty() && text.size() <= kIdsReadUpTo) filter.ids = geojson_feature_ids(text);
-  if ((filter.prop != nullptr) != (filter.val != nullptr)) {
-    ctx.diags.error((filter.prop ? filter.prop : filter.val)->key_loc,
+  const SNode *fid = t.get("feature_id"), *prop = t.get("property"), *val = t.get("value");
+  if ((prop != nullptr) != (val != nullptr)) {
+    ctx.diags.error((prop ? prop : val)->key_loc,
                     "'property' and 'value' go together: give both to filter GeoJSON features");
     return false;
   }
-  size_t matched = 0, feature_no = 0;
-  bool ok = true;
-  layer->ResetReading();
-  for (auto& f : *layer) {
-    ++feature_no;
-    if (!filter.selects(*f, feature_no)) continue;
-    ++matched;
-    ok = feature_polygons(*f, feature_no, filter.id_of(*f, feature_no), *key, ctx, geographic,
-                          out) &&
-         ok;
+  const std::string wanted =
+      fid ? (fid->is_string() ? fid->str : std::to_string(fid->integer)) : "";
+  std::vector<size_t> picked;
+  if (fid) {
+    if (auto it = g.by_id.find(wanted); it != g.by_id.end()) picked = it->second;
+  } else {
+    for (size_t i = 0; i < g.features.size(); ++i) picked.push_back(i);
   }
-  if (matched == 0 && filter.fid && !filter.prop) {
+  if (prop)
+    picked.erase(std::remove_if(picked.begin(), picked.end(),
+                                [&](size_t i) {
+                                  const auto& fields = g.features[i].fields;
+                                  auto it = fields.find(prop->str);
+                                  return it == fields.end() || it->second != val->str;
+                                }),
+                 picked.end());
+  if (picked.empty() && fid && !prop) {
     std::string list;
-    for (const std::string& id : filter.seen_ids) list += (list.empty() ? "'" : ", '") + id + "'";
-    if (feature_no > filter.seen_ids.size()) list += ", ...";
-    ctx.diags.error(filter.fid->loc, "GeoJSON '" + key->str + "' has no feature with id '" +
-                                         filter.wanted_id() + "'" +
-                                         (list.empty() ? std::string(" (it has no features)")
-                                                       : "; its " + std::to_string(feature_no) +
-                                                             " feature(s) have ids " + list));
+    for (size_t i = 0; i < g.features.size() && i < 5; ++i)
+      list += (list.empty() ? "'" : ", '") +
+              (g.features[i].id.empty() ? std::string("(none)") : g.features[i].id) + "'";
+    if (g.features.size() > 5) list += ", ...";
+    ctx.diags.error(fid->loc, "GeoJSON '" + key->str + "' has no feature with id '" + wanted + "'" +
+                                  (list.empty() ? std::string(" (it has no features)")
+                                                : "; its " + std::to_string(g.features.size()) +
+                                                      " feature(s) have ids " + list));
     return false;
   }
-  if (matched == 0) {
-    ctx.diags.error(key->loc,
-                    "GeoJSON '" + key->str + "' has no " +
-                        (filter.fid || filter.prop ? "feature matching the filter" : "feature"));
+  if (picked.empty()) {
+    ctx.diags.error(key->loc, "GeoJSON '" + key->str + "' has no " +
+                                  (fid || prop ? "feature matching the filter" : "feature"));
     return false;
   }
+  if (fid && picked.size() > 1) {
+    std::string list;
+    for (size_t i = 0; i < picked.size() && i < 5; ++i)
+      list += (i ? ", " : "") + std::to_string(picked[i] + 1);
+    ctx.diags.error(fid->loc, "GeoJSON '" + key->str + "' has " + std::to_string(picked.size()) +
+                                  " features with id '" + wanted + "' (features " + list +
+                                  (picked.size() > 5 ? ", ..." : "") +
+                                  "): an id selects one feature; make the ids unique, or select "
+                                  "by 'property' and 'value'");
+    return false;
+  }
+  bool ok = true;
+  for (size_t i : picked) ok = feature_polygons(g.features[i], i, *key, ctx, geographic, out) && ok;
   return ok;
 }
 

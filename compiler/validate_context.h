@@ -2,6 +2,8 @@
 // What edit kinds see while they validate and lower one edit: diagnostics, the manifest's
 // folder, unit and CRS, the defaults table, and typed getters for already type-checked keys.
 #include <filesystem>
+#include <map>
+#include <memory>
 #include <optional>
 #include <string>
 
@@ -14,6 +16,8 @@
 
 namespace r3dm {
 
+struct GeoJsonFile;  // a GeoJSON footprint file as read once (footprint_geojson.cc)
+
 struct ValidateContext {
   Diagnostics& diags;
   std::string manifest_dir;
@@ -24,6 +28,9 @@ struct ValidateContext {
   bool crs_valid = false;
   bool crs_given = false;  // a crs key exists (even if invalid: no cascades)
   const SNode* defaults = nullptr;
+  // Each GeoJSON file the footprints name, read once by its path: a city's thousands of edits
+  // each select one feature of the same file.
+  std::map<std::string, std::shared_ptr<const GeoJsonFile>> geojson_files;
 
   // The value of `key` in `t`, else in defaults when `inherit`; nullptr if absent.
   const SNode* lookup(const SNode& t, const char* key, bool inherit = false) const;
