@@ -11,9 +11,7 @@ namespace r3dm {
 
 namespace {
 
-std::string dataset_crs(const DatasetInfo& d) {
-  return d.vcs.empty() ? d.hcs : d.hcs + "+" + d.vcs;
-}
+std::string dataset_crs(const DatasetInfo& d) { return compound_crs(d.hcs, d.vcs); }
 
 }  // namespace
 

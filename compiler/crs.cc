@@ -1,5 +1,6 @@
 #include "compiler/crs.h"
 
+#include <ogr_spatialref.h>
 #include <proj.h>
 
 #include <cmath>
@@ -66,6 +67,34 @@ CrsInfo describe_crs(const std::string& text) {
   auto it = cache.find(text);
   if (it == cache.end()) it = cache.emplace(text, describe_uncached(text)).first;
   return it->second;
+}
+
+namespace {
+bool is_code(const std::string& t) {
+  const size_t c = t.find(':');
+  return c != std::string::npos && c > 0 && c + 1 < t.size() &&
+         t.find_first_not_of("0123456789", c + 1) == std::string::npos &&
+         t.find_first_of(" [(\"") == std::string::npos;
+}
+}  // namespace
+
+std::string compound_crs(const std::string& hcs, const std::string& vcs) {
+  if (vcs.empty()) return hcs;
+  if (is_code(hcs) && is_code(vcs)) return hcs + "+" + vcs;
+  if (!crs_text_problem(hcs).empty() || !crs_text_problem(vcs).empty()) return hcs;
+  OGRSpatialReference h, v, c;
+  if (h.SetFromUserInput(hcs.c_str()) != OGRERR_NONE ||
+      v.SetFromUserInput(vcs.c_str()) != OGRERR_NONE ||
+      c.SetCompoundCS(
+          (std::string(h.GetName() ? h.GetName() : "") + " + " + (v.GetName() ? v.GetName() : ""))
+              .c_str(),
+          &h, &v) != OGRERR_NONE)
+    return hcs;
+  char* wkt = nullptr;
+  const char* opts[] = {"FORMAT=WKT2_2019", "MULTILINE=NO", nullptr};
+  std::string out = c.exportToWkt(&wkt, opts) == OGRERR_NONE && wkt ? wkt : hcs;
+  CPLFree(wkt);
+  return out;
 }
 
 }  // namespace r3dm

@@ -9,17 +9,23 @@
 #include "compiler/region.h"
 #include "compiler/resolver.h"
 #include "runtime/bounds.h"
+#include "runtime/kernels/ring_index.h"
 
 namespace r3dm {
 
 std::optional<double> Resolver::absolute_height(double x, double y, double z, const Loc& at) {
   const CrsInfo src = describe_crs(m.crs);
   if (!src.has_vertical) {
-    if (!ds.info.vcs.empty())
+    if (!ds.info.vcs.empty()) {
+      const std::string& v = ds.info.vcs;
+      const bool code = v.find(':') != std::string::npos && v.find('[') == std::string::npos;
       diags.warning(at, "the manifest CRS '" + m.crs +
-                            "' has no vertical part: this height is taken as " + ds.info.vcs +
-                            " (the dataset's); say so with a compound CRS such as " + m.crs + "+" +
-                            ds.info.vcs.substr(ds.info.vcs.find(':') + 1));
+                            "' has no vertical part: this height is taken as " +
+                            (code ? v : describe_crs(v).name) + " (the dataset's)" +
+                            (code ? "; say so with a compound CRS such as " + m.crs + "+" +
+                                        v.substr(v.find(':') + 1)
+                                  : std::string()));
+    }
     return z;
   }
   if (ds.info.vcs.empty()) {
@@ -69,10 +75,22 @@ bool Resolver::sample_terrain(const PlanEdit& e, HeightRule rule,
   for (const PlanPolygon& p : e.polygons) {
     Bounds2 b;
     b.add_all(p.outer);
+    // in_polygon through ring indexes, the same answers: a linear test of every ring per
+    // lattice point made a 100 000-vertex footprint take half a minute.
+    const RingIndex outer(p.outer, d);
+    std::vector<RingIndex> holes;
+    holes.reserve(p.holes.size());
+    for (const auto& h : p.holes) holes.emplace_back(h, d);
+    auto inside = [&](const PlanPoint& q) {
+      if (!outer.inside(q)) return false;
+      for (const RingIndex& h : holes)
+        if (h.inside(q)) return false;
+      return true;
+    };
     // A lattice aligned to the grid origin: results do not depend on the polygon's position.
     for (double y = (std::floor(b.min[1] / d) + 0.5) * d; y <= b.max[1]; y += d)
       for (double x = (std::floor(b.min[0] / d) + 0.5) * d; x <= b.max[0]; x += d)
-        if (in_polygon({x, y}, p)) take(x, y);
+        if (inside({x, y})) take(x, y);
     for (const PlanPoint& q : p.outer) take(q[0], q[1]);  // small footprints: vertices count
   }
   return !samples.empty();

@@ -36,9 +36,7 @@ ModelReadOptions Resolver::model_options() const {
   return {real_path(dir.empty() ? fs::path(".") : dir)};
 }
 
-std::string Resolver::dataset_crs() const {
-  return ds.info.vcs.empty() ? ds.info.hcs : ds.info.hcs + "+" + ds.info.vcs;
-}
+std::string Resolver::dataset_crs() const { return compound_crs(ds.info.hcs, ds.info.vcs); }
 
 const CrsTransform* Resolver::horizontal(const std::string& from, const Loc& at) {
   auto it = to_dataset.find(from);

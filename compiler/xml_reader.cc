@@ -2,6 +2,7 @@
 
 #include <tinyxml2.h>
 
+#include <algorithm>
 #include <cctype>
 #include <cerrno>
 #include <cstdio>
@@ -112,8 +113,19 @@ struct Reader {
       case KeyType::kNumber:
       case KeyType::kLength:
       case KeyType::kHeight:
-      case KeyType::kId:
         return scalar_number(text, at, false);
+      case KeyType::kId: {
+        // An integer only as an integer is written (7, -3): "007", "+5" or "1e3" are ids as
+        // written, as a TOML string keeps them (fmt --to xml writes either as its text).
+        const bool integer =
+            !text.empty() && text.size() < 19 &&
+            text.find_first_not_of("0123456789", text[0] == '-') == std::string::npos &&
+            text.size() > size_t(text[0] == '-') && (text[text[0] == '-'] != '0' || text == "0");
+        if (integer) return scalar_number(text, at, true);
+        s.type = SNode::Type::kString;
+        s.str = text;
+        return s;
+      }
       case KeyType::kBool:
       case KeyType::kBoolOrTable:
         if (text == "true" || text == "false") {
@@ -155,7 +167,34 @@ struct Reader {
   // Free text keeps inner line breaks but not the indentation around it.
   static std::string raw_text(const std::string& s) { return trim(s); }
 
+  // An element that holds a value or points takes no attributes, and a table or a point list no
+  // text of its own: either would silently do nothing (<height unit="m">, <polygon crs=...>).
+  void no_attributes(const XMLElement* e, const char* why) {
+    for (const XMLAttribute* a = e->FirstAttribute(); a; a = a->Next()) {
+      const std::string name = a->Name();
+      if (name == "xmlns" || name.rfind("xmlns:", 0) == 0 || name.rfind("xsi:", 0) == 0) continue;
+      diags.error(Loc{src, e->GetLineNum(), column(e->GetLineNum(), name + "=")},
+                  "<" + std::string(e->Name()) + "> takes no attributes: " + name +
+                      " is not read (" + why + ")");
+    }
+  }
+  void no_text(const XMLElement* e) {
+    for (const XMLNode* n = e->FirstChild(); n; n = n->NextSibling())
+      if (const tinyxml2::XMLText* t = n->ToText(); t && !trim(t->Value()).empty()) {
+        std::string shown = trim(t->Value());
+        if (shown.size() > 40) shown = shown.substr(0, 37) + "...";
+        // (tinyxml2 numbers a text node by the line of its first character that is not space.)
+        const int line = n->GetLineNum();
+        diags.error(
+            Loc{src, line, column(line, shown.substr(0, 8))},
+            "text '" + shown + "' inside <" + e->Name() + "> is not read: it holds elements only");
+        return;
+      }
+  }
+
   SNode points(const XMLElement* e) {
+    no_attributes(e, "a footprint's keys are elements of <footprint>");
+    no_text(e);
     SNode arr;
     arr.type = SNode::Type::kArray;
     arr.loc = arr.key_loc = element_loc(e);
@@ -165,6 +204,7 @@ struct Reader {
                                         "> holds <point> elements, not <" + p->Name() + ">");
         continue;
       }
+      no_attributes(p, "a point is its x y values, as text");
       SNode pt;
       pt.type = SNode::Type::kArray;
       pt.loc = pt.key_loc = element_loc(p);
@@ -201,6 +241,7 @@ struct Reader {
     t.type = SNode::Type::kTable;
     t.loc = t.key_loc = element_loc(e);
     collect_comments(e);
+    no_text(e);
     for (const XMLAttribute* a = e->FirstAttribute(); a; a = a->Next()) {
       // (Namespace declarations and XML Schema instance attributes are for XML tools, such as
       // xsi:noNamespaceSchemaLocation pointing an editor at `r3dm-edit schema --xsd`.)
@@ -245,6 +286,7 @@ struct Reader {
         if (const XMLElement* inner = c->FirstChildElement())
           diags.error(element_loc(inner), "<" + name + "> holds a value, not elements: <" +
                                               inner->Name() + "> is not read");
+        no_attributes(c, "a value is the element's text; lengths are in the manifest's units");
         v = typed(text_of(c), k, text_loc(c));
       }
       v.key_loc = at;

@@ -133,5 +133,68 @@ TEST(XmlReader, ALoneCarriageReturnEndsALine) {
       << d.render();
 }
 
+// Attributes of a value, a point list or a point, and text inside a table or a point list, do
+// nothing: each is an error at its place (<dz unit="m">1</dz> under units = ft was 1 ft).
+TEST(XmlReader, AttributesAndTextThatWouldDoNothingAreErrors) {
+  const std::pair<std::string, std::string> cases[] = {
+      {manifest("<dz unit=\"m\">1</dz>"),
+       "m.xml:6:9: error: <dz> takes no attributes: unit is not read"},
+      {[] {
+         std::string t = manifest("<dz>1</dz>");
+         t.replace(t.find("<polygon>"), 9, "<polygon crs=\"EPSG:4326\">");
+         return t;
+       }(),
+       "m.xml:8:16: error: <polygon> takes no attributes: crs is not read"},
+      {[] {
+         std::string t = manifest("<dz>1</dz>");
+         t.replace(t.find("<point>"), 7, "<point z=\"99\">");
+         return t;
+       }(),
+       "m.xml:9:16: error: <point> takes no attributes: z is not read"},
+      {[] {
+         std::string t = manifest("<dz>1</dz>");
+         t.replace(t.find("<polygon>"), 9, "<polygon>garbage 1 2");
+         return t;
+       }(),
+       "m.xml:8:16: error: text 'garbage 1 2' inside <polygon> is not read"},
+      {manifest("dz = 9 <dz>1</dz>"), "m.xml:6:5: error: text 'dz = 9' inside <edit> is not read"},
+  };
+  for (const auto& [text, want] : cases) {
+    Diagnostics d;
+    read(text, d);
+    EXPECT_NE(d.render().find(want), std::string::npos) << want << "\n" << d.render();
+  }
+  Diagnostics ok;
+  read(manifest("<dz>1</dz>"), ok);
+  EXPECT_EQ(ok.error_count(), 0u) << ok.render();
+}
+
+// A feature id is an integer only as an integer is written: "007" is the id as written, as in
+// TOML (fmt --to xml writes a TOML string id as its bare text).
+TEST(XmlReader, AFeatureIdIsAnIntegerOnlyAsWritten) {
+  auto id_of = [](const std::string& v) {
+    std::string t = manifest("<dz>1</dz>");
+    t.replace(t.find("<polygon>"), t.find("</polygon>") + 10 - t.find("<polygon>"),
+              "<geojson>a.geojson</geojson><feature_id>" + v + "</feature_id>");
+    auto src = std::make_shared<SourceFile>();
+    src->path = "m.xml";
+    src->text = t;
+    SyntaxTree tree;
+    Diagnostics d;
+    EXPECT_TRUE(read_xml(src, tree, d)) << d.render();
+    const SNode* e = tree.root.get("edit");
+    const SNode* f = e && !e->items.empty() ? e->items[0].get("footprint") : nullptr;
+    const SNode* id = f ? f->get("feature_id") : nullptr;
+    return id ? (id->is_string() ? "s:" + id->str : "i:" + std::to_string(id->integer)) : "?";
+  };
+  EXPECT_EQ(id_of("7"), "i:7");
+  EXPECT_EQ(id_of("-3"), "i:-3");
+  EXPECT_EQ(id_of("0"), "i:0");
+  EXPECT_EQ(id_of("007"), "s:007");
+  EXPECT_EQ(id_of("+5"), "s:+5");
+  EXPECT_EQ(id_of("1e3"), "s:1e3");
+  EXPECT_EQ(id_of("lot-12"), "s:lot-12");
+}
+
 }  // namespace
 }  // namespace r3dm

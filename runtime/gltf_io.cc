@@ -240,10 +240,10 @@ struct Reader {
       return fail_null("texture " + std::to_string(index) + " has no image");
     const tinygltf::Image& im = m.images[size_t(t.source)];
     if (im.image.empty())  // (tinygltf leaves an image it could not load empty, with a warning)
-      return fail_null("image " + std::to_string(t.source) +
-                       (im.uri.empty() || im.uri.size() > 200 ? std::string()
-                                                              : " ('" + im.uri + "')") +
-                       " was not loaded: its file is missing, empty or not a PNG/JPEG image");
+      return fail_null(
+          "image " + std::to_string(t.source) +
+          (im.uri.empty() || im.uri.size() > 200 ? std::string() : " ('" + im.uri + "')") +
+          " was not loaded: its file is missing, empty or not a PNG/JPEG image");
     if (im.width <= 0 || im.height <= 0 || (im.component != 3 && im.component != 4) ||
         (im.bits != 8 && im.bits != 16))
       return fail_null("image " + std::to_string(t.source) + " is not 8- or 16-bit RGB(A)");
@@ -469,9 +469,8 @@ Result<osg::ref_ptr<osg::Node>> read_gltf(const std::string& path,
   std::string err, warn;
   bool ok = false;
   try {
-    ok = lowercase_extension(path) == ".glb"
-             ? loader.LoadBinaryFromFile(&model, &err, &warn, path)
-             : loader.LoadASCIIFromFile(&model, &err, &warn, path);
+    ok = lowercase_extension(path) == ".glb" ? loader.LoadBinaryFromFile(&model, &err, &warn, path)
+                                             : loader.LoadASCIIFromFile(&model, &err, &warn, path);
   } catch (const std::exception& e) {  // (a reader's defect on odd input: not a crash)
     ok = false, err = e.what();
   }

@@ -5,6 +5,8 @@
 
 #include <filesystem>
 #include <fstream>
+#include <osg/Image>
+#include <osgDB/WriteFile>
 #include <sstream>
 
 #include "compiler/diff/diff_report.h"
@@ -170,6 +172,14 @@ TEST(ManifestDiff, GeometryUnitsAndCrsChangesAreChanges) {
   EXPECT_EQ(crs.edits[0].status, EditStatus::kChanged);
 }
 
+// A 2 x 2 grey PNG (a model's texture must decode: an undecodable one is an error).
+void png(const fs::path& file, unsigned char grey) {
+  osg::ref_ptr<osg::Image> im = new osg::Image;
+  im->allocateImage(2, 2, 1, GL_RGB, GL_UNSIGNED_BYTE);
+  std::fill(im->data(), im->data() + im->getTotalSizeInBytes(), grey);
+  ASSERT_TRUE(osgDB::writeImageFile(*im, file.string())) << file;
+}
+
 // A model's material library and texture are its content: one changed in place is a change of
 // the edit, shown by name (the build reads them; a review that said "No changes" hid it).
 TEST(ManifestDiff, AModelsTextureAndMaterialChangesAreShown) {
@@ -184,9 +194,9 @@ TEST(ManifestDiff, AModelsTextureAndMaterialChangesAreShown) {
          "mtllib box.mtl\nv 0 0 0\nv 4 0 0\nv 0 4 0\nvt 0 0\nvt 1 0\nvt 0 1\nusemtl w\n"
          "f 1/1 2/2 3/3\n");
     spit(dir / side / "m/box.mtl", "newmtl w\nmap_Kd wall.png\n");
-    spit(dir / side / "m/wall.png", "not decoded for a diff");
+    png(dir / side / "m/wall.png", 200);
   }
-  spit(dir / "b/m/wall.png", "another image");
+  png(dir / "b/m/wall.png", 90);  // another image
   spit(dir / "c/m/box.mtl", "newmtl w\nKd 1 0 0\nmap_Kd wall.png\n");
   for (const auto& [side, name] :
        std::vector<std::pair<std::string, std::string>>{{"b", "wall.png"}, {"c", "box.mtl"}}) {

@@ -17,15 +17,15 @@ namespace fs = std::filesystem;
 
 // A w x h GeoTIFF of a gentle slope in `epsg` with pixel `px` (CRS units), origin (x0, y0 top),
 // nodata -9999 inside the pixel square [h0, h1)^2.
-std::string make_dem(const fs::path& f, int epsg, double x0, double y0, double px, int w, int h,
-                     int h0, int h1) {
+std::string make_dem(const fs::path& f, const std::string& crs, double x0, double y0, double px,
+                     int w, int h, int h0, int h1) {
   GDALAllRegister();
   GDALDriver* drv = GetGDALDriverManager()->GetDriverByName("GTiff");
   std::unique_ptr<GDALDataset> ds(drv->Create(f.c_str(), w, h, 1, GDT_Float32, nullptr));
   double gt[6] = {x0, px, 0, y0, 0, -px};
   ds->SetGeoTransform(gt);
   OGRSpatialReference srs;
-  srs.importFromEPSG(epsg);
+  srs.SetFromUserInput(crs.c_str());
   ds->SetSpatialRef(&srs);
   std::vector<float> z(size_t(w) * size_t(h));
   for (int y = 0; y < h; ++y)
@@ -42,7 +42,7 @@ TEST(SynthNodata, FilledWithGdalAndReported) {
   const fs::path dir = test::temp_dir("synth_nodata");
   // 256 m x 256 m at 1 m in SWEREF 99 TM, tile-aligned; a 64 m x 64 m hole: 1/16 of the samples.
   SynthOptions o;
-  o.dem = make_dem(dir / "holed.tif", 3006, 536832, 6475264, 1.0, 256, 256, 96, 160);
+  o.dem = make_dem(dir / "holed.tif", "EPSG:3006", 536832, 6475264, 1.0, 256, 256, 96, 160);
   o.out = dir / "ds";
   o.texture_size = 32;
   auto s = synth(o);
@@ -66,7 +66,8 @@ TEST(SynthNodata, FilledWithGdalAndReported) {
 TEST(SynthCrs, FeetRasterGetsAnHonestMetricNameAndExtentErrorsInBothUnits) {
   const fs::path dir = test::temp_dir("synth_feet");
   // EPSG:2994 is in international feet; 300 x 200 cells of 3 ft near Eugene, Oregon.
-  const std::string dem = make_dem(dir / "feet.tif", 2994, 636000, 849500, 3.0, 300, 200, 0, 0);
+  const std::string dem =
+      make_dem(dir / "feet.tif", "EPSG:2994", 636000, 849500, 3.0, 300, 200, 0, 0);
   SynthOptions o;
   o.dem = dem;
   o.out = dir / "ds";
@@ -93,6 +94,42 @@ TEST(SynthCrs, FeetRasterGetsAnHonestMetricNameAndExtentErrorsInBothUnits) {
   EXPECT_NE(m.find(feet), std::string::npos) << m;
   EXPECT_NE(m.find("foot, the raster's own unit"), std::string::npos) << m;
   EXPECT_FALSE(fs::exists(dir / "never"));
+}
+
+// Lidar DEMs in the US are often tagged with a compound CRS in feet (EPSG:2994+6360: NAVD88 in US
+// survey feet). The dataset keeps the horizontal part, converted to metres, and the vertical
+// datum in metres, as its heights now are: it was the whole compound with the projection lost,
+// and the foot vertical CRS, so that no manifest planned against it.
+TEST(SynthCrs, ACompoundFeetRasterKeepsItsProjectionAndItsDatumInMetres) {
+  const fs::path dir = test::temp_dir("synth_compound_feet");
+  const std::string dem =
+      make_dem(dir / "feet.tif", "EPSG:2994+6360", 636000, 849500, 3.0, 300, 200, 0, 0);
+  SynthOptions o;
+  o.dem = dem;
+  o.out = dir / "ds";
+  o.texture_size = 32;
+  auto s = synth(o);
+  ASSERT_TRUE(s.ok()) << s.status().message();
+  EXPECT_EQ(crs_display_name(s->hcs),
+            "NAD83(HARN) / Oregon GIC Lambert (metre, converted from EPSG:2994 in foot)");
+  EXPECT_NE(s->vcs.find("converted from EPSG:6360"), std::string::npos) << s->vcs;
+  EXPECT_NE(s->vcs.find("LENGTHUNIT[\"metre\",1"), std::string::npos) << s->vcs;
+  // Heights: the slope's 50 US ft at the raster's corner are 15.24 m, within its 0.03 ft steps.
+  EXPECT_NEAR(s->extent[2], 50 * 1200.0 / 3937.0, 0.1);
+  // A flatten height in the raster's own CRS (US feet) lands at the same metres.
+  const double x = 0.5 * (s->extent[0] + s->extent[3]) / 0.3048,
+               y = 0.5 * (s->extent[1] + s->extent[4]) / 0.3048;
+  char poly[256];
+  std::snprintf(poly, sizeof poly, "[[%.1f, %.1f], [%.1f, %.1f], [%.1f, %.1f]]", x, y, x + 30, y,
+                x + 30, y + 30);
+  Diagnostics d;
+  auto p = test::plan_manifest(dir / "m.toml",
+                               std::string("schema_version = 1\ncrs = \"EPSG:2994+6360\"\n\n") +
+                                   "[[edit]]\nid = \"f\"\nkind = \"flatten\"\nheight = 60.0\n" +
+                                   "[edit.footprint]\npolygon = " + poly + "\n",
+                               o.out, d);
+  ASSERT_TRUE(p) << d.render();
+  EXPECT_NEAR(std::get<FlattenOp>(p->edits[0].op).c, 60 * 1200.0 / 3937.0, 1e-3);
 }
 
 }  // namespace

@@ -98,6 +98,9 @@ Result<std::string> metric_crs(const OGRSpatialReference* srs, double& to_m, std
         path +
         ": raster CRS is not projected; reproject with gdalwarp -t_srs to a metric projected CRS");
   OGRSpatialReference s(*srs);
+  // The horizontal part of a compound CRS (EPSG:2994+6360): the vertical one is the vcs's.
+  if (s.IsCompound() && s.StripVertical() != OGRERR_NONE)
+    return Status::error(path + ": cannot take the horizontal part of the raster CRS");
   s.SetAxisMappingStrategy(OAMS_TRADITIONAL_GIS_ORDER);
   const char* unit_name = nullptr;
   to_m = s.GetLinearUnits(&unit_name);
@@ -140,6 +143,39 @@ Result<std::string> metric_crs(const OGRSpatialReference* srs, double& to_m, std
   return out;
 }
 
+// The vertical part of a compound raster CRS as the dataset stores its heights, in metres: its
+// code where it is metric (EPSG:5720), else WKT of the same vertical datum in metres, renamed so
+// that its name says so (NAVD88 height (ftUS), EPSG:6360: the heights were scaled to metres, so
+// declaring the foot CRS would make every height 3.28 times too low to PROJ).
+Result<std::string> metric_vertical(const OGRSpatialReference& srs, const std::string& path) {
+  const char* auth = srs.GetAuthorityName("COMPD_CS|VERT_CS");
+  const char* code = srs.GetAuthorityCode("COMPD_CS|VERT_CS");
+  OGRSpatialReference v;
+  const std::string id = auth && code ? std::string(auth) + ":" + code : "";
+  if (id.empty() || v.SetFromUserInput(id.c_str()) != OGRERR_NONE) return std::string();
+  const char* unit_name = nullptr;
+  if (v.GetTargetLinearUnits(nullptr, &unit_name) == 1.0) return id;
+  const std::string unit = unit_name ? unit_name : "?";
+  if (v.SetTargetLinearUnits(nullptr, "metre", 1.0) != OGRERR_NONE)
+    return Status::error(path + ": cannot express the raster's vertical CRS in metres");
+  char* wkt = nullptr;
+  const char* opts[] = {"FORMAT=WKT2_2019", "MULTILINE=NO", nullptr};
+  if (v.exportToWkt(&wkt, opts) != OGRERR_NONE)
+    return Status::error(path + ": cannot export the vertical CRS");
+  std::string out = wkt;
+  CPLFree(wkt);
+  const std::string name = v.GetName() ? v.GetName() : "";
+  std::string renamed = name;  // "NAVD88 height (ftUS)" -> "NAVD88 height"
+  if (const size_t p = renamed.rfind(" ("); p != std::string::npos && renamed.back() == ')')
+    renamed.erase(p);
+  if (const size_t at = out.find("\"" + name + "\""); !name.empty() && at != std::string::npos)
+    out.replace(at + 1, name.size(),
+                renamed + " (metre, converted from " + id + " in " + unit + ")");
+  if (std::string why = crs_text_problem(out); !why.empty())
+    return Status::input_error(path + ": raster vertical CRS is not accepted: " + why);
+  return out;
+}
+
 }  // namespace
 
 Result<std::unique_ptr<HeightSource>> open_raster_source(const std::string& path) {
@@ -164,7 +200,11 @@ Result<std::unique_ptr<HeightSource>> open_raster_source(const std::string& path
                          ": raster too large for synth (cut it with gdal_translate -srcwin)");
   GDALRasterBand* band = ds->GetRasterBand(1);
   const double zunit = vertical_unit(band->GetUnitType());
-  src->zscale_ = zunit > 0 ? zunit : g.to_m;  // no vertical unit given: same as horizontal
+  // No vertical unit given: the compound CRS's vertical unit, else the horizontal one.
+  double vunit = 0;
+  if (const OGRSpatialReference* srs = ds->GetSpatialRef(); srs && srs->IsCompound())
+    vunit = srs->GetTargetLinearUnits("COMPD_CS|VERT_CS");
+  src->zscale_ = zunit > 0 ? zunit : vunit > 0 ? vunit : g.to_m;
   src->data_.resize(size_t(g.w) * size_t(g.h));
   if (band->RasterIO(GF_Read, 0, 0, g.w, g.h, src->data_.data(), g.w, g.h, GDT_Float32, 0, 0) !=
       CE_None)
@@ -188,9 +228,9 @@ Result<std::unique_ptr<HeightSource>> open_raster_source(const std::string& path
   src->extent_ = valid.box();
   // A vertical CRS only where the raster declares a compound CRS.
   if (const OGRSpatialReference* srs = ds->GetSpatialRef(); srs && srs->IsCompound()) {
-    const char* auth = srs->GetAuthorityName("COMPD_CS|VERT_CS");
-    const char* code = srs->GetAuthorityCode("COMPD_CS|VERT_CS");
-    if (auth && code) src->vcs_ = std::string(auth) + ":" + code;
+    auto v = metric_vertical(*srs, path);
+    if (!v.ok()) return v.status();
+    src->vcs_ = *v;
   }
   return std::unique_ptr<HeightSource>(std::move(src));
 }
