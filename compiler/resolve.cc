@@ -52,9 +52,16 @@ std::optional<Plan> resolve(const Manifest& m, const std::string& dataset_dir, D
     return std::nullopt;
   }
   if (m.crs.empty()) {
-    diags.error(
-        Loc{},
-        m.path + ": the manifest has no 'crs'; it is needed to place the edits in the dataset");
+    // (Validation has already said so at every key that needs it; a manifest of GeoJSON
+    // footprints alone gets here: their files place the polygons, heights still need a CRS.)
+    const std::string ds_crs = ds->info.vcs.empty() || ds->info.vcs.find('[') != std::string::npos
+                                   ? ds->info.hcs
+                                   : ds->info.hcs + "+" + ds->info.vcs;
+    diags.error(Loc{}, m.path +
+                           ": the manifest has no 'crs', the CRS of its heights and positions "
+                           "(a GeoJSON footprint's own CRS places only its polygons); add one at "
+                           "the top, e.g. the dataset's: crs = \"" +
+                           (ds_crs.size() > 80 ? ds_crs.substr(0, 77) + "..." : ds_crs) + "\"");
     return std::nullopt;
   }
   Resolver r(m, *ds, diags);

@@ -309,6 +309,26 @@ TEST_F(Resolve, AGeographicHeightIsTakenAtTheFootprint) {
   EXPECT_GT(std::fabs(h[0][2] - 100.0), 10) << "EGM96 lies some 30 m above the ellipsoid there";
 }
 
+// A manifest of GeoJSON footprints alone validates without a crs (each file places its own
+// polygons), but its heights need one: the plan says so and suggests the dataset's.
+TEST_F(Resolve, NoCrsSaysWhatItIsForAndSuggestsTheDatasets) {
+  test::spit(*dir_ / "sq.geojson",
+             R"({"type": "Feature", "crs": {"type": "name", "properties": {"name": "EPSG:3006"}},
+"geometry": {"type": "Polygon", "coordinates": [[[536860, 6475030], [536880, 6475030],
+[536880, 6475050], [536860, 6475030]]]}})");
+  Diagnostics d;
+  EXPECT_FALSE(test::plan_manifest(*dir_ / "nocrs.toml",
+                                   "schema_version = 1\n\n[[edit]]\nid = \"g\"\nkind = "
+                                   "\"flatten\"\nheight = 70.0\n[edit.footprint]\ngeojson = "
+                                   "\"sq.geojson\"\n",
+                                   *dir_ / "ds", d));
+  EXPECT_NE(d.render().find("the manifest has no 'crs', the CRS of its heights and positions"),
+            std::string::npos)
+      << d.render();
+  EXPECT_NE(d.render().find("e.g. the dataset's: crs = \"EPSG:3006+EPSG:5613\""), std::string::npos)
+      << d.render();
+}
+
 TEST_F(Resolve, HorizontalOnlyCrsWarnsAboutAssumedHeights) {
   Diagnostics d;
   auto p = plan(std::string(kSquare).replace(std::string(kSquare).find("\"min\""), 5, "70.0"), d,
