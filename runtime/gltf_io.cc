@@ -15,6 +15,7 @@
 #include <sstream>
 
 #include "runtime/fsutil.h"
+#include "runtime/gltf_confine.h"
 #include "runtime/gltf_image.h"
 #include "runtime/input_file.h"
 
@@ -28,65 +29,6 @@ bool is_gltf_path(const std::string& path) {
 }
 
 namespace {
-
-// tinygltf's file access, confined to the model's folder. tinygltf's own FileExists opens the
-// file to see whether it is there, which blocks forever on a FIFO: existence is a stat here, and
-// the read goes through read_input_file (a regular file within the model size limit).
-struct Confine {
-  fs::path root;                         // real path of the model's folder
-  std::vector<std::string>* read_files;  // when set: the real path of each file read
-  static bool exists(const std::string& file, void*) {
-    std::error_code ec;
-    return fs::exists(fs::symlink_status(file, ec)) && !ec;
-  }
-  static bool read(std::vector<unsigned char>* out, std::string* err, const std::string& file,
-                   void* self) {
-    const fs::path& root = static_cast<Confine*>(self)->root;
-    const fs::path real = real_path(file);
-    if (!is_inside(real, root)) {
-      if (err)
-        *err += file + ": resolves to " + real.string() +
-                ", which is not inside the model's folder " + root.string() + "\n";
-      return false;
-    }
-    auto bytes = read_input_file(real.string(), InputKind::kModel);
-    if (!bytes.ok()) {
-      if (err) *err += bytes.status().message() + "\n";
-      return false;
-    }
-    out->assign(bytes->begin(), bytes->end());
-    if (auto* r = static_cast<Confine*>(self)->read_files) r->push_back(real.string());
-    return true;
-  }
-};
-
-// A clearer reason than tinygltf's "File not found : URI" for URIs that cannot name a file beside
-// the model: absolute paths and URLs.
-std::string explain_uri_errors(const std::string& err) {
-  std::string out;
-  std::istringstream in(err);
-  for (std::string l; std::getline(in, l);) {
-    const std::string kNotFound = "File not found : ";
-    if (l.rfind(kNotFound, 0) == 0) {
-      const std::string uri = l.substr(kNotFound.size());
-      const size_t colon = uri.find(':');
-      const bool scheme =
-          colon != std::string::npos && colon > 1 && uri.find('/') > colon;  // "http:", "file:"
-      if (!uri.empty() && uri[0] == '/')
-        l = "uri '" + uri +
-            "' is an absolute path: buffers and images are read only by a relative URI, inside "
-            "the model's folder";
-      else if (scheme)
-        l = "uri '" + uri +
-            "' is a URL: buffers and images are read only from files beside "
-            "the model (a relative URI) or from data: URIs";
-      else
-        l = "uri '" + uri + "': no such file beside the model";
-    }
-    out += (out.empty() ? "" : "; ") + l;
-  }
-  return out;
-}
 
 struct Reader {
   const tinygltf::Model& m;
@@ -455,9 +397,9 @@ Result<osg::ref_ptr<osg::Node>> read_gltf(const std::string& path,
                                           std::vector<std::string>* files_read) {
   if (Status s = check_input_file(path, InputKind::kModel); !s.ok()) return s;
   std::vector<std::string> read;
-  Confine confine{real_path(path).parent_path(), &read};
+  GltfConfine confine{real_path(path).parent_path(), &read};
   tinygltf::TinyGLTF loader;
-  tinygltf::FsCallbacks cb{&Confine::exists, &tinygltf::ExpandFilePath, &Confine::read,
+  tinygltf::FsCallbacks cb{&GltfConfine::exists, &tinygltf::ExpandFilePath, &GltfConfine::read,
                            &tinygltf::WriteWholeFile, &confine};
   loader.SetFsCallbacks(cb);
   loader.SetImageLoader(&gltf_load_image, nullptr);
@@ -475,7 +417,7 @@ Result<osg::ref_ptr<osg::Node>> read_gltf(const std::string& path,
     ok = false, err = e.what();
   }
   if (!ok) {
-    err = explain_uri_errors(err);
+    err = explain_gltf_uri_errors(err);
     return Status::error(path + ": not a readable glTF 2.0 file" +
                          (err.empty() ? std::string() : " (" + err + ")"));
   }
@@ -489,10 +431,10 @@ Result<osg::ref_ptr<osg::Node>> read_gltf(const std::string& path,
 }
 
 Result<osg::ref_ptr<osg::Node>> read_glb_memory(const std::string& bytes, const std::string& name) {
-  Confine nowhere{fs::path("/nonexistent-r3dm-gltf-root"),
-                  nullptr};  // no file outside the bytes is read
+  GltfConfine nowhere{fs::path("/nonexistent-r3dm-gltf-root"),
+                      nullptr};  // no file outside the bytes is read
   tinygltf::TinyGLTF loader;
-  tinygltf::FsCallbacks cb{&Confine::exists, &tinygltf::ExpandFilePath, &Confine::read,
+  tinygltf::FsCallbacks cb{&GltfConfine::exists, &tinygltf::ExpandFilePath, &GltfConfine::read,
                            &tinygltf::WriteWholeFile, &nowhere};
   loader.SetFsCallbacks(cb);
   loader.SetImageLoader(&gltf_load_image, nullptr);
