@@ -69,18 +69,16 @@ CrsInfo describe_crs(const std::string& text) {
   return it->second;
 }
 
-namespace {
-bool is_code(const std::string& t) {
+bool is_crs_code(const std::string& t) {
   const size_t c = t.find(':');
   return c != std::string::npos && c > 0 && c + 1 < t.size() &&
          t.find_first_not_of("0123456789", c + 1) == std::string::npos &&
          t.find_first_of(" [(\"") == std::string::npos;
 }
-}  // namespace
 
 std::string compound_crs(const std::string& hcs, const std::string& vcs) {
   if (vcs.empty()) return hcs;
-  if (is_code(hcs) && is_code(vcs)) return hcs + "+" + vcs;
+  if (is_crs_code(hcs) && is_crs_code(vcs)) return hcs + "+" + vcs;
   if (!crs_text_problem(hcs).empty() || !crs_text_problem(vcs).empty()) return hcs;
   OGRSpatialReference h, v, c;
   if (h.SetFromUserInput(hcs.c_str()) != OGRERR_NONE ||

@@ -18,6 +18,9 @@ struct CrsInfo {
 // crs_text_problem (runtime/crs_check.h) refuses never reaches PROJ: !ok with refused set.
 CrsInfo describe_crs(const std::string& text);
 
+// Whether `text` is an authority code ("EPSG:5613"), not WKT or a PROJ string.
+bool is_crs_code(const std::string& text);
+
 // The dataset's whole CRS from its descriptor's hcs and vcs: "EPSG:3006+EPSG:5613" where both
 // are codes, else the WKT of their compound (a converted hcs or vcs is WKT, which "+" cannot
 // join); hcs alone when vcs is empty, or when the two do not make a compound CRS.

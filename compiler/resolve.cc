@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <map>
 
+#include "compiler/crs.h"
 #include "compiler/resolver.h"
 #include "compiler/validate.h"
 #include "runtime/dataset.h"
@@ -54,9 +55,7 @@ std::optional<Plan> resolve(const Manifest& m, const std::string& dataset_dir, D
   if (m.crs.empty()) {
     // (Validation has already said so at every key that needs it; a manifest of GeoJSON
     // footprints alone gets here: their files place the polygons, heights still need a CRS.)
-    const std::string ds_crs = ds->info.vcs.empty() || ds->info.vcs.find('[') != std::string::npos
-                                   ? ds->info.hcs
-                                   : ds->info.hcs + "+" + ds->info.vcs;
+    const std::string ds_crs = compound_crs(ds->info.hcs, ds->info.vcs);
     diags.error(Loc{}, m.path +
                            ": the manifest has no 'crs', the CRS of its heights and positions "
                            "(a GeoJSON footprint's own CRS places only its polygons); add one at "

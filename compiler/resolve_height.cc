@@ -13,12 +13,21 @@
 
 namespace r3dm {
 
-std::optional<double> Resolver::absolute_height(double x, double y, double z, const Loc& at) {
+const CrsTransform* Resolver::transform(const std::string& from, const std::string& to,
+                                        bool ballpark) {
+  auto& t = transforms[{from, to, ballpark}];
+  std::string err;
+  if (!t) t = CrsTransform::create(from, to, &err, ballpark);
+  return t.get();
+}
+
+std::optional<double> Resolver::absolute_height(double x, double y, double z, const Loc& at,
+                                                bool dataset_xy) {
   const CrsInfo src = describe_crs(m.crs);
   if (!src.has_vertical) {
     if (!ds.info.vcs.empty()) {
       const std::string& v = ds.info.vcs;
-      const bool code = v.find(':') != std::string::npos && v.find('[') == std::string::npos;
+      const bool code = is_crs_code(v);
       diags.warning(at, "the manifest CRS '" + m.crs +
                             "' has no vertical part: this height is taken as " +
                             (code ? v : describe_crs(v).name) + " (the dataset's)" +
@@ -35,8 +44,13 @@ std::optional<double> Resolver::absolute_height(double x, double y, double z, co
   const CrsInfo dst = describe_crs(ds.info.vcs);
   if (src.vertical_name == dst.name) return z;  // same vertical datum: heights need no change
   std::string err;
-  auto t = CrsTransform::create(m.crs, dataset_crs(), &err, false);
-  std::vector<std::array<double, 3>> p{{x, y, z}};
+  // (A resolved footprint's point goes back to the manifest's CRS, where the height is given.)
+  std::vector<std::array<double, 3>> p{{x, y, 0}};
+  if (const CrsTransform* back = dataset_xy ? transform(dataset_crs(), m.crs, true) : nullptr;
+      back && back->apply(p, &err))
+    x = p[0][0], y = p[0][1];
+  const CrsTransform* t = transform(m.crs, dataset_crs(), false);
+  p = {{x, y, z}};
   if (!t || !t->apply(p, &err)) {
     diags.error(at, "PROJ cannot transform heights from '" + src.vertical_name + "' to '" +
                         dst.name +
@@ -142,16 +156,7 @@ bool Resolver::target(const PlanEdit& e, FlattenOp& op, HeightRule rule, double 
     double cx = 0, cy = 0;
     for (const PlanPoint& q : e.polygons[0].outer) cx += q[0], cy += q[1];
     cx /= double(e.polygons[0].outer.size()), cy /= double(e.polygons[0].outer.size());
-    // (The polygon is in the dataset's CRS by now; the height's datum is looked up at the
-    // centroid in the manifest's, where absolute_height takes x and y.)
-    if (describe_crs(m.crs).has_vertical && m.crs != dataset_crs()) {
-      std::string err;
-      std::vector<std::array<double, 3>> c{{cx, cy, 0}};
-      if (auto back = CrsTransform::create(dataset_crs(), m.crs, &err);
-          back && back->apply(c, &err))
-        cx = c[0][0], cy = c[0][1];
-    }
-    auto z = absolute_height(cx, cy, value, at);
+    auto z = absolute_height(cx, cy, value, at, true);  // (the polygon is resolved)
     if (!z) return false;
     op.c = *z;
     // A height far beyond every height the dataset has (more than its own range, and 50 m, past

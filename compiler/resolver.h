@@ -7,6 +7,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <tuple>
 #include <vector>
 
 #include "compiler/crs.h"
@@ -26,7 +27,9 @@ struct Resolver {
   DatasetView view;
   double sample_spacing = 1.0;  // of the finest level's terrain grid
   std::map<std::string, std::unique_ptr<CrsTransform>> to_dataset;  // 2-D, by source CRS
-  std::vector<Loc> locs;                                            // per plan edit
+  // Other transformations made once (PROJ takes milliseconds for each): by (from, to, ballpark).
+  std::map<std::tuple<std::string, std::string, bool>, std::unique_ptr<CrsTransform>> transforms;
+  std::vector<Loc> locs;  // per plan edit
 
   Resolver(const Manifest& manifest, const Dataset& dataset, Diagnostics& d);
 
@@ -39,8 +42,10 @@ struct Resolver {
   // A footprint's polygons in dataset coordinates, outer rings counter-clockwise, holes
   // clockwise. False after an error.
   bool transform_polygons(const Footprint& fp, std::vector<PlanPolygon>& out, const Loc& at);
-  // An absolute height from the manifest into the dataset's vertical CRS at a position.
-  std::optional<double> absolute_height(double x, double y, double z, const Loc& at);
+  // An absolute height from the manifest into the dataset's vertical CRS at a position, (x, y)
+  // in the manifest's CRS, or in the dataset's with `dataset_xy` (a resolved footprint's).
+  std::optional<double> absolute_height(double x, double y, double z, const Loc& at,
+                                        bool dataset_xy = false);
   // e.bbox: the polygons' box grown by `reach`.
   static void influence(PlanEdit& e, double reach);
   // e.tiles_per_level: the existing tiles the polygons (grown by `reach`) touch, from the finest
@@ -64,6 +69,8 @@ struct Resolver {
 
  private:
   std::string dataset_crs() const;
+  // `transforms`' entry, made on first use; nullptr when PROJ has none.
+  const CrsTransform* transform(const std::string& from, const std::string& to, bool ballpark);
   std::string outside_hint(const GroundPoints& g);
   bool sample_terrain(const PlanEdit& e, HeightRule rule, std::vector<std::array<double, 3>>& s);
 };
