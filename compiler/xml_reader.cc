@@ -167,12 +167,17 @@ struct Reader {
   // Free text keeps inner line breaks but not the indentation around it.
   static std::string raw_text(const std::string& s) { return trim(s); }
 
+  // Namespace declarations and XML Schema instance attributes are for XML tools, such as
+  // xsi:noNamespaceSchemaLocation pointing an editor at `r3dm-edit schema --xsd`: never keys.
+  static bool for_xml_tools(const std::string& name) {
+    return name == "xmlns" || name.rfind("xmlns:", 0) == 0 || name.rfind("xsi:", 0) == 0;
+  }
   // An element that holds a value or points takes no attributes, and a table or a point list no
   // text of its own: either would silently do nothing (<height unit="m">, <polygon crs=...>).
   void no_attributes(const XMLElement* e, const char* why) {
     for (const XMLAttribute* a = e->FirstAttribute(); a; a = a->Next()) {
       const std::string name = a->Name();
-      if (name == "xmlns" || name.rfind("xmlns:", 0) == 0 || name.rfind("xsi:", 0) == 0) continue;
+      if (for_xml_tools(name)) continue;
       diags.error(Loc{src, e->GetLineNum(), column(e->GetLineNum(), name + "=")},
                   "<" + std::string(e->Name()) + "> takes no attributes: " + name +
                       " is not read (" + why + ")");
@@ -243,10 +248,7 @@ struct Reader {
     collect_comments(e);
     no_text(e);
     for (const XMLAttribute* a = e->FirstAttribute(); a; a = a->Next()) {
-      // (Namespace declarations and XML Schema instance attributes are for XML tools, such as
-      // xsi:noNamespaceSchemaLocation pointing an editor at `r3dm-edit schema --xsd`.)
-      const std::string name = a->Name();
-      if (name == "xmlns" || name.rfind("xmlns:", 0) == 0 || name.rfind("xsi:", 0) == 0) continue;
+      if (for_xml_tools(a->Name())) continue;
       const KeyDecl* k = decl ? decl->find(a->Name()) : nullptr;
       Loc at{src, e->GetLineNum(), column(e->GetLineNum(), std::string(a->Name()) + "=")};
       SNode v = typed(a->Value(), k, at);
