@@ -63,15 +63,20 @@ TEST(SynthNodata, FilledWithGdalAndReported) {
   EXPECT_NE(out.find(line), std::string::npos) << out;
 }
 
-TEST(SynthCrs, FeetRasterGetsAnHonestMetricNameAndExtentErrorsInBothUnits) {
-  const fs::path dir = test::temp_dir("synth_feet");
-  // EPSG:2994 is in international feet; 300 x 200 cells of 3 ft near Eugene, Oregon.
-  const std::string dem =
-      make_dem(dir / "feet.tif", "EPSG:2994", 636000, 849500, 3.0, 300, 200, 0, 0);
+// Options for a dataset from a DEM in `crs` (feet): 300 x 200 cells of 3 ft near Eugene,
+// Oregon, into dir/ds.
+SynthOptions feet_options(const fs::path& dir, const std::string& crs) {
   SynthOptions o;
-  o.dem = dem;
+  o.dem = make_dem(dir / "feet.tif", crs, 636000, 849500, 3.0, 300, 200, 0, 0);
   o.out = dir / "ds";
   o.texture_size = 32;
+  return o;
+}
+
+// EPSG:2994 is in international feet.
+TEST(SynthCrs, FeetRasterGetsAnHonestMetricNameAndExtentErrorsInBothUnits) {
+  const fs::path dir = test::temp_dir("synth_feet");
+  SynthOptions o = feet_options(dir, "EPSG:2994");
   auto s = synth(o);
   ASSERT_TRUE(s.ok()) << s.status().message();
   EXPECT_EQ(s->source_crs, "EPSG:2994 (NAD83(HARN) / Oregon GIC Lambert (ft))");
@@ -102,12 +107,7 @@ TEST(SynthCrs, FeetRasterGetsAnHonestMetricNameAndExtentErrorsInBothUnits) {
 // and the foot vertical CRS, so that no manifest planned against it.
 TEST(SynthCrs, ACompoundFeetRasterKeepsItsProjectionAndItsDatumInMetres) {
   const fs::path dir = test::temp_dir("synth_compound_feet");
-  const std::string dem =
-      make_dem(dir / "feet.tif", "EPSG:2994+6360", 636000, 849500, 3.0, 300, 200, 0, 0);
-  SynthOptions o;
-  o.dem = dem;
-  o.out = dir / "ds";
-  o.texture_size = 32;
+  const SynthOptions o = feet_options(dir, "EPSG:2994+6360");
   auto s = synth(o);
   ASSERT_TRUE(s.ok()) << s.status().message();
   EXPECT_EQ(crs_display_name(s->hcs),
